@@ -1,0 +1,41 @@
+# rsmgi: `make demo` sets everything up and renders; `make test` runs the whole suite.
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: demo test lint format check-gl clean goldens
+
+$(STAMP): pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -e '.[dev]'
+	touch $(STAMP)
+
+# EGL and Mesa's GL driver come from the system, not from pip.
+check-gl:
+	@ldconfig -p | grep -q 'libEGL.so.1' || { echo "missing libEGL.so.1: install it with 'sudo apt-get install libegl1 libgl1-mesa-dri libegl-mesa0' (Debian/Ubuntu)"; exit 1; }
+	@ldconfig -p | grep -q 'libEGL_mesa.so.0' || ldconfig -p | grep -q 'libEGL_nvidia.so.0' || { echo "missing an EGL driver: install it with 'sudo apt-get install libegl-mesa0 libgl1-mesa-dri' (Debian/Ubuntu)"; exit 1; }
+
+demo: $(STAMP) check-gl
+	@mkdir -p out
+	$(BIN)/rsmgi render --scene spheres --width 640 --height 480 --vpls 1024 --out out/spheres.png
+	$(BIN)/rsmgi render --scene spheres --width 640 --height 480 --vpls 1024 --side-by-side --out out/spheres-direct-vs-gi.png
+
+test: $(STAMP) check-gl
+	$(BIN)/ruff check src tests
+	$(BIN)/ruff format --check src tests
+	$(BIN)/pytest -q
+
+# Rewrite the golden images after an intended change of the picture (review the diff!).
+goldens: $(STAMP) check-gl
+	RSMGI_UPDATE_GOLDENS=1 $(BIN)/pytest -q tests/test_golden.py
+
+lint: $(STAMP)
+	$(BIN)/ruff check src tests
+
+format: $(STAMP)
+	$(BIN)/ruff format src tests
+
+clean:
+	rm -rf $(VENV) out tests/failures

@@ -1,0 +1,165 @@
+"""Command line: `rsmgi render | scenes | info | bench`.
+
+Bad input prints one line naming the parameter and exits with code 2, leaving no file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, ImageDraw
+
+from . import __version__
+from .errors import ContextError, InputError
+from .gpu import create_context, describe
+from .image_io import check_writable, write_exr, write_png
+from .pipeline import Renderer
+from .scene import SCENES, load
+from .settings import INDIRECT_MODES, VIEWS, RenderSettings
+
+EXIT_BAD_INPUT = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, exit 2, like every other bad input
+        raise InputError(message)
+
+
+def _add_render_args(p: argparse.ArgumentParser) -> None:
+    d = RenderSettings()
+    p.add_argument("--scene", default="spheres", help="built-in scene (see `rsmgi scenes`)")
+    p.add_argument("--width", type=int, default=d.width)
+    p.add_argument("--height", type=int, default=d.height)
+    p.add_argument("--vpls", type=int, default=d.vpls, help="VPL count, a perfect square")
+    p.add_argument("--rsm-size", type=int, default=d.rsm_size, help="RSM width and height")
+    p.add_argument("--indirect", default=d.indirect, help=f"one of {', '.join(INDIRECT_MODES)}")
+    p.add_argument("--no-gi", action="store_true", help="direct light only (indirect = 0)")
+    p.add_argument("--exposure", type=float, default=d.exposure,
+                   help="radiance multiplier before tone mapping")
+    p.add_argument("--gi-intensity", type=float, default=d.gi_intensity,
+                   help="artist scale of the indirect term (1 = physical)")
+    p.add_argument("--splat-threshold", type=float, default=d.splat_threshold,
+                   help="light-volume cut: at most this fraction of white is cut, all VPLs")
+    p.add_argument("--radius-scale", type=float, default=d.radius_scale,
+                   help="artist scale of every light volume's radius")
+    p.add_argument("--clamp-distance", type=float, default=None,
+                   help="VPL distance clamp in metres (default 2%% of the scene radius)")
+    p.add_argument("--gpu", type=int, default=None, help="EGL device index")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="rsmgi", description="Reflective shadow maps + instant radiosity GI.")
+    parser.add_argument("--version", action="version", version=f"rsmgi {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    r = sub.add_parser("render", help="render a scene to .png (tone-mapped) or .exr (linear)")
+    _add_render_args(r)
+    r.add_argument("--view", default="combined", help=f"one of {', '.join(VIEWS)}")
+    r.add_argument("--side-by-side", action="store_true",
+                   help="write direct only | with GI next to each other")
+    r.add_argument("--out", required=True, help="output .png or .exr")
+
+    sub.add_parser("scenes", help="list the built-in scenes")
+    i = sub.add_parser("info", help="print the GL renderer, version and limits")
+    i.add_argument("--gpu", type=int, default=None)
+
+    b = sub.add_parser("bench", help="per-pass milliseconds over many frames")
+    _add_render_args(b)
+    b.add_argument("--frames", type=int, default=50)
+    b.add_argument("--warmup", type=int, default=5)
+    b.add_argument("--json", default=None, help="also write the results as JSON here")
+    return parser
+
+
+def _settings(args: argparse.Namespace, view: str = "combined") -> RenderSettings:
+    return RenderSettings.from_kwargs(
+        width=args.width, height=args.height, vpls=args.vpls, rsm_size=args.rsm_size,
+        indirect=args.indirect, gi=not args.no_gi, view=view, exposure=args.exposure,
+        gi_intensity=args.gi_intensity, splat_threshold=args.splat_threshold,
+        radius_scale=args.radius_scale, clamp_distance=args.clamp_distance,
+    )
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    settings = _settings(args, args.view)
+    scene = load(args.scene)
+    out = check_writable(args.out)
+    if args.side_by_side and args.view != "combined":
+        raise InputError("--side-by-side: shows direct | combined; leave --view at combined")
+    if args.side_by_side and args.no_gi:
+        raise InputError("--side-by-side: compares with GI; drop --no-gi")
+    ctx = create_context(args.gpu)
+    renderer = Renderer(ctx, settings)
+    renderer.render_frame(scene)
+    exr = out.suffix.lower() == ".exr"
+    if args.side_by_side:
+        if exr:
+            image = np.concatenate([renderer.read("direct"), renderer.read("combined")], 1)
+        else:
+            image = side_by_side(renderer.read_display("direct"),
+                                 renderer.read_display("combined"))
+    else:
+        image = renderer.read() if exr else renderer.read_display()
+    (write_exr if exr else write_png)(out, image)
+    print(f"wrote {out} ({settings.width}x{settings.height}, {args.scene}, view {args.view})")
+    return 0
+
+
+def side_by_side(left: np.ndarray, right: np.ndarray,
+                 labels: tuple[str, str] = ("direct only", "direct + one bounce (rsmgi)")
+                 ) -> np.ndarray:
+    image = Image.fromarray(np.concatenate([left, right], 1))
+    draw = ImageDraw.Draw(image)
+    for k, text in enumerate(labels):
+        draw.text((k * left.shape[1] + 6, 4), text, fill=(255, 255, 255))
+    return np.asarray(image)
+
+
+def cmd_scenes(_: argparse.Namespace) -> int:
+    for name, make in SCENES.items():
+        print(f"{name:<10}{make().description}")
+    return 0
+
+
+def cmd_info(args: argparse.Namespace) -> int:
+    ctx = create_context(args.gpu)
+    for key, value in describe(ctx).items():
+        print(f"{key:<40}{value}")
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from .bench import format_table, run_bench
+
+    settings = _settings(args)
+    if args.frames <= 0 or args.warmup < 0:
+        raise InputError("--frames must be > 0 and --warmup >= 0")
+    if args.json:
+        json_path = Path(args.json)
+        if not json_path.parent.is_dir():
+            raise InputError(f"--json: directory '{json_path.parent}' does not exist")
+    scene = load(args.scene)
+    ctx = create_context(args.gpu)
+    result = run_bench(ctx, scene, settings, args.frames, args.warmup)
+    print(format_table(result))
+    if args.json:
+        tmp = json_path.with_suffix(json_path.suffix + ".tmp")
+        tmp.write_text(json.dumps(result, indent=2))
+        tmp.replace(json_path)
+    return 0
+
+
+COMMANDS = {"render": cmd_render, "scenes": cmd_scenes, "info": cmd_info, "bench": cmd_bench}
+
+
+def main(argv: list[str] | None = None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        return COMMANDS[args.command](args)
+    except (InputError, ContextError) as exc:
+        print(f"rsmgi: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT

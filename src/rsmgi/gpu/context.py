@@ -1,0 +1,68 @@
+"""The one place OpenGL contexts are made: headless EGL, OpenGL 4.3 or newer."""
+
+from __future__ import annotations
+
+import moderngl
+
+from ..errors import ContextError
+
+REQUIRED_GL = 430
+INSTALL_HINT = (
+    "install EGL and Mesa's GL driver (Debian/Ubuntu: apt-get install libegl1 libgl1-mesa-dri "
+    "libegl-mesa0) or an NVIDIA driver with EGL"
+)
+
+
+def create_context(gpu: int | None = None) -> moderngl.Context:
+    """A standalone EGL context; `gpu` picks the EGL device (0, 1, ...)."""
+    kwargs = {"backend": "egl", "require": REQUIRED_GL}
+    if gpu is not None:
+        if gpu < 0:
+            raise ContextError(f"--gpu: {gpu} must be an EGL device index >= 0")
+        kwargs["device_index"] = gpu
+    try:
+        ctx = moderngl.create_standalone_context(**kwargs)
+    except Exception as exc:  # glcontext raises bare Exceptions with terse messages
+        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise ContextError(f"no OpenGL 4.3 context over EGL ({reason}); {INSTALL_HINT}") from None
+    if ctx.version_code < REQUIRED_GL:
+        version = ctx.info.get("GL_VERSION", "?")
+        ctx.release()
+        raise ContextError(f"OpenGL {version} is too old: rsmgi needs 4.3 (compute shaders)")
+    return ctx
+
+
+def is_software(ctx: moderngl.Context) -> bool:
+    """llvmpipe and friends: GL timer queries there are not meaningful."""
+    r = ctx.info.get("GL_RENDERER", "").lower()
+    return any(s in r for s in ("llvmpipe", "softpipe", "swrast", "lavapipe"))
+
+
+LIMITS = (
+    "GL_MAX_TEXTURE_SIZE",
+    "GL_MAX_VIEWPORT_DIMS",
+    "GL_MAX_FRAMEBUFFER_WIDTH",
+    "GL_MAX_FRAMEBUFFER_HEIGHT",
+    "GL_MAX_COMPUTE_WORK_GROUP_INVOCATIONS",
+    "GL_MAX_COMPUTE_WORK_GROUP_SIZE",
+    "GL_MAX_SHADER_STORAGE_BLOCK_SIZE",
+    "GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS",
+    "GL_MAX_GEOMETRY_OUTPUT_VERTICES",
+    "GL_MAX_COLOR_ATTACHMENTS",
+)
+
+
+def describe(ctx: moderngl.Context) -> dict[str, object]:
+    info = {
+        "renderer": ctx.info.get("GL_RENDERER"),
+        "vendor": ctx.info.get("GL_VENDOR"),
+        "version": ctx.info.get("GL_VERSION"),
+        "moderngl": moderngl.__version__,
+    }
+    info.update({k: ctx.info.get(k) for k in LIMITS})
+    return info
+
+
+def max_image_size(ctx: moderngl.Context) -> int:
+    vp = ctx.info.get("GL_MAX_VIEWPORT_DIMS", (16384, 16384))
+    return int(min(ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384), *vp))

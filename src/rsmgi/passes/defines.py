@@ -1,0 +1,21 @@
+"""Numbers that Python and the shaders share. They reach GLSL only as #defines from here."""
+
+LIGHT_SPOT = 0
+LIGHT_DIRECTIONAL = 1
+VPL_BINDING = 0
+VPL_STRIDE_VEC4 = 3  # vec4s per VPL in the buffer; vpl.glsl checks its struct against it
+VPL_LOCAL_SIZE = 64
+PRESENT_RADIANCE = 0
+PRESENT_COLOR = 1
+PRESENT_NORMAL = 2
+
+DEFINES: dict[str, int] = {
+    "LIGHT_SPOT": LIGHT_SPOT,
+    "LIGHT_DIRECTIONAL": LIGHT_DIRECTIONAL,
+    "VPL_BINDING": VPL_BINDING,
+    "VPL_STRIDE_VEC4": VPL_STRIDE_VEC4,
+    "VPL_LOCAL_SIZE": VPL_LOCAL_SIZE,
+    "PRESENT_RADIANCE": PRESENT_RADIANCE,
+    "PRESENT_COLOR": PRESENT_COLOR,
+    "PRESENT_NORMAL": PRESENT_NORMAL,
+}

@@ -1,0 +1,45 @@
+"""Pass 2, the G-buffer from the camera.
+
+inputs: scene geometry, camera  ->  outputs: position (w = coverage), normal, albedo, depth
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import moderngl
+
+from ..gpu import program
+from ..scene import Scene
+from .defines import DEFINES
+from .geometry import SceneGeometry
+from .setup import CameraSetup
+
+
+@dataclass
+class GBuffer:
+    position: moderngl.Texture  # RGBA32F: world position, w = 1 where a surface is
+    normal: moderngl.Texture  # RGBA16F: world normal facing the camera's side
+    albedo: moderngl.Texture  # RGBA16F: linear albedo, 0 on one-sided back faces
+    depth: moderngl.Texture
+
+
+class GBufferPass:
+    def __init__(self, ctx: moderngl.Context, width: int, height: int) -> None:
+        self.ctx = ctx
+        self.prog = program(ctx, "gbuffer.glsl", defines=DEFINES)
+        size = (width, height)
+        color = [ctx.texture(size, 4, dtype=d) for d in ("f4", "f2", "f2")]
+        for t in color:
+            t.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        depth = ctx.depth_texture(size)
+        self.out = GBuffer(*color, depth)
+        self.fbo = ctx.framebuffer(color, depth)
+
+    def execute(self, geometry: SceneGeometry, scene: Scene, camera: CameraSetup) -> GBuffer:
+        self.fbo.use()
+        self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        self.ctx.enable_only(moderngl.DEPTH_TEST)
+        self.ctx.depth_func = "<"
+        geometry.draw(self.prog, scene, camera.view_proj)
+        return self.out

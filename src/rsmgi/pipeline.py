@@ -1,0 +1,150 @@
+"""The frame, read top to bottom as its list of passes.
+
+    RSM -> G-buffer -> direct -> VPLs -> indirect (splat) -> compose -> present
+
+`Renderer` owns the GPU resources for one image size and one set of settings; call
+`render_frame(scene)` as often as you like. Nothing is precomputed: every frame reads the
+scene's camera, light and mesh transforms anew, and no pass reads GPU data back.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from .errors import InputError
+from .gpu import PassTimer, max_image_size
+from .passes.compose import Composed, ComposePass
+from .passes.defines import PRESENT_COLOR, PRESENT_NORMAL, PRESENT_RADIANCE
+from .passes.direct import DirectPass
+from .passes.gbuffer import GBuffer, GBufferPass
+from .passes.geometry import SceneGeometry
+from .passes.present import PresentPass
+from .passes.rsm import RsmOutputs, RsmPass
+from .passes.setup import CameraSetup, LightSetup
+from .passes.splat import SplatPass
+from .passes.vpl import VplBuffer, VplGridPass
+from .passes.vpl_view import VplViewPass
+from .scene import Scene
+from .settings import RenderSettings
+
+
+@dataclass
+class Frame:
+    """Every named output of one frame (GPU textures and buffers)."""
+
+    rsm: RsmOutputs
+    gbuffer: GBuffer
+    direct: moderngl.Texture
+    vpls: VplBuffer | None
+    indirect_irradiance: moderngl.Texture
+    composed: Composed
+    vpl_view: moderngl.Texture | None
+    light: LightSetup
+    camera: CameraSetup
+
+
+class Renderer:
+    def __init__(self, ctx: moderngl.Context, settings: RenderSettings) -> None:
+        settings.validate()
+        limit = max_image_size(ctx)
+        for name, v in (("width", settings.width), ("height", settings.height),
+                        ("rsm-size", settings.rsm_size)):
+            if v > limit:
+                raise InputError(f"--{name}: {v} is above this GL's limit of {limit}")
+        self.ctx = ctx
+        self.settings = s = settings
+        w, h = s.width, s.height
+        self.timer = PassTimer(ctx)
+        self.geometry = SceneGeometry(ctx)
+        self.rsm = RsmPass(ctx, s.rsm_size)
+        self.gbuffer = GBufferPass(ctx, w, h)
+        self.direct = DirectPass(ctx, w, h)
+        self.vpls = VplGridPass(ctx, s.vpls)
+        self.indirect = SplatPass(ctx, w, h, self.gbuffer.out, s.indirect)
+        self.compose = ComposePass(ctx, w, h)
+        self.vpl_view = VplViewPass(ctx, w, h, self.gbuffer.out) if s.view == "vpls" else None
+        self.present = PresentPass(ctx, w, h)
+        self.frame: Frame | None = None
+
+    # ---- the frame ------------------------------------------------------------------------
+    def render_frame(self, scene: Scene) -> Frame:
+        s, t = self.settings, self.timer
+        scene.validate()
+        light = LightSetup.from_scene(scene, s.rsm_size)
+        camera = CameraSetup.from_scene(scene, s.width, s.height)
+        clamp = s.clamp_distance or 0.02 * scene.bounding_sphere()[1]
+        with t.section("rsm"):
+            rsm = self.rsm.execute(self.geometry, scene, light)
+        with t.section("gbuffer"):
+            gbuf = self.gbuffer.execute(self.geometry, scene, camera)
+        with t.section("direct"):
+            direct = self.direct.execute(gbuf, rsm, light)
+        vpls = None
+        if s.gi or self.vpl_view:
+            with t.section("vpls"):
+                vpls = self.vpls.execute(rsm, self.cut_irradiance(), s.radius_scale)
+        with t.section("indirect"):
+            if s.gi:
+                indirect = self.indirect.execute(gbuf, vpls, camera, clamp)
+            else:
+                indirect = self.indirect.clear()  # --no-gi: exactly zero
+        with t.section("compose"):
+            composed = self.compose.execute(direct, indirect, gbuf.albedo, s.gi_intensity)
+        overlay = None
+        if self.vpl_view:
+            with t.section("vpl_view"):
+                overlay = self.vpl_view.execute(composed.combined, vpls, camera, s.exposure)
+        self.frame = Frame(rsm, gbuf, direct, vpls, indirect, composed, overlay, light, camera)
+        return self.frame
+
+    def cut_irradiance(self) -> float:
+        """E_cut (W/m²): N VPLs each cut below it add at most splat_threshold of white."""
+        s = self.settings
+        return s.splat_threshold * np.pi / (s.exposure * s.vpls)
+
+    # ---- reading results (after the frame) ----------------------------------------------------
+    def view_texture(self, view: str | None = None) -> tuple[moderngl.Texture, int, float]:
+        """The texture behind a view, its display mode and display scale."""
+        f, s = self._need_frame(), self.settings
+        view = view or s.view
+        table = {
+            "combined": (f.composed.combined, PRESENT_RADIANCE, s.exposure),
+            "direct": (f.direct, PRESENT_RADIANCE, s.exposure),
+            "indirect": (f.composed.indirect, PRESENT_RADIANCE, s.exposure),
+            "albedo": (f.gbuffer.albedo, PRESENT_COLOR, 1.0),
+            "normal": (f.gbuffer.normal, PRESENT_NORMAL, 1.0),
+            "rsm-flux": (f.rsm.flux, PRESENT_COLOR, f.light.flux_display_scale()),
+            "rsm-normal": (f.rsm.normal, PRESENT_NORMAL, 1.0),
+            "vpls": (f.vpl_view, PRESENT_RADIANCE, s.exposure),
+        }
+        if view not in table or table[view][0] is None:
+            raise InputError(f"--view: '{view}' is not available from this renderer")
+        return table[view]
+
+    def read(self, view: str | None = None) -> np.ndarray:
+        """Linear float32 (H, W, 3), top row first: radiance, or the view's raw values."""
+        tex, _, _ = self.view_texture(view)
+        if tex.size != (self.settings.width, self.settings.height):
+            tex = self.present.resample(tex)
+        return read_texture(tex)
+
+    def read_display(self, view: str | None = None) -> np.ndarray:
+        """8-bit sRGB (H, W, 3) after exposure and tone mapping."""
+        tex, mode, scale = self.view_texture(view)
+        return read_texture(self.present.to_display(tex, mode, scale))
+
+    def _need_frame(self) -> Frame:
+        if self.frame is None:
+            raise RuntimeError("render_frame() has not run yet")
+        return self.frame
+
+
+def read_texture(tex: moderngl.Texture) -> np.ndarray:
+    dtype = {"f4": np.float32, "f2": np.float16, "f1": np.uint8}[tex.dtype]
+    w, h = tex.size
+    a = np.frombuffer(tex.read(), dtype).reshape(h, w, tex.components)
+    a = np.flipud(a[:, :, :3])
+    return np.ascontiguousarray(a if dtype == np.uint8 else a.astype(np.float32))

@@ -1,0 +1,72 @@
+"""A pinhole perspective camera."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+
+
+def look_at(eye, target, up) -> np.ndarray:
+    """World-to-view matrix (right-handed, the camera looks down -z)."""
+    eye, target, up = (np.asarray(v, np.float64) for v in (eye, target, up))
+    f = target - eye
+    f /= np.linalg.norm(f)
+    s = np.cross(f, up)
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    m[:3, 3] = -m[:3, :3] @ eye
+    return m
+
+
+def perspective(fov_y_deg: float, aspect: float, near: float, far: float | None) -> np.ndarray:
+    """OpenGL clip matrix for a full vertical field of view; `far=None` puts the far plane
+    at infinity (with a small epsilon so that nothing is ever clipped there)."""
+    t = 1.0 / np.tan(np.radians(fov_y_deg) / 2)
+    m = np.zeros((4, 4))
+    m[0, 0], m[1, 1] = t / aspect, t
+    if far is None:
+        eps = 1e-6
+        m[2, 2] = eps - 1
+        m[2, 3] = (eps - 2) * near
+    else:
+        m[2, 2] = (far + near) / (near - far)
+        m[2, 3] = 2 * far * near / (near - far)
+    m[3, 2] = -1
+    return m
+
+
+def orthographic(half_extent: float, near: float, far: float) -> np.ndarray:
+    m = np.eye(4)
+    m[0, 0] = m[1, 1] = 1.0 / half_extent
+    m[2, 2] = -2 / (far - near)
+    m[2, 3] = -(far + near) / (far - near)
+    return m
+
+
+@dataclass
+class Camera:
+    eye: tuple[float, float, float] = (0.0, 1.0, 4.0)
+    target: tuple[float, float, float] = (0.0, 0.5, 0.0)
+    up: tuple[float, float, float] = (0.0, 1.0, 0.0)
+    fov_y: float = 45.0  # full vertical field of view in degrees
+
+    def validate(self) -> None:
+        vals = np.array([*self.eye, *self.target, *self.up, self.fov_y], np.float64)
+        if not np.isfinite(vals).all():
+            raise InputError("camera: eye, target, up and fov_y must be finite")
+        if not 0 < self.fov_y < 180:
+            raise InputError(f"camera: fov_y {self.fov_y} must be in (0, 180) degrees")
+        d = np.subtract(self.target, self.eye)
+        if np.linalg.norm(d) == 0 or np.linalg.norm(np.cross(d, self.up)) == 0:
+            raise InputError("camera: eye, target and up must not be degenerate")
+
+    def view(self) -> np.ndarray:
+        return look_at(self.eye, self.target, self.up)
+
+    def projection(self, aspect: float, near: float, far: float | None = None) -> np.ndarray:
+        return perspective(self.fov_y, aspect, near, far)

@@ -1,0 +1,136 @@
+"""Triangle meshes as plain numpy arrays, plus the primitives the built-in scenes use."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from .material import Material
+
+
+@dataclass
+class Mesh:
+    """An indexed triangle mesh in object space with one material and a world transform.
+
+    `transform` maps object space to world space and may change between frames; the
+    geometry itself is uploaded once per renderer.
+    """
+
+    positions: np.ndarray  # (V, 3) float32
+    normals: np.ndarray  # (V, 3) float32, unit length
+    indices: np.ndarray  # (T, 3) uint32, counter-clockwise seen from the normal's side
+    material: Material
+    uvs: np.ndarray | None = None  # (V, 2) float32
+    transform: np.ndarray = field(default_factory=lambda: np.eye(4, dtype=np.float32))
+    name: str = "mesh"
+
+    def __post_init__(self) -> None:
+        self.positions = np.ascontiguousarray(self.positions, dtype=np.float32)
+        self.normals = np.ascontiguousarray(self.normals, dtype=np.float32)
+        self.indices = np.ascontiguousarray(self.indices, dtype=np.uint32).reshape(-1, 3)
+        if self.uvs is None:
+            self.uvs = np.zeros((len(self.positions), 2), np.float32)
+        self.uvs = np.ascontiguousarray(self.uvs, dtype=np.float32)
+        self.transform = np.asarray(self.transform, dtype=np.float32)
+
+    def validate(self) -> None:
+        where = f"mesh '{self.name}'"
+        n = len(self.positions)
+        if self.positions.ndim != 2 or self.positions.shape[1] != 3 or n == 0:
+            raise InputError(f"{where}: positions must be a non-empty (V, 3) array")
+        if self.normals.shape != self.positions.shape:
+            raise InputError(f"{where}: normals must have the same shape as positions")
+        if self.uvs.shape != (n, 2):
+            raise InputError(f"{where}: uvs must be a (V, 2) array")
+        for label, arr in (("positions", self.positions), ("normals", self.normals)):
+            if not np.isfinite(arr).all():
+                raise InputError(f"{where}: {label} contain NaN or infinite values")
+        if len(self.indices) == 0 or self.indices.max() >= n:
+            raise InputError(f"{where}: indices must be non-empty and below the vertex count {n}")
+        if self.transform.shape != (4, 4) or not np.isfinite(self.transform).all():
+            raise InputError(f"{where}: transform must be a finite 4x4 matrix")
+        self.material.validate(where)
+
+    def world_positions(self) -> np.ndarray:
+        p = np.c_[self.positions, np.ones(len(self.positions), np.float32)]
+        return (p @ self.transform.T)[:, :3]
+
+
+def translate(offset) -> np.ndarray:
+    m = np.eye(4, dtype=np.float32)
+    m[:3, 3] = offset
+    return m
+
+
+def rotate_y(degrees: float) -> np.ndarray:
+    a = np.radians(degrees)
+    c, s = np.cos(a), np.sin(a)
+    m = np.eye(4, dtype=np.float32)
+    m[0, 0], m[0, 2], m[2, 0], m[2, 2] = c, s, -s, c
+    return m
+
+
+def quad(corner, edge_u, edge_v, material: Material, name: str = "quad") -> Mesh:
+    """A parallelogram; its normal is edge_u × edge_v (the lit side)."""
+    c, u, v = (np.asarray(x, np.float32) for x in (corner, edge_u, edge_v))
+    n = np.cross(u, v)
+    n /= np.linalg.norm(n)
+    pos = np.array([c, c + u, c + u + v, c + v], np.float32)
+    uv = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], np.float32)
+    return Mesh(pos, np.tile(n, (4, 1)), np.array([[0, 1, 2], [0, 2, 3]]), material, uv, name=name)
+
+
+def box(size, material: Material, name: str = "box") -> Mesh:
+    """An axis-aligned box centred on the origin with outward normals."""
+    hx, hy, hz = (0.5 * float(s) for s in size)
+    faces = []
+    # (normal axis, sign): build each face from its centre and two in-plane half-edges.
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            n = np.zeros(3, np.float32)
+            n[axis] = sign
+            h = np.array([hx, hy, hz], np.float32)
+            a, b = [(axis + 1) % 3, (axis + 2) % 3]
+            u = np.zeros(3, np.float32)
+            v = np.zeros(3, np.float32)
+            u[a] = 2 * h[a]
+            v[b] = 2 * h[b]
+            if sign < 0:
+                u, v = v, u
+            corner = n * h[axis] - 0.5 * u - 0.5 * v
+            faces.append(quad(corner, u, v, material))
+    return merge(faces, material, name)
+
+
+def merge(meshes: list[Mesh], material: Material, name: str) -> Mesh:
+    offset = 0
+    idx = []
+    for m in meshes:
+        idx.append(m.indices + offset)
+        offset += len(m.positions)
+    return Mesh(
+        np.concatenate([m.positions for m in meshes]),
+        np.concatenate([m.normals for m in meshes]),
+        np.concatenate(idx),
+        material,
+        np.concatenate([m.uvs for m in meshes]),
+        name=name,
+    )
+
+
+def uv_sphere(radius: float, material: Material, segments: int = 48, rings: int = 24,
+              name: str = "sphere") -> Mesh:
+    theta = np.linspace(0, np.pi, rings + 1)
+    phi = np.linspace(0, 2 * np.pi, segments + 1)
+    t, p = np.meshgrid(theta, phi, indexing="ij")
+    n = np.stack([np.sin(t) * np.cos(p), np.cos(t), -np.sin(t) * np.sin(p)], -1).reshape(-1, 3)
+    uv = np.stack([p / (2 * np.pi), 1 - t / np.pi], -1).reshape(-1, 2)
+    idx = []
+    w = segments + 1
+    for r in range(rings):
+        for s in range(segments):
+            a, b = r * w + s, (r + 1) * w + s
+            idx += [[a, b, b + 1], [a, b + 1, a + 1]]
+    return Mesh(n * radius, n, np.array(idx), material, uv, name=name)

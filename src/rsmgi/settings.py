@@ -1,0 +1,88 @@
+"""Render settings, checked once, with messages that name the parameter to fix."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+
+from .errors import InputError
+
+INDIRECT_MODES = ("splat", "splat-gs")
+VIEWS = ("combined", "direct", "indirect", "albedo", "normal", "rsm-flux", "rsm-normal", "vpls")
+
+
+@dataclass
+class RenderSettings:
+    width: int = 640
+    height: int = 480
+    vpls: int = 1024  # a perfect square: sqrt(N) x sqrt(N) grid over the RSM
+    rsm_size: int = 512
+    indirect: str = "splat"
+    gi: bool = True
+    view: str = "combined"
+    exposure: float = 1.0  # radiance multiplier before the tone curve
+    gi_intensity: float = 1.0  # artist scale of the indirect term (1 = physical)
+    # Light volumes end where a VPL's irradiance falls below
+    # splat_threshold · π / (exposure · N): at most splat_threshold of display white in
+    # total over all N VPLs is cut at any pixel (docs/technique.md).
+    splat_threshold: float = 0.1
+    radius_scale: float = 1.0  # artist scale of every light volume's radius
+    # d² in the VPL term is clamped at clamp_distance²; None = 2% of the scene's radius.
+    clamp_distance: float | None = None
+
+    @classmethod
+    def from_kwargs(cls, **kwargs) -> RenderSettings:
+        names = {f.name for f in fields(cls)}
+        unknown = sorted(set(kwargs) - names)
+        if unknown:
+            raise InputError(f"unknown render setting(s) {', '.join(unknown)}; "
+                             f"known: {', '.join(sorted(names))}")
+        s = cls(**kwargs)
+        s.validate()
+        return s
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+    def validate(self) -> None:
+        for name in ("width", "height", "vpls", "rsm_size"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v <= 0:
+                raise InputError(f"--{_flag(name)}: {v!r} must be a whole number > 0")
+        grid = math.isqrt(self.vpls)
+        if grid * grid != self.vpls:
+            lo, hi = grid * grid, (grid + 1) ** 2
+            raise InputError(f"--vpls: {self.vpls} is not a perfect square (the VPLs form a "
+                             f"√N×√N grid); use {lo} or {hi}")
+        if grid > self.rsm_size:
+            raise InputError(f"--vpls: a {grid}×{grid} grid needs --rsm-size of at least {grid}")
+        if self.indirect not in INDIRECT_MODES:
+            raise InputError(f"--indirect: unknown mode '{self.indirect}'; "
+                             f"choose one of {', '.join(INDIRECT_MODES)}")
+        if self.view not in VIEWS:
+            raise InputError(f"--view: unknown view '{self.view}'; choose one of {', '.join(VIEWS)}")
+        for name in ("exposure", "splat_threshold", "radius_scale"):
+            _positive(name, getattr(self, name))
+        _non_negative("gi_intensity", self.gi_intensity)
+        if self.clamp_distance is not None:
+            _positive("clamp_distance", self.clamp_distance)
+
+
+def _flag(name: str) -> str:
+    return name.replace("_", "-")
+
+
+def _number(name: str, v) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise InputError(f"--{_flag(name)}: {v!r} must be a finite number")
+    return float(v)
+
+
+def _positive(name: str, v) -> None:
+    if _number(name, v) <= 0:
+        raise InputError(f"--{_flag(name)}: {v!r} must be > 0")
+
+
+def _non_negative(name: str, v) -> None:
+    if _number(name, v) < 0:
+        raise InputError(f"--{_flag(name)}: {v!r} must be >= 0")

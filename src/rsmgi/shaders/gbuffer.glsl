@@ -1,0 +1,25 @@
+// G-buffer from the camera: world position, normal, albedo.
+#include "common.glsl"
+#include "transform.glsl"
+
+#if defined FRAGMENT_SHADER
+in vec3 v_position;
+in vec3 v_normal;
+uniform vec3 u_albedo;
+uniform bool u_two_sided;
+layout(location = 0) out vec4 out_position;  // xyz world, w = 1 where covered
+layout(location = 1) out vec4 out_normal;
+layout(location = 2) out vec4 out_albedo;
+
+void main() {
+    vec3 n = normalize(v_normal);
+    vec3 albedo = u_albedo;
+    // Seen from behind: a one-sided surface is black there, a two-sided one turns round.
+    if (!gl_FrontFacing) {
+        if (u_two_sided) n = -n; else albedo = vec3(0.0);
+    }
+    out_position = vec4(v_position, 1.0);
+    out_normal = vec4(n, 0.0);
+    out_albedo = vec4(albedo, 1.0);
+}
+#endif

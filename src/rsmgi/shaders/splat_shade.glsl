@@ -1,0 +1,22 @@
+// Fragment stage of every light-volume splat: the G-buffer point under this pixel gets the
+// VPL's irradiance if it lies inside the volume. The exact `d < radius` test here, not the
+// rasterised shape, decides what is lit, so splat and splat-gs give the same image and
+// equal a per-pixel sum over all VPLs with the same cut.
+#if defined FRAGMENT_SHADER
+layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
+uniform sampler2D u_position;
+uniform sampler2D u_normal;
+uniform float u_clamp_distance;
+flat in int v_vpl;
+out vec4 out_irradiance;
+
+void main() {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+    vec4 p = texelFetch(u_position, px, 0);
+    Vpl v = vpls[v_vpl];
+    vec3 d = p.xyz - v.position.xyz;
+    if (p.w == 0.0 || dot(d, d) >= v.flux.a * v.flux.a) discard;
+    vec3 n = texelFetch(u_normal, px, 0).xyz;
+    out_irradiance = vec4(vpl_irradiance(v, p.xyz, n, u_clamp_distance), 0.0);
+}
+#endif
