@@ -11,8 +11,13 @@ from .scene import Scene, load
 from .settings import RenderSettings
 
 
-def render(scene: Scene | str = "spheres", *, ctx: moderngl.Context | None = None,
-           gpu: int | None = None, **settings) -> np.ndarray:
+def render(
+    scene: Scene | str = "spheres",
+    *,
+    ctx: moderngl.Context | None = None,
+    gpu: int | None = None,
+    **settings,
+) -> np.ndarray:
     """Render one frame; returns linear HDR radiance (or the chosen view) as (H, W, 3) float32.
 
     `scene` is a Scene or a built-in name; settings are those of RenderSettings

@@ -15,8 +15,9 @@ from .scene import Scene
 from .settings import RenderSettings
 
 
-def run_bench(ctx: moderngl.Context, scene: Scene, settings: RenderSettings, frames: int,
-              warmup: int) -> dict:
+def run_bench(
+    ctx: moderngl.Context, scene: Scene, settings: RenderSettings, frames: int, warmup: int
+) -> dict:
     renderer = Renderer(ctx, settings)
     timer = renderer.timer
     for _ in range(warmup):

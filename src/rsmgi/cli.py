@@ -38,16 +38,33 @@ def _add_render_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--rsm-size", type=int, default=d.rsm_size, help="RSM width and height")
     p.add_argument("--indirect", default=d.indirect, help=f"one of {', '.join(INDIRECT_MODES)}")
     p.add_argument("--no-gi", action="store_true", help="direct light only (indirect = 0)")
-    p.add_argument("--exposure", type=float, default=d.exposure,
-                   help="radiance multiplier before tone mapping")
-    p.add_argument("--gi-intensity", type=float, default=d.gi_intensity,
-                   help="artist scale of the indirect term (1 = physical)")
-    p.add_argument("--splat-threshold", type=float, default=d.splat_threshold,
-                   help="light-volume cut: at most this fraction of white is cut, all VPLs")
-    p.add_argument("--radius-scale", type=float, default=d.radius_scale,
-                   help="artist scale of every light volume's radius")
-    p.add_argument("--clamp-distance", type=float, default=None,
-                   help="VPL distance clamp in metres (default 2%% of the scene radius)")
+    p.add_argument(
+        "--exposure", type=float, default=d.exposure, help="radiance multiplier before tone mapping"
+    )
+    p.add_argument(
+        "--gi-intensity",
+        type=float,
+        default=d.gi_intensity,
+        help="artist scale of the indirect term (1 = physical)",
+    )
+    p.add_argument(
+        "--splat-threshold",
+        type=float,
+        default=d.splat_threshold,
+        help="light-volume cut: at most this fraction of white is cut, all VPLs",
+    )
+    p.add_argument(
+        "--radius-scale",
+        type=float,
+        default=d.radius_scale,
+        help="artist scale of every light volume's radius",
+    )
+    p.add_argument(
+        "--clamp-distance",
+        type=float,
+        default=None,
+        help="VPL distance clamp in metres (default 2%% of the scene radius)",
+    )
     p.add_argument("--gpu", type=int, default=None, help="EGL device index")
 
 
@@ -59,8 +76,9 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("render", help="render a scene to .png (tone-mapped) or .exr (linear)")
     _add_render_args(r)
     r.add_argument("--view", default="combined", help=f"one of {', '.join(VIEWS)}")
-    r.add_argument("--side-by-side", action="store_true",
-                   help="write direct only | with GI next to each other")
+    r.add_argument(
+        "--side-by-side", action="store_true", help="write direct only | with GI next to each other"
+    )
     r.add_argument("--out", required=True, help="output .png or .exr")
 
     sub.add_parser("scenes", help="list the built-in scenes")
@@ -77,10 +95,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _settings(args: argparse.Namespace, view: str = "combined") -> RenderSettings:
     return RenderSettings.from_kwargs(
-        width=args.width, height=args.height, vpls=args.vpls, rsm_size=args.rsm_size,
-        indirect=args.indirect, gi=not args.no_gi, view=view, exposure=args.exposure,
-        gi_intensity=args.gi_intensity, splat_threshold=args.splat_threshold,
-        radius_scale=args.radius_scale, clamp_distance=args.clamp_distance,
+        width=args.width,
+        height=args.height,
+        vpls=args.vpls,
+        rsm_size=args.rsm_size,
+        indirect=args.indirect,
+        gi=not args.no_gi,
+        view=view,
+        exposure=args.exposure,
+        gi_intensity=args.gi_intensity,
+        splat_threshold=args.splat_threshold,
+        radius_scale=args.radius_scale,
+        clamp_distance=args.clamp_distance,
     )
 
 
@@ -92,26 +118,29 @@ def cmd_render(args: argparse.Namespace) -> int:
         raise InputError("--side-by-side: shows direct | combined; leave --view at combined")
     if args.side_by_side and args.no_gi:
         raise InputError("--side-by-side: compares with GI; drop --no-gi")
-    ctx = create_context(args.gpu)
-    renderer = Renderer(ctx, settings)
-    renderer.render_frame(scene)
     exr = out.suffix.lower() == ".exr"
-    if args.side_by_side:
-        if exr:
+    ctx = create_context(args.gpu)
+    try:
+        renderer = Renderer(ctx, settings)
+        renderer.render_frame(scene)
+        if args.side_by_side and exr:
             image = np.concatenate([renderer.read("direct"), renderer.read("combined")], 1)
+        elif args.side_by_side:
+            image = side_by_side(renderer.read_display("direct"), renderer.read_display("combined"))
         else:
-            image = side_by_side(renderer.read_display("direct"),
-                                 renderer.read_display("combined"))
-    else:
-        image = renderer.read() if exr else renderer.read_display()
+            image = renderer.read() if exr else renderer.read_display()
+    finally:
+        ctx.release()
     (write_exr if exr else write_png)(out, image)
     print(f"wrote {out} ({settings.width}x{settings.height}, {args.scene}, view {args.view})")
     return 0
 
 
-def side_by_side(left: np.ndarray, right: np.ndarray,
-                 labels: tuple[str, str] = ("direct only", "direct + one bounce (rsmgi)")
-                 ) -> np.ndarray:
+def side_by_side(
+    left: np.ndarray,
+    right: np.ndarray,
+    labels: tuple[str, str] = ("direct only", "direct + one bounce (rsmgi)"),
+) -> np.ndarray:
     image = Image.fromarray(np.concatenate([left, right], 1))
     draw = ImageDraw.Draw(image)
     for k, text in enumerate(labels):
@@ -129,6 +158,7 @@ def cmd_info(args: argparse.Namespace) -> int:
     ctx = create_context(args.gpu)
     for key, value in describe(ctx).items():
         print(f"{key:<40}{value}")
+    ctx.release()
     return 0
 
 
@@ -144,7 +174,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
             raise InputError(f"--json: directory '{json_path.parent}' does not exist")
     scene = load(args.scene)
     ctx = create_context(args.gpu)
-    result = run_bench(ctx, scene, settings, args.frames, args.warmup)
+    try:
+        result = run_bench(ctx, scene, settings, args.frames, args.warmup)
+    finally:
+        ctx.release()
     print(format_table(result))
     if args.json:
         tmp = json_path.with_suffix(json_path.suffix + ".tmp")

@@ -48,8 +48,7 @@ def _atomic(path: Path, write: Callable[[str], None]) -> None:
 
 def write_png(path: str | os.PathLike, rgb8: np.ndarray) -> None:
     p = check_writable(path)
-    _atomic(p, lambda tmp: Image.fromarray(np.ascontiguousarray(rgb8, np.uint8)).save(tmp,
-                                                                                       "PNG"))
+    _atomic(p, lambda tmp: Image.fromarray(np.ascontiguousarray(rgb8, np.uint8)).save(tmp, "PNG"))
 
 
 def write_exr(path: str | os.PathLike, rgb: np.ndarray) -> None:

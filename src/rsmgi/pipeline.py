@@ -50,8 +50,11 @@ class Renderer:
     def __init__(self, ctx: moderngl.Context, settings: RenderSettings) -> None:
         settings.validate()
         limit = max_image_size(ctx)
-        for name, v in (("width", settings.width), ("height", settings.height),
-                        ("rsm-size", settings.rsm_size)):
+        for name, v in (
+            ("width", settings.width),
+            ("height", settings.height),
+            ("rsm-size", settings.rsm_size),
+        ):
             if v > limit:
                 raise InputError(f"--{name}: {v} is above this GL's limit of {limit}")
         self.ctx = ctx

@@ -35,8 +35,9 @@ class RenderSettings:
         names = {f.name for f in fields(cls)}
         unknown = sorted(set(kwargs) - names)
         if unknown:
-            raise InputError(f"unknown render setting(s) {', '.join(unknown)}; "
-                             f"known: {', '.join(sorted(names))}")
+            raise InputError(
+                f"unknown render setting(s) {', '.join(unknown)}; known: {', '.join(sorted(names))}"
+            )
         s = cls(**kwargs)
         s.validate()
         return s
@@ -52,15 +53,21 @@ class RenderSettings:
         grid = math.isqrt(self.vpls)
         if grid * grid != self.vpls:
             lo, hi = grid * grid, (grid + 1) ** 2
-            raise InputError(f"--vpls: {self.vpls} is not a perfect square (the VPLs form a "
-                             f"√N×√N grid); use {lo} or {hi}")
+            raise InputError(
+                f"--vpls: {self.vpls} is not a perfect square (the VPLs form a "
+                f"√N×√N grid); use {lo} or {hi}"
+            )
         if grid > self.rsm_size:
             raise InputError(f"--vpls: a {grid}×{grid} grid needs --rsm-size of at least {grid}")
         if self.indirect not in INDIRECT_MODES:
-            raise InputError(f"--indirect: unknown mode '{self.indirect}'; "
-                             f"choose one of {', '.join(INDIRECT_MODES)}")
+            raise InputError(
+                f"--indirect: unknown mode '{self.indirect}'; "
+                f"choose one of {', '.join(INDIRECT_MODES)}"
+            )
         if self.view not in VIEWS:
-            raise InputError(f"--view: unknown view '{self.view}'; choose one of {', '.join(VIEWS)}")
+            raise InputError(
+                f"--view: unknown view '{self.view}'; choose one of {', '.join(VIEWS)}"
+            )
         for name in ("exposure", "splat_threshold", "radius_scale"):
             _positive(name, getattr(self, name))
         _non_negative("gi_intensity", self.gi_intensity)

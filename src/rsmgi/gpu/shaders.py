@@ -7,7 +7,7 @@ written once, on the Python side.
 from __future__ import annotations
 
 import re
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 
 import moderngl
@@ -17,7 +17,7 @@ _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.M)
 MAX_INCLUDE_DEPTH = 8
 
 
-@lru_cache(maxsize=None)
+@cache
 def _read(name: str) -> str:
     return resources.files("rsmgi.shaders").joinpath(name).read_text(encoding="utf-8")
 
@@ -60,14 +60,18 @@ def program(
     """A program from one .glsl file holding every stage between `#if defined X_SHADER`."""
     kwargs = {}
     for stage in stages:
-        kw = {"vertex": "vertex_shader", "geometry": "geometry_shader",
-              "fragment": "fragment_shader"}[stage]
+        kw = {
+            "vertex": "vertex_shader",
+            "geometry": "geometry_shader",
+            "fragment": "fragment_shader",
+        }[stage]
         kwargs[kw] = source(name, STAGES[stage], defines)
     return ctx.program(**kwargs)
 
 
-def compute(ctx: moderngl.Context, name: str, defines: dict[str, object] | None = None
-            ) -> moderngl.ComputeShader:
+def compute(
+    ctx: moderngl.Context, name: str, defines: dict[str, object] | None = None
+) -> moderngl.ComputeShader:
     return ctx.compute_shader(source(name, "COMPUTE_SHADER", defines))
 
 

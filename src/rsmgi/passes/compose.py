@@ -28,12 +28,16 @@ class ComposePass:
         self.out = Composed(*(ctx.texture((width, height), 4, dtype="f4") for _ in range(2)))
         self.fbo = ctx.framebuffer([self.out.combined, self.out.indirect])
 
-    def execute(self, direct: moderngl.Texture, indirect: moderngl.Texture,
-                albedo: moderngl.Texture, gi_intensity: float) -> Composed:
+    def execute(
+        self,
+        direct: moderngl.Texture,
+        indirect: moderngl.Texture,
+        albedo: moderngl.Texture,
+        gi_intensity: float,
+    ) -> Composed:
         self.fbo.use()
         self.ctx.enable_only(moderngl.NOTHING)
         set_uniforms(self.prog, {"u_gi_intensity": gi_intensity})
-        bind_textures(self.prog, {"u_direct": direct, "u_indirect": indirect,
-                                  "u_albedo": albedo})
+        bind_textures(self.prog, {"u_direct": direct, "u_indirect": indirect, "u_albedo": albedo})
         draw_fullscreen(self.vao)
         return self.out

@@ -27,7 +27,14 @@ class DirectPass:
         self.fbo.use()
         self.ctx.enable_only(moderngl.NOTHING)
         set_uniforms(self.prog, light.uniforms())
-        bind_textures(self.prog, {"u_position": gbuf.position, "u_normal": gbuf.normal,
-                                  "u_albedo": gbuf.albedo, "u_rsm_position": rsm.position})
+        bind_textures(
+            self.prog,
+            {
+                "u_position": gbuf.position,
+                "u_normal": gbuf.normal,
+                "u_albedo": gbuf.albedo,
+                "u_rsm_position": rsm.position,
+            },
+        )
         draw_fullscreen(self.vao)
         return self.radiance

@@ -38,11 +38,14 @@ class SceneGeometry:
         for mesh in scene.meshes:
             model = mesh.transform.astype(np.float64)
             normal_matrix = np.linalg.inv(model[:3, :3]).T
-            set_uniforms(prog, {
-                "u_model": model,
-                "u_normal_matrix": normal_matrix,
-                "u_view_proj": view_proj,
-                "u_albedo": np.asarray(mesh.material.albedo, np.float64),
-                "u_two_sided": bool(mesh.material.two_sided),
-            })
+            set_uniforms(
+                prog,
+                {
+                    "u_model": model,
+                    "u_normal_matrix": normal_matrix,
+                    "u_view_proj": view_proj,
+                    "u_albedo": np.asarray(mesh.material.albedo, np.float64),
+                    "u_two_sided": bool(mesh.material.two_sided),
+                },
+            )
             self._vao(prog, mesh).render(moderngl.TRIANGLES)

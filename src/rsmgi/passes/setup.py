@@ -30,8 +30,15 @@ class CameraSetup:
         near, far = scene.depth_range(cam.eye)
         # Infinite far plane: light volumes that reach past the scene are never clipped,
         # so the splat pass can draw their back faces as they are.
-        return cls(cam.view(), cam.projection(width / height, near, None),
-                   np.asarray(cam.eye, np.float64), near, far, width, height)
+        return cls(
+            cam.view(),
+            cam.projection(width / height, near, None),
+            np.asarray(cam.eye, np.float64),
+            near,
+            far,
+            width,
+            height,
+        )
 
 
 @dataclass
@@ -58,20 +65,40 @@ class LightSetup:
         if isinstance(light, SpotLight):
             near, far = scene.depth_range(light.position)
             tan_half = float(np.tan(np.radians(light.cutoff)))
-            return cls(LIGHT_SPOT, light.projection(near, far) @ light.view(),
-                       np.asarray(light.position, np.float64), axis,
-                       np.asarray(light.intensity, np.float64), np.radians(light.beam_width),
-                       np.radians(light.cutoff), tan_half, 0.0, 2 * tan_half / rsm_size,
-                       rsm_size)
+            return cls(
+                LIGHT_SPOT,
+                light.projection(near, far) @ light.view(),
+                np.asarray(light.position, np.float64),
+                axis,
+                np.asarray(light.intensity, np.float64),
+                np.radians(light.beam_width),
+                np.radians(light.cutoff),
+                tan_half,
+                0.0,
+                2 * tan_half / rsm_size,
+                rsm_size,
+            )
         assert isinstance(light, DirectionalLight)
         _, radius = scene.bounding_sphere()
-        distance = radius + float(np.linalg.norm(np.asarray(light.center) - scene.bounding_sphere()[0]))
+        distance = radius + float(
+            np.linalg.norm(np.asarray(light.center) - scene.bounding_sphere()[0])
+        )
         eye = light.eye(distance * 1.01)
         near, far = scene.depth_range(eye)
         texel = 2 * light.extent / rsm_size
-        return cls(LIGHT_DIRECTIONAL, light.projection(near, far) @ light.view(distance * 1.01),
-                   eye, axis, np.asarray(light.irradiance, np.float64), 0.0, 0.0, 0.0,
-                   texel * texel, texel, rsm_size)
+        return cls(
+            LIGHT_DIRECTIONAL,
+            light.projection(near, far) @ light.view(distance * 1.01),
+            eye,
+            axis,
+            np.asarray(light.irradiance, np.float64),
+            0.0,
+            0.0,
+            0.0,
+            texel * texel,
+            texel,
+            rsm_size,
+        )
 
     def uniforms(self) -> dict:
         return {

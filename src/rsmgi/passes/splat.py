@@ -29,19 +29,50 @@ def enclosing_icosphere(subdivisions: int = 1) -> np.ndarray:
     1/(distance of the nearest face plane) makes every face plane tangent or outside.
     """
     t = (1 + 5**0.5) / 2
-    v = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t),
-         (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
-    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4),
-         (11, 10, 2), (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8),
-         (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    v = [
+        (-1, t, 0),
+        (1, t, 0),
+        (-1, -t, 0),
+        (1, -t, 0),
+        (0, -1, t),
+        (0, 1, t),
+        (0, -1, -t),
+        (0, 1, -t),
+        (t, 0, -1),
+        (t, 0, 1),
+        (-t, 0, -1),
+        (-t, 0, 1),
+    ]
+    f = [
+        (0, 11, 5),
+        (0, 5, 1),
+        (0, 1, 7),
+        (0, 7, 10),
+        (0, 10, 11),
+        (1, 5, 9),
+        (5, 11, 4),
+        (11, 10, 2),
+        (10, 7, 6),
+        (7, 1, 8),
+        (3, 9, 4),
+        (3, 4, 2),
+        (3, 2, 6),
+        (3, 6, 8),
+        (3, 8, 9),
+        (4, 9, 5),
+        (2, 4, 11),
+        (6, 2, 10),
+        (8, 6, 7),
+        (9, 8, 1),
+    ]
     tris = np.array([[v[i] for i in face] for face in f], np.float64)
     tris /= np.linalg.norm(tris, axis=-1, keepdims=True)
     for _ in range(subdivisions):
         a, b, c = tris[:, 0], tris[:, 1], tris[:, 2]
-        ab, bc, ca = (x / np.linalg.norm(x, axis=-1, keepdims=True)
-                      for x in (a + b, b + c, c + a))
-        tris = np.concatenate([np.stack(s, 1) for s in
-                               ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))])
+        ab, bc, ca = (x / np.linalg.norm(x, axis=-1, keepdims=True) for x in (a + b, b + c, c + a))
+        tris = np.concatenate(
+            [np.stack(s, 1) for s in ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))]
+        )
     normal = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
     outward = (normal * tris.mean(1)).sum(-1) > 0
     tris[~outward] = tris[~outward][:, ::-1]  # counter-clockwise seen from outside
@@ -52,8 +83,9 @@ def enclosing_icosphere(subdivisions: int = 1) -> np.ndarray:
 
 
 class SplatPass:
-    def __init__(self, ctx: moderngl.Context, width: int, height: int, gbuf: GBuffer,
-                 mode: str) -> None:
+    def __init__(
+        self, ctx: moderngl.Context, width: int, height: int, gbuf: GBuffer, mode: str
+    ) -> None:
         self.ctx = ctx
         self.mode = mode
         self.irradiance = ctx.texture((width, height), 4, dtype="f4")
@@ -74,25 +106,35 @@ class SplatPass:
         self.fbo.clear(0.0, 0.0, 0.0, 0.0)
         return self.irradiance
 
-    def execute(self, gbuf: GBuffer, vpls: VplBuffer, camera: CameraSetup,
-                clamp_distance: float) -> moderngl.Texture:
+    def execute(
+        self, gbuf: GBuffer, vpls: VplBuffer, camera: CameraSetup, clamp_distance: float
+    ) -> moderngl.Texture:
         self.fbo.use()
         self.fbo.clear(0.0, 0.0, 0.0, 0.0)
         ctx = self.ctx
-        ctx.enable_only(moderngl.DEPTH_TEST | moderngl.BLEND |
-                        (moderngl.CULL_FACE if self.mode == "splat" else 0))
+        ctx.enable_only(
+            moderngl.DEPTH_TEST
+            | moderngl.BLEND
+            | (moderngl.CULL_FACE if self.mode == "splat" else 0)
+        )
         ctx.depth_func = ">="
         ctx.cull_face = "front"
         ctx.blend_func = moderngl.ONE, moderngl.ONE
         ctx.blend_equation = moderngl.FUNC_ADD
-        set_uniforms(self.prog, {"u_view_proj": camera.view_proj, "u_view": camera.view,
-                                 "u_proj": camera.proj, "u_near": camera.near,
-                                 "u_clamp_distance": clamp_distance})
+        set_uniforms(
+            self.prog,
+            {
+                "u_view_proj": camera.view_proj,
+                "u_view": camera.view,
+                "u_proj": camera.proj,
+                "u_near": camera.near,
+                "u_clamp_distance": clamp_distance,
+            },
+        )
         bind_textures(self.prog, {"u_position": gbuf.position, "u_normal": gbuf.normal})
         vpls.bind()
         if self.mode == "splat":
-            self.vao.render(moderngl.TRIANGLES, vertices=self.sphere_vertices,
-                            instances=vpls.count)
+            self.vao.render(moderngl.TRIANGLES, vertices=self.sphere_vertices, instances=vpls.count)
         else:
             self.vao.render(moderngl.POINTS, vertices=vpls.count)
         ctx.cull_face = "back"

@@ -30,8 +30,12 @@ class VplBuffer:
     def read(self) -> dict[str, np.ndarray]:
         """For tests and tools only; the frame itself never reads VPLs back."""
         a = np.frombuffer(self.buffer.read(), np.float32).reshape(self.count, VPL_STRIDE_VEC4, 4)
-        return {"position": a[:, 0, :3].copy(), "normal": a[:, 1, :3].copy(),
-                "flux": a[:, 2, :3].copy(), "radius": a[:, 2, 3].copy()}
+        return {
+            "position": a[:, 0, :3].copy(),
+            "normal": a[:, 1, :3].copy(),
+            "flux": a[:, 2, :3].copy(),
+            "radius": a[:, 2, 3].copy(),
+        }
 
 
 class VplGridPass:
@@ -43,10 +47,13 @@ class VplGridPass:
         self.out = VplBuffer(ctx.buffer(reserve=count * VPL_BYTES), count)
 
     def execute(self, rsm: RsmOutputs, e_cut: float, radius_scale: float) -> VplBuffer:
-        bind_textures(self.prog, {"u_rsm_position": rsm.position, "u_rsm_normal": rsm.normal,
-                                  "u_rsm_flux": rsm.flux})
-        set_uniforms(self.prog, {"u_grid": self.grid, "u_e_cut": e_cut,
-                                 "u_radius_scale": radius_scale})
+        bind_textures(
+            self.prog,
+            {"u_rsm_position": rsm.position, "u_rsm_normal": rsm.normal, "u_rsm_flux": rsm.flux},
+        )
+        set_uniforms(
+            self.prog, {"u_grid": self.grid, "u_e_cut": e_cut, "u_radius_scale": radius_scale}
+        )
         self.out.bind()
         self.prog.run(group_x=(self.out.count + VPL_LOCAL_SIZE - 1) // VPL_LOCAL_SIZE)
         self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)

@@ -31,16 +31,19 @@ class VplViewPass:
         self.fbo.depth_mask = False
         self.source_fbo: moderngl.Framebuffer | None = None
 
-    def execute(self, combined: moderngl.Texture, vpls: VplBuffer, camera: CameraSetup,
-                exposure: float) -> moderngl.Texture:
+    def execute(
+        self, combined: moderngl.Texture, vpls: VplBuffer, camera: CameraSetup, exposure: float
+    ) -> moderngl.Texture:
         if self.source_fbo is None:
             self.source_fbo = self.ctx.framebuffer([combined])
         self.ctx.copy_framebuffer(self.radiance, self.source_fbo)
         self.fbo.use()
         self.ctx.enable_only(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.ctx.depth_func = "<="
-        set_uniforms(self.prog, {"u_view_proj": camera.view_proj, "u_shrink": SHRINK,
-                                 "u_brightness": 1.5 / exposure})
+        set_uniforms(
+            self.prog,
+            {"u_view_proj": camera.view_proj, "u_shrink": SHRINK, "u_brightness": 1.5 / exposure},
+        )
         vpls.bind()
         self.vao.render(moderngl.TRIANGLES, vertices=self.vertices, instances=vpls.count)
         self.ctx.enable_only(moderngl.NOTHING)

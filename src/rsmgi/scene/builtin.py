@@ -29,16 +29,22 @@ def spheres() -> Scene:
     return Scene(
         [floor, white, blue],
         Camera(eye=(0.0, 1.1, 3.8), target=(0.0, 0.45, 0.0), fov_y=45.0),
-        SpotLight(position=(0, 3, 0), direction=(0, -1, 0), intensity=(30, 30, 30),
-                  beam_width=30, cutoff=40),
+        SpotLight(
+            position=(0, 3, 0),
+            direction=(0, -1, 0),
+            intensity=(30, 30, 30),
+            beam_width=30,
+            cutoff=40,
+        ),
         name="spheres",
         description="a white and a blue sphere on a red plane, the spot light straight above",
     )
 
 
 def cornell() -> Scene:
-    white, red, green = (Material(c, name=n) for c, n in
-                         ((CB_WHITE, "white"), (CB_RED, "red"), (CB_GREEN, "green")))
+    white, red, green = (
+        Material(c, name=n) for c, n in ((CB_WHITE, "white"), (CB_RED, "red"), (CB_GREEN, "green"))
+    )
     walls = [
         quad((-1, 0, 1), (2, 0, 0), (0, 0, -2), white, "floor"),
         quad((-1, 2, -1), (2, 0, 0), (0, 0, 2), white, "ceiling"),
@@ -53,8 +59,13 @@ def cornell() -> Scene:
     return Scene(
         [*walls, short, tall],
         Camera(eye=(0.0, 1.0, 3.4), target=(0.0, 1.0, 0.0), fov_y=40.0),
-        SpotLight(position=(0, 1.95, 0), direction=(0, -1, 0), intensity=(10, 10, 10),
-                  beam_width=55, cutoff=70),
+        SpotLight(
+            position=(0, 1.95, 0),
+            direction=(0, -1, 0),
+            intensity=(10, 10, 10),
+            beam_width=55,
+            cutoff=70,
+        ),
         name="cornell",
         description="the Cornell box with two white boxes, a spot light under the ceiling",
     )
@@ -72,8 +83,13 @@ def wall() -> Scene:
     return Scene(
         [floor, divider, left, right],
         Camera(eye=(0.0, 1.4, 4.5), target=(0.0, 1.0, -3.0), fov_y=50.0),
-        SpotLight(position=(-1.3, 2.2, -1.5), direction=(0, -1, 0), intensity=(20, 20, 20),
-                  beam_width=35, cutoff=45),
+        SpotLight(
+            position=(-1.3, 2.2, -1.5),
+            direction=(0, -1, 0),
+            intensity=(20, 20, 20),
+            beam_width=35,
+            cutoff=45,
+        ),
         name="wall",
         description="a floor split by a tall thin wall; only the left side is lit (light leaks)",
     )
@@ -86,6 +102,7 @@ def load(name: str) -> Scene:
     try:
         return SCENES[name]()
     except KeyError:
+        choices = ", ".join(SCENES)
         raise InputError(
-            f"--scene: unknown scene '{name}'; choose one of {', '.join(SCENES)} (see `rsmgi scenes`)"
+            f"--scene: unknown scene '{name}'; choose one of {choices} (see `rsmgi scenes`)"
         ) from None

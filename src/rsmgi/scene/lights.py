@@ -28,8 +28,10 @@ def _check_rgb(where: str, name: str, value) -> None:
 def _check_vec(where: str, name: str, value, nonzero: bool = False) -> None:
     v = np.asarray(value, np.float64)
     if v.shape != (3,) or not np.isfinite(v).all() or (nonzero and not np.linalg.norm(v) > 0):
-        raise InputError(f"{where}: {name} {tuple(value)} must be three finite values"
-                         + (", not all zero" if nonzero else ""))
+        raise InputError(
+            f"{where}: {name} {tuple(value)} must be three finite values"
+            + (", not all zero" if nonzero else "")
+        )
 
 
 @dataclass

@@ -24,6 +24,4 @@ class Material:
     def validate(self, where: str) -> None:
         a = np.asarray(self.albedo, dtype=np.float64)
         if a.shape != (3,) or not np.isfinite(a).all() or (a < 0).any() or (a > 1).any():
-            raise InputError(
-                f"{where}: albedo {self.albedo} must be three finite values in [0, 1]"
-            )
+            raise InputError(f"{where}: albedo {self.albedo} must be three finite values in [0, 1]")

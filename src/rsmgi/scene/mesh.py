@@ -120,8 +120,9 @@ def merge(meshes: list[Mesh], material: Material, name: str) -> Mesh:
     )
 
 
-def uv_sphere(radius: float, material: Material, segments: int = 48, rings: int = 24,
-              name: str = "sphere") -> Mesh:
+def uv_sphere(
+    radius: float, material: Material, segments: int = 48, rings: int = 24, name: str = "sphere"
+) -> Mesh:
     theta = np.linspace(0, np.pi, rings + 1)
     phi = np.linspace(0, 2 * np.pi, segments + 1)
     t, p = np.meshgrid(theta, phi, indexing="ij")

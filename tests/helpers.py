@@ -1,0 +1,101 @@
+"""Reference computations in numpy, independent of the shaders."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rsmgi import Renderer, RenderSettings
+from rsmgi.pipeline import read_texture
+from rsmgi.scene import Camera, Material, Scene, SpotLight, quad
+
+
+def pixel_rays(camera: Camera, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
+    """Ray origin and unit directions through pixel centres, top row first."""
+    view = camera.view()
+    rot = view[:3, :3]  # world -> view
+    t = np.tan(np.radians(camera.fov_y) / 2)
+    aspect = width / height
+    xs = ((np.arange(width) + 0.5) / width * 2 - 1) * t * aspect
+    ys = (1 - (np.arange(height) + 0.5) / height * 2) * t
+    x, y = np.meshgrid(xs, ys)
+    d_view = np.stack([x, y, -np.ones_like(x)], -1)
+    d = d_view @ rot  # view -> world (rot is orthonormal)
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    return np.asarray(camera.eye, np.float64), d
+
+
+def hit_plane_y0(camera: Camera, width: int, height: int) -> np.ndarray:
+    """World points where each pixel's ray meets the plane y = 0 (NaN where it misses)."""
+    o, d = pixel_rays(camera, width, height)
+    t = -o[1] / d[..., 1]
+    p = o + d * t[..., None]
+    p[t <= 0] = np.nan
+    return p
+
+
+def project(camera: Camera, width: int, height: int, point) -> tuple[int, int]:
+    """(row, col) of the pixel that sees `point`, top row first."""
+    p = camera.view() @ np.r_[np.asarray(point, np.float64), 1.0]
+    t = np.tan(np.radians(camera.fov_y) / 2)
+    ndc_x = p[0] / (-p[2] * t * width / height)
+    ndc_y = p[1] / (-p[2] * t)
+    col = int((ndc_x * 0.5 + 0.5) * width)
+    row = int((0.5 - ndc_y * 0.5) * height)
+    return row, col
+
+
+def plane_under_spot(
+    albedo=(0.5, 0.5, 0.5), height=2.0, cutoff=40.0, beam=30.0, intensity=(4.0, 6.0, 8.0), size=12.0
+) -> Scene:
+    floor = quad((-size / 2, 0, size / 2), (size, 0, 0), (0, 0, -size), Material(albedo), "plane")
+    return Scene(
+        [floor],
+        Camera(eye=(0.0, 4.0, 0.0), target=(0.0, 0.0, 0.0), up=(0.0, 0.0, -1.0), fov_y=70.0),
+        SpotLight(
+            position=(0, height, 0),
+            direction=(0, -1, 0),
+            intensity=intensity,
+            beam_width=beam,
+            cutoff=cutoff,
+        ),
+        name="plane",
+    )
+
+
+def gbuffer_arrays(renderer: Renderer) -> dict[str, np.ndarray]:
+    g = renderer.frame.gbuffer
+    pos4 = np.flipud(
+        np.frombuffer(g.position.read(), np.float32).reshape(
+            renderer.settings.height, renderer.settings.width, 4
+        )
+    )
+    return {
+        "position": read_texture(g.position).astype(np.float64),
+        "normal": read_texture(g.normal).astype(np.float64),
+        "albedo": read_texture(g.albedo).astype(np.float64),
+        "covered": pos4[..., 3] > 0,
+    }
+
+
+def brute_force_irradiance(gb: dict, vpls: dict, clamp: float, cut: bool = True) -> np.ndarray:
+    """Σ over VPLs of Φ cosθ_v cosθ_x / (π max(d², clamp²)), inside each radius if `cut`."""
+    P, N = gb["position"], gb["normal"]
+    E = np.zeros_like(P)
+    for pos, nrm, flux, radius in zip(
+        vpls["position"], vpls["normal"], vpls["flux"], vpls["radius"], strict=True
+    ):
+        d = pos - P
+        d2 = (d * d).sum(-1)
+        w = d / np.sqrt(np.maximum(d2, 1e-20))[..., None]
+        cos_x = np.maximum((N * w).sum(-1), 0)
+        cos_v = np.maximum(-(w * nrm).sum(-1), 0)
+        inside = gb["covered"] & ((d2 < radius**2) if cut else True)
+        term = cos_x * cos_v / (np.pi * np.maximum(d2, clamp**2))
+        E += np.where(inside[..., None], flux * term[..., None], 0.0)
+    return E
+
+
+def render(ctx, scene: Scene, **settings) -> Renderer:
+    r = Renderer(ctx, RenderSettings.from_kwargs(**settings))
+    r.render_frame(scene)
+    return r

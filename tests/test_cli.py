@@ -1,0 +1,101 @@
+"""The command line: outputs, and bad input → one line, exit 2, no file."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from rsmgi.cli import main
+from rsmgi.image_io import read_exr
+
+SMALL = ["--width", "48", "--height", "36", "--vpls", "64", "--rsm-size", "128"]
+
+
+def test01_render_png_exr_and_side_by_side(tmp_path, capsys):
+    png, exr, sbs = tmp_path / "a.png", tmp_path / "a.exr", tmp_path / "s.png"
+    assert main(["render", *SMALL, "--out", str(png)]) == 0
+    assert main(["render", *SMALL, "--out", str(exr)]) == 0
+    assert main(["render", *SMALL, "--side-by-side", "--out", str(sbs)]) == 0
+    assert Image.open(png).size == (48, 36)
+    assert Image.open(sbs).size == (96, 36)
+    hdr = read_exr(exr)
+    assert hdr.shape == (36, 48, 3) and hdr.dtype == np.float32 and hdr.max() > 0.1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.exr", "a.png", "s.png"]
+
+
+@pytest.mark.parametrize(
+    "view", ["direct", "indirect", "albedo", "normal", "rsm-flux", "rsm-normal", "vpls"]
+)
+def test02_every_view_renders(tmp_path, view):
+    out = tmp_path / f"{view}.png"
+    assert main(["render", *SMALL, "--view", view, "--out", str(out)]) == 0
+    assert np.asarray(Image.open(out)).max() > 0
+
+
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["--scene", "nope"], "--scene"),
+        (["--view", "nope"], "--view"),
+        (["--indirect", "nope"], "--indirect"),
+        (["--width", "0"], "--width"),
+        (["--height", "-5"], "--height"),
+        (["--width", "100000"], "--width"),
+        (["--vpls", "1000"], "--vpls"),
+        (["--rsm-size", "0"], "--rsm-size"),
+        (["--exposure", "nan"], "--exposure"),
+        (["--gi-intensity", "-1"], "--gi-intensity"),
+        (["--gi-intensity", "nan"], "--gi-intensity"),
+        (["--width", "abc"], "--width"),
+    ],
+)
+def test03_bad_input_gives_one_line_exit_2_and_no_file(tmp_path, capsys, args, needle):
+    out = tmp_path / "x.png"
+    assert main(["render", *SMALL, *args, "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and needle in err, err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("out", ["missing-dir/x.png", "x.jpg", "."])
+def test04_unwritable_output_gives_exit_2(tmp_path, capsys, out):
+    target = tmp_path / out
+    assert main(["render", *SMALL, "--out", str(target)]) == 2
+    assert "--out" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test05_module_entry_point_exits_2_on_bad_input(tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "rsmgi", "render", "--vpls", "3", "--out", str(tmp_path / "x.png")],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "--vpls" in proc.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test06_scenes_and_info(capsys):
+    assert main(["scenes"]) == 0
+    listed = capsys.readouterr().out
+    assert all(name in listed for name in ("spheres", "cornell", "wall"))
+    assert main(["info"]) == 0
+    info = capsys.readouterr().out
+    assert "renderer" in info and "GL_MAX_TEXTURE_SIZE" in info
+
+
+def test07_bench_writes_every_pass_and_the_settings(tmp_path, capsys):
+    path = tmp_path / "b.json"
+    assert main(["bench", *SMALL, "--frames", "3", "--warmup", "1", "--json", str(path)]) == 0
+    result = json.loads(path.read_text())
+    assert set(result["passes_ms"]) == {"rsm", "gbuffer", "direct", "vpls", "indirect", "compose"}
+    assert all(p["median"] > 0 for p in result["passes_ms"].values())
+    assert result["settings"]["vpls"] == 64 and result["settings"]["width"] == 48
+    assert result["gpu"] and result["frames"] == 3
+    assert "indirect" in capsys.readouterr().out

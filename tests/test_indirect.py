@@ -1,0 +1,125 @@
+"""Indirect light: one VPL against the formula, splatting against a brute-force sum."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from helpers import (
+    brute_force_irradiance,
+    gbuffer_arrays,
+    hit_plane_y0,
+    plane_under_spot,
+    project,
+    render,
+)
+from rsmgi.passes.vpl import VplBuffer
+from rsmgi.pipeline import read_texture
+from rsmgi.scene import Camera, load
+
+
+def inject_vpls(r, position, normal, flux, radius) -> VplBuffer:
+    data = np.zeros((len(position), 3, 4), np.float32)
+    data[:, 0, :3], data[:, 1, :3], data[:, 2, :3], data[:, 2, 3] = position, normal, flux, radius
+    r.frame.vpls.buffer.write(data.tobytes())
+    return r.frame.vpls
+
+
+@pytest.mark.parametrize("mode", ["splat", "splat-gs"])
+def test01_one_vpl_lights_a_plane_as_flux_cos_cos_over_pi_d2(ctx, mode):
+    scene = plane_under_spot(albedo=(0.5, 0.5, 0.5))
+    w = h = 64
+    r = render(ctx, scene, width=w, height=h, vpls=1, indirect=mode, clamp_distance=0.01)
+    vpl_pos, flux, height = np.array([0.3, 0.5, -0.2]), np.array([0.2, 0.4, 0.6]), 0.5
+    vpls = inject_vpls(r, [vpl_pos], [(0, -1, 0)], [flux], [100.0])
+    f = r.frame
+    irr = read_texture(r.indirect.execute(f.gbuffer, vpls, f.camera, 0.01))
+    p = hit_plane_y0(scene.camera, w, h)
+    d2 = ((p - vpl_pos) ** 2).sum(-1)
+    expected = flux * (height**2 / (np.pi * d2**2))[..., None]  # cosθ = h/d at both ends
+    np.testing.assert_allclose(irr, expected, rtol=2e-3)
+    # Composed radiance is albedo/π times that irradiance.
+    composed = r.compose.execute(f.direct, r.indirect.irradiance, f.gbuffer.albedo, 1.0)
+    np.testing.assert_allclose(read_texture(composed.indirect), 0.5 / np.pi * expected, rtol=2e-3)
+
+
+def _camera_case(scene, case: str) -> dict:
+    if case == "outside":
+        return {"splat_threshold": 8.0}
+    scene.camera = Camera(eye=(0.2, 0.3, 0.9), target=(-0.4, 0.35, 0.0), fov_y=70.0)
+    return {"splat_threshold": 0.1}
+
+
+@pytest.mark.parametrize("case", ["outside", "inside"])
+@pytest.mark.parametrize("mode", ["splat", "splat-gs"])
+def test02_splat_equals_brute_force_sum_with_the_same_cut(ctx, mode, case):
+    scene = load("spheres")
+    settings = _camera_case(scene, case)
+    r = render(ctx, scene, width=96, height=72, vpls=144, indirect=mode, **settings)
+    vpls = r.frame.vpls.read()
+    lit = vpls["radius"] > 0
+    inside = np.linalg.norm(vpls["position"] - scene.camera.eye, axis=1) < vpls["radius"]
+    frac = inside[lit].mean()
+    # "inside": the camera sits inside most volumes, and outside the rest.
+    assert frac == 0 if case == "outside" else 0.5 < frac < 1
+    gb = gbuffer_arrays(r)
+    clamp = 0.02 * scene.bounding_sphere()[1]
+    expected = brute_force_irradiance(gb, vpls, clamp)
+    got = read_texture(r.frame.indirect_irradiance)
+    assert expected.max() > 0.05
+    np.testing.assert_allclose(got, expected, rtol=1e-3, atol=1e-4 * expected.max())
+
+
+def test03_splat_and_splat_gs_give_the_same_image(ctx):
+    images = [
+        render(ctx, load("cornell"), width=80, height=80, vpls=256, indirect=m).read("combined")
+        for m in ("splat", "splat-gs")
+    ]
+    np.testing.assert_allclose(images[0], images[1], rtol=1e-4, atol=1e-6)
+
+
+def test04_no_gi_gives_exactly_zero_indirect(ctx):
+    r = render(ctx, load("spheres"), width=64, height=48, vpls=64, gi=False)
+    assert (r.read("indirect") == 0).all()
+    assert np.array_equal(r.read("combined"), r.read("direct"))
+
+
+def test05_underside_of_the_white_sphere_is_lit_red_by_the_floor(ctx):
+    scene = load("spheres")
+    w, h = 128, 96
+    r = render(ctx, scene, width=w, height=h, vpls=256)
+    centre = next(m for m in scene.meshes if m.name == "white_sphere").transform[:3, 3]
+    n = np.array([0.0, -0.6, 0.8])
+    row, col = project(scene.camera, w, h, centre + 0.5 * n)
+    assert r.read("direct")[row, col].max() == 0  # faces away from the light
+    red, green, blue = r.read("indirect")[row, col]
+    assert red > 0.05 and red > 4 * green and red > 4 * blue
+
+
+def test06_indirect_energy_converges_as_vpls_grow(ctx):
+    energies = []
+    for n in (256, 1024, 4096):
+        img = render(ctx, load("spheres"), width=64, height=48, vpls=n).read("indirect")
+        energies.append(img.sum())
+    e256, e1024, e4096 = energies
+    assert abs(e1024 / e4096 - 1) < abs(e256 / e4096 - 1) + 1e-6
+    assert abs(e1024 / e4096 - 1) < 0.02
+
+
+def test07_grid_vpls_carry_the_rsm_flux(ctx):
+    r = render(ctx, plane_under_spot(), width=16, height=16, vpls=1024, rsm_size=256)
+    rsm_total = read_texture(r.frame.rsm.flux).reshape(-1, 3).sum(0)
+    vpl_total = r.frame.vpls.read()["flux"].sum(0)
+    np.testing.assert_allclose(vpl_total, rsm_total, rtol=0.02)
+
+
+def test08_moving_an_object_updates_direct_and_indirect_in_the_same_renderer(ctx):
+    scene = load("spheres")
+    r = render(ctx, scene, width=96, height=72, vpls=64)
+    before = {v: r.read(v).copy() for v in ("direct", "indirect")}
+    blue = next(m for m in scene.meshes if m.name == "blue_sphere")
+    blue.transform = blue.transform.copy()
+    blue.transform[:3, 3] += (0.0, 0.0, -1.0)
+    r.render_frame(scene)
+    for view, old in before.items():
+        assert np.abs(r.read(view) - old).max() > 1e-2, view

@@ -1,0 +1,96 @@
+"""Scene model: pure numpy, no GL."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rsmgi import InputError
+from rsmgi.scene import SCENES, Material, SpotLight, box, load, quad, uv_sphere
+
+
+def outward_and_ccw(mesh) -> bool:
+    """Each triangle's winding normal agrees with the vertex normals."""
+    p, n = mesh.positions[mesh.indices], mesh.normals[mesh.indices]
+    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    ok = (face * n.mean(1)).sum(-1)
+    area = np.linalg.norm(face, axis=-1)
+    return bool((ok[area > 1e-9] > 0).all())
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: quad((0, 0, 0), (1, 0, 0), (0, 0, -1), Material()),
+        lambda: box((1, 2, 3), Material()),
+        lambda: uv_sphere(0.5, Material(), 16, 8),
+    ],
+)
+def test01_primitives_wind_counter_clockwise_towards_their_normals(make):
+    assert outward_and_ccw(make())
+
+
+def test02_box_normals_point_outward():
+    b = box((1, 2, 3), Material())
+    assert ((b.normals * b.positions).sum(-1) > 0).all()
+
+
+def test03_spot_profile_is_mitsubas_linear_ramp_in_angle():
+    s = SpotLight(beam_width=20, cutoff=40)
+    angles = np.radians([0, 19.9, 20, 30, 35, 39.9, 40, 60])
+    f = s.falloff(np.cos(angles))
+    np.testing.assert_allclose(f, [1, 1, 1, 0.5, 0.25, 0.005, 0, 0], atol=1e-6)
+
+
+def test04_builtin_scenes_validate_and_are_listed():
+    assert set(SCENES) == {"spheres", "cornell", "wall"}
+    for name in SCENES:
+        scene = load(name)
+        scene.validate()
+        assert scene.description
+
+
+def test05_unknown_scene_names_the_parameter():
+    with pytest.raises(InputError, match="--scene: unknown scene 'nope'"):
+        load("nope")
+
+
+@pytest.mark.parametrize(
+    "field,value,match",
+    [
+        ("intensity", (1.0, float("nan"), 1.0), "intensity"),
+        ("intensity", (1.0, -1.0, 1.0), "intensity"),
+        ("cutoff", 95.0, "cutoff"),
+        ("beam_width", 50.0, "beam_width"),
+    ],
+)
+def test06_bad_light_values_are_rejected(field, value, match):
+    scene = load("spheres")
+    setattr(scene.light, field, value)
+    with pytest.raises(InputError, match=match):
+        scene.validate()
+
+
+def test07_nan_vertices_and_bad_albedo_are_rejected():
+    scene = load("spheres")
+    scene.meshes[0].positions[0, 0] = np.nan
+    with pytest.raises(InputError, match="NaN"):
+        scene.validate()
+    scene = load("spheres")
+    scene.meshes[1].material.albedo = (1.5, 0, 0)
+    with pytest.raises(InputError, match="albedo"):
+        scene.validate()
+
+
+def test08_wall_scene_wall_is_taller_than_the_view_and_splits_the_floor():
+    scene = load("wall")
+    wall = next(m for m in scene.meshes if m.name == "wall")
+    lo, hi = wall.world_positions().min(0), wall.world_positions().max(0)
+    assert lo[0] < 0 < hi[0] and hi[0] - lo[0] < 0.1
+    others = np.concatenate([m.world_positions() for m in scene.meshes if m is not wall])
+    assert hi[1] > others[:, 1].max()
+    assert scene.light.position[0] < lo[0] and scene.light.position[1] < hi[1]
+    # The view's top edge at the wall's near end stays below the wall's top.
+    cam = scene.camera
+    dist = cam.eye[2] - hi[2]
+    assert cam.eye[1] + dist * np.tan(np.radians(cam.fov_y / 2)) < hi[1]
