@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint format check-gl clean goldens
+.PHONY: demo test lint format check-gl clean goldens docs-img
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -23,19 +23,26 @@ demo: $(STAMP) check-gl
 	$(BIN)/rsmgi render --scene spheres --width 640 --height 480 --vpls 1024 --side-by-side --out out/spheres-direct-vs-gi.png
 
 test: $(STAMP) check-gl
-	$(BIN)/ruff check src tests
-	$(BIN)/ruff format --check src tests
+	$(BIN)/ruff check src tests bench
+	$(BIN)/ruff format --check src tests bench
 	$(BIN)/pytest -q
 
 # Rewrite the golden images after an intended change of the picture (review the diff!).
 goldens: $(STAMP) check-gl
 	RSMGI_UPDATE_GOLDENS=1 $(BIN)/pytest -q tests/test_golden.py
 
+# The README's pictures.
+docs-img: $(STAMP) check-gl
+	$(BIN)/rsmgi render --scene spheres --width 480 --height 360 --side-by-side --out docs/img/spheres-direct-vs-gi.png
+	$(BIN)/rsmgi render --scene cornell --width 480 --height 360 --side-by-side --out docs/img/cornell-direct-vs-gi.png
+	$(BIN)/rsmgi render --scene wall --width 480 --height 360 --side-by-side --out docs/img/wall-direct-vs-gi.png
+	$(BIN)/rsmgi render --scene spheres --width 480 --height 360 --vpls 256 --view vpls --out docs/img/spheres-vpls.png
+
 lint: $(STAMP)
-	$(BIN)/ruff check src tests
+	$(BIN)/ruff check src tests bench
 
 format: $(STAMP)
-	$(BIN)/ruff format src tests
+	$(BIN)/ruff format src tests bench
 
 clean:
 	rm -rf $(VENV) out tests/failures

@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -122,7 +123,10 @@ def cmd_render(args: argparse.Namespace) -> int:
     ctx = create_context(args.gpu)
     try:
         renderer = Renderer(ctx, settings)
+        t0 = time.perf_counter()
         renderer.render_frame(scene)
+        ctx.finish()
+        seconds = time.perf_counter() - t0
         if args.side_by_side and exr:
             image = np.concatenate([renderer.read("direct"), renderer.read("combined")], 1)
         elif args.side_by_side:
@@ -132,7 +136,10 @@ def cmd_render(args: argparse.Namespace) -> int:
     finally:
         ctx.release()
     (write_exr if exr else write_png)(out, image)
-    print(f"wrote {out} ({settings.width}x{settings.height}, {args.scene}, view {args.view})")
+    print(
+        f"wrote {out} ({settings.width}x{settings.height}, {args.scene}, view {args.view}, "
+        f"{settings.vpls} VPLs, frame rendered in {seconds:.2f} s)"
+    )
     return 0
 
 
