@@ -86,6 +86,27 @@ def build_parser() -> argparse.ArgumentParser:
     i = sub.add_parser("info", help="print the GL renderer, version and limits")
     i.add_argument("--gpu", type=int, default=None)
 
+    ref = sub.add_parser("reference", help="path-traced reference with Mitsuba 3 (.exr)")
+    ref.add_argument("--scene", default="spheres")
+    ref.add_argument("--width", type=int, default=256)
+    ref.add_argument("--height", type=int, default=256)
+    ref.add_argument("--spp", type=int, default=256, help="samples per pixel")
+    ref.add_argument(
+        "--bounces",
+        default="one",
+        choices=("direct", "one"),
+        help="direct only (path depth 2) or direct + one bounce (depth 3)",
+    )
+    ref.add_argument("--seed", type=int, default=0)
+    ref.add_argument("--out", required=True, help="output .exr (linear radiance)")
+
+    c = sub.add_parser("compare", help="rsmgi against the Mitsuba reference, per component")
+    _add_render_args(c)
+    c.set_defaults(width=256, height=256)
+    c.add_argument("--spp", type=int, default=256, help="reference samples per pixel")
+    c.add_argument("--json", default=None, help="write the metrics as JSON here")
+    c.add_argument("--figure", default=None, help="write the comparison figure (.png) here")
+
     b = sub.add_parser("bench", help="per-pass milliseconds over many frames")
     _add_render_args(b)
     b.add_argument("--frames", type=int, default=50)
@@ -193,7 +214,110 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS = {"render": cmd_render, "scenes": cmd_scenes, "info": cmd_info, "bench": cmd_bench}
+def cmd_reference(args: argparse.Namespace) -> int:
+    from .reference.mitsuba_backend import choose_variant, render_reference
+
+    RenderSettings.from_kwargs(width=args.width, height=args.height)  # size checks
+    _positive_int("--spp", args.spp)
+    out = check_writable(args.out)
+    if out.suffix.lower() != ".exr":
+        raise InputError(f"--out: '{out}' must end in .exr (the reference is linear radiance)")
+    scene = load(args.scene)
+    t0 = time.perf_counter()
+    image = render_reference(scene, args.width, args.height, args.spp, args.bounces, args.seed)
+    write_exr(out, image)
+    print(
+        f"wrote {out} ({args.width}x{args.height}, {args.scene}, {args.spp} spp, "
+        f"bounces {args.bounces}, {choose_variant()}, {time.perf_counter() - t0:.1f} s)"
+    )
+    return 0
+
+
+def _positive_int(flag: str, value: int) -> None:
+    if value <= 0:
+        raise InputError(f"{flag}: {value} must be a whole number > 0")
+
+
+def _output_path(flag: str, value: str | None, suffix: str) -> Path | None:
+    if value is None:
+        return None
+    p = Path(value)
+    if p.suffix.lower() != suffix:
+        raise InputError(f"{flag}: '{p}' must end in {suffix}")
+    if not p.parent.is_dir():
+        raise InputError(f"{flag}: directory '{p.parent}' does not exist; create it first")
+    return p
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from .reference.compare import compare, render_references
+    from .reference.mitsuba_backend import require_mitsuba
+
+    settings = _settings(args)
+    _positive_int("--spp", args.spp)
+    json_path = _output_path("--json", args.json, ".json")
+    figure_path = _output_path("--figure", args.figure, ".png")
+    if not settings.gi:
+        raise InputError("--no-gi: compare measures the indirect term too; drop it")
+    require_mitsuba()
+    scene = load(args.scene)
+    reference = render_references(scene, settings.width, settings.height, args.spp)
+    ctx = create_context(args.gpu)
+    try:
+        result = compare(Renderer(ctx, settings), scene, reference)
+    finally:
+        ctx.release()
+    report = {
+        "scene": args.scene,
+        "settings": settings.as_dict(),
+        "spp": reference.spp,
+        "variant": reference.variant,
+        "threshold": result["threshold"],
+        "components": result["components"],
+    }
+    print(format_comparison(report))
+    if json_path:
+        tmp = json_path.with_name(f".{json_path.name}.tmp")
+        tmp.write_text(json.dumps(report, indent=2))
+        tmp.replace(json_path)
+    if figure_path:
+        from .reference.figure import write_figure
+
+        title = (
+            f"{args.scene} {settings.width}×{settings.height}, {settings.vpls} VPLs, "
+            f"reference {reference.spp} spp ({reference.variant})"
+        )
+        write_figure(result, figure_path, title, settings.exposure)
+    return 0
+
+
+def format_comparison(report: dict) -> str:
+    lines = [
+        f"{report['scene']}: rsmgi vs Mitsuba ({report['variant']}, {report['spp']} spp)",
+        f"{'component':<10}{'mean ratio (R G B)':<26}{'±noise':>8}{'rel L1':>9}"
+        f"{'noise':>8}{'rel RMSE':>10}{'noise':>8}",
+    ]
+    for name, m in report["components"].items():
+        if not m.get("pixels"):
+            lines.append(f"{name:<10}(no pixel above the threshold)")
+            continue
+        ratio = " ".join(f"{v:.3f}" for v in m["mean_ratio"])
+        lines.append(
+            f"{name:<10}{ratio:<26}{max(m['mean_ratio_noise']):>8.3f}"
+            f"{m['rel_l1']:>9.3f}{m['rel_l1_noise']:>8.3f}"
+            f"{m['rel_rmse']:>10.3f}{m['rel_rmse_noise']:>8.3f}"
+        )
+    return "\n".join(lines)
+
+
+COMMANDS = {
+    "render": cmd_render,
+    "scenes": cmd_scenes,
+    "info": cmd_info,
+    "bench": cmd_bench,
+    "reference": cmd_reference,
+    "compare": cmd_compare,
+}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,0 +1,163 @@
+"""The Mitsuba 3 reference: exported values, metrics, and an end-to-end comparison."""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import pytest
+
+from helpers import plane_under_spot
+from rsmgi.cli import main
+from rsmgi.image_io import read_exr
+from rsmgi.reference.compare import compare, metrics, render_references
+from rsmgi.reference.export import BOUNCES, export_scene
+from rsmgi.scene import DirectionalLight, load
+from rsmgi.settings import RenderSettings
+
+
+def read_ply(path):
+    data = path.read_bytes()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    header = data[:end].decode()
+    nv = int(header.split("element vertex ")[1].split()[0])
+    verts = np.frombuffer(data[end : end + nv * 24], "<f4").reshape(nv, 6)
+    return verts[:, :3], verts[:, 3:]
+
+
+def test01_exported_camera_film_and_integrator(tmp_path):
+    scene = load("cornell")
+    d = export_scene(scene, 64, 48, 32, "one", tmp_path)
+    s = d["sensor"]
+    assert (s["fov"], s["fov_axis"]) == (scene.camera.fov_y, "y")
+    assert (s["film"]["width"], s["film"]["height"]) == (64, 48)
+    assert s["sampler"]["sample_count"] == 32
+    m = s["to_world"]
+    np.testing.assert_allclose(m[:3, 3], scene.camera.eye)
+    forward = np.subtract(scene.camera.target, scene.camera.eye)
+    np.testing.assert_allclose(m[:3, 2], forward / np.linalg.norm(forward), atol=1e-12)
+    # Mitsuba's camera x axis points to the image's left.
+    right = np.cross(forward, scene.camera.up)
+    np.testing.assert_allclose(m[:3, 0], -right / np.linalg.norm(right), atol=1e-12)
+    assert d["integrator"]["max_depth"] == BOUNCES["one"] == 3
+    assert export_scene(scene, 8, 8, 1, "direct", tmp_path)["integrator"]["max_depth"] == 2
+
+
+def test02_exported_spot_light_has_the_same_cone_and_intensity(tmp_path):
+    scene = load("spheres")
+    light = export_scene(scene, 8, 8, 1, "one", tmp_path)["light"]
+    assert light["type"] == "spot"
+    assert light["intensity"]["value"] == list(map(float, scene.light.intensity))
+    assert light["cutoff_angle"] == scene.light.cutoff
+    assert light["beam_width"] == scene.light.beam_width
+    np.testing.assert_allclose(light["to_world"][:3, 3], scene.light.position)
+    np.testing.assert_allclose(light["to_world"][:3, 2], scene.light.direction, atol=1e-12)
+
+
+def test03_exported_directional_light(tmp_path):
+    scene = load("spheres")
+    scene.light = DirectionalLight(direction=(0.0, -1.0, 0.5), irradiance=(1.0, 2.0, 3.0))
+    light = export_scene(scene, 8, 8, 1, "one", tmp_path)["light"]
+    assert light == {
+        "type": "directional",
+        "irradiance": {"type": "rgb", "value": [1, 2, 3]},
+        "direction": [0.0, -1.0, 0.5],
+    }
+
+
+def test04_exported_meshes_are_in_world_space_with_their_albedo(tmp_path):
+    scene = load("cornell")
+    scene.meshes[0].material.two_sided = True
+    d = export_scene(scene, 8, 8, 1, "one", tmp_path)
+    shapes = [v for k, v in d.items() if k.startswith("mesh")]
+    assert len(shapes) == len(scene.meshes)
+    for shape, mesh in zip(shapes, scene.meshes, strict=True):
+        pos, nrm = read_ply(tmp_path / shape["filename"].split("/")[-1])
+        np.testing.assert_allclose(pos, mesh.world_positions(), atol=1e-6)
+        np.testing.assert_allclose(np.linalg.norm(nrm, axis=1), 1, atol=1e-5)
+        bsdf = shape["bsdf"]
+        if mesh.material.two_sided:
+            assert bsdf["type"] == "twosided"
+            bsdf = bsdf["material"]
+        assert bsdf == {
+            "type": "diffuse",
+            "reflectance": {"type": "rgb", "value": list(mesh.material.albedo)},
+        }
+    tall = next(s for k, s in d.items() if "tall_box" in k)
+    pos, nrm = read_ply(tmp_path / tall["filename"].split("/")[-1])
+    assert not np.allclose(nrm, np.round(nrm))  # rotated 17°: normals carry the rotation
+
+
+def test05_metrics_of_a_scaled_image_and_of_synthetic_noise():
+    rng = np.random.default_rng(1)
+    truth = rng.uniform(0.5, 1.0, (64, 64, 3))
+    m = metrics(1.1 * truth, truth, truth, 0.01)
+    np.testing.assert_allclose(m["mean_ratio"], 1.1)
+    assert m["mean_ratio_noise"] == [0, 0, 0] and not m["ratio_within_noise"]
+    sigma = 0.05
+    a, b = (truth + rng.normal(0, sigma, truth.shape) for _ in range(2))
+    m = metrics(truth, a, b, 0.01)
+    # The reference (a + b)/2 is off the truth by σ/√2 per pixel: L1 = σ/√2·√(2/π).
+    expected_l1 = sigma / np.sqrt(np.pi) / truth.mean()
+    assert m["rel_l1"] == pytest.approx(expected_l1, rel=0.05)
+    assert m["rel_l1_noise"] == pytest.approx(expected_l1, rel=0.05)
+    assert m["ratio_within_noise"]
+
+
+@pytest.fixture(scope="module")
+def spheres_reference():
+    return render_references(load("spheres"), 48, 48, 16)
+
+
+def test06_direct_light_agrees_with_the_path_tracer(ctx, spheres_reference):
+    from rsmgi import Renderer
+
+    settings = RenderSettings(width=48, height=48, vpls=256)
+    result = compare(Renderer(ctx, settings), load("spheres"), spheres_reference)
+    direct = result["components"]["direct"]
+    np.testing.assert_allclose(direct["mean_ratio"], 1.0, atol=0.05)
+    indirect = result["components"]["indirect"]
+    np.testing.assert_allclose(indirect["mean_ratio"], 1.0, atol=0.25)
+
+
+def test07_a_wrong_intensity_is_detected(ctx, spheres_reference):
+    from rsmgi import Renderer
+
+    scene = load("spheres")
+    scene.light.intensity = tuple(1.15 * v for v in scene.light.intensity)
+    result = compare(
+        Renderer(ctx, RenderSettings(width=48, height=48, vpls=256)), scene, spheres_reference
+    )
+    direct = result["components"]["direct"]
+    np.testing.assert_allclose(direct["mean_ratio"], 1.15, atol=0.05)
+    assert not direct["ratio_within_noise"]
+
+
+def test08_plane_under_spot_matches_mitsuba_to_one_percent():
+    from rsmgi import render
+    from rsmgi.reference.mitsuba_backend import render_reference
+
+    scene = plane_under_spot()
+    ref = render_reference(scene, 32, 32, 16, "direct")
+    ours = render(scene, width=32, height=32, vpls=64, view="direct")
+    np.testing.assert_allclose(ours.sum((0, 1)) / ref.sum((0, 1)), 1.0, atol=0.01)
+
+
+def test09_reference_and_compare_commands(tmp_path, capsys):
+    out = tmp_path / "ref.exr"
+    args = ["--scene", "spheres", "--width", "24", "--height", "24", "--spp", "4"]
+    assert main(["reference", *args, "--bounces", "direct", "--out", str(out)]) == 0
+    assert read_exr(out).shape == (24, 24, 3)
+    fig, js = tmp_path / "f.png", tmp_path / "m.json"
+    assert main(["compare", *args, "--vpls", "64", "--figure", str(fig), "--json", str(js)]) == 0
+    assert fig.stat().st_size > 0 and js.stat().st_size > 0
+    assert "indirect" in capsys.readouterr().out
+
+
+def test10_without_mitsuba_one_line_says_how_to_install(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "mitsuba", None)  # makes `import mitsuba` fail
+    out = tmp_path / "ref.exr"
+    assert main(["reference", "--spp", "4", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "pip install 'rsmgi[reference]'" in err
+    assert not out.exists()
