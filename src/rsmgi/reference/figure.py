@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from PIL import Image
 
 from ..errors import InputError
 
@@ -54,4 +55,6 @@ def write_figure(result: dict, path: Path, title: str, exposure: float = 1.0) ->
     tmp = path.with_name(f".{path.name}.tmp.png")
     fig.savefig(tmp, dpi=80)
     plt.close(fig)
+    # A 256-colour palette keeps the figure small (noisy references compress badly).
+    Image.open(tmp).convert("RGB").quantize(256).save(tmp, optimize=True)
     tmp.replace(path)
