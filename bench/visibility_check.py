@@ -14,12 +14,11 @@ import sys
 import numpy as np
 
 sys.path.insert(0, "tests")
-from helpers import brute_force_irradiance, gbuffer_arrays  # noqa: E402
-
-from rsmgi import Renderer, RenderSettings  # noqa: E402
-from rsmgi.gpu import create_context  # noqa: E402
-from rsmgi.reference.compare import render_references  # noqa: E402
-from rsmgi.scene import load  # noqa: E402
+from helpers import brute_force_irradiance, gbuffer_arrays
+from rsmgi import Renderer, RenderSettings
+from rsmgi.gpu import create_context
+from rsmgi.reference.compare import render_references
+from rsmgi.scene import load
 
 
 def occluders(scene):
@@ -90,7 +89,7 @@ def main() -> None:
     n = int(args[args.index("--vpls") + 1]) if "--vpls" in args else 1024
     spp = int(args[args.index("--spp") + 1]) if "--spp" in args else 512
     ctx = create_context()
-    print(f"| scene | rsmgi indirect / reference | same VPLs + exact visibility / reference |")
+    print("| scene | rsmgi indirect / reference | same VPLs + exact visibility / reference |")
     print("|---|---|---|")
     for name in ("cornell", "wall"):
         scene = load(name)
