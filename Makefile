@@ -12,10 +12,11 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install -q -e '.[dev,reference]'
 	touch $(STAMP)
 
-# EGL and Mesa's GL driver come from the system, not from pip.
+# EGL and a GL driver (Mesa's, or NVIDIA's) come from the system, not from pip.
+GL_HINT := install them with 'sudo apt-get install libegl1 libgl1-mesa-dri libegl-mesa0' (Debian/Ubuntu)
 check-gl:
-	@ldconfig -p | grep -q 'libEGL.so.1' || { echo "missing libEGL.so.1: install it with 'sudo apt-get install libegl1 libgl1-mesa-dri libegl-mesa0' (Debian/Ubuntu)"; exit 1; }
-	@ldconfig -p | grep -q 'libEGL_mesa.so.0' || ldconfig -p | grep -q 'libEGL_nvidia.so.0' || { echo "missing an EGL driver: install it with 'sudo apt-get install libegl-mesa0 libgl1-mesa-dri' (Debian/Ubuntu)"; exit 1; }
+	@$(PY) -c 'import ctypes; ctypes.CDLL("libEGL.so.1")' 2>/dev/null || { echo "missing libEGL.so.1: $(GL_HINT)"; exit 1; }
+	@ls /usr/lib/*/dri/swrast_dri.so /usr/lib/dri/swrast_dri.so /usr/lib/*/libEGL_nvidia.so.0 2>/dev/null | grep -q . || { echo "missing Mesa's GL driver (swrast_dri.so) or NVIDIA's EGL: $(GL_HINT)"; exit 1; }
 
 demo: $(STAMP) check-gl
 	@mkdir -p out

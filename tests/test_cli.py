@@ -62,12 +62,17 @@ def test03_bad_input_gives_one_line_exit_2_and_no_file(tmp_path, capsys, args, n
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("out", ["missing-dir/x.png", "x.jpg", "."])
+@pytest.mark.parametrize("out", ["missing-dir/x.png", "x.jpg", ".", "/proc/rsmgi-x.png"])
 def test04_unwritable_output_gives_exit_2(tmp_path, capsys, out):
     target = tmp_path / out
     assert main(["render", *SMALL, "--out", str(target)]) == 2
     assert "--out" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test04b_unwritable_json_gives_exit_2(capsys):
+    assert main(["bench", *SMALL, "--frames", "1", "--json", "/proc/rsmgi-x.json"]) == 2
+    assert "--json" in capsys.readouterr().err
 
 
 def test05_module_entry_point_exits_2_on_bad_input(tmp_path):

@@ -66,6 +66,21 @@ def test04_rsm_flux_sums_to_the_reflected_power_of_the_cone(ctx):
     np.testing.assert_allclose(flux.sum(0), expected, rtol=0.01)
 
 
+def test04b_directional_rsm_flux_is_irradiance_times_texel_area(ctx):
+    floor = quad((-20, 0, 20), (40, 0, 0), (0, 0, -40), Material((0.5, 0.25, 1.0)), "plane")
+    d = (0.3, -1.0, 0.2)
+    scene = Scene(
+        [floor],
+        Camera(eye=(0, 3, 0.01), target=(0, 0, 0), fov_y=60),
+        DirectionalLight(direction=d, irradiance=(2.0, 3.0, 4.0), extent=2.5),
+    )
+    r = render(ctx, scene, width=16, height=16, gi=False, vpls=64, rsm_size=128)
+    flux = read_texture(r.frame.rsm.flux).reshape(-1, 3).sum(0)
+    # The plane covers the whole RSM: all of its (2·extent)² cross-section is reflected.
+    expected = np.array([0.5, 0.25, 1.0]) * np.array([2.0, 3.0, 4.0]) * (2 * 2.5) ** 2
+    np.testing.assert_allclose(flux, expected, rtol=1e-4)
+
+
 def test05_back_of_a_one_sided_surface_is_black_and_casts_no_flux(ctx):
     # The plane faces down, away from the light above and the camera above.
     floor = quad((-3, 0, -3), (6, 0, 0), (0, 0, 6), Material((0.8, 0.8, 0.8)), "down")
@@ -78,6 +93,9 @@ def test05_back_of_a_one_sided_surface_is_black_and_casts_no_flux(ctx):
     r.render_frame(scene)
     assert r.read("direct").max() > 0.05
     assert read_texture(r.frame.rsm.flux).max() > 0
+    # Seen from behind, a two-sided surface turns its normal towards the light.
+    lit = read_texture(r.frame.rsm.flux).max(-1) > 0
+    assert (read_texture(r.frame.rsm.normal)[lit][:, 1] > 0.99).all()
 
 
 def test06_moving_the_light_moves_the_shadow(ctx):

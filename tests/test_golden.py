@@ -33,7 +33,10 @@ def test01_builtin_scene_matches_its_golden(ctx, name):
         Image.fromarray(image).save(path)
     assert path.exists(), f"golden {path} is missing: run `make goldens` and review it"
     golden = np.asarray(Image.open(path).convert("RGB"))
-    assert golden.shape == image.shape
+    if golden.shape != image.shape:
+        FAILURES.mkdir(exist_ok=True)
+        Image.fromarray(image).save(FAILURES / f"{name}-actual.png")
+    assert golden.shape == image.shape, f"{name}: size {image.shape} vs golden {golden.shape}"
     diff = np.abs(image.astype(np.int16) - golden.astype(np.int16))
     mean, p995 = diff.mean(), np.percentile(diff, 99.5)
     if mean > MEAN_LIMIT or p995 > P995_LIMIT:

@@ -43,6 +43,24 @@ def test01_one_vpl_lights_a_plane_as_flux_cos_cos_over_pi_d2(ctx, mode):
     np.testing.assert_allclose(read_texture(composed.indirect), 0.5 / np.pi * expected, rtol=2e-3)
 
 
+@pytest.mark.parametrize("mode", ["splat", "splat-gs"])
+def test01b_the_distance_clamp_bounds_a_vpl_right_above_the_plane(ctx, mode):
+    scene = plane_under_spot()
+    w = h = 64
+    clamp, height = 0.3, 0.05
+    r = render(ctx, scene, width=w, height=h, vpls=1, indirect=mode, clamp_distance=clamp)
+    vpl_pos, flux = np.array([0.0, height, 0.0]), np.array([0.3, 0.3, 0.3])
+    vpls = inject_vpls(r, [vpl_pos], [(0, -1, 0)], [flux], [100.0])
+    f = r.frame
+    irr = read_texture(r.indirect.execute(f.gbuffer, vpls, f.camera, clamp))
+    p = hit_plane_y0(scene.camera, w, h)
+    d2 = ((p - vpl_pos) ** 2).sum(-1)
+    cos2 = height**2 / d2
+    expected = flux * (cos2 / (np.pi * np.maximum(d2, clamp**2)))[..., None]
+    assert (d2 < clamp**2).sum() > 20  # pixels where the clamp is in force
+    np.testing.assert_allclose(irr, expected, rtol=2e-3)
+
+
 def _camera_case(scene, case: str) -> dict:
     if case == "outside":
         return {"splat_threshold": 8.0}
@@ -106,11 +124,22 @@ def test06_indirect_energy_converges_as_vpls_grow(ctx):
     assert abs(e1024 / e4096 - 1) < 0.02
 
 
-def test07_grid_vpls_carry_the_rsm_flux(ctx):
-    r = render(ctx, plane_under_spot(), width=16, height=16, vpls=1024, rsm_size=256)
+def test07_grid_vpls_carry_the_rsm_flux_and_radius_grows_with_its_sqrt(ctx):
+    scene = plane_under_spot()
+    r = render(ctx, scene, width=16, height=16, vpls=1024, rsm_size=256, radius_scale=1.5)
     rsm_total = read_texture(r.frame.rsm.flux).reshape(-1, 3).sum(0)
-    vpl_total = r.frame.vpls.read()["flux"].sum(0)
-    np.testing.assert_allclose(vpl_total, rsm_total, rtol=0.02)
+    vpls = r.frame.vpls.read()
+    np.testing.assert_allclose(vpls["flux"].sum(0), rsm_total, rtol=0.02)
+    # r = s·sqrt(Y(Φ)/(π E_cut)), E_cut = T·Y(Φ_light)/(π R² N)
+    y = vpls["flux"] @ np.array([0.2126, 0.7152, 0.0722])
+    cone = 2 * np.pi * (1 - np.cos(np.radians(30)))  # beam part of ∫f dω ...
+    theta = np.linspace(np.radians(30), np.radians(40), 2001)
+    cone += (
+        2 * np.pi * np.trapezoid((np.radians(40) - theta) / np.radians(10) * np.sin(theta), theta)
+    )
+    power = cone * float(np.array(scene.light.intensity) @ [0.2126, 0.7152, 0.0722])
+    e_cut = 0.03 * power / (np.pi * scene.bounding_sphere()[1] ** 2 * 1024)
+    np.testing.assert_allclose(vpls["radius"], 1.5 * np.sqrt(y / (np.pi * e_cut)), rtol=1e-4)
 
 
 def test08_moving_an_object_updates_direct_and_indirect_in_the_same_renderer(ctx):

@@ -60,6 +60,7 @@ def test05_unknown_scene_names_the_parameter():
     [
         ("intensity", (1.0, float("nan"), 1.0), "intensity"),
         ("intensity", (1.0, -1.0, 1.0), "intensity"),
+        ("intensity", 5.0, "intensity"),
         ("cutoff", 95.0, "cutoff"),
         ("beam_width", 50.0, "beam_width"),
     ],
@@ -69,6 +70,15 @@ def test06_bad_light_values_are_rejected(field, value, match):
     setattr(scene.light, field, value)
     with pytest.raises(InputError, match=match):
         scene.validate()
+
+
+def test06b_scene_model_imports_no_gl():
+    import subprocess
+    import sys
+
+    code = "import sys, rsmgi.scene; rsmgi.scene.load('cornell'); print('moderngl' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout
+    assert out.strip() == "False"
 
 
 def test07_nan_vertices_and_bad_albedo_are_rejected():

@@ -17,7 +17,7 @@ from PIL import Image, ImageDraw
 from . import __version__
 from .errors import ContextError, InputError
 from .gpu import create_context, describe
-from .image_io import check_writable, write_exr, write_png
+from .image_io import check_text_output, check_writable, write_exr, write_png, write_text
 from .pipeline import Renderer
 from .scene import SCENES, load
 from .settings import INDIRECT_MODES, VIEWS, RenderSettings
@@ -196,10 +196,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     settings = _settings(args)
     if args.frames <= 0 or args.warmup < 0:
         raise InputError("--frames must be > 0 and --warmup >= 0")
-    if args.json:
-        json_path = Path(args.json)
-        if not json_path.parent.is_dir():
-            raise InputError(f"--json: directory '{json_path.parent}' does not exist")
+    json_path = check_text_output(args.json, "--json", ".json") if args.json else None
     scene = load(args.scene)
     ctx = create_context(args.gpu)
     try:
@@ -207,10 +204,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
     finally:
         ctx.release()
     print(format_table(result))
-    if args.json:
-        tmp = json_path.with_suffix(json_path.suffix + ".tmp")
-        tmp.write_text(json.dumps(result, indent=2))
-        tmp.replace(json_path)
+    if json_path:
+        write_text(json_path, json.dumps(result, indent=2), "--json")
     return 0
 
 
@@ -239,14 +234,7 @@ def _positive_int(flag: str, value: int) -> None:
 
 
 def _output_path(flag: str, value: str | None, suffix: str) -> Path | None:
-    if value is None:
-        return None
-    p = Path(value)
-    if p.suffix.lower() != suffix:
-        raise InputError(f"{flag}: '{p}' must end in {suffix}")
-    if not p.parent.is_dir():
-        raise InputError(f"{flag}: directory '{p.parent}' does not exist; create it first")
-    return p
+    return None if value is None else check_text_output(value, flag, suffix)
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
@@ -277,9 +265,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     }
     print(format_comparison(report))
     if json_path:
-        tmp = json_path.with_name(f".{json_path.name}.tmp")
-        tmp.write_text(json.dumps(report, indent=2))
-        tmp.replace(json_path)
+        write_text(json_path, json.dumps(report, indent=2), "--json")
     if figure_path:
         from .reference.figure import write_figure
 

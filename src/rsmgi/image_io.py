@@ -32,11 +32,21 @@ def check_writable(path: str | os.PathLike) -> Path:
         raise InputError(f"--out: directory '{parent}' is not writable")
     if p.is_dir():
         raise InputError(f"--out: '{p}' is a directory; give a file name")
+    # os.access says yes to root and on special filesystems: really try to create a file.
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".{p.name}.", dir=parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise InputError(f"--out: cannot create a file in '{parent}' ({exc.strerror})") from None
     return p
 
 
-def _atomic(path: Path, write: Callable[[str], None]) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)
+def _atomic(path: Path, write: Callable[[str], None], flag: str = "--out") -> None:
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)
+    except OSError as exc:
+        raise InputError(f"{flag}: cannot write '{path}' ({exc.strerror})") from None
     os.close(fd)
     try:
         write(tmp)
@@ -44,6 +54,9 @@ def _atomic(path: Path, write: Callable[[str], None]) -> None:
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual file mode
         os.replace(tmp, path)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        raise InputError(f"{flag}: cannot write '{path}' ({exc.strerror or exc})") from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -64,6 +77,28 @@ def write_exr(path: str | os.PathLike, rgb: np.ndarray) -> None:
             f.write(tmp)
 
     _atomic(p, write)
+
+
+def write_text(path: str | os.PathLike, text: str, flag: str) -> None:
+    """Atomically write a text file (JSON results), failing as bad input if it can't."""
+    p = Path(path)
+    _atomic(p, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"), flag)
+
+
+def check_text_output(path: str | os.PathLike, flag: str, suffix: str) -> Path:
+    p = Path(path)
+    if p.suffix.lower() != suffix:
+        raise InputError(f"{flag}: '{p}' must end in {suffix}")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"{flag}: directory '{parent}' does not exist; create it first")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".{p.name}.", dir=parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise InputError(f"{flag}: cannot create a file in '{parent}' ({exc.strerror})") from None
+    return p
 
 
 def read_exr(path: str | os.PathLike) -> np.ndarray:

@@ -88,7 +88,8 @@ class Renderer:
         vpls = None
         if s.gi or self.vpl_view:
             with t.section("vpls"):
-                vpls = self.vpls.execute(rsm, self.cut_irradiance(), s.radius_scale)
+                e_cut = self.cut_irradiance(light, scene.bounding_sphere()[1])
+                vpls = self.vpls.execute(rsm, e_cut, s.radius_scale)
         with t.section("indirect"):
             if s.gi:
                 indirect = self.indirect.execute(gbuf, vpls, camera, clamp)
@@ -103,10 +104,13 @@ class Renderer:
         self.frame = Frame(rsm, gbuf, direct, vpls, indirect, composed, overlay, light, camera)
         return self.frame
 
-    def cut_irradiance(self) -> float:
-        """E_cut (W/m²): N VPLs each cut below it add at most splat_threshold of white."""
+    def cut_irradiance(self, light: LightSetup, scene_radius: float) -> float:
+        """E_cut (W/m²) = T · E_ref / N with E_ref = Y(Φ_light) / (π R²), the irradiance of
+        the light's whole power spread over a disc of the scene's radius: the N volumes
+        together cut at most T·E_ref at any point (docs/technique.md)."""
         s = self.settings
-        return s.splat_threshold * np.pi / (s.exposure * s.vpls)
+        e_ref = light.emitted_luminance() / (np.pi * scene_radius**2)
+        return s.splat_threshold * e_ref / s.vpls
 
     # ---- reading results (after the frame) ----------------------------------------------------
     def view_texture(self, view: str | None = None) -> tuple[moderngl.Texture, int, float]:

@@ -22,10 +22,10 @@ class RenderSettings:
     view: str = "combined"
     exposure: float = 1.0  # radiance multiplier before the tone curve
     gi_intensity: float = 1.0  # artist scale of the indirect term (1 = physical)
-    # Light volumes end where a VPL's irradiance falls below
-    # splat_threshold · π / (exposure · N): at most splat_threshold of display white in
-    # total over all N VPLs is cut at any pixel (docs/technique.md).
-    splat_threshold: float = 0.1
+    # Light volumes end where a VPL's irradiance falls below T·E_ref/N, E_ref being the
+    # light's power spread over a disc of the scene's radius: all N volumes together cut at
+    # most T·E_ref of irradiance at any point (docs/technique.md).
+    splat_threshold: float = 0.03
     radius_scale: float = 1.0  # artist scale of every light volume's radius
     # d² in the VPL term is clamped at clamp_distance²; None = 2% of the scene's radius.
     clamp_distance: float | None = None

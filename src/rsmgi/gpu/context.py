@@ -24,6 +24,8 @@ def create_context(gpu: int | None = None) -> moderngl.Context:
         ctx = moderngl.create_standalone_context(**kwargs)
     except Exception as exc:  # glcontext raises bare Exceptions with terse messages
         reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        if "device index" in reason:
+            raise ContextError(f"--gpu: {reason}; pick an index below that count") from None
         raise ContextError(f"no OpenGL 4.3 context over EGL ({reason}); {INSTALL_HINT}") from None
     if ctx.version_code < REQUIRED_GL:
         version = ctx.info.get("GL_VERSION", "?")

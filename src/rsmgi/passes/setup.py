@@ -115,6 +115,16 @@ class LightSetup:
             "u_rsm_size": (float(self.rsm_size), float(self.rsm_size)),
         }
 
+    def emitted_luminance(self) -> float:
+        """Luminance of the power the light emits (W): spot I·∫f dω, directional E·area."""
+        y = float(self.power @ np.array([0.2126, 0.7152, 0.0722]))
+        if self.kind == LIGHT_SPOT:
+            theta = np.linspace(0.0, self.cutoff, 4097)
+            ramp = np.clip((self.cutoff - theta) / max(self.cutoff - self.beam, 1e-9), 0, 1)
+            f = np.where(theta <= self.beam, 1.0, ramp)
+            return y * 2 * np.pi * float(np.trapezoid(f * np.sin(theta), theta))
+        return y * self.texel_area * self.rsm_size**2
+
     def flux_display_scale(self) -> float:
         """1 / the flux of a white texel on the light's axis: turns rsm-flux into ~albedo."""
         peak = float(self.power.max()) or 1.0

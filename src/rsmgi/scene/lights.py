@@ -19,17 +19,25 @@ def _any_up(direction: np.ndarray) -> np.ndarray:
     return np.array([1.0, 0, 0]) if abs(direction[1]) > 0.99 else np.array([0, 1.0, 0])
 
 
+def _as_vec3(value) -> np.ndarray | None:
+    try:
+        v = np.asarray(value, np.float64)
+    except (TypeError, ValueError):
+        return None
+    return v if v.shape == (3,) else None
+
+
 def _check_rgb(where: str, name: str, value) -> None:
-    v = np.asarray(value, np.float64)
-    if v.shape != (3,) or not np.isfinite(v).all() or (v < 0).any():
-        raise InputError(f"{where}: {name} {tuple(value)} must be three finite values >= 0")
+    v = _as_vec3(value)
+    if v is None or not np.isfinite(v).all() or (v < 0).any():
+        raise InputError(f"{where}: {name} {value!r} must be three finite values >= 0 (RGB)")
 
 
 def _check_vec(where: str, name: str, value, nonzero: bool = False) -> None:
-    v = np.asarray(value, np.float64)
-    if v.shape != (3,) or not np.isfinite(v).all() or (nonzero and not np.linalg.norm(v) > 0):
+    v = _as_vec3(value)
+    if v is None or not np.isfinite(v).all() or (nonzero and not np.linalg.norm(v) > 0):
         raise InputError(
-            f"{where}: {name} {tuple(value)} must be three finite values"
+            f"{where}: {name} {value!r} must be three finite values"
             + (", not all zero" if nonzero else "")
         )
 
