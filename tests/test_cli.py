@@ -99,7 +99,15 @@ def test07_bench_writes_every_pass_and_the_settings(tmp_path, capsys):
     path = tmp_path / "b.json"
     assert main(["bench", *SMALL, "--frames", "3", "--warmup", "1", "--json", str(path)]) == 0
     result = json.loads(path.read_text())
-    assert set(result["passes_ms"]) == {"rsm", "gbuffer", "direct", "vpls", "indirect", "compose"}
+    assert set(result["passes_ms"]) == {
+        "rsm",
+        "gbuffer",
+        "direct",
+        "vpls",
+        "indirect",
+        "present",
+        "compose",
+    }
     assert all(p["median"] > 0 for p in result["passes_ms"].values())
     assert result["settings"]["vpls"] == 64 and result["settings"]["width"] == 48
     assert result["gpu"] and result["frames"] == 3

@@ -1,4 +1,12 @@
-"""`rsmgi bench`: per-pass GPU milliseconds over many frames of one scene."""
+"""`rsmgi bench`: per-pass GPU milliseconds over many frames of one scene.
+
+On a GPU, each timed frame is preceded by a few milliseconds of dummy GPU work, so the
+CPU has queued the whole frame before the GPU starts it and GL_TIME_ELAPSED measures the
+passes themselves. Queries are read only after the last frame (no stall inside a frame).
+Three loops: per-pass times, whole-frame GPU time (one query per frame), and wall-clock
+throughput of back-to-back frames. On llvmpipe every pass is timed by the wall clock
+around glFinish instead.
+"""
 
 from __future__ import annotations
 
@@ -9,10 +17,34 @@ import time
 
 import moderngl
 
-from .gpu import describe
+from .gpu import compute, describe, is_software, set_uniforms
 from .pipeline import Renderer
 from .scene import Scene
 from .settings import RenderSettings
+
+PAD_MS = 3.0
+
+
+class GpuPad:
+    """Dummy GPU work of about PAD_MS, calibrated once."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self.prog = compute(ctx, "gpu_pad.glsl")
+        self.sink = ctx.buffer(reserve=16)
+        self.iterations = 1024
+        q = ctx.query(time=True)
+        for _ in range(6):
+            with q:
+                self.run()
+            ctx.finish()
+            ms = max(q.elapsed / 1e6, 1e-3)
+            self.iterations = max(16, int(self.iterations * PAD_MS / ms))
+
+    def run(self) -> None:
+        self.sink.bind_to_storage_buffer(7)
+        set_uniforms(self.prog, {"u_iterations": self.iterations})
+        self.prog.run(132 * 16)
 
 
 def run_bench(
@@ -23,17 +55,45 @@ def run_bench(
     for _ in range(warmup):
         renderer.render_frame(scene)
     ctx.finish()
+    software = is_software(ctx)
+    pad = None if software else GpuPad(ctx)
+
+    # 1. Per-pass times.
     timer.enabled = True
     timer.reset()
-    frame_ms = []
+    submit_ms = []
     for _ in range(frames):
-        ctx.finish()
+        if pad:
+            pad.run()
         t0 = time.perf_counter()
         renderer.render_frame(scene)
-        ctx.finish()
-        frame_ms.append((time.perf_counter() - t0) * 1e3)
-        timer.collect()  # between frames: no stall inside a timed frame
+        submit_ms.append((time.perf_counter() - t0) * 1e3)
+        if software:
+            timer.collect()
+    ctx.finish()
+    timer.collect()
+    timer.enabled = False
     passes = {name: _stats(v) for name, v in timer.samples.items()}
+
+    # 2. Whole-frame GPU time, one query around each frame.
+    frame_gpu = None
+    if pad:
+        queries = [ctx.query(time=True) for _ in range(frames)]
+        for q in queries:
+            pad.run()
+            with q:
+                renderer.render_frame(scene)
+        ctx.finish()
+        frame_gpu = _stats([q.elapsed / 1e6 for q in queries])
+
+    # 3. Wall-clock throughput of back-to-back frames.
+    ctx.finish()
+    t0 = time.perf_counter()
+    for _ in range(frames):
+        renderer.render_frame(scene)
+    ctx.finish()
+    wall = (time.perf_counter() - t0) * 1e3 / frames
+
     info = describe(ctx)
     return {
         "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
@@ -41,13 +101,15 @@ def run_bench(
         "settings": settings.as_dict(),
         "frames": frames,
         "warmup": warmup,
-        "timing": timer.method,
+        "timing": "wall clock + glFinish" if software else "GL_TIME_ELAPSED after a GPU pad",
         "gpu": info["renderer"],
         "driver": info["version"],
         "host": platform.node(),
         "passes_ms": passes,
         "passes_sum_ms": sum(p["median"] for p in passes.values()),
-        "frame_wall_ms": _stats(frame_ms),
+        "frame_gpu_ms": frame_gpu,
+        "frame_wall_ms": wall,
+        "cpu_submit_ms": _stats(submit_ms),
     }
 
 
@@ -60,12 +122,17 @@ def format_table(result: dict) -> str:
     lines = [
         f"{result['gpu']} | {result['driver']} | {result['timing']}",
         f"scene {result['scene']} {s['width']}x{s['height']} vpls {s['vpls']} "
-        f"indirect {s['indirect']} rsm {s['rsm_size']} frames {result['frames']}",
+        f"({s['vpl_sampling']}) indirect {s['indirect']} scale {s['indirect_scale']} "
+        f"rsm {s['rsm_size']} frames {result['frames']}",
         f"{'pass':<12}{'median ms':>12}{'min':>10}{'max':>10}",
     ]
     for name, p in result["passes_ms"].items():
         lines.append(f"{name:<12}{p['median']:>12.3f}{p['min']:>10.3f}{p['max']:>10.3f}")
     lines.append(f"{'sum':<12}{result['passes_sum_ms']:>12.3f}")
-    f = result["frame_wall_ms"]
-    lines.append(f"{'frame wall':<12}{f['median']:>12.3f}{f['min']:>10.3f}{f['max']:>10.3f}")
+    if result["frame_gpu_ms"]:
+        f = result["frame_gpu_ms"]
+        lines.append(f"{'frame GPU':<12}{f['median']:>12.3f}{f['min']:>10.3f}{f['max']:>10.3f}")
+    lines.append(f"{'frame wall':<12}{result['frame_wall_ms']:>12.3f}  (back-to-back)")
+    c = result["cpu_submit_ms"]
+    lines.append(f"{'CPU submit':<12}{c['median']:>12.3f}{c['min']:>10.3f}{c['max']:>10.3f}")
     return "\n".join(lines)

@@ -20,7 +20,7 @@ from .gpu import create_context, describe
 from .image_io import check_text_output, check_writable, write_exr, write_png, write_text
 from .pipeline import Renderer
 from .scene import SCENES, load
-from .settings import INDIRECT_MODES, VIEWS, RenderSettings
+from .settings import INDIRECT_MODES, VIEWS, VPL_SAMPLERS, RenderSettings
 
 EXIT_BAD_INPUT = 2
 
@@ -38,6 +38,22 @@ def _add_render_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--vpls", type=int, default=d.vpls, help="VPL count, a perfect square")
     p.add_argument("--rsm-size", type=int, default=d.rsm_size, help="RSM width and height")
     p.add_argument("--indirect", default=d.indirect, help=f"one of {', '.join(INDIRECT_MODES)}")
+    p.add_argument(
+        "--interleave",
+        type=int,
+        default=d.interleave,
+        help="K: interleaved mode sums 1/K² of the VPLs per pixel, then filters",
+    )
+    p.add_argument(
+        "--indirect-scale",
+        type=float,
+        default=d.indirect_scale,
+        help="1, or 0.5 for indirect light at half resolution",
+    )
+    p.add_argument(
+        "--vpl-sampling", default=d.vpl_sampling, help=f"one of {', '.join(VPL_SAMPLERS)}"
+    )
+    p.add_argument("--seed", type=int, default=d.seed, help="seed of jitter/importance")
     p.add_argument("--no-gi", action="store_true", help="direct light only (indirect = 0)")
     p.add_argument(
         "--exposure", type=float, default=d.exposure, help="radiance multiplier before tone mapping"

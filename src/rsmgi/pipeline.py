@@ -1,6 +1,10 @@
 """The frame, read top to bottom as its list of passes.
 
-    RSM -> G-buffer -> direct -> VPLs -> indirect (splat) -> compose -> present
+    RSM -> G-buffer -> direct -> VPLs -> [downsample] -> indirect -> [upsample]
+        -> compose -> present
+
+indirect is one of: tiled or interleaved compute gather (passes/gather.py), or splatted
+light volumes (passes/splat.py).
 
 `Renderer` owns the GPU resources for one image size and one set of settings; call
 `render_frame(scene)` as often as you like. Nothing is precomputed: every frame reads the
@@ -19,13 +23,16 @@ from .gpu import PassTimer, max_image_size
 from .passes.compose import Composed, ComposePass
 from .passes.defines import PRESENT_COLOR, PRESENT_NORMAL, PRESENT_RADIANCE
 from .passes.direct import DirectPass
+from .passes.gather import GatherPass, InterleaveFilterPass
 from .passes.gbuffer import GBuffer, GBufferPass
 from .passes.geometry import SceneGeometry
 from .passes.present import PresentPass
+from .passes.resample import DownsamplePass, UpsamplePass
 from .passes.rsm import RsmOutputs, RsmPass
 from .passes.setup import CameraSetup, LightSetup
+from .passes.splat import MODES as SPLAT_MODES
 from .passes.splat import SplatPass
-from .passes.vpl import VplBuffer, VplGridPass
+from .passes.vpl import VplBuffer, VplSamplePass
 from .passes.vpl_view import VplViewPass
 from .scene import Scene
 from .settings import RenderSettings
@@ -65,8 +72,21 @@ class Renderer:
         self.rsm = RsmPass(ctx, s.rsm_size)
         self.gbuffer = GBufferPass(ctx, w, h)
         self.direct = DirectPass(ctx, w, h)
-        self.vpls = VplGridPass(ctx, s.vpls)
-        self.indirect = SplatPass(ctx, w, h, self.gbuffer.out, s.indirect)
+        k = s.interleave if s.indirect == "interleaved" else 1
+        self.vpls = VplSamplePass(ctx, s.vpls, s.vpl_sampling, k, s.rsm_size)
+        half = s.indirect_scale < 1
+        self.downsample = DownsamplePass(ctx, w, h) if half else None
+        self.upsample = UpsamplePass(ctx, w, h) if half else None
+        iw, ih = ((w + 1) // 2, (h + 1) // 2) if half else (w, h)
+        depth = self.downsample.out.depth if half else self.gbuffer.out.depth
+        if s.indirect in SPLAT_MODES:
+            self.indirect = SplatPass(ctx, iw, ih, depth, s.indirect)
+        else:
+            self.indirect = GatherPass(ctx, iw, ih, s.indirect, s.interleave)
+        interleaved = s.indirect == "interleaved" and s.interleave > 1
+        self.filter = InterleaveFilterPass(ctx, iw, ih, s.interleave) if interleaved else None
+        final = (self.upsample or self.filter or self.indirect).irradiance
+        self._no_gi = ctx.framebuffer([final])
         self.compose = ComposePass(ctx, w, h)
         self.vpl_view = VplViewPass(ctx, w, h, self.gbuffer.out) if s.view == "vpls" else None
         self.present = PresentPass(ctx, w, h)
@@ -78,7 +98,8 @@ class Renderer:
         scene.validate()
         light = LightSetup.from_scene(scene, s.rsm_size)
         camera = CameraSetup.from_scene(scene, s.width, s.height)
-        clamp = s.clamp_distance or 0.02 * scene.bounding_sphere()[1]
+        centre, radius = scene.bounding_sphere()
+        clamp = s.clamp_distance or 0.02 * radius
         with t.section("rsm"):
             rsm = self.rsm.execute(self.geometry, scene, light)
         with t.section("gbuffer"):
@@ -88,19 +109,37 @@ class Renderer:
         vpls = None
         if s.gi or self.vpl_view:
             with t.section("vpls"):
-                e_cut = self.cut_irradiance(light, scene.bounding_sphere()[1])
-                vpls = self.vpls.execute(rsm, e_cut, s.radius_scale)
-        with t.section("indirect"):
-            if s.gi:
-                indirect = self.indirect.execute(gbuf, vpls, camera, clamp)
-            else:
-                indirect = self.indirect.clear()  # --no-gi: exactly zero
+                e_cut = self.cut_irradiance(light, radius)
+                vpls = self.vpls.execute(rsm, e_cut, s.radius_scale, s.seed)
+        if s.gi:
+            target = gbuf
+            if self.downsample:
+                with t.section("downsample"):
+                    target = self.downsample.execute(gbuf)
+            with t.section("indirect"):
+                indirect = self.indirect.execute(target, vpls, camera, clamp, centre)
+            if self.filter:
+                with t.section("filter"):
+                    indirect = self.filter.execute(indirect, target, camera)
+            if self.upsample:
+                with t.section("upsample"):
+                    indirect = self.upsample.execute(indirect, target, gbuf, camera)
+        else:
+            self._no_gi.clear(0.0, 0.0, 0.0, 0.0)  # --no-gi: exactly zero
+            indirect = self._no_gi.color_attachments[0]
         with t.section("compose"):
             composed = self.compose.execute(direct, indirect, gbuf.albedo, s.gi_intensity)
         overlay = None
         if self.vpl_view:
             with t.section("vpl_view"):
                 overlay = self.vpl_view.execute(composed.combined, vpls, camera, s.exposure)
+        with t.section("present"):
+            s_tex, mode, scale = (
+                (overlay, PRESENT_RADIANCE, s.exposure)
+                if overlay
+                else (composed.combined, PRESENT_RADIANCE, s.exposure)
+            )
+            self.present.to_display(s_tex, mode, scale)
         self.frame = Frame(rsm, gbuf, direct, vpls, indirect, composed, overlay, light, camera)
         return self.frame
 

@@ -7,7 +7,9 @@ from dataclasses import asdict, dataclass, fields
 
 from .errors import InputError
 
-INDIRECT_MODES = ("splat", "splat-gs")
+INDIRECT_MODES = ("tiled", "interleaved", "splat", "splat-gs")
+VPL_SAMPLERS = ("grid", "importance", "jitter")
+INDIRECT_SCALES = (1.0, 0.5)
 VIEWS = ("combined", "direct", "indirect", "albedo", "normal", "rsm-flux", "rsm-normal", "vpls")
 
 
@@ -17,7 +19,11 @@ class RenderSettings:
     height: int = 480
     vpls: int = 1024  # a perfect square: sqrt(N) x sqrt(N) grid over the RSM
     rsm_size: int = 512
-    indirect: str = "splat"
+    indirect: str = "tiled"
+    interleave: int = 4  # K: interleaved mode sums a 1/K² subset of the VPLs per pixel
+    indirect_scale: float = 1.0  # 0.5: indirect light at half resolution, then upsampled
+    vpl_sampling: str = "grid"
+    seed: int = 0  # per-frame seed of the jitter and importance samplers
     gi: bool = True
     view: str = "combined"
     exposure: float = 1.0  # radiance multiplier before the tone curve
@@ -59,6 +65,28 @@ class RenderSettings:
             )
         if grid > self.rsm_size:
             raise InputError(f"--vpls: a {grid}×{grid} grid needs --rsm-size of at least {grid}")
+        if self.vpl_sampling not in VPL_SAMPLERS:
+            raise InputError(
+                f"--vpl-sampling: unknown sampler '{self.vpl_sampling}'; "
+                f"choose one of {', '.join(VPL_SAMPLERS)}"
+            )
+        if self.vpl_sampling == "importance" and self.rsm_size & (self.rsm_size - 1):
+            raise InputError(
+                f"--rsm-size: importance sampling needs a power of two, not {self.rsm_size}"
+            )
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise InputError(f"--seed: {self.seed!r} must be a whole number >= 0")
+        if self.indirect_scale not in INDIRECT_SCALES:
+            raise InputError(f"--indirect-scale: {self.indirect_scale!r} must be 1 or 0.5")
+        k = self.interleave
+        if isinstance(k, bool) or not isinstance(k, int) or not 1 <= k <= 8:
+            raise InputError(f"--interleave: {k!r} must be a whole number from 1 to 8")
+        if self.indirect == "interleaved" and grid % k:
+            better = ((grid // k + 1) * k) ** 2
+            raise InputError(
+                f"--interleave: {k} must divide the VPL grid's side {grid} "
+                f"(--vpls {self.vpls}); try --vpls {better}"
+            )
         if self.indirect not in INDIRECT_MODES:
             raise InputError(
                 f"--indirect: unknown mode '{self.indirect}'; "

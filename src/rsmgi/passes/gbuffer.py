@@ -33,6 +33,7 @@ class GBufferPass:
         for t in color:
             t.filter = (moderngl.NEAREST, moderngl.NEAREST)
         depth = ctx.depth_texture(size)
+        depth.compare_func = ""  # read as plain depth by the half-resolution downsample
         self.out = GBuffer(*color, depth)
         self.fbo = ctx.framebuffer(color, depth)
 

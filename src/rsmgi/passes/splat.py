@@ -84,14 +84,14 @@ def enclosing_icosphere(subdivisions: int = 1) -> np.ndarray:
 
 class SplatPass:
     def __init__(
-        self, ctx: moderngl.Context, width: int, height: int, gbuf: GBuffer, mode: str
+        self, ctx: moderngl.Context, width: int, height: int, depth: moderngl.Texture, mode: str
     ) -> None:
         self.ctx = ctx
         self.mode = mode
         self.irradiance = ctx.texture((width, height), 4, dtype="f4")
-        # The G-buffer's depth is attached read-only for the depth-bounds test; the depth
-        # mask also keeps clear() from wiping it.
-        self.fbo = ctx.framebuffer([self.irradiance], gbuf.depth)
+        # The G-buffer's depth (at the indirect resolution) is attached read-only for the
+        # depth-bounds test; the depth mask also keeps clear() from wiping it.
+        self.fbo = ctx.framebuffer([self.irradiance], depth)
         self.fbo.depth_mask = False
         if mode == "splat":
             self.prog = program(ctx, "splat.glsl", defines=DEFINES)
@@ -102,13 +102,15 @@ class SplatPass:
             self.prog = program(ctx, "splat_gs.glsl", ("vertex", "geometry", "fragment"), DEFINES)
             self.vao = ctx.vertex_array(self.prog, [])
 
-    def clear(self) -> moderngl.Texture:
-        self.fbo.clear(0.0, 0.0, 0.0, 0.0)
-        return self.irradiance
-
     def execute(
-        self, gbuf: GBuffer, vpls: VplBuffer, camera: CameraSetup, clamp_distance: float
+        self,
+        gbuf: GBuffer,
+        vpls: VplBuffer,
+        camera: CameraSetup,
+        clamp_distance: float,
+        origin=None,
     ) -> moderngl.Texture:
+        """`origin` is unused: splat shades each fragment from world positions directly."""
         self.fbo.use()
         self.fbo.clear(0.0, 0.0, 0.0, 0.0)
         ctx = self.ctx

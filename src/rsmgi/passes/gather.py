@@ -1,0 +1,108 @@
+"""Pass 5, indirect light by gathering in compute shaders.
+
+modes: `tiled` (every pixel sums every VPL: the reference for the other modes) and
+`interleaved` (each pixel of a K×K block sums a 1/K² subset of the VPLs), followed for
+interleaved by InterleaveFilterPass, a geometry-aware separable tent over (2K−1)² pixels.
+inputs: G-buffer (position, normal), VPLs  ->  output: indirect irradiance (W/m², RGBA32F)
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from ..gpu import compute, set_uniforms
+from .defines import DEFINES
+from .fullscreen import bind_textures
+from .setup import CameraSetup
+from .vpl import VplBuffer
+
+MODES = ("tiled", "interleaved")
+TILE = (16, 8, 2)  # 16 × 8 threads, 2 pixels each: 16×16-pixel tiles
+FILTER_PLANE_TOLERANCE = 0.02  # neighbour's distance to this pixel's plane / camera distance
+FILTER_NORMAL_COS = 0.9
+
+
+def _groups(n: int, size: int) -> int:
+    return (n + size - 1) // size
+
+
+class GatherPass:
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        width: int,
+        height: int,
+        mode: str,
+        k: int,
+        tile: tuple[int, int, int] = TILE,
+    ) -> None:
+        self.ctx = ctx
+        self.size = (width, height)
+        self.k = k if mode == "interleaved" else 1
+        self.tile = tile
+        tx, ty, px = tile
+        defines = {**DEFINES, "TILE_X": tx, "TILE_Y": ty, "PIXELS": px}
+        self.prog = compute(ctx, "gather.glsl", defines)
+        self.irradiance = ctx.texture(self.size, 4, dtype="f4")
+
+    def execute(
+        self, gbuf, vpls: VplBuffer, camera: CameraSetup, clamp_distance: float, origin: np.ndarray
+    ) -> moderngl.Texture:
+        if vpls.k != self.k:
+            raise ValueError(f"VPLs ordered for K={vpls.k}, gather expects K={self.k}")
+        w, h = self.size
+        k = self.k
+        tx, ty, px = self.tile
+        bind_textures(self.prog, {"u_position": gbuf.position, "u_normal": gbuf.normal})
+        set_uniforms(
+            self.prog,
+            {
+                "u_origin": origin,
+                "u_k": k,
+                "u_count": vpls.count,
+                "u_inv_clamp2": 1.0 / clamp_distance**2,
+            },
+        )
+        vpls.bind()
+        self.irradiance.bind_to_image(0, read=False, write=True)
+        # One work group per tile of one K×K sub-image (z = the VPL subset).
+        self.prog.run(_groups(_groups(w, k), tx), _groups(_groups(h, k), ty * px), k * k)
+        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+        return self.irradiance
+
+
+class InterleaveFilterPass:
+    """inputs: interleaved irradiance, G-buffer  ->  output: smooth irradiance"""
+
+    def __init__(self, ctx: moderngl.Context, width: int, height: int, k: int) -> None:
+        self.ctx = ctx
+        self.size = (width, height)
+        self.k = k
+        self.prog = compute(ctx, "gather_filter.glsl", DEFINES)
+        self.half = ctx.texture(self.size, 4, dtype="f4")
+        self.irradiance = ctx.texture(self.size, 4, dtype="f4")
+
+    def execute(self, raw: moderngl.Texture, gbuf, camera: CameraSetup) -> moderngl.Texture:
+        k = self.k
+        passes = ((raw, self.half, (1, 0)), (self.half, self.irradiance, (0, 1)))
+        set_uniforms(
+            self.prog,
+            {
+                "u_eye": camera.eye,
+                "u_k": k,
+                "u_plane_tolerance": FILTER_PLANE_TOLERANCE,
+                "u_normal_cos": FILTER_NORMAL_COS,
+            },
+        )
+        w, h = self.size
+        for src, dst, step in passes:
+            bind_textures(
+                self.prog,
+                {"u_irradiance": src, "u_position": gbuf.position, "u_normal": gbuf.normal},
+            )
+            set_uniforms(self.prog, {"u_step": step})
+            dst.bind_to_image(0, read=False, write=True)
+            self.prog.run(_groups(w, 16), _groups(h, 16))
+            self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+        return self.irradiance

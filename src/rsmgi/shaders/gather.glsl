@@ -1,0 +1,135 @@
+// Indirect light by gathering, in a compute shader: `tiled` (K = 1, every pixel sums every
+// VPL) and `interleaved` (pixel (x, y) sums only subset (x mod K) + K·(y mod K), i.e. N/K²
+// VPLs; gather_filter.glsl then averages each K×K block back to a smooth image).
+//
+// A work group shades a tile of one sub-image (all its pixels share one VPL subset), so
+// the VPLs are staged through shared memory and read by every thread at once. Two exact
+// savings, neither changing the result:
+//  * a VPL whose plane has the whole tile's bounding box behind it (cosθ_vpl ≤ 0 for every
+//    pixel) or that carries no flux is dropped for the tile before the pixel loop;
+//  * per pair, positions are expanded around per-pixel and per-VPL constants, so that
+//    d·n, d·n_vpl and d² cost 3 FMAs each and no square root is needed (see below).
+// Positions are taken relative to u_origin (the scene's centre) to keep the expansion of
+// |x − y|² accurate.
+#include "common.glsl"
+#include "vpl.glsl"
+
+#if defined COMPUTE_SHADER
+layout(local_size_x = TILE_X, local_size_y = TILE_Y) in;
+layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
+layout(rgba32f, binding = 0) writeonly uniform image2D u_out;
+uniform sampler2D u_position;
+uniform sampler2D u_normal;
+uniform vec3 u_origin;
+uniform int u_k;
+uniform int u_count;           // all VPLs; subset s is [s·M, (s+1)·M), M = count / k²
+uniform float u_inv_clamp2;    // 1 / d_min²
+
+const int THREADS = TILE_X * TILE_Y;
+// Staged VPL: (p, |p|²), (n, n·p), (Φ, 0), with p relative to u_origin.
+shared vec4 s_a[THREADS];
+shared vec4 s_b[THREADS];
+shared vec4 s_c[THREADS];
+shared uint s_count;
+shared uint s_box[6];          // tile bounds as order-preserving uints
+shared uint s_any;
+
+uint ordered(float f) { uint u = floatBitsToUint(f); return (u & 0x80000000u) != 0u ? ~u : u | 0x80000000u; }
+float unordered(uint u) { return uintBitsToFloat((u & 0x80000000u) != 0u ? u & 0x7fffffffu : ~u); }
+
+void main() {
+    int sx = int(gl_WorkGroupID.z) % u_k, sy = int(gl_WorkGroupID.z) / u_k;
+    ivec2 size = textureSize(u_position, 0);
+    uint tid = gl_LocalInvocationIndex;
+    if (tid == 0u) {
+        s_count = 0u;
+        s_any = 0u;
+        for (int j = 0; j < 3; ++j) { s_box[j] = 0xffffffffu; s_box[3 + j] = 0u; }
+    }
+    barrier();
+
+    // This thread's PIXELS pixels: rows PIXELS apart within the tile, mapped into subset
+    // (sx, sy) of the full-resolution image.
+    vec3 n[PIXELS], pos[PIXELS], m2p[PIXELS], acc[PIXELS];
+    float neg_c_np[PIXELS], p2[PIXELS];
+    ivec2 px[PIXELS];
+    bool live[PIXELS], inside[PIXELS];
+    for (int q = 0; q < PIXELS; ++q) {
+        ivec2 sub = ivec2(gl_WorkGroupID.x * TILE_X + gl_LocalInvocationID.x,
+                          (gl_WorkGroupID.y * TILE_Y + gl_LocalInvocationID.y) * PIXELS + q);
+        px[q] = sub * u_k + ivec2(sx, sy);
+        vec4 p4 = texelFetch(u_position, min(px[q], size - 1), 0);
+        inside[q] = all(lessThan(px[q], size));
+        live[q] = inside[q] && p4.w != 0.0;
+        vec3 p = p4.xyz - u_origin;
+        n[q] = texelFetch(u_normal, min(px[q], size - 1), 0).xyz;
+        pos[q] = p;
+        neg_c_np[q] = -dot(n[q], p);
+        p2[q] = dot(p, p);
+        m2p[q] = -2.0 * p;
+        acc[q] = vec3(0.0);
+        if (live[q]) {
+            atomicOr(s_any, 1u);
+            for (int j = 0; j < 3; ++j) {
+                atomicMin(s_box[j], ordered(p[j]));
+                atomicMax(s_box[3 + j], ordered(p[j]));
+            }
+        }
+    }
+    barrier();
+    if (s_any == 0u) {  // background only (uniform across the group)
+        for (int q = 0; q < PIXELS; ++q)
+            if (inside[q]) imageStore(u_out, px[q], vec4(0.0));
+        return;
+    }
+    vec3 lo = vec3(unordered(s_box[0]), unordered(s_box[1]), unordered(s_box[2]));
+    vec3 hi = vec3(unordered(s_box[3]), unordered(s_box[4]), unordered(s_box[5]));
+    vec3 centre = 0.5 * (lo + hi), half_extent = 0.5 * (hi - lo);
+
+    int per_subset = u_count / (u_k * u_k);
+    int first = int(gl_WorkGroupID.z) * per_subset;
+    for (int base = 0; base < per_subset; base += THREADS) {
+        // Stage one batch, keeping only VPLs that can light some point of the tile.
+        int idx = base + int(tid);
+        if (idx < per_subset) {
+            Vpl v = vpls[first + idx];
+            vec3 p = v.position.xyz - u_origin;
+            float k_np = dot(v.normal.xyz, p);
+            // max over the box of n_vpl·(x − y) > 0 is needed for cosθ_vpl > 0 anywhere.
+            float reach = dot(v.normal.xyz, centre) + dot(abs(v.normal.xyz), half_extent) - k_np;
+            if (reach > 0.0 && any(greaterThan(v.flux.rgb, vec3(0.0)))) {
+                uint slot = atomicAdd(s_count, 1u);
+                s_a[slot] = vec4(p, dot(p, p));
+                s_b[slot] = vec4(v.normal.xyz, k_np);
+                s_c[slot] = vec4(v.flux.rgb, 0.0);
+            }
+        }
+        barrier();
+        uint count = s_count;
+        for (uint j = 0u; j < count; ++j) {
+            vec4 a = s_a[j], b = s_b[j];
+            vec3 flux = s_c[j].rgb;
+            for (int q = 0; q < PIXELS; ++q) {
+                // d = y − x:  n·d = n·y − n·x,  n_y·(x − y) = n_y·x − n_y·y,
+                // |d|² = |y|² + |x|² − 2 x·y  (x relative to the origin, as y).
+                vec3 nq = n[q], xq = pos[q], mq = m2p[q];
+                float dn = fma(nq.x, a.x, fma(nq.y, a.y, fma(nq.z, a.z, neg_c_np[q])));
+                float dl = fma(b.x, xq.x, fma(b.y, xq.y, fma(b.z, xq.z, -b.w)));
+                float d2 = fma(a.x, mq.x, fma(a.y, mq.y, fma(a.z, mq.z, a.w + p2[q])));
+                float inv = 1.0 / max(d2, 1e-12);
+                // Φ cosθ_x cosθ_vpl / (π max(d², d_min²)) with cosθ = (n·d)/|d|; the 1/π
+                // is applied once at the end.
+                float w = max(dn, 0.0) * max(dl, 0.0) * inv * min(inv, u_inv_clamp2);
+                acc[q] += flux * w;
+            }
+        }
+        barrier();
+        if (tid == 0u) s_count = 0u;
+        barrier();
+    }
+    // A subset of N/K² VPLs estimates the whole RSM: scale its sum by K².
+    float scale = float(u_k * u_k) / PI;
+    for (int q = 0; q < PIXELS; ++q)
+        if (inside[q]) imageStore(u_out, px[q], vec4(live[q] ? acc[q] * scale : vec3(0.0), 0.0));
+}
+#endif

@@ -1,0 +1,85 @@
+// VPLs from the RSM, on the GPU. Three samplers (VPL_MODE):
+//  grid       the texel at the centre of each of the sqrt(N) x sqrt(N) cells
+//  jitter     a uniformly random texel in each cell (stratified, per-frame seed)
+//  importance texels drawn with probability ∝ flux luminance by hierarchical warping down
+//             the luminance pyramid; each VPL's flux is Φ_texel / (N · pdf), so the sum is
+//             unbiased and every VPL carries total/N of the luminance.
+// The output is ordered by interleaving subset: VPLs of subset s occupy
+// [s·N/K², (s+1)·N/K²), each subset spread over the whole RSM.
+#include "common.glsl"
+#include "vpl.glsl"
+#include "random.glsl"
+
+#if defined COMPUTE_SHADER
+layout(local_size_x = VPL_LOCAL_SIZE) in;
+layout(std430, binding = VPL_BINDING) writeonly buffer VplBuffer { Vpl vpls[]; };
+uniform sampler2D u_rsm_position;
+uniform sampler2D u_rsm_normal;
+uniform sampler2D u_rsm_flux;
+uniform sampler2D u_lum_pyramid;  // level l: sums of 2^l x 2^l texels' flux luminance
+uniform int u_mode;
+uniform int u_count;
+uniform int u_grid;
+uniform int u_k;                  // interleaving pattern size (subsets = k²)
+uniform uint u_seed;
+uniform float u_e_cut;
+uniform float u_radius_scale;
+
+// Importance: descend from the 1x1 top to a texel; returns it and its probability.
+ivec2 warp_down(vec2 u, int top, out float pdf) {
+    ivec2 node = ivec2(0);
+    for (int level = top - 1; level >= 0; --level) {
+        ivec2 c = node * 2;
+        float a = texelFetch(u_lum_pyramid, c, level).r;
+        float b = texelFetch(u_lum_pyramid, c + ivec2(1, 0), level).r;
+        float d = texelFetch(u_lum_pyramid, c + ivec2(0, 1), level).r;
+        float e = texelFetch(u_lum_pyramid, c + ivec2(1, 1), level).r;
+        float left = a + d, right = b + e;
+        float p_left = left / max(left + right, 1e-30);
+        bool go_left = (u.x < p_left && left > 0.0) || right <= 0.0;
+        u.x = go_left ? u.x / max(p_left, 1e-30) : (u.x - p_left) / max(1.0 - p_left, 1e-30);
+        float lo = go_left ? a : b, hi = go_left ? d : e;
+        float p_lo = lo / max(lo + hi, 1e-30);
+        bool go_lo = (u.y < p_lo && lo > 0.0) || hi <= 0.0;
+        u.y = go_lo ? u.y / max(p_lo, 1e-30) : (u.y - p_lo) / max(1.0 - p_lo, 1e-30);
+        u = clamp(u, 0.0, 0.99999994);
+        node = c + ivec2(go_left ? 0 : 1, go_lo ? 0 : 1);
+    }
+    float total = texelFetch(u_lum_pyramid, ivec2(0), top).r;
+    pdf = texelFetch(u_lum_pyramid, node, 0).r / max(total, 1e-30);
+    return node;
+}
+
+void main() {
+    int i = int(gl_GlobalInvocationID.x);
+    if (i >= u_count) return;
+    ivec2 size = textureSize(u_rsm_flux, 0);
+    int subsets = u_k * u_k, per_subset = u_count / subsets;
+    ivec2 texel;
+    float weight;  // how many texels' worth of flux this VPL carries
+    int slot;
+    if (u_mode == VPL_MODE_IMPORTANCE) {
+        int top = textureQueryLevels(u_lum_pyramid) - 1;
+        float pdf;
+        texel = warp_down(hammersley(uint(i), uint(u_count), u_seed), top, pdf);
+        weight = pdf > 0.0 ? 1.0 / (float(u_count) * pdf) : 0.0;
+        slot = (i % subsets) * per_subset + i / subsets;
+    } else {
+        ivec2 cell = ivec2(i % u_grid, i / u_grid);
+        ivec2 lo = cell * size / u_grid, hi = (cell + 1) * size / u_grid;
+        vec2 u = u_mode == VPL_MODE_JITTER ? random2(uint(i), u_seed) : vec2(0.5);
+        texel = min(lo + ivec2(u * vec2(hi - lo)), hi - 1);
+        weight = float((hi.x - lo.x) * (hi.y - lo.y));
+        // Cells (x mod k, y mod k) form subset s: a regular sub-grid across the RSM.
+        int g = u_grid / u_k;
+        slot = ((cell.x % u_k) + u_k * (cell.y % u_k)) * per_subset
+             + (cell.x / u_k) + g * (cell.y / u_k);
+    }
+    vec4 n = texelFetch(u_rsm_normal, texel, 0);
+    vec3 flux = texelFetch(u_rsm_flux, texel, 0).rgb * weight;
+    if (n.w == 0.0) flux = vec3(0.0);  // the light saw nothing there
+    float radius = volume_radius(flux, u_e_cut, u_radius_scale);
+    vpls[slot] = Vpl(vec4(texelFetch(u_rsm_position, texel, 0).xyz, 1.0), vec4(n.xyz, 0.0),
+                     vec4(flux, radius));
+}
+#endif

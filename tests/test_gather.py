@@ -1,0 +1,201 @@
+"""Fast indirect light: tiled and interleaved compute gathers, half resolution, and the
+VPL samplers, against brute force and statistics."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from helpers import brute_force_irradiance, gbuffer_arrays, render
+from rsmgi import Renderer, RenderSettings
+from rsmgi.passes.gather import GatherPass
+from rsmgi.passes.setup import CameraSetup
+from rsmgi.passes.vpl import VplBuffer
+from rsmgi.pipeline import read_texture
+from rsmgi.scene import Camera, Material, Scene, SpotLight, load, quad
+
+
+def random_gbuffer(ctx, w, h, rng):
+    pos = np.concatenate([rng.uniform(-1, 1, (h, w, 3)), np.ones((h, w, 1))], -1)
+    pos[rng.uniform(size=(h, w)) < 0.1, 3] = 0.0  # some background pixels
+    nrm = rng.normal(size=(h, w, 3))
+    nrm /= np.linalg.norm(nrm, axis=-1, keepdims=True)
+    nrm4 = np.concatenate([nrm, np.zeros((h, w, 1))], -1)
+
+    class G:
+        position = ctx.texture((w, h), 4, np.flipud(pos).astype("f4").tobytes(), dtype="f4")
+        normal = ctx.texture((w, h), 4, np.flipud(nrm4).astype("f2").tobytes(), dtype="f2")
+
+    gb = {
+        "position": pos[..., :3],
+        "normal": nrm4[..., :3].astype(np.float16).astype(float),
+        "covered": pos[..., 3] > 0,
+    }
+    return G, gb
+
+
+def random_vpls(ctx, n, rng) -> tuple[VplBuffer, dict]:
+    p = rng.uniform(-1.2, 1.2, (n, 3))
+    nr = rng.normal(size=(n, 3))
+    nr /= np.linalg.norm(nr, axis=1, keepdims=True)
+    flux = rng.uniform(0, 1, (n, 3)) / n
+    flux[::7] = 0.0
+    data = np.zeros((n, 3, 4), np.float32)
+    data[:, 0, :3], data[:, 1, :3], data[:, 2, :3], data[:, 2, 3] = p, nr, flux, 1e9
+    vpls = {"position": p, "normal": nr, "flux": flux, "radius": np.full(n, 1e9)}
+    return VplBuffer(ctx.buffer(data.tobytes()), n, 1), vpls
+
+
+@pytest.mark.parametrize("size", [(37, 23), (64, 48), (16, 16)])
+def test01_tiled_equals_brute_force_on_random_gbuffers(ctx, size):
+    rng = np.random.default_rng(size[0])
+    w, h = size
+    g, gb = random_gbuffer(ctx, w, h, rng)
+    vpl_buffer, vpls = random_vpls(ctx, 300, rng)  # not a multiple of the batch size
+    cam = CameraSetup(np.eye(4), np.eye(4), np.zeros(3), 0.1, None, w, h)
+    gather = GatherPass(ctx, w, h, "tiled", 1)
+    got = read_texture(gather.execute(g, vpl_buffer, cam, 0.05, np.array([0.1, -0.2, 0.3])))
+    expected = brute_force_irradiance(gb, vpls, 0.05, cut=False)
+    # Float tolerance: the gather expands |x − y|² = |x|² + |y|² − 2x·y, which costs up to
+    # 1e-3 relative where a VPL sits within a few clamp distances of the pixel.
+    np.testing.assert_allclose(got, expected, rtol=2e-3, atol=2e-5 * expected.max())
+
+
+@pytest.mark.parametrize("name", ["spheres", "cornell"])
+def test02_tiled_equals_brute_force_on_builtin_scenes(ctx, name):
+    scene = load(name)
+    r = render(ctx, scene, width=75, height=50, vpls=256, indirect="tiled")
+    clamp = 0.02 * scene.bounding_sphere()[1]
+    expected = brute_force_irradiance(gbuffer_arrays(r), r.frame.vpls.read(), clamp, cut=False)
+    got = read_texture(r.frame.indirect_irradiance)
+    np.testing.assert_allclose(got, expected, rtol=1e-3, atol=1e-5 * expected.max())
+
+
+def test03_tiled_equals_uncut_splatting(ctx):
+    a = render(ctx, load("cornell"), width=64, height=64, vpls=256, indirect="tiled")
+    b = render(
+        ctx, load("cornell"), width=64, height=64, vpls=256, indirect="splat", splat_threshold=1e-9
+    )
+    np.testing.assert_allclose(a.read("indirect"), b.read("indirect"), rtol=2e-3, atol=1e-6)
+
+
+# Stated tolerance: interleaved (K = 4) is within 3% of tiled in mean absolute relative
+# error over pixels with more than 1% of the peak indirect light, at 640×480 and up (the
+# filter's footprint is a fixed number of pixels, so the error shrinks with resolution).
+@pytest.mark.parametrize("name", ["spheres", "cornell", "wall"])
+def test04_interleaved_is_within_3_percent_of_tiled(ctx, name):
+    images = {}
+    for mode in ("tiled", "interleaved"):
+        images[mode] = render(
+            ctx, load(name), width=640, height=480, vpls=1024, indirect=mode
+        ).read("indirect")
+    ref, got = images["tiled"].mean(-1), images["interleaved"].mean(-1)
+    lit = ref > 0.01 * ref.max()
+    mare = (np.abs(got - ref)[lit] / ref[lit]).mean()
+    assert mare <= 0.03, f"{name}: {mare:.4f}"
+    assert abs(got.sum() / ref.sum() - 1) < 0.01
+
+
+def two_planes_scene() -> Scene:
+    """A near plane over the left half of the view, a far plane behind it."""
+    white = Material((0.8, 0.8, 0.8))
+    near = quad((-3, -2, 1), (3, 0, 0), (0, 4, 0), white, "near")  # x in [-3, 0], z = 1
+    far = quad((-4, -3, -2), (8, 0, 0), (0, 6, 0), white, "far")  # z = -2
+    return Scene(
+        [near, far],
+        Camera(eye=(0, 0, 5), target=(0, 0, 0), fov_y=50),
+        SpotLight(position=(0, 0, 4), direction=(0, 0, -1), intensity=(1, 1, 1)),
+        name="two_planes",
+    )
+
+
+def test05_half_resolution_upsampling_does_not_bleed_across_depth_edges(ctx):
+    results = {}
+    for scale in (1.0, 0.5):
+        r = Renderer(
+            ctx,
+            RenderSettings(
+                width=96,
+                height=64,
+                vpls=1,
+                indirect="tiled",
+                indirect_scale=scale,
+                clamp_distance=0.01,
+            ),
+        )
+        scene = two_planes_scene()
+        r.render_frame(scene)
+        f = r.frame
+        # One VPL between the planes that faces the far plane: the near plane gets nothing.
+        data = np.zeros((1, 3, 4), np.float32)
+        data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = (-1.0, 0.0, -1.0), (0, 0, -1), 1.0
+        f.vpls.buffer.write(data.tobytes())
+        target = r.downsample.execute(f.gbuffer) if r.downsample else f.gbuffer
+        centre = scene.bounding_sphere()[0]
+        irr = r.indirect.execute(target, f.vpls, f.camera, 0.01, centre)
+        if r.upsample:
+            irr = r.upsample.execute(irr, target, f.gbuffer, f.camera)
+        results[scale] = read_texture(irr).mean(-1)
+        pos = gbuffer_arrays(r)["position"]
+    near = pos[..., 2] > 0
+    full, half = results[1.0], results[0.5]
+    assert near.any() and (~near).any()
+    assert (full[near] == 0).all() and (half[near] == 0).all()  # no light onto the near plane
+    # Far-plane pixels right at the edge keep their light (no dark halo from near samples).
+    edge = ~near & np.roll(near, 1, axis=1)
+    assert edge.sum() > 10
+    assert (half[edge] >= 0.8 * full[edge]).all()
+    edge &= full > 0
+    assert np.median(np.abs(half[edge] / full[edge] - 1)) < 0.02
+
+
+def _energy(r: Renderer, scene: Scene) -> float:
+    r.render_frame(scene)
+    return float(r.read("indirect").sum())
+
+
+@pytest.mark.parametrize("sampler", ["importance", "jitter"])
+def test06_stochastic_samplers_are_unbiased_over_seeds(ctx, sampler):
+    scene = load("spheres")
+    common = {"width": 48, "height": 36, "rsm_size": 64, "indirect": "tiled"}
+    dense = _energy(Renderer(ctx, RenderSettings(vpls=4096, **common)), scene)  # every texel
+    r = Renderer(ctx, RenderSettings(vpls=64, vpl_sampling=sampler, **common))
+    energies = []
+    for seed in range(200):
+        r.settings.seed = seed
+        energies.append(_energy(r, scene))
+    mean, sem = np.mean(energies), np.std(energies) / np.sqrt(len(energies))
+    # Unbiased: the mean over seeds matches the dense grid within 1% and within 4 standard
+    # errors of the mean (a real bias would show as a shift beyond both).
+    assert abs(mean / dense - 1) < 0.01 or abs(mean - dense) < 4 * sem
+    assert abs(mean / dense - 1) < 0.02
+    assert np.std(energies) > 0  # the seed does change the VPLs
+
+
+def test07_importance_sampling_never_picks_a_texel_without_flux(ctx):
+    scene = load("spheres")  # the RSM's corners lie outside the cone: zero flux there
+    r = Renderer(
+        ctx,
+        RenderSettings(
+            width=16, height=16, vpls=256, rsm_size=64, vpl_sampling="importance", indirect="tiled"
+        ),
+    )
+    grid = render(ctx, scene, width=16, height=16, vpls=256, rsm_size=64)
+    assert (grid.frame.vpls.read()["flux"].max(1) == 0).any()  # the grid does hit them
+    total = read_texture(grid.frame.rsm.flux).reshape(-1, 3).sum(0)
+    y = np.array([0.2126, 0.7152, 0.0722])
+    for seed in range(20):
+        r.settings.seed = seed
+        r.render_frame(scene)
+        v = r.frame.vpls.read()
+        assert (v["flux"].max(1) > 0).all()
+        # Every VPL carries the same luminance, total / N.
+        np.testing.assert_allclose(v["flux"] @ y, (total @ y) / 256, rtol=1e-3)
+
+
+def test08_interleaved_vpl_subsets_each_cover_the_whole_rsm(ctx):
+    r = render(ctx, load("cornell"), width=16, height=16, vpls=1024, indirect="interleaved")
+    v = r.frame.vpls.read()
+    subsets = v["position"].reshape(16, 64, 3)
+    spread = subsets.max(1) - subsets.min(1)
+    assert (spread > 0.5 * spread.max(0)).all()  # no subset is a narrow strip
