@@ -1,68 +1,87 @@
-"""Benchmark sweep for docs/benchmarks.md: every config in one process, one context.
+"""Benchmark sweep for docs/benchmarks.md: many configs in one process and one context.
 
-    python3 bench/sweep.py OUT_DIR [--quick]
+    python3 bench/sweep.py OUT_DIR [--quick] [--tiles]
 
-Writes OUT_DIR/sweep.json (every `rsmgi bench` result) and OUT_DIR/sweep.md (a table),
-and renders each built-in scene to OUT_DIR/<scene>.exr for a cross-driver comparison.
+Writes OUT_DIR/sweep.json (every `rsmgi bench` result, rewritten after each config so a
+time-out keeps what was measured) and OUT_DIR/sweep.md (a table). --tiles instead times
+the tiled gather for several work-group shapes (RSMGI_GATHER_TILE) in subprocesses.
 """
 
 from __future__ import annotations
 
 import itertools
 import json
+import os
+import subprocess
 import sys
 from pathlib import Path
 
-from rsmgi import Renderer, RenderSettings
+from rsmgi import RenderSettings
 from rsmgi.bench import run_bench
 from rsmgi.gpu import create_context, describe
-from rsmgi.image_io import write_exr
 from rsmgi.scene import load
 
+PASSES = ("rsm", "gbuffer", "direct", "vpls", "indirect", "filter", "compose", "present")
 
-def main() -> None:
-    out = Path(sys.argv[1])
-    quick = "--quick" in sys.argv
-    out.mkdir(parents=True, exist_ok=True)
-    ctx = create_context()
-    sizes = [(320, 240)] if quick else [(1280, 720), (1920, 1080)]
-    vpls = [256] if quick else [1024, 4096]
-    results = []
-    for scene_name, (w, h), n, mode in itertools.product(
-        ("spheres", "cornell"), sizes, vpls, ("splat", "splat-gs")
-    ):
-        s = RenderSettings.from_kwargs(width=w, height=h, vpls=n, indirect=mode)
-        r = run_bench(ctx, load(scene_name), s, frames=5 if quick else 20, warmup=2)
-        results.append(r)
-        p = r["passes_ms"]
-        print(
-            f"{scene_name} {w}x{h} {n} {mode}: indirect {p['indirect']['median']:.2f} ms, "
-            f"frame {r['frame_wall_ms']['median']:.2f} ms",
-            flush=True,
-        )
-    (out / "sweep.json").write_text(json.dumps({"info": describe(ctx), "runs": results}, indent=2))
-    lines = [
-        "| scene | size | VPLs | indirect | rsm | gbuffer | direct | vpls | indirect ms |"
-        " compose | passes sum | frame wall |",
-        "|" + "---|" * 12,
-    ]
+
+def table(results: list[dict]) -> str:
+    lines = ["| scene | size | VPLs | indirect | " + " | ".join(PASSES) +
+             " | frame GPU | frame wall |", "|" + "---|" * (len(PASSES) + 6)]
     for r in results:
         s, p = r["settings"], r["passes_ms"]
-        cells = [
-            p[k]["median"] for k in ("rsm", "gbuffer", "direct", "vpls", "indirect", "compose")
-        ]
-        lines.append(
-            f"| {r['scene']} | {s['width']}×{s['height']} | {s['vpls']} | "
-            f"{s['indirect']} | "
-            + " | ".join(f"{c:.3f}" for c in cells)
-            + f" | {r['passes_sum_ms']:.3f} | {r['frame_wall_ms']['median']:.3f} |"
-        )
-    (out / "sweep.md").write_text("\n".join(lines) + "\n")
-    for name in ("spheres", "cornell", "wall"):
-        renderer = Renderer(ctx, RenderSettings(width=160, height=120, vpls=256))
-        renderer.render_frame(load(name))
-        write_exr(out / f"{name}.exr", renderer.read())
+        cells = [f"{p[k]['median']:.3f}" if k in p else "–" for k in PASSES]
+        gpu = r["frame_gpu_ms"]["median"] if r["frame_gpu_ms"] else float("nan")
+        lines.append(f"| {r['scene']} | {s['width']}×{s['height']} | {s['vpls']} | "
+                     f"{s['indirect']} | " + " | ".join(cells) +
+                     f" | {gpu:.3f} | {r['frame_wall_ms']:.3f} |")
+    return "\n".join(lines) + "\n"
+
+
+def sweep(out: Path, quick: bool) -> None:
+    ctx = create_context()
+    sizes = [(320, 240)] if quick else [(1280, 720), (1920, 1080)]
+    counts = [256] if quick else [1024, 4096, 16384]
+    modes = ("interleaved", "tiled", "splat", "splat-gs")
+    results = []
+    for scene_name, (w, h), n, mode in itertools.product(("cornell", "spheres"), sizes,
+                                                          counts, modes):
+        cost = n * w * h / 2e9 * (8 if mode.startswith("splat") else 1)
+        frames = 3 if cost > 4 else (10 if cost > 0.5 else 30)
+        s = RenderSettings.from_kwargs(width=w, height=h, vpls=n, indirect=mode)
+        r = run_bench(ctx, load(scene_name), s, frames=frames, warmup=2)
+        results.append(r)
+        p = r["passes_ms"]
+        print(f"{scene_name} {w}x{h} {n} {mode}: indirect {p['indirect']['median']:.3f} ms "
+              f"frame GPU {(r['frame_gpu_ms'] or {}).get('median', float('nan')):.3f} ms",
+              flush=True)
+        (out / "sweep.json").write_text(json.dumps({"info": describe(ctx), "runs": results},
+                                                   indent=2))
+        (out / "sweep.md").write_text(table(results))
+
+
+def tiles(out: Path) -> None:
+    shapes = ["16,8,2", "16,16,1", "8,8,4", "16,8,4", "32,4,2", "16,4,4", "32,8,1"]
+    rows = []
+    for shape in shapes:
+        for mode in ("tiled", "interleaved"):
+            env = {**os.environ, "RSMGI_GATHER_TILE": shape}
+            json_path = out / "tile.json"
+            cmd = [sys.executable, "-m", "rsmgi", "bench", "--scene", "cornell", "--width",
+                   "1920", "--height", "1080", "--vpls", "1024", "--indirect", mode,
+                   "--frames", "20", "--json", str(json_path)]
+            subprocess.run(cmd, env=env, check=True, capture_output=True)
+            r = json.loads(json_path.read_text())
+            ms = r["passes_ms"]["indirect"]["median"]
+            rows.append(f"| {shape} | {mode} | {ms:.3f} |")
+            print(rows[-1], flush=True)
+    (out / "tiles.md").write_text("| TILE_X,TILE_Y,PIXELS | mode | indirect ms |\n"
+                                  "|---|---|---|\n" + "\n".join(rows) + "\n")
 
 
 if __name__ == "__main__":
-    main()
+    target = Path(sys.argv[1])
+    target.mkdir(parents=True, exist_ok=True)
+    if "--tiles" in sys.argv:
+        tiles(target)
+    else:
+        sweep(target, "--quick" in sys.argv)

@@ -1,4 +1,4 @@
-"""Pass 6a, compose: radiance = direct + K · albedo/π · indirect irradiance.
+"""Pass 6a, compose (compute): radiance = direct + K · albedo/π · indirect irradiance.
 
 inputs: direct radiance, indirect irradiance, G-buffer albedo  ->  combined, indirect radiance
 """
@@ -9,9 +9,9 @@ from dataclasses import dataclass
 
 import moderngl
 
-from ..gpu import program, set_uniforms
+from ..gpu import compute, set_uniforms
 from .defines import DEFINES
-from .fullscreen import bind_textures, draw_fullscreen, fullscreen_vao
+from .fullscreen import bind_textures, groups
 
 
 @dataclass
@@ -23,10 +23,9 @@ class Composed:
 class ComposePass:
     def __init__(self, ctx: moderngl.Context, width: int, height: int) -> None:
         self.ctx = ctx
-        self.prog = program(ctx, "compose.glsl", defines=DEFINES)
-        self.vao = fullscreen_vao(ctx, self.prog)
-        self.out = Composed(*(ctx.texture((width, height), 4, dtype="f4") for _ in range(2)))
-        self.fbo = ctx.framebuffer([self.out.combined, self.out.indirect])
+        self.size = (width, height)
+        self.prog = compute(ctx, "compose.glsl", DEFINES)
+        self.out = Composed(*(ctx.texture(self.size, 4, dtype="f4") for _ in range(2)))
 
     def execute(
         self,
@@ -35,9 +34,10 @@ class ComposePass:
         albedo: moderngl.Texture,
         gi_intensity: float,
     ) -> Composed:
-        self.fbo.use()
-        self.ctx.enable_only(moderngl.NOTHING)
         set_uniforms(self.prog, {"u_gi_intensity": gi_intensity})
         bind_textures(self.prog, {"u_direct": direct, "u_indirect": indirect, "u_albedo": albedo})
-        draw_fullscreen(self.vao)
+        self.out.combined.bind_to_image(0, read=False, write=True)
+        self.out.indirect.bind_to_image(1, read=False, write=True)
+        self.prog.run(*groups(self.size))
+        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         return self.out

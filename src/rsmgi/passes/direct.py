@@ -1,4 +1,4 @@
-"""Pass 3, direct light, deferred.
+"""Pass 3, direct light, deferred (compute shader).
 
 inputs: G-buffer, RSM (as shadow map), light  ->  output: direct radiance (RGBA32F)
 """
@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import moderngl
 
-from ..gpu import program, set_uniforms
+from ..gpu import compute, set_uniforms
 from .defines import DEFINES
-from .fullscreen import bind_textures, draw_fullscreen, fullscreen_vao
+from .fullscreen import bind_textures, groups
 from .gbuffer import GBuffer
 from .rsm import RsmOutputs
 from .setup import LightSetup
@@ -18,14 +18,11 @@ from .setup import LightSetup
 class DirectPass:
     def __init__(self, ctx: moderngl.Context, width: int, height: int) -> None:
         self.ctx = ctx
-        self.prog = program(ctx, "direct.glsl", defines=DEFINES)
-        self.vao = fullscreen_vao(ctx, self.prog)
-        self.radiance = ctx.texture((width, height), 4, dtype="f4")
-        self.fbo = ctx.framebuffer([self.radiance])
+        self.size = (width, height)
+        self.prog = compute(ctx, "direct.glsl", DEFINES)
+        self.radiance = ctx.texture(self.size, 4, dtype="f4")
 
     def execute(self, gbuf: GBuffer, rsm: RsmOutputs, light: LightSetup) -> moderngl.Texture:
-        self.fbo.use()
-        self.ctx.enable_only(moderngl.NOTHING)
         set_uniforms(self.prog, light.uniforms())
         bind_textures(
             self.prog,
@@ -36,5 +33,7 @@ class DirectPass:
                 "u_rsm_position": rsm.position,
             },
         )
-        draw_fullscreen(self.vao)
+        self.radiance.bind_to_image(0, read=False, write=True)
+        self.prog.run(*groups(self.size))
+        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         return self.radiance

@@ -1,4 +1,5 @@
-"""A full-screen pass draws one triangle made from gl_VertexID (fullscreen.glsl)."""
+"""Helpers for image passes: a full-screen triangle from gl_VertexID (fullscreen.glsl),
+texture binding, and compute work-group counts."""
 
 from __future__ import annotations
 
@@ -19,3 +20,8 @@ def bind_textures(prog: moderngl.Program, textures: dict[str, moderngl.Texture])
         tex.use(unit)
         if name in prog:
             prog[name].value = unit
+
+
+def groups(size: tuple[int, int], local: int = 16) -> tuple[int, int]:
+    """Work groups of local × local threads that cover an image of `size`."""
+    return (size[0] + local - 1) // local, (size[1] + local - 1) // local

@@ -8,6 +8,8 @@ inputs: G-buffer (position, normal), VPLs  ->  output: indirect irradiance (W/m�
 
 from __future__ import annotations
 
+import os
+
 import moderngl
 import numpy as np
 
@@ -18,7 +20,9 @@ from .setup import CameraSetup
 from .vpl import VplBuffer
 
 MODES = ("tiled", "interleaved")
-TILE = (16, 8, 2)  # 16 × 8 threads, 2 pixels each: 16×16-pixel tiles
+# Work-group shape: TILE_X × TILE_Y threads, PIXELS pixels each (a column of PIXELS rows).
+# RSMGI_GATHER_TILE="x,y,p" overrides it for tuning (bench/sweep.py --tiles).
+TILE = tuple(int(v) for v in os.environ.get("RSMGI_GATHER_TILE", "16,8,2").split(","))
 FILTER_PLANE_TOLERANCE = 0.02  # neighbour's distance to this pixel's plane / camera distance
 FILTER_NORMAL_COS = 0.9
 

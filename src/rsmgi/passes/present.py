@@ -1,4 +1,4 @@
-"""Pass 6b, display transform: exposure, ACES filmic curve, sRGB (8-bit, for PNG).
+"""Pass 6b, display transform (compute): exposure, ACES filmic curve, sRGB (8-bit, PNG).
 
 Also resamples a texture of another size to the image size for the linear read-back of
 debug views (RSM flux and normals).
@@ -9,35 +9,34 @@ from __future__ import annotations
 
 import moderngl
 
-from ..gpu import program, set_uniforms
+from ..gpu import compute, set_uniforms
 from .defines import DEFINES
-from .fullscreen import bind_textures, draw_fullscreen, fullscreen_vao
+from .fullscreen import bind_textures, groups
 
 
 class PresentPass:
     def __init__(self, ctx: moderngl.Context, width: int, height: int) -> None:
         self.ctx = ctx
-        self.display_prog = program(ctx, "present.glsl", defines=DEFINES)
-        self.copy_prog = program(ctx, "present.glsl", defines={**DEFINES, "LINEAR_COPY": 1})
-        self.display_vao = fullscreen_vao(ctx, self.display_prog)
-        self.copy_vao = fullscreen_vao(ctx, self.copy_prog)
-        self.display = ctx.texture((width, height), 4)
-        self.linear = ctx.texture((width, height), 4, dtype="f4")
-        self.display_fbo = ctx.framebuffer([self.display])
-        self.linear_fbo = ctx.framebuffer([self.linear])
+        self.size = (width, height)
+        self.display_prog = compute(ctx, "present.glsl", DEFINES)
+        self.copy_prog = compute(ctx, "present.glsl", {**DEFINES, "LINEAR_COPY": 1})
+        self.display = ctx.texture(self.size, 4)
+        self.linear = ctx.texture(self.size, 4, dtype="f4")
 
     def to_display(self, source: moderngl.Texture, mode: int, scale: float) -> moderngl.Texture:
-        self._draw(self.display_fbo, self.display_prog, self.display_vao, source, mode, scale)
+        self._run(self.display_prog, self.display, source, mode, scale)
         return self.display
 
     def resample(self, source: moderngl.Texture) -> moderngl.Texture:
-        self._draw(self.linear_fbo, self.copy_prog, self.copy_vao, source, 0, 1.0)
+        self._run(self.copy_prog, self.linear, source, 0, 1.0)
         return self.linear
 
-    def _draw(self, fbo, prog, vao, source, mode, scale) -> None:
-        fbo.use()
-        self.ctx.enable_only(moderngl.NOTHING)
+    def _run(self, prog, target: moderngl.Texture, source, mode: int, scale: float) -> None:
         source.filter = (moderngl.NEAREST, moderngl.NEAREST)
         set_uniforms(prog, {"u_mode": mode, "u_exposure": scale})
         bind_textures(prog, {"u_source": source})
-        draw_fullscreen(vao)
+        target.bind_to_image(0, read=False, write=True)
+        prog.run(*groups(self.size))
+        self.ctx.memory_barrier(
+            moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.TEXTURE_UPDATE_BARRIER_BIT
+        )

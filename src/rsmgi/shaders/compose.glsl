@@ -1,20 +1,21 @@
-// Radiance = direct + gi_intensity · albedo/π · indirect irradiance.
+// Radiance = direct + gi_intensity · albedo/π · indirect irradiance (compute).
 #include "common.glsl"
-#include "fullscreen.glsl"
 
-#if defined FRAGMENT_SHADER
+#if defined COMPUTE_SHADER
+layout(local_size_x = 16, local_size_y = 16) in;
+layout(rgba32f, binding = 0) writeonly uniform image2D u_combined;
+layout(rgba32f, binding = 1) writeonly uniform image2D u_indirect_radiance;
 uniform sampler2D u_direct;
 uniform sampler2D u_indirect;  // irradiance, W/m²
 uniform sampler2D u_albedo;
 uniform float u_gi_intensity;
-layout(location = 0) out vec4 out_combined;
-layout(location = 1) out vec4 out_indirect;
 
 void main() {
-    ivec2 px = ivec2(gl_FragCoord.xy);
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(px, textureSize(u_direct, 0)))) return;
     vec3 albedo = texelFetch(u_albedo, px, 0).rgb;
     vec3 indirect = u_gi_intensity * albedo / PI * texelFetch(u_indirect, px, 0).rgb;
-    out_indirect = vec4(indirect, 1.0);
-    out_combined = vec4(texelFetch(u_direct, px, 0).rgb + indirect, 1.0);
+    imageStore(u_indirect_radiance, px, vec4(indirect, 1.0));
+    imageStore(u_combined, px, vec4(texelFetch(u_direct, px, 0).rgb + indirect, 1.0));
 }
 #endif

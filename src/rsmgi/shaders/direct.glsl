@@ -1,9 +1,11 @@
 // Direct light, deferred: cone profile, inverse square, cosine, PCF shadow.
 // Writes outgoing radiance (W/(m² sr)) of a Lambertian surface: albedo/π · E.
+// A compute shader: full-screen fragment passes run far slower on compute GPUs (H100).
 #include "common.glsl"
-#include "fullscreen.glsl"
 
-#if defined FRAGMENT_SHADER
+#if defined COMPUTE_SHADER
+layout(local_size_x = 16, local_size_y = 16) in;
+layout(rgba32f, binding = 0) writeonly uniform image2D u_out;
 uniform int u_light_kind;
 uniform vec3 u_light_pos;
 uniform vec3 u_light_axis;
@@ -14,12 +16,12 @@ uniform sampler2D u_position;
 uniform sampler2D u_normal;
 uniform sampler2D u_albedo;
 #include "shadow.glsl"
-out vec4 out_radiance;
 
 void main() {
-    ivec2 px = ivec2(gl_FragCoord.xy);
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(px, textureSize(u_position, 0)))) return;
     vec4 p = texelFetch(u_position, px, 0);
-    if (p.w == 0.0) { out_radiance = vec4(0.0); return; }
+    if (p.w == 0.0) { imageStore(u_out, px, vec4(0.0)); return; }
     vec3 n = texelFetch(u_normal, px, 0).xyz;
     vec3 albedo = texelFetch(u_albedo, px, 0).rgb;
     vec3 irradiance;
@@ -33,6 +35,6 @@ void main() {
         irradiance = u_light_power * max(dot(n, -u_light_axis), 0.0);
     }
     if (any(greaterThan(irradiance, vec3(0.0)))) irradiance *= shadow_visibility(p.xyz, n);
-    out_radiance = vec4(albedo / PI * irradiance, 1.0);
+    imageStore(u_out, px, vec4(albedo / PI * irradiance, 1.0));
 }
 #endif

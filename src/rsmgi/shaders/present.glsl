@@ -1,14 +1,17 @@
 // Display transform: exposure, a filmic curve and sRGB for radiance; sRGB or a linear remap
 // for the debug views. Also resamples (nearest) when the source has another size.
 #include "common.glsl"
-#include "fullscreen.glsl"
 
-#if defined FRAGMENT_SHADER
-in vec2 v_uv;
+#if defined COMPUTE_SHADER
+layout(local_size_x = 16, local_size_y = 16) in;
+#if defined LINEAR_COPY
+layout(rgba32f, binding = 0) writeonly uniform image2D u_out;
+#else
+layout(rgba8, binding = 0) writeonly uniform image2D u_out;
+#endif
 uniform sampler2D u_source;
 uniform int u_mode;        // PRESENT_* defines
 uniform float u_exposure;  // radiance multiplier before the curve, or a plain scale
-out vec4 out_color;
 
 // ACES filmic curve, Narkowicz 2015 fit (input pre-scaled by 0.6 so that mid grey stays put).
 vec3 aces(vec3 x) {
@@ -22,14 +25,17 @@ vec3 srgb_encode(vec3 c) {
 }
 
 void main() {
-    vec3 c = texture(u_source, v_uv).rgb;
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = imageSize(u_out);
+    if (any(greaterThanEqual(px, size))) return;
+    vec3 c = texture(u_source, (vec2(px) + 0.5) / vec2(size)).rgb;
 #if defined LINEAR_COPY
-    out_color = vec4(c, 1.0);
+    imageStore(u_out, px, vec4(c, 1.0));
     return;
 #endif
     if (u_mode == PRESENT_RADIANCE) c = srgb_encode(aces(c * u_exposure));
     else if (u_mode == PRESENT_COLOR) c = srgb_encode(c * u_exposure);
     else c = clamp(c * 0.5 + 0.5, 0.0, 1.0);  // PRESENT_NORMAL
-    out_color = vec4(c, 1.0);
+    imageStore(u_out, px, vec4(c, 1.0));
 }
 #endif
