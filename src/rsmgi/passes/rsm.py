@@ -31,6 +31,7 @@ class RsmPass:
         tex = [ctx.texture((size, size), 4, dtype="f4") for _ in range(3)]
         for t in tex:
             t.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            t.repeat_x = t.repeat_y = False  # the shadow filter clamps at the edges
         depth = ctx.depth_texture((size, size))
         self.out = RsmOutputs(*tex, depth)
         self.fbo = ctx.framebuffer(tex, depth)

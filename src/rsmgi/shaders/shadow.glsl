@@ -23,17 +23,23 @@ float shadow_visibility(vec3 p, vec3 n) {
     float d_recv = light_distance(q) - texel * (0.5 + 3.0 * tan_theta);
     ivec2 size = textureSize(u_rsm_position, 0);
     vec2 st = uv * vec2(size) - 0.5;
-    ivec2 base = ivec2(floor(st));
-    vec2 f = st - floor(st);
+    vec2 base = floor(st);
+    vec2 f = st - base;
+    // The tent over the 4×4 texels around the sample, from four textureGathers of the
+    // distance channel (each returns 2×2 texels: (0,1), (1,1), (1,0), (0,0)).
+    vec4 wx = vec4(1.0 - f.x, 1.0, 1.0, f.x), wy = vec4(1.0 - f.y, 1.0, 1.0, f.y);
+    vec2 inv_size = 1.0 / vec2(size);
     float lit = 0.0;
-    for (int j = 0; j < 4; ++j) {
-        float wy = j == 0 ? 1.0 - f.y : (j == 3 ? f.y : 1.0);
-        for (int i = 0; i < 4; ++i) {
-            float wx = i == 0 ? 1.0 - f.x : (i == 3 ? f.x : 1.0);
-            ivec2 t = clamp(base + ivec2(i - 1, j - 1), ivec2(0), size - 1);
-            float occluder = texelFetch(u_rsm_position, t, 0).w;
+    for (int j = 0; j < 2; ++j) {
+        for (int i = 0; i < 2; ++i) {
+            // The corner shared by texels base + (2i-1, 2j-1) ... base + (2i, 2j).
+            vec2 corner = (base + vec2(2 * i, 2 * j)) * inv_size;
+            vec4 occ = textureGather(u_rsm_position, corner, 3);
             // 0 = no surface in that texel: nothing to cast a shadow.
-            lit += wx * wy * (occluder == 0.0 || occluder >= d_recv ? 1.0 : 0.0);
+            vec4 pass_ = vec4(equal(occ, vec4(0.0))) + vec4(greaterThanEqual(occ, vec4(d_recv)));
+            pass_ = min(pass_, vec4(1.0));
+            float x0 = wx[2 * i], x1 = wx[2 * i + 1], y0 = wy[2 * j], y1 = wy[2 * j + 1];
+            lit += pass_.w * x0 * y0 + pass_.z * x1 * y0 + pass_.x * x0 * y1 + pass_.y * x1 * y1;
         }
     }
     return lit / 9.0;
