@@ -45,10 +45,10 @@ def sweep(out: Path, quick: bool) -> None:
     results = []
     for scene_name, (w, h), n, mode in itertools.product(("cornell", "spheres"), sizes,
                                                           counts, modes):
-        cost = n * w * h / 2e9 * (8 if mode.startswith("splat") else 1)
-        frames = 3 if cost > 4 else (10 if cost > 0.5 else 30)
+        splat = mode.startswith("splat")
+        frames = (2 if n * w * h > 2e9 else 5) if splat else 20
         s = RenderSettings.from_kwargs(width=w, height=h, vpls=n, indirect=mode)
-        r = run_bench(ctx, load(scene_name), s, frames=frames, warmup=2)
+        r = run_bench(ctx, load(scene_name), s, frames=frames, warmup=1 if splat else 3)
         results.append(r)
         p = r["passes_ms"]
         print(f"{scene_name} {w}x{h} {n} {mode}: indirect {p['indirect']['median']:.3f} ms "

@@ -39,7 +39,7 @@ class GpuPad:
                 self.run()
             ctx.finish()
             ms = max(q.elapsed / 1e6, 1e-3)
-            self.iterations = max(16, int(self.iterations * PAD_MS / ms))
+            self.iterations = min(max(16, int(self.iterations * PAD_MS / ms)), 1 << 24)
 
     def run(self) -> None:
         self.sink.bind_to_storage_buffer(7)

@@ -83,30 +83,32 @@ class InterleaveFilterPass:
         self.ctx = ctx
         self.size = (width, height)
         self.k = k
-        self.prog = compute(ctx, "gather_filter.glsl", DEFINES)
+        self.progs = [
+            compute(ctx, "gather_filter.glsl", {**DEFINES, "K": k, "HORIZONTAL": h}) for h in (1, 0)
+        ]
         self.half = ctx.texture(self.size, 4, dtype="f4")
         self.irradiance = ctx.texture(self.size, 4, dtype="f4")
 
     def execute(self, raw: moderngl.Texture, gbuf, camera: CameraSetup) -> moderngl.Texture:
-        k = self.k
-        passes = ((raw, self.half, (1, 0)), (self.half, self.irradiance, (0, 1)))
-        set_uniforms(
-            self.prog,
-            {
-                "u_eye": camera.eye,
-                "u_k": k,
-                "u_plane_tolerance": FILTER_PLANE_TOLERANCE,
-                "u_normal_cos": FILTER_NORMAL_COS,
-            },
-        )
         w, h = self.size
-        for src, dst, step in passes:
-            bind_textures(
-                self.prog,
-                {"u_irradiance": src, "u_position": gbuf.position, "u_normal": gbuf.normal},
+        # Horizontal strips of 64×4 pixels, then vertical strips of 4×64.
+        passes = (
+            (raw, self.half, (_groups(w, 64), _groups(h, 4))),
+            (self.half, self.irradiance, (_groups(w, 4), _groups(h, 64))),
+        )
+        for prog, (src, dst, grid) in zip(self.progs, passes, strict=True):
+            set_uniforms(
+                prog,
+                {
+                    "u_eye": camera.eye,
+                    "u_plane_tolerance": FILTER_PLANE_TOLERANCE,
+                    "u_normal_cos": FILTER_NORMAL_COS,
+                },
             )
-            set_uniforms(self.prog, {"u_step": step})
+            bind_textures(
+                prog, {"u_irradiance": src, "u_position": gbuf.position, "u_normal": gbuf.normal}
+            )
             dst.bind_to_image(0, read=False, write=True)
-            self.prog.run(_groups(w, 16), _groups(h, 16))
+            prog.run(*grid)
             self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         return self.irradiance

@@ -29,7 +29,11 @@ class SceneGeometry:
         vao = self._vaos.get(key)
         if vao is None:
             vbo, ibo = self._upload(mesh)
-            vao = self.ctx.vertex_array(prog, [(vbo, "3f 3f", "in_position", "in_normal")], ibo)
+            if "in_normal" in prog:
+                layout = (vbo, "3f 3f", "in_position", "in_normal")
+            else:  # e.g. a depth-only program
+                layout = (vbo, "3f 12x", "in_position")
+            vao = self.ctx.vertex_array(prog, [layout], ibo)
             self._vaos[key] = vao
         return vao
 

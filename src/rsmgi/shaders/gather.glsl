@@ -31,22 +31,12 @@ shared vec4 s_a[THREADS];
 shared vec4 s_b[THREADS];
 shared vec4 s_c[THREADS];
 shared uint s_count;
-shared uint s_box[6];          // tile bounds as order-preserving uints
-shared uint s_any;
-
-uint ordered(float f) { uint u = floatBitsToUint(f); return (u & 0x80000000u) != 0u ? ~u : u | 0x80000000u; }
-float unordered(uint u) { return uintBitsToFloat((u & 0x80000000u) != 0u ? u & 0x7fffffffu : ~u); }
 
 void main() {
     int sx = int(gl_WorkGroupID.z) % u_k, sy = int(gl_WorkGroupID.z) / u_k;
     ivec2 size = textureSize(u_position, 0);
     uint tid = gl_LocalInvocationIndex;
-    if (tid == 0u) {
-        s_count = 0u;
-        s_any = 0u;
-        for (int j = 0; j < 3; ++j) { s_box[j] = 0xffffffffu; s_box[3 + j] = 0u; }
-    }
-    barrier();
+    if (tid == 0u) s_count = 0u;
 
     // This thread's PIXELS pixels: rows PIXELS apart within the tile, mapped into subset
     // (sx, sy) of the full-resolution image.
@@ -54,6 +44,7 @@ void main() {
     float neg_c_np[PIXELS], p2[PIXELS];
     ivec2 px[PIXELS];
     bool live[PIXELS], inside[PIXELS];
+    vec3 lo = vec3(1e30), hi = vec3(-1e30);
     for (int q = 0; q < PIXELS; ++q) {
         ivec2 sub = ivec2(gl_WorkGroupID.x * TILE_X + gl_LocalInvocationID.x,
                           (gl_WorkGroupID.y * TILE_Y + gl_LocalInvocationID.y) * PIXELS + q);
@@ -69,21 +60,30 @@ void main() {
         m2p[q] = -2.0 * p;
         acc[q] = vec3(0.0);
         if (live[q]) {
-            atomicOr(s_any, 1u);
-            for (int j = 0; j < 3; ++j) {
-                atomicMin(s_box[j], ordered(p[j]));
-                atomicMax(s_box[3 + j], ordered(p[j]));
-            }
+            lo = min(lo, p);
+            hi = max(hi, p);
         }
     }
+    // The tile's bounding box by a tree reduction in shared memory (contended atomics on
+    // six words cost more than the whole gather of an interleaved subset).
+    s_a[tid] = vec4(lo, 0.0);
+    s_b[tid] = vec4(hi, 0.0);
     barrier();
-    if (s_any == 0u) {  // background only (uniform across the group)
+    for (uint stride = uint(THREADS) / 2u; stride > 0u; stride >>= 1) {
+        if (tid < stride) {
+            s_a[tid] = min(s_a[tid], s_a[tid + stride]);
+            s_b[tid] = max(s_b[tid], s_b[tid + stride]);
+        }
+        barrier();
+    }
+    lo = s_a[0].xyz;
+    hi = s_b[0].xyz;
+    barrier();  // everyone has read the box before the VPL batches overwrite s_a, s_b
+    if (lo.x > hi.x) {  // background only (uniform across the group)
         for (int q = 0; q < PIXELS; ++q)
             if (inside[q]) imageStore(u_out, px[q], vec4(0.0));
         return;
     }
-    vec3 lo = vec3(unordered(s_box[0]), unordered(s_box[1]), unordered(s_box[2]));
-    vec3 hi = vec3(unordered(s_box[3]), unordered(s_box[4]), unordered(s_box[5]));
     vec3 centre = 0.5 * (lo + hi), half_extent = 0.5 * (hi - lo);
 
     int per_subset = u_count / (u_k * u_k);

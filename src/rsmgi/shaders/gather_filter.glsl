@@ -4,39 +4,64 @@
 // counts equally, and the tent is centred (a K×K box would shift the image by half a
 // pixel and, measured, leaves 2–3× the error). A neighbour counts only if it lies on this
 // pixel's surface: close to its tangent plane (relative to the distance from the camera)
-// and with a similar normal.
+// and with a similar normal. Each group stages its strip of pixels, with an apron of K−1
+// on both sides, in shared memory, so every pixel is fetched once per pass.
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
-layout(local_size_x = 16, local_size_y = 16) in;
+#if HORIZONTAL
+layout(local_size_x = 64, local_size_y = 4) in;
+const int ALONG = 64, ACROSS = 4;
+const ivec2 STEP = ivec2(1, 0);
+#else
+layout(local_size_x = 4, local_size_y = 64) in;
+const int ALONG = 64, ACROSS = 4;
+const ivec2 STEP = ivec2(0, 1);
+#endif
+const int APRON = K - 1, ROW = ALONG + 2 * APRON;
 layout(rgba32f, binding = 0) writeonly uniform image2D u_out;
 uniform sampler2D u_irradiance;
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
 uniform vec3 u_eye;
-uniform int u_k;
-uniform ivec2 u_step;             // (1, 0) horizontal or (0, 1) vertical
 uniform float u_plane_tolerance;  // allowed plane distance / camera distance
 uniform float u_normal_cos;       // smallest accepted n_i · n_j
 
+shared vec4 s_pos[ACROSS * ROW];
+shared vec4 s_nrm[ACROSS * ROW];
+shared vec4 s_irr[ACROSS * ROW];
+
 void main() {
-    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = textureSize(u_position, 0);
+    ivec2 lid = ivec2(gl_LocalInvocationID.xy);
+    int a = HORIZONTAL != 0 ? lid.x : lid.y, b = HORIZONTAL != 0 ? lid.y : lid.x;
+    ivec2 group = ivec2(gl_WorkGroupID.xy) * ivec2(gl_WorkGroupSize.xy);
+    ivec2 across = HORIZONTAL != 0 ? ivec2(0, b) : ivec2(b, 0);
+    for (int t = a; t < ROW; t += ALONG) {
+        ivec2 q = group + across + STEP * (t - APRON);
+        bool ok = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
+        ivec2 c = clamp(q, ivec2(0), size - 1);
+        vec4 pos = texelFetch(u_position, c, 0);
+        s_pos[b * ROW + t] = ok ? pos : vec4(0.0);
+        s_nrm[b * ROW + t] = texelFetch(u_normal, c, 0);
+        s_irr[b * ROW + t] = texelFetch(u_irradiance, c, 0);
+    }
+    barrier();
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(p, size))) return;
-    vec4 x = texelFetch(u_position, p, 0);
+    int centre = b * ROW + a + APRON;
+    vec4 x = s_pos[centre];
     if (x.w == 0.0) { imageStore(u_out, p, vec4(0.0)); return; }
-    vec3 n = texelFetch(u_normal, p, 0).xyz;
+    vec3 n = s_nrm[centre].xyz;
     float tol = u_plane_tolerance * distance(x.xyz, u_eye);
     vec3 sum = vec3(0.0);
     float weight = 0.0;
-    for (int t = 1 - u_k; t < u_k; ++t) {
-        ivec2 q = p + u_step * t;
-        if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size))) continue;
-        vec4 y = texelFetch(u_position, q, 0);
-        vec3 m = texelFetch(u_normal, q, 0).xyz;
+    for (int t = 1 - K; t < K; ++t) {
+        vec4 y = s_pos[centre + t];
+        vec3 m = s_nrm[centre + t].xyz;
         if (y.w != 0.0 && abs(dot(n, y.xyz - x.xyz)) <= tol && dot(n, m) >= u_normal_cos) {
-            float w = float(u_k - abs(t));
-            sum += w * texelFetch(u_irradiance, q, 0).rgb;
+            float w = float(K - abs(t));
+            sum += w * s_irr[centre + t].rgb;
             weight += w;
         }
     }
