@@ -1,6 +1,6 @@
 """Where does the G-buffer's time go on this GPU? Times variants of the camera raster pass.
 
-    python3 bench/raster_probe.py [W H]
+python3 bench/raster_probe.py [W H]
 """
 
 from __future__ import annotations
@@ -29,8 +29,13 @@ FS = {
     "3 MRT (rsmgi)": """layout(location=0) out vec4 a; layout(location=1) out vec4 b;
         layout(location=2) out vec4 c; void main() { a = vec4(v_n, 1); b = a; c = a; }""",
 }
-FORMATS = {"depth only": [], "1 x R32UI": [(1, "u4")], "1 x RGBA8": [(4, "f1")],
-           "1 x RGBA32F": [(4, "f4")], "3 MRT (rsmgi)": [(4, "f4"), (4, "f2"), (4, "f2")]}
+FORMATS = {
+    "depth only": [],
+    "1 x R32UI": [(1, "u4")],
+    "1 x RGBA8": [(4, "f1")],
+    "1 x RGBA32F": [(4, "f4")],
+    "3 MRT (rsmgi)": [(4, "f4"), (4, "f2"), (4, "f2")],
+}
 
 
 def main() -> None:

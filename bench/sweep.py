@@ -25,15 +25,18 @@ PASSES = ("rsm", "gbuffer", "direct", "vpls", "indirect", "filter", "compose", "
 
 
 def table(results: list[dict]) -> str:
-    lines = ["| scene | size | VPLs | indirect | " + " | ".join(PASSES) +
-             " | frame GPU | frame wall |", "|" + "---|" * (len(PASSES) + 6)]
+    lines = [
+        "| scene | size | VPLs | indirect | " + " | ".join(PASSES) + " | frame GPU | frame wall |",
+        "|" + "---|" * (len(PASSES) + 6),
+    ]
     for r in results:
         s, p = r["settings"], r["passes_ms"]
         cells = [f"{p[k]['median']:.3f}" if k in p else "–" for k in PASSES]
         gpu = r["frame_gpu_ms"]["median"] if r["frame_gpu_ms"] else float("nan")
-        lines.append(f"| {r['scene']} | {s['width']}×{s['height']} | {s['vpls']} | "
-                     f"{s['indirect']} | " + " | ".join(cells) +
-                     f" | {gpu:.3f} | {r['frame_wall_ms']:.3f} |")
+        lines.append(
+            f"| {r['scene']} | {s['width']}×{s['height']} | {s['vpls']} | "
+            f"{s['indirect']} | " + " | ".join(cells) + f" | {gpu:.3f} | {r['frame_wall_ms']:.3f} |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -43,19 +46,23 @@ def sweep(out: Path, quick: bool) -> None:
     counts = [256] if quick else [1024, 4096, 16384]
     modes = ("interleaved", "tiled", "splat", "splat-gs")
     results = []
-    for scene_name, (w, h), n, mode in itertools.product(("cornell", "spheres"), sizes,
-                                                          counts, modes):
+    for scene_name, (w, h), n, mode in itertools.product(
+        ("cornell", "spheres"), sizes, counts, modes
+    ):
         splat = mode.startswith("splat")
         frames = (2 if n * w * h > 2e9 else 5) if splat else 20
         s = RenderSettings.from_kwargs(width=w, height=h, vpls=n, indirect=mode)
         r = run_bench(ctx, load(scene_name), s, frames=frames, warmup=1 if splat else 3)
         results.append(r)
         p = r["passes_ms"]
-        print(f"{scene_name} {w}x{h} {n} {mode}: indirect {p['indirect']['median']:.3f} ms "
-              f"frame GPU {(r['frame_gpu_ms'] or {}).get('median', float('nan')):.3f} ms",
-              flush=True)
-        (out / "sweep.json").write_text(json.dumps({"info": describe(ctx), "runs": results},
-                                                   indent=2))
+        print(
+            f"{scene_name} {w}x{h} {n} {mode}: indirect {p['indirect']['median']:.3f} ms "
+            f"frame GPU {(r['frame_gpu_ms'] or {}).get('median', float('nan')):.3f} ms",
+            flush=True,
+        )
+        (out / "sweep.json").write_text(
+            json.dumps({"info": describe(ctx), "runs": results}, indent=2)
+        )
         (out / "sweep.md").write_text(table(results))
 
 
@@ -66,16 +73,34 @@ def tiles(out: Path) -> None:
         for mode in ("tiled", "interleaved"):
             env = {**os.environ, "RSMGI_GATHER_TILE": shape}
             json_path = out / "tile.json"
-            cmd = [sys.executable, "-m", "rsmgi", "bench", "--scene", "cornell", "--width",
-                   "1920", "--height", "1080", "--vpls", "1024", "--indirect", mode,
-                   "--frames", "20", "--json", str(json_path)]
+            cmd = [
+                sys.executable,
+                "-m",
+                "rsmgi",
+                "bench",
+                "--scene",
+                "cornell",
+                "--width",
+                "1920",
+                "--height",
+                "1080",
+                "--vpls",
+                "1024",
+                "--indirect",
+                mode,
+                "--frames",
+                "20",
+                "--json",
+                str(json_path),
+            ]
             subprocess.run(cmd, env=env, check=True, capture_output=True)
             r = json.loads(json_path.read_text())
             ms = r["passes_ms"]["indirect"]["median"]
             rows.append(f"| {shape} | {mode} | {ms:.3f} |")
             print(rows[-1], flush=True)
-    (out / "tiles.md").write_text("| TILE_X,TILE_Y,PIXELS | mode | indirect ms |\n"
-                                  "|---|---|---|\n" + "\n".join(rows) + "\n")
+    (out / "tiles.md").write_text(
+        "| TILE_X,TILE_Y,PIXELS | mode | indirect ms |\n|---|---|---|\n" + "\n".join(rows) + "\n"
+    )
 
 
 if __name__ == "__main__":
