@@ -105,7 +105,6 @@ def test07_bench_writes_every_pass_and_the_settings(tmp_path, capsys):
         "direct",
         "vpls",
         "indirect",
-        "present",
         "compose",
     }
     assert all(p["median"] > 0 for p in result["passes_ms"].values())

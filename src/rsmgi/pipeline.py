@@ -1,7 +1,7 @@
 """The frame, read top to bottom as its list of passes.
 
-    RSM -> G-buffer -> direct -> VPLs -> [downsample] -> indirect -> [upsample]
-        -> compose -> present
+    RSM -> G-buffer -> direct -> VPLs -> [downsample] -> indirect -> [filter]
+        -> [upsample] -> compose (+ tone map)
 
 indirect is one of: tiled or interleaved compute gather (passes/gather.py), or splatted
 light volumes (passes/splat.py).
@@ -128,18 +128,13 @@ class Renderer:
             self._no_gi.clear(0.0, 0.0, 0.0, 0.0)  # --no-gi: exactly zero
             indirect = self._no_gi.color_attachments[0]
         with t.section("compose"):
-            composed = self.compose.execute(direct, indirect, gbuf.albedo, s.gi_intensity)
+            composed = self.compose.execute(
+                direct, indirect, gbuf.albedo, s.gi_intensity, s.exposure
+            )
         overlay = None
         if self.vpl_view:
             with t.section("vpl_view"):
                 overlay = self.vpl_view.execute(composed.combined, vpls, camera, s.exposure)
-        with t.section("present"):
-            s_tex, mode, scale = (
-                (overlay, PRESENT_RADIANCE, s.exposure)
-                if overlay
-                else (composed.combined, PRESENT_RADIANCE, s.exposure)
-            )
-            self.present.to_display(s_tex, mode, scale)
         self.frame = Frame(rsm, gbuf, direct, vpls, indirect, composed, overlay, light, camera)
         return self.frame
 
@@ -179,6 +174,8 @@ class Renderer:
 
     def read_display(self, view: str | None = None) -> np.ndarray:
         """8-bit sRGB (H, W, 3) after exposure and tone mapping."""
+        if (view or self.settings.view) == "combined":
+            return read_texture(self._need_frame().composed.display)  # made by compose
         tex, mode, scale = self.view_texture(view)
         return read_texture(self.present.to_display(tex, mode, scale))
 

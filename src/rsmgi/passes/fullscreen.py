@@ -25,3 +25,21 @@ def bind_textures(prog: moderngl.Program, textures: dict[str, moderngl.Texture])
 def groups(size: tuple[int, int], local: int = 16) -> tuple[int, int]:
     """Work groups of local × local threads that cover an image of `size`."""
     return (size[0] + local - 1) // local, (size[1] + local - 1) // local
+
+
+class BackgroundClear:
+    """Clears the bound framebuffer's colour targets to 0 and depth to 1 with one draw
+    (background.glsl), much cheaper than glClear of float targets on compute GPUs."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        from ..gpu import program
+
+        self.ctx = ctx
+        self.prog = program(ctx, "background.glsl")
+        self.vao = ctx.vertex_array(self.prog, [])
+
+    def draw(self) -> None:
+        self.ctx.enable_only(moderngl.DEPTH_TEST)
+        self.ctx.depth_func = "1"  # always pass, and write depth 1
+        self.vao.render(moderngl.TRIANGLES, vertices=3)
+        self.ctx.depth_func = "<"

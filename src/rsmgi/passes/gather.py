@@ -20,9 +20,13 @@ from .setup import CameraSetup
 from .vpl import VplBuffer
 
 MODES = ("tiled", "interleaved")
-# Work-group shape: TILE_X × TILE_Y threads, PIXELS pixels each (a column of PIXELS rows).
-# RSMGI_GATHER_TILE="x,y,p" overrides it for tuning (bench/sweep.py --tiles).
-TILE = tuple(int(v) for v in os.environ.get("RSMGI_GATHER_TILE", "16,8,2").split(","))
+# Work-group shape: TILE_X × TILE_Y threads, PIXELS pixels each (a column of PIXELS rows),
+# per mode, as measured fastest on an H100 (docs/benchmarks.md). RSMGI_GATHER_TILE="x,y,p"
+# overrides both for tuning (bench/sweep.py --tiles).
+_OVERRIDE = os.environ.get("RSMGI_GATHER_TILE")
+TILES = {"tiled": (16, 8, 2), "interleaved": (16, 16, 1)}
+if _OVERRIDE:
+    TILES = dict.fromkeys(TILES, tuple(int(v) for v in _OVERRIDE.split(",")))
 FILTER_PLANE_TOLERANCE = 0.02  # neighbour's distance to this pixel's plane / camera distance
 FILTER_NORMAL_COS = 0.9
 
@@ -39,16 +43,23 @@ class GatherPass:
         height: int,
         mode: str,
         k: int,
-        tile: tuple[int, int, int] = TILE,
+        tile: tuple[int, int, int] | None = None,
     ) -> None:
         self.ctx = ctx
         self.size = (width, height)
         self.k = k if mode == "interleaved" else 1
-        self.tile = tile
+        self.tile = tile = tile or TILES[mode]
         tx, ty, px = tile
-        defines = {**DEFINES, "TILE_X": tx, "TILE_Y": ty, "PIXELS": px}
+        defines = {
+            **DEFINES,
+            "TILE_X": tx,
+            "TILE_Y": ty,
+            "PIXELS": px,
+            "OUT_FORMAT": "rgba16f" if self.k > 1 else "rgba32f",
+        }
         self.prog = compute(ctx, "gather.glsl", defines)
-        self.irradiance = ctx.texture(self.size, 4, dtype="f4")
+        # Interleaved output only feeds the filter: half floats halve its traffic.
+        self.irradiance = ctx.texture(self.size, 4, dtype="f2" if self.k > 1 else "f4")
 
     def execute(
         self, gbuf, vpls: VplBuffer, camera: CameraSetup, clamp_distance: float, origin: np.ndarray
@@ -83,10 +94,14 @@ class InterleaveFilterPass:
         self.ctx = ctx
         self.size = (width, height)
         self.k = k
+        # The horizontal pass writes half floats for the vertical one, which writes floats.
         self.progs = [
-            compute(ctx, "gather_filter.glsl", {**DEFINES, "K": k, "HORIZONTAL": h}) for h in (1, 0)
+            compute(
+                ctx, "gather_filter.glsl", {**DEFINES, "K": k, "HORIZONTAL": h, "OUT_FORMAT": fmt}
+            )
+            for h, fmt in ((1, "rgba16f"), (0, "rgba32f"))
         ]
-        self.half = ctx.texture(self.size, 4, dtype="f4")
+        self.half = ctx.texture(self.size, 4, dtype="f2")
         self.irradiance = ctx.texture(self.size, 4, dtype="f4")
 
     def execute(self, raw: moderngl.Texture, gbuf, camera: CameraSetup) -> moderngl.Texture:

@@ -12,6 +12,7 @@ import moderngl
 from ..gpu import program
 from ..scene import Scene
 from .defines import DEFINES
+from .fullscreen import BackgroundClear
 from .geometry import SceneGeometry
 from .setup import CameraSetup
 
@@ -35,11 +36,12 @@ class GBufferPass:
         depth = ctx.depth_texture(size)
         depth.compare_func = ""  # read as plain depth by the half-resolution downsample
         self.out = GBuffer(*color, depth)
+        self.background = BackgroundClear(ctx)
         self.fbo = ctx.framebuffer(color, depth)
 
     def execute(self, geometry: SceneGeometry, scene: Scene, camera: CameraSetup) -> GBuffer:
         self.fbo.use()
-        self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        self.background.draw()  # depth 1, targets 0
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "<"
         geometry.draw(self.prog, scene, camera.view_proj)

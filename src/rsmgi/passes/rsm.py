@@ -12,6 +12,7 @@ import moderngl
 from ..gpu import program, set_uniforms
 from ..scene import Scene
 from .defines import DEFINES
+from .fullscreen import BackgroundClear
 from .geometry import SceneGeometry
 from .setup import LightSetup
 
@@ -34,11 +35,12 @@ class RsmPass:
             t.repeat_x = t.repeat_y = False  # the shadow filter clamps at the edges
         depth = ctx.depth_texture((size, size))
         self.out = RsmOutputs(*tex, depth)
+        self.background = BackgroundClear(ctx)
         self.fbo = ctx.framebuffer(tex, depth)
 
     def execute(self, geometry: SceneGeometry, scene: Scene, light: LightSetup) -> RsmOutputs:
         self.fbo.use()
-        self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        self.background.draw()  # depth 1, targets 0
         self.ctx.enable_only(moderngl.DEPTH_TEST)  # both faces: every surface blocks light
         self.ctx.depth_func = "<"
         set_uniforms(self.prog, light.uniforms())

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..gpu import program, set_uniforms
 from .defines import DEFINES
-from .fullscreen import bind_textures
+from .fullscreen import BackgroundClear, bind_textures
 from .gbuffer import GBuffer
 from .setup import CameraSetup
 from .vpl import VplBuffer
@@ -93,6 +93,7 @@ class SplatPass:
         # depth-bounds test; the depth mask also keeps clear() from wiping it.
         self.fbo = ctx.framebuffer([self.irradiance], depth)
         self.fbo.depth_mask = False
+        self.background = BackgroundClear(ctx)
         if mode == "splat":
             self.prog = program(ctx, "splat.glsl", defines=DEFINES)
             self.sphere = ctx.buffer(enclosing_icosphere().tobytes())
@@ -112,7 +113,7 @@ class SplatPass:
     ) -> moderngl.Texture:
         """`origin` is unused: splat shades each fragment from world positions directly."""
         self.fbo.use()
-        self.fbo.clear(0.0, 0.0, 0.0, 0.0)
+        self.background.draw()  # zero the accumulation buffer (depth is write-masked)
         ctx = self.ctx
         ctx.enable_only(
             moderngl.DEPTH_TEST

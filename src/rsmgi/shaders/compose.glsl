@@ -1,10 +1,14 @@
-// Radiance = direct + gi_intensity · albedo/π · indirect irradiance (compute).
+// Radiance = direct + gi_intensity · albedo/π · indirect irradiance (compute), and the
+// frame's display image: exposure, ACES filmic, sRGB.
 #include "common.glsl"
+#include "tonemap.glsl"
 
 #if defined COMPUTE_SHADER
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(rgba32f, binding = 0) writeonly uniform image2D u_combined;
 layout(rgba32f, binding = 1) writeonly uniform image2D u_indirect_radiance;
+layout(rgba8, binding = 2) writeonly uniform image2D u_display;
+uniform float u_exposure;
 uniform sampler2D u_direct;
 uniform sampler2D u_indirect;  // irradiance, W/m²
 uniform sampler2D u_albedo;
@@ -16,6 +20,8 @@ void main() {
     vec3 albedo = texelFetch(u_albedo, px, 0).rgb;
     vec3 indirect = u_gi_intensity * albedo / PI * texelFetch(u_indirect, px, 0).rgb;
     imageStore(u_indirect_radiance, px, vec4(indirect, 1.0));
-    imageStore(u_combined, px, vec4(texelFetch(u_direct, px, 0).rgb + indirect, 1.0));
+    vec3 combined = texelFetch(u_direct, px, 0).rgb + indirect;
+    imageStore(u_combined, px, vec4(combined, 1.0));
+    imageStore(u_display, px, vec4(srgb_encode(aces(combined * u_exposure)), 1.0));
 }
 #endif

@@ -17,7 +17,7 @@
 #if defined COMPUTE_SHADER
 layout(local_size_x = TILE_X, local_size_y = TILE_Y) in;
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
-layout(rgba32f, binding = 0) writeonly uniform image2D u_out;
+layout(OUT_FORMAT, binding = 0) writeonly uniform image2D u_out;
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
 uniform vec3 u_origin;

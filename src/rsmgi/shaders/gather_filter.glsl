@@ -19,7 +19,7 @@ const int ALONG = 64, ACROSS = 4;
 const ivec2 STEP = ivec2(0, 1);
 #endif
 const int APRON = K - 1, ROW = ALONG + 2 * APRON;
-layout(rgba32f, binding = 0) writeonly uniform image2D u_out;
+layout(OUT_FORMAT, binding = 0) writeonly uniform image2D u_out;
 uniform sampler2D u_irradiance;
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
