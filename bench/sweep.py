@@ -21,7 +21,17 @@ from rsmgi.bench import run_bench
 from rsmgi.gpu import create_context, describe
 from rsmgi.scene import load
 
-PASSES = ("rsm", "gbuffer", "direct", "vpls", "indirect", "filter", "compose", "present")
+PASSES = (
+    "rsm",
+    "gbuffer",
+    "direct",
+    "vpls",
+    "downsample",
+    "indirect",
+    "filter",
+    "upsample",
+    "compose",
+)
 
 
 def table(results: list[dict]) -> str:
@@ -33,9 +43,16 @@ def table(results: list[dict]) -> str:
         s, p = r["settings"], r["passes_ms"]
         cells = [f"{p[k]['median']:.3f}" if k in p else "–" for k in PASSES]
         gpu = r["frame_gpu_ms"]["median"] if r["frame_gpu_ms"] else float("nan")
+        mode = s["indirect"]
+        if s["indirect_scale"] != 1:
+            mode += f" ×{s['indirect_scale']:g} res"
+        if s["vpl_sampling"] != "grid":
+            mode += f", {s['vpl_sampling']}"
+        if s["indirect"] == "interleaved" and s["interleave"] != 4:
+            mode += f", K={s['interleave']}"
         lines.append(
             f"| {r['scene']} | {s['width']}×{s['height']} | {s['vpls']} | "
-            f"{s['indirect']} | " + " | ".join(cells) + f" | {gpu:.3f} | {r['frame_wall_ms']:.3f} |"
+            f"{mode} | " + " | ".join(cells) + f" | {gpu:.3f} | {r['frame_wall_ms']:.3f} |"
         )
     return "\n".join(lines) + "\n"
 
@@ -44,14 +61,26 @@ def sweep(out: Path, quick: bool) -> None:
     ctx = create_context()
     sizes = [(320, 240)] if quick else [(1280, 720), (1920, 1080)]
     counts = [256] if quick else [1024, 4096, 16384]
-    modes = ("interleaved", "tiled", "splat", "splat-gs")
+    # The compute modes first: a time-out then costs only splat rows.
+    configs = [
+        (scene, size, n, mode, {})
+        for modes in (("interleaved", "tiled"), ("splat", "splat-gs"))
+        for scene, size, n, mode in itertools.product(("cornell", "spheres"), sizes, counts, modes)
+    ]
+    # A few variants at the headline setting.
+    extras = [{"indirect_scale": 0.5}, {"vpl_sampling": "importance"}, {"interleave": 8}]
+    for i, extra in enumerate(extras):
+        for mode in ("interleaved",) if "interleave" in extra else ("interleaved", "tiled"):
+            configs.insert(
+                2 * len(sizes) * len(counts) * 2 + 2 * i,
+                ("cornell", sizes[-1], counts[0], mode, extra),
+            )
     results = []
-    for scene_name, (w, h), n, mode in itertools.product(
-        ("cornell", "spheres"), sizes, counts, modes
-    ):
+    for scene_name, (w, h), n, mode, extra in configs:
         splat = mode.startswith("splat")
-        frames = (2 if n * w * h > 2e9 else 5) if splat else 20
-        s = RenderSettings.from_kwargs(width=w, height=h, vpls=n, indirect=mode)
+        pairs = n * w * h
+        frames = (1 if pairs > 8e9 else 2 if pairs > 2e9 else 5) if splat else 20
+        s = RenderSettings.from_kwargs(width=w, height=h, vpls=n, indirect=mode, **extra)
         r = run_bench(ctx, load(scene_name), s, frames=frames, warmup=1 if splat else 3)
         results.append(r)
         p = r["passes_ms"]
