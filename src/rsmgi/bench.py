@@ -23,6 +23,8 @@ from .scene import Scene
 from .settings import RenderSettings
 
 PAD_MS = 3.0
+# moderngl reads GL_TIME_ELAPSED as a 32-bit count of nanoseconds: 4.295 s wraps.
+TIMER_LIMIT_MS = 4294.9
 
 
 class GpuPad:
@@ -74,6 +76,7 @@ def run_bench(
     timer.collect()
     timer.enabled = False
     passes = {name: _stats(v) for name, v in timer.samples.items()}
+    overflow = [n for n, p in passes.items() if p["max"] >= TIMER_LIMIT_MS]
 
     # 2. Whole-frame GPU time, one query around each frame.
     frame_gpu = None
@@ -85,6 +88,8 @@ def run_bench(
                 renderer.render_frame(scene)
         ctx.finish()
         frame_gpu = _stats([q.elapsed / 1e6 for q in queries])
+        if frame_gpu["max"] >= TIMER_LIMIT_MS:
+            overflow.append("frame")
 
     # 3. Wall-clock throughput of back-to-back frames.
     ctx.finish()
@@ -110,6 +115,8 @@ def run_bench(
         "frame_gpu_ms": frame_gpu,
         "frame_wall_ms": wall,
         "cpu_submit_ms": _stats(submit_ms),
+        # Passes whose GPU time passed 4.295 s: their query wrapped; use frame_wall_ms.
+        "timer_overflow": overflow,
     }
 
 
@@ -127,7 +134,8 @@ def format_table(result: dict) -> str:
         f"{'pass':<12}{'median ms':>12}{'min':>10}{'max':>10}",
     ]
     for name, p in result["passes_ms"].items():
-        lines.append(f"{name:<12}{p['median']:>12.3f}{p['min']:>10.3f}{p['max']:>10.3f}")
+        note = "  (timer wrapped: see frame wall)" if name in result["timer_overflow"] else ""
+        lines.append(f"{name:<12}{p['median']:>12.3f}{p['min']:>10.3f}{p['max']:>10.3f}{note}")
     lines.append(f"{'sum':<12}{result['passes_sum_ms']:>12.3f}")
     if result["frame_gpu_ms"]:
         f = result["frame_gpu_ms"]

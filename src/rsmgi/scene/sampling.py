@@ -1,0 +1,38 @@
+"""Points spread uniformly by area over a mesh's surface (for imperfect shadow maps).
+
+Pure numpy: the points are drawn once per mesh in object space; the renderer moves them
+with the mesh's transform every frame.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .mesh import Mesh
+
+
+def triangle_areas(mesh: Mesh, world: bool = True) -> np.ndarray:
+    p = mesh.world_positions() if world else mesh.positions
+    t = p[mesh.indices]
+    return 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
+
+
+def sample_surface(mesh: Mesh, count: int, rng: np.random.Generator) -> np.ndarray:
+    """`count` object-space points, uniform by (object-space) area."""
+    area = triangle_areas(mesh, world=False)
+    tri = rng.choice(len(area), size=count, p=area / area.sum())
+    u, v = rng.random(count), rng.random(count)
+    flip = u + v > 1  # fold the unit square onto the triangle
+    u[flip], v[flip] = 1 - u[flip], 1 - v[flip]
+    t = mesh.positions[mesh.indices[tri]]
+    return (t[:, 0] + u[:, None] * (t[:, 1] - t[:, 0]) + v[:, None] * (t[:, 2] - t[:, 0])).astype(
+        np.float32
+    )
+
+
+def split_by_area(meshes: list[Mesh], total: int) -> list[int]:
+    """How many of `total` points each mesh gets: proportional to its world-space area."""
+    areas = np.array([triangle_areas(m).sum() for m in meshes])
+    counts = np.floor(total * areas / areas.sum()).astype(int)
+    counts[np.argmax(areas)] += total - counts.sum()
+    return counts.tolist()
