@@ -60,7 +60,10 @@ def main() -> None:
             ("clamp", f"clamp {f:g}·R = {f * radius:.3f} m", {"clamp_distance": f * radius})
             for f in (0.005, 0.02, 0.05)
         ]
-        runs += [("threshold", f"T = {t:g}", {"splat_threshold": t}) for t in (0.02, 0.1, 0.5)]
+        runs += [
+            ("threshold", f"splat, T = {t:g}", {"splat_threshold": t, "indirect": "splat"})
+            for t in (0.03, 0.3, 3.0)
+        ]
         runs += [("rsm", f"RSM {s}²", {"rsm_size": s}) for s in (128, 512, 2048)]
         for table, label, kwargs in runs:
             settings = RenderSettings.from_kwargs(width=size, height=size, **kwargs)

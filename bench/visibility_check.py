@@ -61,7 +61,7 @@ def blocked(o, d, t_max, tris, spheres):
 def visible_irradiance(gb, vpls, clamp, tris, spheres):
     P = gb["position"][gb["covered"]] + gb["normal"][gb["covered"]] * 1e-3
     E = np.zeros_like(P)
-    for pos, nrm, flux, radius in zip(
+    for pos, nrm, flux, _radius in zip(
         vpls["position"], vpls["normal"], vpls["flux"], vpls["radius"], strict=True
     ):
         if not flux.any():
@@ -73,7 +73,7 @@ def visible_irradiance(gb, vpls, clamp, tris, spheres):
         n = gb["normal"][gb["covered"]]
         cos_x = np.maximum((n * w).sum(-1), 0)
         cos_v = np.maximum(-(w * nrm).sum(-1), 0)
-        live = (cos_x > 0) & (cos_v > 0) & (dist < radius)
+        live = (cos_x > 0) & (cos_v > 0)
         vis = np.zeros(len(P), bool)
         vis[live] = ~blocked(P[live], w[live], dist[live], tris, spheres)
         term = cos_x * cos_v / (np.pi * np.maximum(dist**2, clamp**2)) * vis
@@ -100,7 +100,7 @@ def main() -> None:
         gb, vpls = gbuffer_arrays(r), r.frame.vpls.read()
         clamp = 0.02 * scene.bounding_sphere()[1]
         albedo = gb["albedo"] / np.pi
-        plain = albedo * brute_force_irradiance(gb, vpls, clamp)
+        plain = albedo * brute_force_irradiance(gb, vpls, clamp, cut=False)  # tiled: no cut
         tris, spheres = occluders(scene)
         seen = albedo * visible_irradiance(gb, vpls, clamp, tris, spheres)
         rsmgi_img = r.read("indirect")
