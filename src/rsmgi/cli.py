@@ -54,6 +54,23 @@ def _add_render_args(p: argparse.ArgumentParser) -> None:
         "--vpl-sampling", default=d.vpl_sampling, help=f"one of {', '.join(VPL_SAMPLERS)}"
     )
     p.add_argument("--seed", type=int, default=d.seed, help="seed of jitter/importance")
+    p.add_argument(
+        "--visibility",
+        default=d.visibility,
+        help="none, or ism: imperfect shadow maps for every VPL",
+    )
+    p.add_argument(
+        "--ism-points",
+        type=int,
+        default=d.ism_points,
+        help="scene points for the ISMs (each VPL splats a quarter of them)",
+    )
+    p.add_argument(
+        "--ism-size",
+        type=int,
+        default=d.ism_size,
+        help="side of each VPL's paraboloid map (8-128, a power of two)",
+    )
     p.add_argument("--no-gi", action="store_true", help="direct light only (indirect = 0)")
     p.add_argument(
         "--exposure", type=float, default=d.exposure, help="radiance multiplier before tone mapping"

@@ -21,11 +21,12 @@ import numpy as np
 from .errors import InputError
 from .gpu import PassTimer, max_image_size
 from .passes.compose import Composed, ComposePass
-from .passes.defines import PRESENT_COLOR, PRESENT_NORMAL, PRESENT_RADIANCE
+from .passes.defines import PRESENT_COLOR, PRESENT_GRAY, PRESENT_NORMAL, PRESENT_RADIANCE
 from .passes.direct import DirectPass
 from .passes.gather import GatherPass, InterleaveFilterPass
 from .passes.gbuffer import GBuffer, GBufferPass
 from .passes.geometry import SceneGeometry
+from .passes.ism import IsmAtlas, IsmPass
 from .passes.present import PresentPass
 from .passes.resample import DownsamplePass, UpsamplePass
 from .passes.rsm import RsmOutputs, RsmPass
@@ -49,6 +50,7 @@ class Frame:
     indirect_irradiance: moderngl.Texture
     composed: Composed
     vpl_view: moderngl.Texture | None
+    ism: IsmAtlas | None
     light: LightSetup
     camera: CameraSetup
 
@@ -79,10 +81,12 @@ class Renderer:
         self.upsample = UpsamplePass(ctx, w, h) if half else None
         iw, ih = ((w + 1) // 2, (h + 1) // 2) if half else (w, h)
         depth = self.downsample.out.depth if half else self.gbuffer.out.depth
+        ism = s.visibility == "ism"
+        self.ism = IsmPass(ctx, s.vpls, s.ism_points, s.ism_size, s.seed) if ism else None
         if s.indirect in SPLAT_MODES:
-            self.indirect = SplatPass(ctx, iw, ih, depth, s.indirect)
+            self.indirect = SplatPass(ctx, iw, ih, depth, s.indirect, ism=ism)
         else:
-            self.indirect = GatherPass(ctx, iw, ih, s.indirect, s.interleave)
+            self.indirect = GatherPass(ctx, iw, ih, s.indirect, s.interleave, ism=ism)
         interleaved = s.indirect == "interleaved" and s.interleave > 1
         self.filter = InterleaveFilterPass(ctx, iw, ih, s.interleave) if interleaved else None
         final = (self.upsample or self.filter or self.indirect).irradiance
@@ -91,6 +95,7 @@ class Renderer:
         self.vpl_view = VplViewPass(ctx, w, h, self.gbuffer.out) if s.view == "vpls" else None
         self.present = PresentPass(ctx, w, h)
         self.frame: Frame | None = None
+        self._ism_scale = 1.0
 
     # ---- the frame ------------------------------------------------------------------------
     def render_frame(self, scene: Scene) -> Frame:
@@ -99,6 +104,7 @@ class Renderer:
         light = LightSetup.from_scene(scene, s.rsm_size)
         camera = CameraSetup.from_scene(scene, s.width, s.height)
         centre, radius = scene.bounding_sphere()
+        self._ism_scale = 1.0 / (2.0 * radius)
         clamp = s.clamp_distance or 0.02 * radius
         with t.section("rsm"):
             rsm = self.rsm.execute(self.geometry, scene, light)
@@ -107,17 +113,21 @@ class Renderer:
         with t.section("direct"):
             direct = self.direct.execute(gbuf, rsm, light)
         vpls = None
-        if s.gi or self.vpl_view:
+        if s.gi or self.vpl_view or self.ism:
             with t.section("vpls"):
                 e_cut = self.cut_irradiance(light, radius)
                 vpls = self.vpls.execute(rsm, e_cut, s.radius_scale, s.seed)
+        atlas = None
+        if self.ism and vpls is not None:
+            with t.section("ism"):
+                atlas = self.ism.execute(scene, vpls)
         if s.gi:
             target = gbuf
             if self.downsample:
                 with t.section("downsample"):
                     target = self.downsample.execute(gbuf)
             with t.section("indirect"):
-                indirect = self.indirect.execute(target, vpls, camera, clamp, centre)
+                indirect = self.indirect.execute(target, vpls, camera, clamp, centre, atlas)
             if self.filter:
                 with t.section("filter"):
                     indirect = self.filter.execute(indirect, target, camera)
@@ -135,7 +145,9 @@ class Renderer:
         if self.vpl_view:
             with t.section("vpl_view"):
                 overlay = self.vpl_view.execute(composed.combined, vpls, camera, s.exposure)
-        self.frame = Frame(rsm, gbuf, direct, vpls, indirect, composed, overlay, light, camera)
+        self.frame = Frame(
+            rsm, gbuf, direct, vpls, indirect, composed, overlay, atlas, light, camera
+        )
         return self.frame
 
     def cut_irradiance(self, light: LightSetup, scene_radius: float) -> float:
@@ -160,6 +172,8 @@ class Renderer:
             "rsm-flux": (f.rsm.flux, PRESENT_COLOR, f.light.flux_display_scale()),
             "rsm-normal": (f.rsm.normal, PRESENT_NORMAL, 1.0),
             "vpls": (f.vpl_view, PRESENT_RADIANCE, s.exposure),
+            # Distances from each VPL, scaled by the scene's diameter; blue = nothing seen.
+            "ism": (f.ism.texture if f.ism else None, PRESENT_GRAY, self._ism_scale),
         }
         if view not in table or table[view][0] is None:
             raise InputError(f"--view: '{view}' is not available from this renderer")

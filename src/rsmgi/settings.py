@@ -10,7 +10,18 @@ from .errors import InputError
 INDIRECT_MODES = ("tiled", "interleaved", "splat", "splat-gs")
 VPL_SAMPLERS = ("grid", "importance", "jitter")
 INDIRECT_SCALES = (1.0, 0.5)
-VIEWS = ("combined", "direct", "indirect", "albedo", "normal", "rsm-flux", "rsm-normal", "vpls")
+VISIBILITIES = ("none", "ism")
+VIEWS = (
+    "combined",
+    "direct",
+    "indirect",
+    "albedo",
+    "normal",
+    "rsm-flux",
+    "rsm-normal",
+    "vpls",
+    "ism",
+)
 
 
 @dataclass
@@ -24,6 +35,9 @@ class RenderSettings:
     indirect_scale: float = 1.0  # 0.5: indirect light at half resolution, then upsampled
     vpl_sampling: str = "grid"
     seed: int = 0  # per-frame seed of the jitter and importance samplers
+    visibility: str = "none"  # "ism": imperfect shadow maps for every VPL
+    ism_points: int = 16384  # scene points in the pool; each VPL splats a quarter of them
+    ism_size: int = 16  # each VPL's paraboloid map is ism_size × ism_size
     gi: bool = True
     view: str = "combined"
     exposure: float = 1.0  # radiance multiplier before the tone curve
@@ -87,6 +101,19 @@ class RenderSettings:
                 f"--interleave: {k} must divide the VPL grid's side {grid} "
                 f"(--vpls {self.vpls}); try --vpls {better}"
             )
+        if self.visibility not in VISIBILITIES:
+            raise InputError(
+                f"--visibility: unknown '{self.visibility}'; "
+                f"choose one of {', '.join(VISIBILITIES)}"
+            )
+        p = self.ism_points
+        if isinstance(p, bool) or not isinstance(p, int) or not 64 <= p <= 1 << 22:
+            raise InputError(f"--ism-points: {p!r} must be a whole number from 64 to 4194304")
+        m = self.ism_size
+        if isinstance(m, bool) or not isinstance(m, int) or m not in (8, 16, 32, 64, 128):
+            raise InputError(f"--ism-size: {m!r} must be one of 8, 16, 32, 64, 128")
+        if self.view == "ism" and self.visibility != "ism":
+            raise InputError("--view: 'ism' shows the imperfect shadow maps; add --visibility ism")
         if self.indirect not in INDIRECT_MODES:
             raise InputError(
                 f"--indirect: unknown mode '{self.indirect}'; "

@@ -11,6 +11,7 @@ VPL_MODE_IMPORTANCE = 2
 PRESENT_RADIANCE = 0
 PRESENT_COLOR = 1
 PRESENT_NORMAL = 2
+PRESENT_GRAY = 3
 
 DEFINES: dict[str, int] = {
     "LIGHT_SPOT": LIGHT_SPOT,
@@ -24,4 +25,6 @@ DEFINES: dict[str, int] = {
     "PRESENT_RADIANCE": PRESENT_RADIANCE,
     "PRESENT_COLOR": PRESENT_COLOR,
     "PRESENT_NORMAL": PRESENT_NORMAL,
+    "PRESENT_GRAY": PRESENT_GRAY,
+    "ISM": 0,  # 1 in the indirect programs when imperfect shadow maps are on
 }

@@ -44,6 +44,7 @@ class GatherPass:
         mode: str,
         k: int,
         tile: tuple[int, int, int] | None = None,
+        ism: bool = False,
     ) -> None:
         self.ctx = ctx
         self.size = (width, height)
@@ -56,20 +57,31 @@ class GatherPass:
             "TILE_Y": ty,
             "PIXELS": px,
             "OUT_FORMAT": "rgba16f" if self.k > 1 else "rgba32f",
+            "ISM": int(ism),  # multiply each pair by its VPL's imperfect-shadow-map visibility
         }
         self.prog = compute(ctx, "gather.glsl", defines)
         # Interleaved output only feeds the filter: half floats halve its traffic.
         self.irradiance = ctx.texture(self.size, 4, dtype="f2" if self.k > 1 else "f4")
 
     def execute(
-        self, gbuf, vpls: VplBuffer, camera: CameraSetup, clamp_distance: float, origin: np.ndarray
+        self,
+        gbuf,
+        vpls: VplBuffer,
+        camera: CameraSetup,
+        clamp_distance: float,
+        origin: np.ndarray,
+        ism=None,
     ) -> moderngl.Texture:
         if vpls.k != self.k:
             raise ValueError(f"VPLs ordered for K={vpls.k}, gather expects K={self.k}")
         w, h = self.size
         k = self.k
         tx, ty, px = self.tile
-        bind_textures(self.prog, {"u_position": gbuf.position, "u_normal": gbuf.normal})
+        textures = {"u_position": gbuf.position, "u_normal": gbuf.normal}
+        if ism is not None:
+            textures["u_ism"] = ism.texture
+            set_uniforms(self.prog, ism.uniforms())
+        bind_textures(self.prog, textures)
         set_uniforms(
             self.prog,
             {

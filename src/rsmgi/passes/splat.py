@@ -84,8 +84,15 @@ def enclosing_icosphere(subdivisions: int = 1) -> np.ndarray:
 
 class SplatPass:
     def __init__(
-        self, ctx: moderngl.Context, width: int, height: int, depth: moderngl.Texture, mode: str
+        self,
+        ctx: moderngl.Context,
+        width: int,
+        height: int,
+        depth: moderngl.Texture,
+        mode: str,
+        ism: bool = False,
     ) -> None:
+        defines = {**DEFINES, "ISM": int(ism)}
         self.ctx = ctx
         self.mode = mode
         self.irradiance = ctx.texture((width, height), 4, dtype="f4")
@@ -95,12 +102,12 @@ class SplatPass:
         self.fbo.depth_mask = False
         self.background = BackgroundClear(ctx)
         if mode == "splat":
-            self.prog = program(ctx, "splat.glsl", defines=DEFINES)
+            self.prog = program(ctx, "splat.glsl", defines=defines)
             self.sphere = ctx.buffer(enclosing_icosphere().tobytes())
             self.vao = ctx.vertex_array(self.prog, [(self.sphere, "3f", "in_position")])
             self.sphere_vertices = len(enclosing_icosphere())
         else:
-            self.prog = program(ctx, "splat_gs.glsl", ("vertex", "geometry", "fragment"), DEFINES)
+            self.prog = program(ctx, "splat_gs.glsl", ("vertex", "geometry", "fragment"), defines)
             self.vao = ctx.vertex_array(self.prog, [])
 
     def execute(
@@ -110,6 +117,7 @@ class SplatPass:
         camera: CameraSetup,
         clamp_distance: float,
         origin=None,
+        ism=None,
     ) -> moderngl.Texture:
         """`origin` is unused: splat shades each fragment from world positions directly."""
         self.fbo.use()
@@ -134,7 +142,11 @@ class SplatPass:
                 "u_clamp_distance": clamp_distance,
             },
         )
-        bind_textures(self.prog, {"u_position": gbuf.position, "u_normal": gbuf.normal})
+        textures = {"u_position": gbuf.position, "u_normal": gbuf.normal}
+        if ism is not None:
+            textures["u_ism"] = ism.texture
+            set_uniforms(self.prog, ism.uniforms())
+        bind_textures(self.prog, textures)
         vpls.bind()
         if self.mode == "splat":
             self.vao.render(moderngl.TRIANGLES, vertices=self.sphere_vertices, instances=vpls.count)

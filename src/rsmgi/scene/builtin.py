@@ -74,8 +74,9 @@ def cornell() -> Scene:
 def wall() -> Scene:
     white = Material(WHITE, name="white")
     floor = quad((-3, 0, 2), (6, 0, 0), (0, 0, -7), white, "floor")
-    divider = box((0.06, 4.0, 6.0), white, "wall")
-    divider.transform = translate((0.0, 2.0, -2.0))
+    # The wall runs the floor's whole depth, so it splits it completely.
+    divider = box((0.06, 4.0, 7.0), white, "wall")
+    divider.transform = translate((0.0, 2.0, -1.5))
     left = uv_sphere(0.4, white, name="left_sphere")
     left.transform = translate((-1.2, 0.4, -0.8))
     right = uv_sphere(0.4, white, name="right_sphere")

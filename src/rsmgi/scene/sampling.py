@@ -17,17 +17,21 @@ def triangle_areas(mesh: Mesh, world: bool = True) -> np.ndarray:
     return 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
 
 
-def sample_surface(mesh: Mesh, count: int, rng: np.random.Generator) -> np.ndarray:
-    """`count` object-space points, uniform by (object-space) area."""
+def sample_surface(
+    mesh: Mesh, count: int, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """`count` object-space points, uniform by (object-space) area, and their triangles'
+    unit normals."""
     area = triangle_areas(mesh, world=False)
     tri = rng.choice(len(area), size=count, p=area / area.sum())
     u, v = rng.random(count), rng.random(count)
     flip = u + v > 1  # fold the unit square onto the triangle
     u[flip], v[flip] = 1 - u[flip], 1 - v[flip]
     t = mesh.positions[mesh.indices[tri]]
-    return (t[:, 0] + u[:, None] * (t[:, 1] - t[:, 0]) + v[:, None] * (t[:, 2] - t[:, 0])).astype(
-        np.float32
-    )
+    points = t[:, 0] + u[:, None] * (t[:, 1] - t[:, 0]) + v[:, None] * (t[:, 2] - t[:, 0])
+    normals = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-30)
+    return points.astype(np.float32), normals.astype(np.float32)
 
 
 def split_by_area(meshes: list[Mesh], total: int) -> list[int]:

@@ -13,6 +13,9 @@
 // |x − y|² accurate.
 #include "common.glsl"
 #include "vpl.glsl"
+#if ISM
+#include "ism.glsl"
+#endif
 
 #if defined COMPUTE_SHADER
 layout(local_size_x = TILE_X, local_size_y = TILE_Y) in;
@@ -24,6 +27,9 @@ uniform vec3 u_origin;
 uniform int u_k;
 uniform int u_count;           // all VPLs; subset s is [s·M, (s+1)·M), M = count / k²
 uniform float u_inv_clamp2;    // 1 / d_min²
+#if ISM
+#include "ism_lookup.glsl"
+#endif
 
 const int THREADS = TILE_X * TILE_Y;
 // Staged VPL: (p, |p|²), (n, n·p), (Φ, 0), with p relative to u_origin.
@@ -101,7 +107,7 @@ void main() {
                 uint slot = atomicAdd(s_count, 1u);
                 s_a[slot] = vec4(p, dot(p, p));
                 s_b[slot] = vec4(v.normal.xyz, k_np);
-                s_c[slot] = vec4(v.flux.rgb, 0.0);
+                s_c[slot] = vec4(v.flux.rgb, float(first + idx));  // w: index, for its ISM
             }
         }
         barrier();
@@ -120,6 +126,12 @@ void main() {
                 // Φ cosθ_x cosθ_vpl / (π max(d², d_min²)) with cosθ = (n·d)/|d|; the 1/π
                 // is applied once at the end.
                 float w = max(dn, 0.0) * max(dl, 0.0) * inv * min(inv, u_inv_clamp2);
+#if ISM
+                if (w > 0.0) {  // only pairs that carry light pay for the lookup
+                    vec3 d = xq - a.xyz;
+                    w *= ism_visibility(int(s_c[j].w), d, sqrt(max(d2, 1e-20)), b.xyz);
+                }
+#endif
                 acc[q] += flux * w;
             }
         }

@@ -26,6 +26,7 @@ void main() {
 #endif
     if (u_mode == PRESENT_RADIANCE) c = srgb_encode(aces(c * u_exposure));
     else if (u_mode == PRESENT_COLOR) c = srgb_encode(c * u_exposure);
+    else if (u_mode == PRESENT_GRAY) c = c.r < 0.0 ? vec3(0.0, 0.0, 0.25) : vec3(clamp(c.r * u_exposure, 0.0, 1.0));
     else c = clamp(c * 0.5 + 0.5, 0.0, 1.0);  // PRESENT_NORMAL
     imageStore(u_out, px, vec4(c, 1.0));
 }

@@ -3,6 +3,10 @@
 // rasterised shape, decides what is lit, so splat and splat-gs give the same image and
 // equal a per-pixel sum over all VPLs with the same cut.
 #if defined FRAGMENT_SHADER
+#if ISM
+#include "ism.glsl"
+#include "ism_lookup.glsl"
+#endif
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
@@ -17,6 +21,11 @@ void main() {
     vec3 d = p.xyz - v.position.xyz;
     if (p.w == 0.0 || dot(d, d) >= v.flux.a * v.flux.a) discard;
     vec3 n = texelFetch(u_normal, px, 0).xyz;
-    out_irradiance = vec4(vpl_irradiance(v, p.xyz, n, u_clamp_distance), 0.0);
+    vec3 e = vpl_irradiance(v, p.xyz, n, u_clamp_distance);
+#if ISM
+    if (any(greaterThan(e, vec3(0.0))))
+        e *= ism_visibility(v_vpl, d, sqrt(dot(d, d)), v.normal.xyz);
+#endif
+    out_irradiance = vec4(e, 0.0);
 }
 #endif

@@ -1,0 +1,159 @@
+"""Pass 4b, imperfect shadow maps: visibility for every VPL, every frame.
+
+Scene points are drawn once per mesh (uniform by area, object space) and moved with the
+mesh's transform each frame; every VPL splats a different random subset of them into its
+own small paraboloid depth map of one atlas, and pull-push closes the holes.
+inputs: scene meshes and transforms, VPLs  ->  output: the filled ISM atlas (R32F)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from ..gpu import compute, set_uniforms
+from ..scene import Scene
+from ..scene.sampling import sample_surface, split_by_area, triangle_areas
+from .defines import DEFINES
+from .fullscreen import bind_textures
+from .vpl import VplBuffer
+
+SUBSET_FRACTION = 4  # each VPL splats 1/4 of the point pool
+# Depth bias: relative, plus 1.5 point spacings; point discs of 0.75 spacings. Tuned on
+# `wall` against the leak and over-occlusion bounds (docs/technique.md).
+BIAS_REL = 0.15
+
+
+@dataclass
+class IsmAtlas:
+    texture: moderngl.Texture  # filled depths (distance from the VPL), -1 = nothing seen
+    map_size: int
+    tiles_x: int
+    bias_abs: float
+
+    def uniforms(self) -> dict:
+        return {
+            "u_ism_map_size": self.map_size,
+            "u_ism_tiles_x": self.tiles_x,
+            "u_ism_bias_rel": BIAS_REL,
+            "u_ism_bias_abs": self.bias_abs,
+        }
+
+
+def _coprime_stride(n: int) -> int:
+    stride = int(n * 0.6180339887) | 1
+    while math.gcd(stride, n) != 1:
+        stride += 2
+    return stride
+
+
+class IsmPass:
+    def __init__(
+        self, ctx: moderngl.Context, vpl_count: int, points: int, map_size: int, seed: int = 0
+    ) -> None:
+        self.ctx = ctx
+        self.points, self.map_size, self.seed = points, map_size, seed
+        self.tiles_x = math.ceil(math.sqrt(vpl_count))
+        tiles_y = math.ceil(vpl_count / self.tiles_x)
+        size = (self.tiles_x * map_size, tiles_y * map_size)
+        self.levels = int(math.log2(map_size)) + 1
+        self.atlas = ctx.texture(size, 1, dtype="u4")
+        self.depth = ctx.texture(size, 1, dtype="f4")
+        self.depth.build_mipmaps(0, self.levels - 1)
+        self.depth.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
+        self.world = ctx.buffer(reserve=points * 32)  # position and normal per point
+        self.prog_points = compute(ctx, "ism_points.glsl", DEFINES)
+        self.prog_splat = compute(ctx, "ism_splat.glsl", DEFINES)
+        self.prog_pull = compute(ctx, "ism_pullpush.glsl", DEFINES)
+        self._meshes: list[tuple[int, moderngl.Buffer, int]] = []
+        self._key: tuple | None = None
+        self.bias_abs = self.point_radius = 0.0
+
+    def _sample(self, scene: Scene) -> None:
+        """Draw the point pool once for this set of meshes."""
+        key = tuple(id(m) for m in scene.meshes)
+        if key == self._key:
+            return
+        rng = np.random.default_rng(self.seed)
+        counts = split_by_area(scene.meshes, self.points)
+        self._meshes = []
+        offset = 0
+        for index, (mesh, n) in enumerate(zip(scene.meshes, counts, strict=True)):
+            if n == 0:
+                continue
+            pts, nrm = sample_surface(mesh, n, rng)
+            data = np.zeros((n, 2, 4), np.float32)
+            data[:, 0, :3], data[:, 0, 3], data[:, 1, :3] = pts, 1.0, nrm
+            self._meshes.append((index, self.ctx.buffer(data.tobytes()), n))
+            offset += n
+        area = sum(float(triangle_areas(m).sum()) for m in scene.meshes)
+        # A VPL's subset spaces its points about this far apart on every surface.
+        spacing = math.sqrt(area / (self.points / SUBSET_FRACTION))
+        self.point_radius = 0.75 * spacing  # discs that overlap their neighbours
+        self.bias_abs = 1.5 * spacing
+        self._key = key
+
+    def execute(self, scene: Scene, vpls: VplBuffer) -> IsmAtlas:
+        self._sample(scene)
+        ctx = self.ctx
+        # 1. points to world space, with this frame's transforms
+        self.world.bind_to_storage_buffer(2)
+        offset = 0
+        for index, buffer, n in self._meshes:
+            buffer.bind_to_storage_buffer(1)
+            set_uniforms(
+                self.prog_points,
+                {
+                    "u_model": (model := scene.meshes[index].transform.astype(np.float64)),
+                    "u_normal_matrix": np.linalg.inv(model[:3, :3]).T,
+                    "u_count": n,
+                    "u_offset": offset,
+                },
+            )
+            self.prog_points.run((n + 255) // 256)
+            offset += n
+        ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+        # 2. splat: each VPL its own subset of the pool
+        self._run_stage(3, 0)  # all bits set = empty
+        per_vpl = max(self.points // SUBSET_FRACTION, 1)
+        set_uniforms(
+            self.prog_splat,
+            {
+                "u_pool": self.points,
+                "u_per_vpl": per_vpl,
+                "u_stride": _coprime_stride(self.points),
+                "u_map_size": self.map_size,
+                "u_tiles_x": self.tiles_x,
+                "u_point_radius": self.point_radius,
+            },
+        )
+        vpls.bind()
+        self.world.bind_to_storage_buffer(2)
+        self.atlas.bind_to_image(0, read=True, write=True)
+        self.prog_splat.run((per_vpl + 255) // 256, vpls.count)
+        ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
+        # 3. pull-push
+        self._pull_push()
+        return IsmAtlas(self.depth, self.map_size, self.tiles_x, self.bias_abs)
+
+    def _run_stage(self, stage: int, level: int) -> None:
+        w, h = self.depth.size
+        n = (max(w >> level, 1), max(h >> level, 1))
+        set_uniforms(self.prog_pull, {"u_stage": stage, "u_level": level})
+        bind_textures(self.prog_pull, {"u_pyramid": self.depth})
+        self.depth.bind_to_image(0, read=True, write=True, level=level)
+        self.atlas.bind_to_image(1, read=True, write=True)
+        self.prog_pull.run((n[0] + 7) // 8, (n[1] + 7) // 8)
+        self.ctx.memory_barrier(
+            moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
+        )
+
+    def _pull_push(self) -> None:
+        self._run_stage(0, 0)
+        for level in range(1, self.levels):
+            self._run_stage(1, level)
+        for level in range(self.levels - 2, -1, -1):
+            self._run_stage(2, level)

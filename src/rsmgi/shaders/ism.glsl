@@ -1,0 +1,33 @@
+// Imperfect shadow maps (Ritschel et al. 2008): one small paraboloid depth map per VPL,
+// packed into an atlas, made by splatting scene points and closed by pull-push.
+// The paraboloid of a VPL with normal n maps a unit direction w of its hemisphere to
+// uv = (w·t, w·b) / (1 + w·n) in the unit disc; the map stores the distance to the
+// nearest point in that direction.
+
+// Orthonormal basis from a unit normal (Duff et al. 2017), the same in every pass.
+void ism_basis(vec3 n, out vec3 t, out vec3 b) {
+    float s = n.z >= 0.0 ? 1.0 : -1.0;
+    float a = -1.0 / (s + n.z);
+    float c = n.x * n.y * a;
+    t = vec3(1.0 + s * n.x * n.x * a, s * c, -s * n.x);
+    b = vec3(c, s + n.y * n.y * a, -n.y);
+}
+
+// Unit direction (in the VPL's frame, z along its normal, z ≥ 0) -> [0, 1]² map coordinates.
+vec2 paraboloid_encode(vec3 local) {
+    return local.xy / (1.0 + max(local.z, 0.0)) * 0.5 + 0.5;
+}
+
+// [0, 1]² map coordinates -> unit direction in the VPL's frame.
+vec3 paraboloid_decode(vec2 st) {
+    vec2 uv = st * 2.0 - 1.0;
+    float r2 = dot(uv, uv);
+    return vec3(2.0 * uv, 1.0 - r2) / (1.0 + r2);
+}
+
+// The texel of VPL `index`'s map that direction `local` falls into.
+ivec2 ism_texel(int index, vec3 local, int map_size, int tiles_x) {
+    ivec2 tile = ivec2(index % tiles_x, index / tiles_x) * map_size;
+    ivec2 t = ivec2(paraboloid_encode(local) * float(map_size));
+    return tile + clamp(t, ivec2(0), ivec2(map_size - 1));
+}

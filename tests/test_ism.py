@@ -1,0 +1,162 @@
+"""Imperfect shadow maps: the paraboloid mapping, pull-push, occlusion, and the wall leak."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from helpers import gbuffer_arrays
+from rsmgi import Renderer, RenderSettings
+from rsmgi.gpu import shaders
+from rsmgi.pipeline import read_texture
+from rsmgi.scene import Camera, Material, Scene, SpotLight, load, quad
+
+# A test harness around the package's own ism.glsl: direction -> texel -> direction.
+ROUNDTRIP = (
+    """#version 430
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) buffer Io { vec4 io[]; };
+uniform int u_size;
+#line 1
+"""
+    + shaders.resolve("ism.glsl")
+    + """
+void main() {
+    int i = int(gl_GlobalInvocationID.x);
+    vec3 n = normalize(io[2 * i + 1].xyz), t, b;
+    ism_basis(n, t, b);
+    vec3 w = io[2 * i].xyz;  // a world direction in n's hemisphere
+    vec3 local = vec3(dot(w, t), dot(w, b), dot(w, n));
+    ivec2 texel = ism_texel(0, local, u_size, 1);
+    vec3 back = paraboloid_decode((vec2(texel) + 0.5) / float(u_size));
+    io[2 * i] = vec4(back.x * t + back.y * b + back.z * n, 0.0);
+    io[2 * i + 1] = vec4(dot(t, b), dot(t, n), dot(b, n), dot(t, t) + dot(b, b));
+}
+"""
+)
+
+
+def test01_paraboloid_mapping_round_trips_directions_to_texels_and_back(ctx):
+    rng = np.random.default_rng(3)
+    n = rng.normal(size=(4096, 3))
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    w = rng.normal(size=(4096, 3))
+    w /= np.linalg.norm(w, axis=1, keepdims=True)
+    w *= np.sign((w * n).sum(1))[:, None]  # into n's hemisphere
+    io = np.zeros((4096, 2, 4), np.float32)
+    io[:, 0, :3], io[:, 1, :3] = w, n
+    buf = ctx.buffer(io.tobytes())
+    prog = ctx.compute_shader(ROUNDTRIP)
+    size = 64
+    prog["u_size"] = size
+    buf.bind_to_storage_buffer(0)
+    prog.run(4096 // 64)
+    out = np.frombuffer(buf.read(), np.float32).reshape(4096, 2, 4)
+    back, basis = out[:, 0, :3], out[:, 1]
+    np.testing.assert_allclose(basis[:, :3], 0, atol=1e-5)  # t, b, n orthogonal
+    np.testing.assert_allclose(basis[:, 3], 2, atol=1e-5)  # t, b unit
+    angle = np.degrees(np.arccos(np.clip((back * w).sum(1), -1, 1)))
+    # A texel of the 64² paraboloid spans at most 2·(180°/64)·√2/2 ≈ 4° at the rim.
+    assert angle.max() < 4.0 and np.median(angle) < 1.5
+
+
+def occluder_scene() -> Scene:
+    white = Material((0.8, 0.8, 0.8))
+    floor = quad((-2.5, 0, 2.5), (5, 0, 0), (0, 0, -5), white, "floor")
+    card = quad((-0.5, 0.5, 0.5), (1, 0, 0), (0, 0, -1), white, "card")  # faces up
+    return Scene(
+        [floor, card],
+        Camera(eye=(3.0, 1.6, 3.0), target=(0, 0, 0), fov_y=70),
+        SpotLight(position=(0, 3, 0), direction=(0, -1, 0), intensity=(1, 1, 1)),
+        name="occluder",
+    )
+
+
+def one_vpl_irradiance(r: Renderer, scene: Scene) -> np.ndarray:
+    """Irradiance from one VPL 1 m above the floor, facing down."""
+    r.render_frame(scene)
+    f = r.frame
+    data = np.zeros((1, 3, 4), np.float32)
+    data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = (0.0, 1.0, 0.0), (0, -1, 0), 1.0
+    f.vpls.buffer.write(data.tobytes())
+    atlas = r.ism.execute(scene, f.vpls) if r.ism else None
+    centre = scene.bounding_sphere()[0]
+    irr = r.indirect.execute(f.gbuffer, f.vpls, f.camera, 0.01, centre, atlas)
+    return read_texture(irr).mean(-1)
+
+
+def test02_a_vpl_behind_an_opaque_card_lights_nothing_behind_it_and_all_beside(ctx):
+    scene = occluder_scene()
+    common = {"width": 128, "height": 96, "vpls": 1, "ism_points": 16384, "ism_size": 32}
+    lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene)
+    r = Renderer(ctx, RenderSettings(visibility="ism", **common))
+    seen = one_vpl_irradiance(r, scene)
+    gb = gbuffer_arrays(r)
+    pos = gb["position"]
+    on_floor = gb["covered"] & (np.abs(pos[..., 1]) < 1e-3)
+    reach = np.maximum(np.abs(pos[..., 0]), np.abs(pos[..., 2]))
+    behind = on_floor & (reach < 0.7)  # the card's shadow on the floor has half-size 1
+    beside = on_floor & (reach > 1.5) & (lit > 0)
+    assert behind.sum() > 30 and beside.sum() > 300
+    assert (seen[behind] == 0).all()
+    assert np.median(seen[beside] / lit[beside]) == 1.0
+    assert (seen[beside] / lit[beside]).mean() > 0.9  # a few texels over-occlude
+    # Move the card aside: its shadow moves with it (points follow the transform).
+    scene.meshes[1].transform = scene.meshes[1].transform.copy()
+    scene.meshes[1].transform[0, 3] = 3.0
+    moved = one_vpl_irradiance(r, scene)
+    assert (moved[behind] > 0).all()
+
+
+def test03_pull_push_closes_a_sparsely_sampled_plane(ctx):
+    scene = occluder_scene()
+    scene.meshes = scene.meshes[:1]  # the floor alone
+    r = Renderer(
+        ctx,
+        RenderSettings(width=16, height=16, vpls=1, visibility="ism", ism_points=256, ism_size=32),
+    )
+    r.render_frame(scene)
+    f = r.frame
+    data = np.zeros((1, 3, 4), np.float32)
+    data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = (0.0, 1.0, 0.0), (0, -1, 0), 1.0
+    f.vpls.buffer.write(data.tobytes())
+    ism = r.ism.execute(scene, f.vpls)
+    raw = np.frombuffer(r.ism.atlas.read(), np.uint32).reshape(32, 32)
+    depth = np.frombuffer(ism.texture.read(), np.float32).reshape(32, 32)
+    # Texel centres as directions; those within 60° of the normal hit the 5 m floor.
+    st = (np.stack(np.meshgrid(np.arange(32), np.arange(32)), -1) + 0.5) / 32
+    uv = st * 2 - 1
+    r2 = (uv**2).sum(-1)
+    cos = (1 - r2) / (1 + r2)
+    inside = (r2 < 1) & (cos > np.cos(np.radians(60)))
+    empty_before = (raw == 0xFFFFFFFF) & inside
+    assert empty_before.sum() > 10  # 64 points a map leave holes
+    assert (depth[inside] > 0).all()  # pull-push closed them
+    expected = 1.0 / cos  # the VPL is 1 m above the plane, distance along the texel centre
+    rel = (depth[inside] - expected[inside]) / expected[inside]
+    # A splatted texel keeps the nearest point over its footprint (a little nearer than its
+    # centre's distance); a filled hole takes the mean of its coarser neighbourhood, which
+    # near the rim, where 1/cos grows fast, reads farther.
+    assert np.median(np.abs(rel)) < 0.15
+    assert np.percentile(np.abs(rel), 90) < 0.35
+
+
+def test04_wall_blocks_the_leak_and_keeps_the_lit_side(ctx):
+    # Stated bounds (issue): behind the wall at most 10% of the light without visibility;
+    # the lit side changes by less than 15%.
+    images = {}
+    for vis in ("none", "ism"):
+        r = Renderer(ctx, RenderSettings(width=160, height=120, vpls=1024, visibility=vis))
+        r.render_frame(load("wall"))
+        images[vis] = r.read("indirect")
+    w = 160
+    left = images["ism"][:, : w // 2].sum() / images["none"][:, : w // 2].sum()
+    right = images["ism"][:, w // 2 :].sum() / images["none"][:, w // 2 :].sum()
+    assert right <= 0.10, right
+    assert abs(left - 1) < 0.15, left
+
+
+def test05_view_ism_shows_the_atlas(ctx):
+    r = Renderer(ctx, RenderSettings(width=64, height=64, vpls=64, visibility="ism", view="ism"))
+    r.render_frame(load("cornell"))
+    img = r.read_display()
+    assert img.shape == (64, 64, 3) and img.std() > 5
