@@ -52,6 +52,12 @@ def test02_every_view_renders(tmp_path, view):
         (["--gi-intensity", "-1"], "--gi-intensity"),
         (["--gi-intensity", "nan"], "--gi-intensity"),
         (["--width", "abc"], "--width"),
+        (["--interleave", "3", "--indirect", "interleaved"], "--interleave"),
+        (["--vpl-sampling", "nope"], "--vpl-sampling"),
+        (["--visibility", "nope"], "--visibility"),
+        (["--ism-size", "12"], "--ism-size"),
+        (["--indirect-scale", "0.3"], "--indirect-scale"),
+        (["--view", "ism"], "--view"),
     ],
 )
 def test03_bad_input_gives_one_line_exit_2_and_no_file(tmp_path, capsys, args, needle):
@@ -84,6 +90,66 @@ def test05_module_entry_point_exits_2_on_bad_input(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "--vpls" in proc.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test05b_every_render_setting_flag_reaches_the_renderer(monkeypatch, tmp_path):
+    from rsmgi import cli
+
+    seen = {}
+    real = cli._settings
+
+    def spy(args, view="combined"):
+        seen["settings"] = real(args, view)
+        return seen["settings"]
+
+    monkeypatch.setattr(cli, "_settings", spy)
+    flags = [
+        "--indirect",
+        "interleaved",
+        "--interleave",
+        "2",
+        "--indirect-scale",
+        "0.5",
+        "--vpl-sampling",
+        "jitter",
+        "--seed",
+        "7",
+        "--visibility",
+        "ism",
+        "--ism-points",
+        "4096",
+        "--ism-size",
+        "8",
+        "--exposure",
+        "2",
+        "--gi-intensity",
+        "0.5",
+        "--splat-threshold",
+        "0.2",
+        "--radius-scale",
+        "1.5",
+        "--clamp-distance",
+        "0.05",
+    ]
+    out = tmp_path / "x.png"
+    assert main(["render", *SMALL, *flags, "--view", "ism", "--out", str(out)]) == 0
+    s = seen["settings"]
+    assert (s.indirect, s.interleave, s.indirect_scale, s.vpl_sampling, s.seed) == (
+        "interleaved",
+        2,
+        0.5,
+        "jitter",
+        7,
+    )
+    assert (s.visibility, s.ism_points, s.ism_size, s.view) == ("ism", 4096, 8, "ism")
+    assert (s.exposure, s.gi_intensity, s.splat_threshold, s.radius_scale, s.clamp_distance) == (
+        2.0,
+        0.5,
+        0.2,
+        1.5,
+        0.05,
+    )
+    assert (s.width, s.vpls, s.rsm_size) == (48, 64, 128)
 
 
 def test06_scenes_and_info(capsys):

@@ -9,6 +9,7 @@ import argparse
 import json
 import sys
 import time
+from dataclasses import fields
 from pathlib import Path
 
 import numpy as np
@@ -149,20 +150,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _settings(args: argparse.Namespace, view: str = "combined") -> RenderSettings:
-    return RenderSettings.from_kwargs(
-        width=args.width,
-        height=args.height,
-        vpls=args.vpls,
-        rsm_size=args.rsm_size,
-        indirect=args.indirect,
-        gi=not args.no_gi,
-        view=view,
-        exposure=args.exposure,
-        gi_intensity=args.gi_intensity,
-        splat_threshold=args.splat_threshold,
-        radius_scale=args.radius_scale,
-        clamp_distance=args.clamp_distance,
-    )
+    """Every RenderSettings field that has a flag of the same name (dashes for _)."""
+    given = vars(args)
+    names = [f.name for f in fields(RenderSettings)]
+    kwargs = {name: given[name] for name in names if name in given}
+    kwargs.update(gi=not args.no_gi, view=view)
+    return RenderSettings.from_kwargs(**kwargs)
 
 
 def cmd_render(args: argparse.Namespace) -> int:
