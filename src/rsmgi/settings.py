@@ -36,8 +36,8 @@ class RenderSettings:
     vpl_sampling: str = "grid"
     seed: int = 0  # per-frame seed of the jitter and importance samplers
     visibility: str = "none"  # "ism": imperfect shadow maps for every VPL
-    ism_points: int = 16384  # scene points in the pool; each VPL splats a quarter of them
-    ism_size: int = 16  # each VPL's paraboloid map is ism_size × ism_size
+    ism_points: int = 65536  # scene points in the pool; each VPL splats a quarter of them
+    ism_size: int = 32  # each VPL's paraboloid map is ism_size × ism_size
     gi: bool = True
     view: str = "combined"
     exposure: float = 1.0  # radiance multiplier before the tone curve

@@ -22,9 +22,9 @@ from .fullscreen import bind_textures
 from .vpl import VplBuffer
 
 SUBSET_FRACTION = 4  # each VPL splats 1/4 of the point pool
-# Depth bias: relative, plus 1.5 point spacings; point discs of 0.75 spacings. Tuned on
+# Depth bias: 25% relative, plus 3 point spacings; point discs of 0.75 spacings. Tuned on
 # `wall` against the leak and over-occlusion bounds (docs/technique.md).
-BIAS_REL = 0.15
+BIAS_REL = 0.25
 
 
 @dataclass
@@ -93,7 +93,7 @@ class IsmPass:
         # A VPL's subset spaces its points about this far apart on every surface.
         spacing = math.sqrt(area / (self.points / SUBSET_FRACTION))
         self.point_radius = 0.75 * spacing  # discs that overlap their neighbours
-        self.bias_abs = 1.5 * spacing
+        self.bias_abs = 3.0 * spacing
         self._key = key
 
     def execute(self, scene: Scene, vpls: VplBuffer) -> IsmAtlas:
