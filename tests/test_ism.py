@@ -160,3 +160,24 @@ def test05_view_ism_shows_the_atlas(ctx):
     r.render_frame(load("cornell"))
     img = r.read_display()
     assert img.shape == (64, 64, 3) and img.std() > 5
+
+
+def test06_rasterized_point_splats_make_the_same_maps_as_compute_atomics(ctx):
+    atlases = {}
+    for splat in ("compute", "raster"):
+        r = Renderer(
+            ctx,
+            RenderSettings(
+                width=32,
+                height=32,
+                vpls=64,
+                visibility="ism",
+                ism_points=8192,
+                ism_size=16,
+                ism_splat=splat,
+            ),
+        )
+        r.render_frame(load("cornell"))
+        atlases[splat] = np.frombuffer(r.frame.ism.texture.read(), np.float32)
+    assert (atlases["compute"] > 0).mean() > 0.3
+    np.testing.assert_array_equal(atlases["compute"], atlases["raster"])

@@ -72,6 +72,11 @@ def _add_render_args(p: argparse.ArgumentParser) -> None:
         default=d.ism_size,
         help="side of each VPL's paraboloid map (8-128, a power of two)",
     )
+    p.add_argument(
+        "--ism-splat",
+        default=d.ism_splat,
+        help="compute (atomics) or raster (GL points, MIN blending)",
+    )
     p.add_argument("--no-gi", action="store_true", help="direct light only (indirect = 0)")
     p.add_argument(
         "--exposure", type=float, default=d.exposure, help="radiance multiplier before tone mapping"

@@ -82,7 +82,9 @@ class Renderer:
         iw, ih = ((w + 1) // 2, (h + 1) // 2) if half else (w, h)
         depth = self.downsample.out.depth if half else self.gbuffer.out.depth
         ism = s.visibility == "ism"
-        self.ism = IsmPass(ctx, s.vpls, s.ism_points, s.ism_size, s.seed) if ism else None
+        self.ism = (
+            IsmPass(ctx, s.vpls, s.ism_points, s.ism_size, s.seed, s.ism_splat) if ism else None
+        )
         if s.indirect in SPLAT_MODES:
             self.indirect = SplatPass(ctx, iw, ih, depth, s.indirect, ism=ism)
         else:

@@ -38,6 +38,7 @@ class RenderSettings:
     visibility: str = "none"  # "ism": imperfect shadow maps for every VPL
     ism_points: int = 65536  # scene points in the pool; each VPL splats a quarter of them
     ism_size: int = 32  # each VPL's paraboloid map is ism_size × ism_size
+    ism_splat: str = "compute"  # "raster": GL points with MIN blending instead of atomics
     gi: bool = True
     view: str = "combined"
     exposure: float = 1.0  # radiance multiplier before the tone curve
@@ -112,6 +113,8 @@ class RenderSettings:
         m = self.ism_size
         if isinstance(m, bool) or not isinstance(m, int) or m not in (8, 16, 32, 64, 128):
             raise InputError(f"--ism-size: {m!r} must be one of 8, 16, 32, 64, 128")
+        if self.ism_splat not in ("compute", "raster"):
+            raise InputError(f"--ism-splat: unknown '{self.ism_splat}'; choose compute or raster")
         if self.view == "ism" and self.visibility != "ism":
             raise InputError("--view: 'ism' shows the imperfect shadow maps; add --visibility ism")
         if self.indirect not in INDIRECT_MODES:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from ..gpu import compute, set_uniforms
+from ..gpu import compute, program, set_uniforms
 from ..scene import Scene
 from ..scene.sampling import sample_surface, split_by_area, triangle_areas
 from .defines import DEFINES
@@ -52,7 +52,13 @@ def _coprime_stride(n: int) -> int:
 
 class IsmPass:
     def __init__(
-        self, ctx: moderngl.Context, vpl_count: int, points: int, map_size: int, seed: int = 0
+        self,
+        ctx: moderngl.Context,
+        vpl_count: int,
+        points: int,
+        map_size: int,
+        seed: int = 0,
+        splat: str = "compute",
     ) -> None:
         self.ctx = ctx
         self.points, self.map_size, self.seed = points, map_size, seed
@@ -68,6 +74,14 @@ class IsmPass:
         self.prog_points = compute(ctx, "ism_points.glsl", DEFINES)
         self.prog_splat = compute(ctx, "ism_splat.glsl", DEFINES)
         self.prog_pull = compute(ctx, "ism_pullpush.glsl", DEFINES)
+        self.splat = splat
+        if splat == "raster":
+            # The same splats as GL points with MIN blending into an R32F atlas.
+            self.raster_atlas = ctx.texture(size, 1, dtype="f4")
+            self.raster_atlas.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self.raster_fbo = ctx.framebuffer([self.raster_atlas])
+            self.prog_raster = program(ctx, "ism_splat_raster.glsl", defines=DEFINES)
+            self.raster_vao = ctx.vertex_array(self.prog_raster, [])
         self._meshes: list[tuple[int, moderngl.Buffer, int]] = []
         self._key: tuple | None = None
         self.bias_abs = self.point_radius = 0.0
@@ -117,42 +131,66 @@ class IsmPass:
             offset += n
         ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
         # 2. splat: each VPL its own subset of the pool
-        self._run_stage(3, 0)  # all bits set = empty
         per_vpl = max(self.points // SUBSET_FRACTION, 1)
-        set_uniforms(
-            self.prog_splat,
-            {
-                "u_pool": self.points,
-                "u_per_vpl": per_vpl,
-                "u_stride": _coprime_stride(self.points),
-                "u_map_size": self.map_size,
-                "u_tiles_x": self.tiles_x,
-                "u_point_radius": self.point_radius,
-            },
-        )
+        uniforms = {
+            "u_pool": self.points,
+            "u_per_vpl": per_vpl,
+            "u_stride": _coprime_stride(self.points),
+            "u_map_size": self.map_size,
+            "u_tiles_x": self.tiles_x,
+            "u_point_radius": self.point_radius,
+            "u_atlas_size": tuple(float(v) for v in self.depth.size),
+        }
         vpls.bind()
         self.world.bind_to_storage_buffer(2)
-        self.atlas.bind_to_image(0, read=True, write=True)
-        self.prog_splat.run((per_vpl + 255) // 256, vpls.count)
-        ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
+        if self.splat == "raster":
+            self._splat_raster(uniforms, per_vpl, vpls.count)
+        else:
+            self._run_stage(3, 0)  # all bits set = empty
+            vpls.bind()
+            self.world.bind_to_storage_buffer(2)
+            set_uniforms(self.prog_splat, uniforms)
+            self.atlas.bind_to_image(0, read=True, write=True)
+            self.prog_splat.run((per_vpl + 255) // 256, vpls.count)
+            ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
         # 3. pull-push
         self._pull_push()
         return IsmAtlas(self.depth, self.map_size, self.tiles_x, self.bias_abs)
 
-    def _run_stage(self, stage: int, level: int) -> None:
+    def _run_stage(self, stage: int, level: int, target=None, bind: bool = True) -> None:
         w, h = self.depth.size
         n = (max(w >> level, 1), max(h >> level, 1))
         set_uniforms(self.prog_pull, {"u_stage": stage, "u_level": level})
-        bind_textures(self.prog_pull, {"u_pyramid": self.depth})
-        self.depth.bind_to_image(0, read=True, write=True, level=level)
+        if bind:
+            bind_textures(self.prog_pull, {"u_pyramid": self.depth})
+        (target or self.depth).bind_to_image(0, read=True, write=True, level=level)
         self.atlas.bind_to_image(1, read=True, write=True)
         self.prog_pull.run((n[0] + 7) // 8, (n[1] + 7) // 8)
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
         )
 
+    def _splat_raster(self, uniforms: dict, per_vpl: int, count: int) -> None:
+        ctx = self.ctx
+        self._run_stage(4, 0, target=self.raster_atlas)  # 1e30 = empty
+        self.raster_fbo.use()
+        ctx.enable_only(moderngl.BLEND | moderngl.PROGRAM_POINT_SIZE)
+        ctx.blend_func = moderngl.ONE, moderngl.ONE
+        ctx.blend_equation = moderngl.MIN
+        set_uniforms(self.prog_raster, uniforms)
+        self.raster_vao.render(moderngl.POINTS, vertices=per_vpl, instances=count)
+        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.enable_only(moderngl.NOTHING)
+        ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+
     def _pull_push(self) -> None:
-        self._run_stage(0, 0)
+        if self.splat == "raster":
+            bind_textures(
+                self.prog_pull, {"u_pyramid": self.depth, "u_raster_atlas": self.raster_atlas}
+            )
+            self._run_stage(5, 0, bind=False)
+        else:
+            self._run_stage(0, 0)
         for level in range(1, self.levels):
             self._run_stage(1, level)
         for level in range(self.levels - 2, -1, -1):

@@ -6,9 +6,11 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(r32f, binding = 0) uniform image2D u_dst;
 layout(r32ui, binding = 1) uniform uimage2D u_atlas;
+uniform sampler2D u_raster_atlas;  // --ism-splat raster: R32F nearest distances, 1e30 = empty
 uniform sampler2D u_pyramid;
 // 3: empty the atlas (all bits set) before splatting; 0: level 0 from the atlas;
-// 1: pull into level l; 2: push into level l.
+// 1: pull into level l; 2: push into level l; 4: empty the raster atlas (u_dst = it);
+// 5: level 0 from the raster atlas.
 uniform int u_stage;
 uniform int u_level;
 void main() {
@@ -16,6 +18,11 @@ void main() {
     if (any(greaterThanEqual(p, imageSize(u_dst)))) return;
     if (u_stage == 3) {
         imageStore(u_atlas, p, uvec4(0xffffffffu));
+    } else if (u_stage == 4) {
+        imageStore(u_dst, p, vec4(1e30));
+    } else if (u_stage == 5) {
+        float v = texelFetch(u_raster_atlas, p, 0).r;
+        imageStore(u_dst, p, vec4(v >= 1e29 ? -1.0 : v));
     } else if (u_stage == 0) {
         uint bits = imageLoad(u_atlas, p).r;
         imageStore(u_dst, p, vec4(bits == 0xffffffffu ? -1.0 : uintBitsToFloat(bits)));
