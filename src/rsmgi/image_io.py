@@ -20,25 +20,28 @@ from .errors import InputError
 FORMATS = (".png", ".exr")
 
 
-def check_writable(path: str | os.PathLike) -> Path:
-    """Fail early, before any rendering, if `path` cannot be written."""
-    p = Path(path)
-    if p.suffix.lower() not in FORMATS:
-        raise InputError(f"--out: '{p}' must end in .png (tone-mapped) or .exr (linear)")
+def _check_directory(p: Path, flag: str) -> None:
+    """The directory of `p` exists and a file can really be created there (os.access says
+    yes to root and on special filesystems such as /proc)."""
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
-        raise InputError(f"--out: directory '{parent}' does not exist; create it first")
-    if not os.access(parent, os.W_OK):
-        raise InputError(f"--out: directory '{parent}' is not writable")
+        raise InputError(f"{flag}: directory '{parent}' does not exist; create it first")
     if p.is_dir():
-        raise InputError(f"--out: '{p}' is a directory; give a file name")
-    # os.access says yes to root and on special filesystems: really try to create a file.
+        raise InputError(f"{flag}: '{p}' is a directory; give a file name")
     try:
         fd, probe = tempfile.mkstemp(prefix=f".{p.name}.", dir=parent)
         os.close(fd)
         os.unlink(probe)
     except OSError as exc:
-        raise InputError(f"--out: cannot create a file in '{parent}' ({exc.strerror})") from None
+        raise InputError(f"{flag}: cannot create a file in '{parent}' ({exc.strerror})") from None
+
+
+def check_writable(path: str | os.PathLike) -> Path:
+    """Fail early, before any rendering, if the image `path` cannot be written."""
+    p = Path(path)
+    if p.suffix.lower() not in FORMATS:
+        raise InputError(f"--out: '{p}' must end in .png (tone-mapped) or .exr (linear)")
+    _check_directory(p, "--out")
     return p
 
 
@@ -89,15 +92,7 @@ def check_text_output(path: str | os.PathLike, flag: str, suffix: str) -> Path:
     p = Path(path)
     if p.suffix.lower() != suffix:
         raise InputError(f"{flag}: '{p}' must end in {suffix}")
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError(f"{flag}: directory '{parent}' does not exist; create it first")
-    try:
-        fd, probe = tempfile.mkstemp(prefix=f".{p.name}.", dir=parent)
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        raise InputError(f"{flag}: cannot create a file in '{parent}' ({exc.strerror})") from None
+    _check_directory(p, flag)
     return p
 
 

@@ -1,0 +1,40 @@
+// Where splat j of VPL i lands in the ISM atlas, shared by the compute (atomics) and the
+// raster (GL points) splat. Needs the VPL buffer and the world points bound.
+uniform int u_pool;        // points in the pool
+uniform int u_stride;      // coprime with u_pool: a VPL's subset is offset + j·stride
+uniform int u_map_size;
+uniform int u_tiles_x;
+uniform float u_point_radius;
+const int MAX_FOOTPRINT = 3;
+
+uint ism_hash(uint v) {
+    v ^= v >> 16; v *= 0x7feb352du; v ^= v >> 15; v *= 0x846ca68bu; v ^= v >> 16;
+    return v;
+}
+
+// False if the point lies behind the VPL (or the VPL is empty). Else the centre texel,
+// the footprint's half-size f in texels and the distance. A point stands for a disc of
+// radius u_point_radius; its angular radius α = r/dist maps to α·size/(2(1 + cosθ))
+// texels of the paraboloid, shrunk by |cos| of the disc's tilt (a floor seen from the
+// floor is a sliver).
+bool ism_splat_target(int i, int j, out ivec2 centre, out int f, out float dist) {
+    Vpl v = vpls[i];
+    centre = ivec2(0);
+    f = 0;
+    dist = 0.0;
+    if (v.flux.r + v.flux.g + v.flux.b <= 0.0) return false;  // an empty VPL lights nothing
+    int k = int((ism_hash(uint(i)) + uint(j) * uint(u_stride)) % uint(u_pool));
+    vec3 d = world_points[2 * k].xyz - v.position.xyz;
+    vec3 point_normal = world_points[2 * k + 1].xyz;
+    dist = length(d);
+    vec3 n = v.normal.xyz, t, b;
+    float z = dot(d, n);
+    if (z <= 0.0 || dist <= 0.0) return false;  // behind the VPL's hemisphere
+    ism_basis(n, t, b);
+    vec3 local = vec3(dot(d, t), dot(d, b), z) / dist;
+    float facing = abs(dot(point_normal, d)) / dist;
+    float texels = facing * u_point_radius / dist * float(u_map_size) * 0.5 / (1.0 + local.z);
+    f = min(int(texels + 0.5), MAX_FOOTPRINT);
+    centre = ism_texel(i, local, u_map_size, u_tiles_x);
+    return true;
+}
