@@ -56,9 +56,49 @@ def test01_tiled_equals_brute_force_on_random_gbuffers(ctx, size):
     gather = GatherPass(ctx, w, h, "tiled", 1)
     got = read_texture(gather.execute(g, vpl_buffer, cam, 0.05, np.array([0.1, -0.2, 0.3])))
     expected = brute_force_irradiance(gb, vpls, 0.05, cut=False)
-    # Float tolerance: the gather expands |x − y|² = |x|² + |y|² − 2x·y, which costs up to
-    # 1e-3 relative where a VPL sits within a few clamp distances of the pixel.
-    np.testing.assert_allclose(got, expected, rtol=2e-3, atol=2e-5 * expected.max())
+    np.testing.assert_allclose(got, expected, rtol=2e-4, atol=2e-5 * expected.max())
+
+
+def test01b_tiled_stays_exact_where_a_vpl_nearly_touches_the_pixels(ctx):
+    # Pixels 0.1–10 mm from a VPL 2 m from the origin: float32 |x|² + |y|² − 2x·y would
+    # lose everything here; the clamp must still bound the term by Φ/(π d_min²).
+    rng = np.random.default_rng(5)
+    w, h = 32, 16
+    y = np.array([2.0, 0.3, -1.0])
+    offsets = rng.normal(size=(h, w, 3))
+    offsets *= (10 ** rng.uniform(-4, -2, (h, w)) / np.linalg.norm(offsets, axis=-1))[..., None]
+    pos = np.concatenate([y + offsets, np.ones((h, w, 1))], -1)
+    nrm = np.concatenate(
+        [-offsets / np.linalg.norm(offsets, axis=-1, keepdims=True), np.zeros((h, w, 1))], -1
+    )  # facing the VPL
+
+    class G:
+        position = ctx.texture((w, h), 4, np.flipud(pos).astype("f4").tobytes(), dtype="f4")
+        normal = ctx.texture((w, h), 4, np.flipud(nrm).astype("f2").tobytes(), dtype="f2")
+
+    gb = {
+        "position": pos[..., :3].astype(np.float32).astype(float),
+        "normal": nrm[..., :3].astype(np.float16).astype(float),
+        "covered": pos[..., 3] > 0,
+    }
+    data = np.zeros((1, 3, 4), np.float32)
+    data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = y, (0.0, 0.0, 1.0), 1.0
+    vpls = {
+        "position": y[None],
+        "normal": np.array([[0.0, 0.0, 1.0]]),
+        "flux": np.ones((1, 3)),
+        "radius": np.array([1e9]),
+    }
+    cam = CameraSetup(np.eye(4), np.eye(4), np.zeros(3), 0.1, None, w, h)
+    clamp = 0.05
+    got = read_texture(
+        GatherPass(ctx, w, h, "tiled", 1).execute(
+            G, VplBuffer(ctx.buffer(data.tobytes()), 1, 1), cam, clamp, np.zeros(3)
+        )
+    )
+    expected = brute_force_irradiance(gb, vpls, clamp, cut=False)
+    assert got.max() <= 1.0 / (np.pi * clamp**2) * 1.001
+    np.testing.assert_allclose(got, expected, rtol=1e-3, atol=1e-6)
 
 
 @pytest.mark.parametrize("name", ["spheres", "cornell"])
@@ -156,19 +196,20 @@ def _energy(r: Renderer, scene: Scene) -> float:
 
 @pytest.mark.parametrize("sampler", ["importance", "jitter"])
 def test06_stochastic_samplers_are_unbiased_over_seeds(ctx, sampler):
+    # 1000 seeds of 256 VPLs: the standard error of the mean is about 0.3%.
     scene = load("spheres")
     common = {"width": 48, "height": 36, "rsm_size": 64, "indirect": "tiled"}
     dense = _energy(Renderer(ctx, RenderSettings(vpls=4096, **common)), scene)  # every texel
-    r = Renderer(ctx, RenderSettings(vpls=64, vpl_sampling=sampler, **common))
+    r = Renderer(ctx, RenderSettings(vpls=256, vpl_sampling=sampler, **common))
     energies = []
-    for seed in range(200):
+    for seed in range(1000):
         r.settings.seed = seed
         energies.append(_energy(r, scene))
     mean, sem = np.mean(energies), np.std(energies) / np.sqrt(len(energies))
-    # Unbiased: the mean over seeds matches the dense grid within 1% and within 4 standard
-    # errors of the mean (a real bias would show as a shift beyond both).
-    assert abs(mean / dense - 1) < 0.01 or abs(mean - dense) < 4 * sem
-    assert abs(mean / dense - 1) < 0.02
+    # Unbiased: the mean over seeds matches the dense grid within 1%, and within 4 standard
+    # errors of the mean (a real bias would show as a shift beyond that).
+    assert abs(mean / dense - 1) < 0.01
+    assert abs(mean - dense) < 4 * sem
     assert np.std(energies) > 0  # the seed does change the VPLs
 
 
@@ -193,9 +234,18 @@ def test07_importance_sampling_never_picks_a_texel_without_flux(ctx):
         np.testing.assert_allclose(v["flux"] @ y, (total @ y) / 256, rtol=1e-3)
 
 
-def test08_interleaved_vpl_subsets_each_cover_the_whole_rsm(ctx):
-    r = render(ctx, load("cornell"), width=16, height=16, vpls=1024, indirect="interleaved")
+@pytest.mark.parametrize("sampler", ["grid", "importance"])
+def test08_interleaved_vpl_subsets_each_cover_the_whole_rsm(ctx, sampler):
+    r = render(
+        ctx,
+        load("cornell"),
+        width=16,
+        height=16,
+        vpls=1024,
+        indirect="interleaved",
+        vpl_sampling=sampler,
+    )
     v = r.frame.vpls.read()
     subsets = v["position"].reshape(16, 64, 3)
     spread = subsets.max(1) - subsets.min(1)
-    assert (spread > 0.5 * spread.max(0)).all()  # no subset is a narrow strip
+    assert (spread > 0.75 * spread.max(0)).all()  # no subset is a narrow strip

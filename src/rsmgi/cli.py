@@ -91,7 +91,7 @@ def _add_render_args(p: argparse.ArgumentParser) -> None:
         "--splat-threshold",
         type=float,
         default=d.splat_threshold,
-        help="light-volume cut: at most this fraction of white is cut, all VPLs",
+        help="light-volume cut T: all volumes together cut at most T·E_ref (docs/technique.md)",
     )
     p.add_argument(
         "--radius-scale",

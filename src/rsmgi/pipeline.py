@@ -202,6 +202,8 @@ class Renderer:
 
 
 def read_texture(tex: moderngl.Texture) -> np.ndarray:
+    # Compute passes wrote with imageStore: make those writes visible to glGetTexImage.
+    tex.ctx.memory_barrier(moderngl.TEXTURE_UPDATE_BARRIER_BIT)
     dtype = {"f4": np.float32, "f2": np.float16, "f1": np.uint8}[tex.dtype]
     w, h = tex.size
     a = np.frombuffer(tex.read(), dtype).reshape(h, w, tex.components)

@@ -46,5 +46,10 @@ class ComposePass:
         self.out.indirect.bind_to_image(1, read=False, write=True)
         self.out.display.bind_to_image(2, read=False, write=True)
         self.prog.run(*groups(self.size))
-        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+        # Later passes sample these, read them back or blit them (the vpls view).
+        self.ctx.memory_barrier(
+            moderngl.TEXTURE_FETCH_BARRIER_BIT
+            | moderngl.TEXTURE_UPDATE_BARRIER_BIT
+            | moderngl.FRAMEBUFFER_BARRIER_BIT
+        )
         return self.out

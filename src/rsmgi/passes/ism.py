@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from ..gpu import compute, program, set_uniforms
+from ..errors import InputError
+from ..gpu import compute, max_image_size, program, set_uniforms
 from ..scene import Scene
 from ..scene.sampling import sample_surface, split_by_area, triangle_areas
 from .defines import DEFINES
@@ -22,6 +23,7 @@ from .fullscreen import bind_textures
 from .vpl import VplBuffer
 
 SUBSET_FRACTION = 4  # each VPL splats 1/4 of the point pool
+MAX_GROUPS = 65535  # work groups per dispatch dimension that every GL 4.3 allows
 # Depth bias: 25% relative, plus 3 point spacings; point discs of 0.75 spacings. Tuned on
 # `wall` against the leak and over-occlusion bounds (docs/technique.md).
 BIAS_REL = 0.25
@@ -65,6 +67,12 @@ class IsmPass:
         self.tiles_x = math.ceil(math.sqrt(vpl_count))
         tiles_y = math.ceil(vpl_count / self.tiles_x)
         size = (self.tiles_x * map_size, tiles_y * map_size)
+        limit = max_image_size(ctx)
+        if max(size) > limit:
+            raise InputError(
+                f"--ism-size: {vpl_count} maps of {map_size}² need a {size[0]}×{size[1]} atlas, "
+                f"above this GL's limit of {limit}; use a smaller --ism-size or fewer --vpls"
+            )
         self.levels = int(math.log2(map_size)) + 1
         self.atlas = ctx.texture(size, 1, dtype="u4")
         self.depth = ctx.texture(size, 1, dtype="f4")
@@ -151,7 +159,10 @@ class IsmPass:
             self.world.bind_to_storage_buffer(2)
             set_uniforms(self.prog_splat, uniforms)
             self.atlas.bind_to_image(0, read=True, write=True)
-            self.prog_splat.run((per_vpl + 255) // 256, vpls.count)
+            # One row of work groups per VPL, at most 65535 rows (GL's minimum limit) a go.
+            for first in range(0, vpls.count, MAX_GROUPS):
+                set_uniforms(self.prog_splat, {"u_first_vpl": first})
+                self.prog_splat.run((per_vpl + 255) // 256, min(MAX_GROUPS, vpls.count - first))
             ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
         # 3. pull-push
         self._pull_push()

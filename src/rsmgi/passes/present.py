@@ -32,11 +32,15 @@ class PresentPass:
         return self.linear
 
     def _run(self, prog, target: moderngl.Texture, source, mode: int, scale: float) -> None:
+        # Nearest sampling for the resample, then the source's own filter back (the ISM
+        # pyramid, for one, relies on its mip filter).
+        previous = source.filter
         source.filter = (moderngl.NEAREST, moderngl.NEAREST)
         set_uniforms(prog, {"u_mode": mode, "u_exposure": scale})
         bind_textures(prog, {"u_source": source})
         target.bind_to_image(0, read=False, write=True)
         prog.run(*groups(self.size))
+        source.filter = previous
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.TEXTURE_UPDATE_BARRIER_BIT
         )

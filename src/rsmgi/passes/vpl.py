@@ -41,6 +41,7 @@ class VplBuffer:
 
     def read(self) -> dict[str, np.ndarray]:
         """For tests and tools only; the frame itself never reads VPLs back."""
+        self.buffer.ctx.memory_barrier(moderngl.BUFFER_UPDATE_BARRIER_BIT)
         a = np.frombuffer(self.buffer.read(), np.float32).reshape(self.count, VPL_STRIDE_VEC4, 4)
         return {
             "position": a[:, 0, :3].copy(),

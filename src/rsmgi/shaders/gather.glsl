@@ -7,10 +7,9 @@
 // savings, neither changing the result:
 //  * a VPL whose plane has the whole tile's bounding box behind it (cosθ_vpl ≤ 0 for every
 //    pixel) or that carries no flux is dropped for the tile before the pixel loop;
-//  * per pair, positions are expanded around per-pixel and per-VPL constants, so that
-//    d·n, d·n_vpl and d² cost 3 FMAs each and no square root is needed (see below).
-// Positions are taken relative to u_origin (the scene's centre) to keep the expansion of
-// |x − y|² accurate.
+//  * per pair, no square root: Φ·(n·d)(n_y·(x−y)) / (d² · max(d², d_min²)) needs one
+//    reciprocal (see below).
+// Positions are taken relative to u_origin (the scene's centre).
 #include "common.glsl"
 #include "vpl.glsl"
 #if ISM
@@ -32,7 +31,7 @@ uniform float u_inv_clamp2;    // 1 / d_min²
 #endif
 
 const int THREADS = TILE_X * TILE_Y;
-// Staged VPL: (p, |p|²), (n, n·p), (Φ, 0), with p relative to u_origin.
+// Staged VPL: (p, unused), (n, n·p), (Φ, index), with p relative to u_origin.
 shared vec4 s_a[THREADS];
 shared vec4 s_b[THREADS];
 shared vec4 s_c[THREADS];
@@ -46,8 +45,7 @@ void main() {
 
     // This thread's PIXELS pixels: rows PIXELS apart within the tile, mapped into subset
     // (sx, sy) of the full-resolution image.
-    vec3 n[PIXELS], pos[PIXELS], m2p[PIXELS], acc[PIXELS];
-    float neg_c_np[PIXELS], p2[PIXELS];
+    vec3 n[PIXELS], pos[PIXELS], acc[PIXELS];
     ivec2 px[PIXELS];
     bool live[PIXELS], inside[PIXELS];
     vec3 lo = vec3(1e30), hi = vec3(-1e30);
@@ -61,9 +59,6 @@ void main() {
         vec3 p = p4.xyz - u_origin;
         n[q] = texelFetch(u_normal, min(px[q], size - 1), 0).xyz;
         pos[q] = p;
-        neg_c_np[q] = -dot(n[q], p);
-        p2[q] = dot(p, p);
-        m2p[q] = -2.0 * p;
         acc[q] = vec3(0.0);
         if (live[q]) {
             lo = min(lo, p);
@@ -116,20 +111,19 @@ void main() {
             vec4 a = s_a[j], b = s_b[j];
             vec3 flux = s_c[j].rgb;
             for (int q = 0; q < PIXELS; ++q) {
-                // d = y − x:  n·d = n·y − n·x,  n_y·(x − y) = n_y·x − n_y·y,
-                // |d|² = |y|² + |x|² − 2 x·y  (x relative to the origin, as y).
-                vec3 nq = n[q], xq = pos[q], mq = m2p[q];
-                float dn = fma(nq.x, a.x, fma(nq.y, a.y, fma(nq.z, a.z, neg_c_np[q])));
-                float dl = fma(b.x, xq.x, fma(b.y, xq.y, fma(b.z, xq.z, -b.w)));
-                float d2 = fma(a.x, mq.x, fma(a.y, mq.y, fma(a.z, mq.z, a.w + p2[q])));
+                // d = y − x directly: expanding |d|² = |y|² + |x|² − 2x·y saves two
+                // operations but loses all precision where a VPL nearly touches a pixel.
+                vec3 d = a.xyz - pos[q];
+                float d2 = dot(d, d);
+                float dn = dot(n[q], d);
+                float dl = -dot(b.xyz, d);
                 float inv = 1.0 / max(d2, 1e-12);
                 // Φ cosθ_x cosθ_vpl / (π max(d², d_min²)) with cosθ = (n·d)/|d|; the 1/π
                 // is applied once at the end.
                 float w = max(dn, 0.0) * max(dl, 0.0) * inv * min(inv, u_inv_clamp2);
 #if ISM
                 if (w > 0.0) {  // only pairs that carry light pay for the lookup
-                    vec3 d = xq - a.xyz;
-                    w *= ism_visibility(int(s_c[j].w), d, sqrt(max(d2, 1e-20)), b.xyz);
+                    w *= ism_visibility(int(s_c[j].w), -d, sqrt(max(d2, 1e-20)), b.xyz);
                 }
 #endif
                 acc[q] += flux * w;

@@ -14,11 +14,12 @@ layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
 layout(std430, binding = 2) readonly buffer WorldPoints { vec4 world_points[]; };
 layout(r32ui, binding = 0) uniform uimage2D u_atlas;
 uniform int u_per_vpl;     // points each VPL splats
+uniform int u_first_vpl;   // this dispatch's first VPL
 #include "ism_splat_common.glsl"
 
 void main() {
     int j = int(gl_GlobalInvocationID.x);
-    int i = int(gl_GlobalInvocationID.y);
+    int i = u_first_vpl + int(gl_GlobalInvocationID.y);
     if (j >= u_per_vpl) return;
     ivec2 centre;
     int f;

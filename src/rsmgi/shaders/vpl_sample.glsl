@@ -61,9 +61,13 @@ void main() {
     if (u_mode == VPL_MODE_IMPORTANCE) {
         int top = textureQueryLevels(u_lum_pyramid) - 1;
         float pdf;
-        texel = warp_down(hammersley(uint(i), uint(u_count), u_seed), top, pdf);
+        // Each interleaving subset is a Hammersley set of its own (rotated per subset and
+        // seed), so every subset covers the whole RSM; with K = 1 it is one set of N.
+        int subset = i % subsets, j = i / subsets;
+        vec2 u = hammersley(uint(j), uint(per_subset), u_seed * uint(subsets) + uint(subset));
+        texel = warp_down(u, top, pdf);
         weight = pdf > 0.0 ? 1.0 / (float(u_count) * pdf) : 0.0;
-        slot = (i % subsets) * per_subset + i / subsets;
+        slot = subset * per_subset + j;
     } else {
         ivec2 cell = ivec2(i % u_grid, i / u_grid);
         ivec2 lo = cell * size / u_grid, hi = (cell + 1) * size / u_grid;
