@@ -158,6 +158,13 @@ def test04_wall_blocks_the_leak_and_keeps_the_lit_side(ctx):
 def test05_view_ism_shows_the_atlas(ctx):
     r = Renderer(ctx, RenderSettings(width=64, height=64, vpls=64, visibility="ism", view="ism"))
     r.render_frame(load("cornell"))
+    shown = np.flipud(r.read("ism")[..., 0])  # the atlas resampled (nearest), GL rows
+    t = r.frame.ism.texture
+    atlas = np.frombuffer(t.read(), np.float32).reshape(t.size[1], t.size[0])
+    rows = ((np.arange(64) + 0.5) / 64 * atlas.shape[0]).astype(int)
+    cols = ((np.arange(64) + 0.5) / 64 * atlas.shape[1]).astype(int)
+    np.testing.assert_array_equal(shown, atlas[rows][:, cols])
+    assert (shown > 0).mean() > 0.3
     img = r.read_display()
     assert img.shape == (64, 64, 3) and img.std() > 5
 
