@@ -117,7 +117,8 @@ def test06_direct_light_agrees_with_the_path_tracer(ctx, spheres_reference):
     direct = result["components"]["direct"]
     np.testing.assert_allclose(direct["mean_ratio"], 1.0, atol=0.05)
     indirect = result["components"]["indirect"]
-    np.testing.assert_allclose(indirect["mean_ratio"], 1.0, atol=0.25)
+    # At 48² and 16 spp the reference indirect is noisy (±3–4%) and the grid VPLs alias.
+    np.testing.assert_allclose(indirect["mean_ratio"], 1.0, atol=0.15)
 
 
 def test07_a_wrong_intensity_is_detected(ctx, spheres_reference):
