@@ -24,9 +24,27 @@ SETTINGS = {"width": 96, "height": 72, "vpls": 256, "rsm_size": 256}
 MEAN_LIMIT, P995_LIMIT = 0.5, 6.0
 
 
-@pytest.mark.parametrize("name", list(SCENES))
+# The built-in scenes at the defaults, and the fast paths together on one scene.
+CASES = {name: (name, {}) for name in SCENES}
+CASES["cornell-interleaved-importance-ism"] = (
+    "cornell",
+    {
+        "indirect": "interleaved",
+        "vpl_sampling": "importance",
+        "visibility": "ism",
+        "ism_points": 16384,
+    },
+)
+CASES["spheres-half-res-jitter"] = (
+    "spheres",
+    {"indirect_scale": 0.5, "vpl_sampling": "jitter", "seed": 3},
+)
+
+
+@pytest.mark.parametrize("name", list(CASES))
 def test01_builtin_scene_matches_its_golden(ctx, name):
-    image = render(ctx, load(name), **SETTINGS).read_display()
+    scene, extra = CASES[name]
+    image = render(ctx, load(scene), **SETTINGS, **extra).read_display()
     path = GOLDEN / f"{name}.png"
     if os.environ.get("RSMGI_UPDATE_GOLDENS"):
         GOLDEN.mkdir(exist_ok=True)
