@@ -162,3 +162,16 @@ def test10_without_mitsuba_one_line_says_how_to_install(tmp_path, capsys, monkey
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "pip install 'rsmgi[reference]'" in err
     assert not out.exists()
+
+
+def test11_directional_light_agrees_with_the_path_tracer():
+    from rsmgi import render
+    from rsmgi.reference.mitsuba_backend import render_reference
+
+    scene = load("spheres")
+    scene.light = DirectionalLight(
+        direction=(0.3, -1.0, 0.2), irradiance=(2.0, 2.5, 3.0), extent=3.5
+    )
+    ref = render_reference(scene, 32, 32, 16, "direct")
+    ours = render(scene, width=32, height=32, vpls=64, view="direct")
+    np.testing.assert_allclose(ours.sum((0, 1)) / ref.sum((0, 1)), 1.0, atol=0.03)
