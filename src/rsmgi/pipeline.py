@@ -103,9 +103,9 @@ class Renderer:
     def render_frame(self, scene: Scene) -> Frame:
         s, t = self.settings, self.timer
         scene.validate()
-        light = LightSetup.from_scene(scene, s.rsm_size)
-        camera = CameraSetup.from_scene(scene, s.width, s.height)
-        centre, radius = scene.bounding_sphere()
+        sphere = centre, radius = scene.bounding_sphere()  # once: it moves every vertex
+        light = LightSetup.from_scene(scene, s.rsm_size, sphere)
+        camera = CameraSetup.from_scene(scene, s.width, s.height, sphere)
         self._ism_scale = 1.0 / (2.0 * radius)
         clamp = s.clamp_distance or 0.02 * radius
         with t.section("rsm"):

@@ -25,9 +25,10 @@ class CameraSetup:
         return self.proj @ self.view
 
     @classmethod
-    def from_scene(cls, scene: Scene, width: int, height: int) -> CameraSetup:
+    def from_scene(cls, scene: Scene, width: int, height: int, sphere=None) -> CameraSetup:
+        """`sphere`: the scene's bounding_sphere(), if the caller has it already."""
         cam = scene.camera
-        near, far = scene.depth_range(cam.eye)
+        near, far = scene.depth_range(cam.eye, sphere)
         # Infinite far plane: light volumes that reach past the scene are never clipped,
         # so the splat pass can draw their back faces as they are.
         return cls(
@@ -58,12 +59,14 @@ class LightSetup:
     rsm_size: int
 
     @classmethod
-    def from_scene(cls, scene: Scene, rsm_size: int) -> LightSetup:
+    def from_scene(cls, scene: Scene, rsm_size: int, sphere=None) -> LightSetup:
+        """`sphere`: the scene's bounding_sphere(), if the caller has it already."""
         light = scene.light
+        sphere = sphere or scene.bounding_sphere()
         axis = np.asarray(light.direction, np.float64)
         axis /= np.linalg.norm(axis)
         if isinstance(light, SpotLight):
-            near, far = scene.depth_range(light.position)
+            near, far = scene.depth_range(light.position, sphere)
             tan_half = float(np.tan(np.radians(light.cutoff)))
             return cls(
                 LIGHT_SPOT,
@@ -79,12 +82,10 @@ class LightSetup:
                 rsm_size,
             )
         assert isinstance(light, DirectionalLight)
-        _, radius = scene.bounding_sphere()
-        distance = radius + float(
-            np.linalg.norm(np.asarray(light.center) - scene.bounding_sphere()[0])
-        )
+        centre, radius = sphere
+        distance = radius + float(np.linalg.norm(np.asarray(light.center) - centre))
         eye = light.eye(distance * 1.01)
-        near, far = scene.depth_range(eye)
+        near, far = scene.depth_range(eye, sphere)
         texel = 2 * light.extent / rsm_size
         return cls(
             LIGHT_DIRECTIONAL,

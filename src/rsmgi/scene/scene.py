@@ -39,9 +39,12 @@ class Scene:
         lo, hi = self.bounds()
         return 0.5 * (lo + hi), float(0.5 * np.linalg.norm(hi - lo))
 
-    def depth_range(self, eye) -> tuple[float, float]:
-        """Near and far planes that enclose the whole scene as seen from `eye`."""
-        c, r = self.bounding_sphere()
+    def depth_range(
+        self, eye, sphere: tuple[np.ndarray, float] | None = None
+    ) -> tuple[float, float]:
+        """Near and far planes that enclose the whole scene as seen from `eye`; `sphere` is
+        bounding_sphere() when the caller already has it (it transforms every vertex)."""
+        c, r = sphere or self.bounding_sphere()
         dist = float(np.linalg.norm(np.asarray(eye, np.float64) - c))
         far = dist + r * 1.01
         near = max(far * 1e-4, dist - r * 1.01, 1e-3)
