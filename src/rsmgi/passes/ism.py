@@ -102,7 +102,6 @@ class IsmPass:
         rng = np.random.default_rng(self.seed)
         counts = split_by_area(scene.meshes, self.points)
         self._meshes = []
-        offset = 0
         for index, (mesh, n) in enumerate(zip(scene.meshes, counts, strict=True)):
             if n == 0:
                 continue
@@ -110,7 +109,6 @@ class IsmPass:
             data = np.zeros((n, 2, 4), np.float32)
             data[:, 0, :3], data[:, 0, 3], data[:, 1, :3] = pts, 1.0, nrm
             self._meshes.append((index, self.ctx.buffer(data.tobytes()), n))
-            offset += n
         area = sum(float(triangle_areas(m).sum()) for m in scene.meshes)
         # A VPL's subset spaces its points about this far apart on every surface.
         spacing = math.sqrt(area / (self.points / SUBSET_FRACTION))
@@ -154,9 +152,7 @@ class IsmPass:
         if self.splat == "raster":
             self._splat_raster(uniforms, per_vpl, vpls.count)
         else:
-            self._run_stage(3, 0)  # all bits set = empty
-            vpls.bind()
-            self.world.bind_to_storage_buffer(2)
+            self._run_stage(3, 0)  # all bits set = empty (binds images only)
             set_uniforms(self.prog_splat, uniforms)
             self.atlas.bind_to_image(0, read=True, write=True)
             # One row of work groups per VPL, at most 65535 rows (GL's minimum limit) a go.
