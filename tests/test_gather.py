@@ -189,8 +189,8 @@ def test05_half_resolution_upsampling_does_not_bleed_across_depth_edges(ctx):
     assert np.median(np.abs(half[edge] / full[edge] - 1)) < 0.02
 
 
-def _energy(r: Renderer, scene: Scene) -> float:
-    r.render_frame(scene)
+def _energy(r: Renderer, scene: Scene, seed: int | None = None) -> float:
+    r.render_frame(scene, seed=seed)
     return float(r.read("indirect").sum())
 
 
@@ -203,8 +203,7 @@ def test06_stochastic_samplers_are_unbiased_over_seeds(ctx, sampler):
     r = Renderer(ctx, RenderSettings(vpls=256, vpl_sampling=sampler, **common))
     energies = []
     for seed in range(1000):
-        r.settings.seed = seed
-        energies.append(_energy(r, scene))
+        energies.append(_energy(r, scene, seed))
     mean, sem = np.mean(energies), np.std(energies) / np.sqrt(len(energies))
     # Unbiased: the mean over seeds matches the dense grid within 1%, and within 4 standard
     # errors of the mean (a real bias would show as a shift beyond that).
@@ -226,8 +225,7 @@ def test07_importance_sampling_never_picks_a_texel_without_flux(ctx):
     total = read_texture(grid.frame.rsm.flux).reshape(-1, 3).sum(0)
     y = np.array([0.2126, 0.7152, 0.0722])
     for seed in range(20):
-        r.settings.seed = seed
-        r.render_frame(scene)
+        r.render_frame(scene, seed=seed)
         v = r.frame.vpls.read()
         assert (v["flux"].max(1) > 0).all()
         # Every VPL carries the same luminance, total / N.

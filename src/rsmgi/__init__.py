@@ -7,14 +7,27 @@ Instant Radiosity, in physical units.
 from .errors import ContextError, InputError
 
 __version__ = "0.1.0"
-__all__ = ["ContextError", "InputError", "RenderSettings", "Renderer", "__version__", "render"]
+__all__ = [
+    "ContextError",
+    "InputError",
+    "RenderSettings",
+    "Renderer",
+    "__version__",
+    "create_context",
+    "render",
+    "save",
+]
 
 
 def __getattr__(name: str):
-    if name == "render":
-        from .api import render
+    if name in ("render", "save"):
+        from . import api
 
-        return render
+        return getattr(api, name)
+    if name == "create_context":
+        from .gpu import create_context
+
+        return create_context
     if name == "Renderer":
         from .pipeline import Renderer
 

@@ -7,13 +7,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from dataclasses import fields
 from pathlib import Path
 
 import numpy as np
-from PIL import Image, ImageDraw
+from PIL import Image, ImageDraw, ImageFont
 
 from . import __version__
 from .errors import ContextError, InputError
@@ -21,7 +22,16 @@ from .gpu import create_context, describe
 from .image_io import check_text_output, check_writable, write_exr, write_png, write_text
 from .pipeline import Renderer
 from .scene import SCENES, load
-from .settings import INDIRECT_MODES, VIEWS, VPL_SAMPLERS, RenderSettings
+from .settings import (
+    INDIRECT_MODES,
+    INDIRECT_SCALES,
+    ISM_SIZES,
+    ISM_SPLATS,
+    VIEWS,
+    VISIBILITIES,
+    VPL_SAMPLERS,
+    RenderSettings,
+)
 
 EXIT_BAD_INPUT = 2
 
@@ -31,14 +41,30 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(message)
 
 
+class _Help(argparse.ArgumentDefaultsHelpFormatter):
+    """Every default in the help, except where there is none to show."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        if action.default in (None, False, argparse.SUPPRESS) or action.required:
+            return action.help
+        return super()._get_help_string(action)
+
+
 def _add_render_args(p: argparse.ArgumentParser) -> None:
     d = RenderSettings()
-    p.add_argument("--scene", default="spheres", help="built-in scene (see `rsmgi scenes`)")
-    p.add_argument("--width", type=int, default=d.width)
-    p.add_argument("--height", type=int, default=d.height)
-    p.add_argument("--vpls", type=int, default=d.vpls, help="VPL count, a perfect square")
+    p.add_argument("--scene", default="spheres", choices=SCENES, help="built-in scene")
+    p.add_argument("--width", type=int, default=d.width, help="image width in pixels")
+    p.add_argument("--height", type=int, default=d.height, help="image height in pixels")
+    p.add_argument(
+        "--vpls", type=int, default=d.vpls, help="VPL count, a perfect square (√N×√N grid)"
+    )
     p.add_argument("--rsm-size", type=int, default=d.rsm_size, help="RSM width and height")
-    p.add_argument("--indirect", default=d.indirect, help=f"one of {', '.join(INDIRECT_MODES)}")
+    p.add_argument(
+        "--indirect",
+        default=d.indirect,
+        choices=INDIRECT_MODES,
+        help="how the VPLs light the image: compute gathers or light-volume splats",
+    )
     p.add_argument(
         "--interleave",
         type=int,
@@ -49,16 +75,24 @@ def _add_render_args(p: argparse.ArgumentParser) -> None:
         "--indirect-scale",
         type=float,
         default=d.indirect_scale,
-        help="1, or 0.5 for indirect light at half resolution",
+        choices=INDIRECT_SCALES,
+        help="0.5: indirect light at half resolution, depth/normal-aware upsampling",
     )
     p.add_argument(
-        "--vpl-sampling", default=d.vpl_sampling, help=f"one of {', '.join(VPL_SAMPLERS)}"
+        "--vpl-sampling",
+        default=d.vpl_sampling,
+        choices=VPL_SAMPLERS,
+        help="VPL placement: √N×√N grid, ∝ flux luminance, or jittered grid",
     )
-    p.add_argument("--seed", type=int, default=d.seed, help="seed of jitter/importance")
+    p.add_argument(
+        "--seed", type=int, default=d.seed, help="seed of jitter/importance (0 to 2³²−1)"
+    )
     p.add_argument(
         "--visibility",
         default=d.visibility,
-        help="none, or ism: imperfect shadow maps for every VPL",
+        choices=VISIBILITIES,
+        help="ism: imperfect shadow maps for every VPL (no light through walls; "
+        "about 20x the frame time on llvmpipe)",
     )
     p.add_argument(
         "--ism-points",
@@ -70,16 +104,21 @@ def _add_render_args(p: argparse.ArgumentParser) -> None:
         "--ism-size",
         type=int,
         default=d.ism_size,
-        help="side of each VPL's paraboloid map (8-128, a power of two)",
+        choices=ISM_SIZES,
+        help="side of each VPL's paraboloid map",
     )
     p.add_argument(
         "--ism-splat",
         default=d.ism_splat,
-        help="compute (atomics) or raster (GL points, MIN blending)",
+        choices=ISM_SPLATS,
+        help="splat ISM points with compute atomics or as GL points (MIN blending)",
     )
     p.add_argument("--no-gi", action="store_true", help="direct light only (indirect = 0)")
     p.add_argument(
-        "--exposure", type=float, default=d.exposure, help="radiance multiplier before tone mapping"
+        "--exposure",
+        type=float,
+        default=d.exposure,
+        help="radiance multiplier before tone mapping (PNG only: .exr stays linear)",
     )
     p.add_argument(
         "--gi-intensity",
@@ -103,32 +142,43 @@ def _add_render_args(p: argparse.ArgumentParser) -> None:
         "--clamp-distance",
         type=float,
         default=None,
-        help="VPL distance clamp in metres (default 2%% of the scene radius)",
+        help="VPL distance clamp in metres (default: 2%% of the scene radius)",
     )
-    p.add_argument("--gpu", type=int, default=None, help="EGL device index")
+    p.add_argument("--gpu", type=int, default=None, help="EGL device index (default: the first)")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="rsmgi", description="Reflective shadow maps + instant radiosity GI.")
+    parser = _Parser(
+        prog="rsmgi",
+        description="Real-time one-bounce global illumination with reflective shadow maps "
+        "and instant radiosity, in physical units.",
+        epilog="`rsmgi COMMAND --help` shows each command's options and defaults.",
+        formatter_class=_Help,
+    )
     parser.add_argument("--version", action="version", version=f"rsmgi {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub = parser.add_subparsers(
+        dest="command", metavar="COMMAND", required=True, parser_class=_Parser
+    )
 
-    r = sub.add_parser("render", help="render a scene to .png (tone-mapped) or .exr (linear)")
+    def command(name: str, help: str) -> argparse.ArgumentParser:
+        return sub.add_parser(name, help=help, description=help, formatter_class=_Help)
+
+    r = command("render", "render a scene to .png (tone-mapped sRGB) or .exr (linear radiance)")
     _add_render_args(r)
-    r.add_argument("--view", default="combined", help=f"one of {', '.join(VIEWS)}")
+    r.add_argument("--view", default="combined", choices=VIEWS, help="what to write")
     r.add_argument(
         "--side-by-side", action="store_true", help="write direct only | with GI next to each other"
     )
     r.add_argument("--out", required=True, help="output .png or .exr")
 
-    sub.add_parser("scenes", help="list the built-in scenes")
-    i = sub.add_parser("info", help="print the GL renderer, version and limits")
-    i.add_argument("--gpu", type=int, default=None)
+    command("scenes", "list the built-in scenes")
+    i = command("info", "print the GL renderer, version and limits")
+    i.add_argument("--gpu", type=int, default=None, help="EGL device index (default: the first)")
 
-    ref = sub.add_parser("reference", help="path-traced reference with Mitsuba 3 (.exr)")
-    ref.add_argument("--scene", default="spheres")
-    ref.add_argument("--width", type=int, default=256)
-    ref.add_argument("--height", type=int, default=256)
+    ref = command("reference", "path-traced reference with Mitsuba 3 (.exr)")
+    ref.add_argument("--scene", default="spheres", choices=SCENES, help="built-in scene")
+    ref.add_argument("--width", type=int, default=256, help="image width in pixels")
+    ref.add_argument("--height", type=int, default=256, help="image height in pixels")
     ref.add_argument("--spp", type=int, default=256, help="samples per pixel")
     ref.add_argument(
         "--bounces",
@@ -136,20 +186,20 @@ def build_parser() -> argparse.ArgumentParser:
         choices=("direct", "one"),
         help="direct only (path depth 2) or direct + one bounce (depth 3)",
     )
-    ref.add_argument("--seed", type=int, default=0)
+    ref.add_argument("--seed", type=int, default=0, help="the path tracer's seed")
     ref.add_argument("--out", required=True, help="output .exr (linear radiance)")
 
-    c = sub.add_parser("compare", help="rsmgi against the Mitsuba reference, per component")
+    c = command("compare", "rsmgi against the Mitsuba reference, per component")
     _add_render_args(c)
     c.set_defaults(width=256, height=256)
     c.add_argument("--spp", type=int, default=256, help="reference samples per pixel")
     c.add_argument("--json", default=None, help="write the metrics as JSON here")
     c.add_argument("--figure", default=None, help="write the comparison figure (.png) here")
 
-    b = sub.add_parser("bench", help="per-pass milliseconds over many frames")
+    b = command("bench", "per-pass milliseconds over many frames")
     _add_render_args(b)
-    b.add_argument("--frames", type=int, default=50)
-    b.add_argument("--warmup", type=int, default=5)
+    b.add_argument("--frames", type=int, default=50, help="timed frames")
+    b.add_argument("--warmup", type=int, default=5, help="untimed frames first")
     b.add_argument("--json", default=None, help="also write the results as JSON here")
     return parser
 
@@ -172,27 +222,48 @@ def cmd_render(args: argparse.Namespace) -> int:
     if args.side_by_side and args.no_gi:
         raise InputError("--side-by-side: compares with GI; drop --no-gi")
     exr = out.suffix.lower() == ".exr"
+    if exr and settings.exposure != 1.0:
+        print(
+            f"rsmgi: note: --exposure {settings.exposure:g} is not applied to {out.name}: "
+            ".exr files hold linear radiance",
+            file=sys.stderr,
+        )
     ctx = create_context(args.gpu)
     try:
-        renderer = Renderer(ctx, settings)
-        t0 = time.perf_counter()
-        renderer.render_frame(scene)
-        ctx.finish()
-        seconds = time.perf_counter() - t0
-        if args.side_by_side and exr:
-            image = np.concatenate([renderer.read("direct"), renderer.read("combined")], 1)
-        elif args.side_by_side:
-            image = side_by_side(renderer.read_display("direct"), renderer.read_display("combined"))
-        else:
-            image = renderer.read() if exr else renderer.read_display()
+        with Renderer(ctx, settings) as renderer:
+            t0 = time.perf_counter()
+            renderer.render_frame(scene)
+            ctx.finish()
+            seconds = time.perf_counter() - t0
+            check_finite(renderer.read("combined"))
+            image = _render_image(renderer, args.side_by_side, exr)
     finally:
         ctx.release()
     (write_exr if exr else write_png)(out, image)
+    h, w = image.shape[:2]
     print(
-        f"wrote {out} ({settings.width}x{settings.height}, {args.scene}, view {args.view}, "
+        f"wrote {out} ({w}x{h}, {args.scene}, view {args.view}"
+        f"{', direct | combined' if args.side_by_side else ''}, "
         f"{settings.vpls} VPLs, frame rendered in {seconds:.2f} s)"
     )
     return 0
+
+
+def _render_image(renderer: Renderer, side: bool, exr: bool) -> np.ndarray:
+    if side and exr:
+        return np.concatenate([renderer.read("direct"), renderer.read("combined")], 1)
+    if side:
+        return side_by_side(renderer.read_display("direct"), renderer.read_display("combined"))
+    return renderer.read() if exr else renderer.read_display()
+
+
+def check_finite(radiance: np.ndarray) -> None:
+    """Refuse to write an image whose radiance overflowed float32 (it would be black or NaN)."""
+    if not np.isfinite(radiance).all():
+        raise InputError(
+            "the rendered radiance is not finite (float32 overflow): lower the light's "
+            "intensity, --exposure or --gi-intensity"
+        )
 
 
 def side_by_side(
@@ -202,8 +273,15 @@ def side_by_side(
 ) -> np.ndarray:
     image = Image.fromarray(np.concatenate([left, right], 1))
     draw = ImageDraw.Draw(image)
+    size = max(10, min(16, left.shape[0] // 24))
+    font = ImageFont.load_default(size=size)
+    # The default font's space is 0.2 em, too narrow to read at small sizes: set words apart.
+    gap = 0.35 * size
     for k, text in enumerate(labels):
-        draw.text((k * left.shape[1] + 6, 4), text, fill=(255, 255, 255))
+        x = k * left.shape[1] + 6.0
+        for word in text.split():
+            draw.text((x, 4), word, fill=(255, 255, 255), font=font)
+            x += font.getlength(word) + gap
     return np.asarray(image)
 
 
@@ -338,9 +416,18 @@ COMMANDS = {
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    parser = build_parser()
+    if not argv:  # bare `rsmgi`: what it can do, not just "a command is required"
+        parser.print_help(sys.stderr)
+        return EXIT_BAD_INPUT
     try:
-        args = build_parser().parse_args(argv)
+        args = parser.parse_args(argv)
         return COMMANDS[args.command](args)
     except (InputError, ContextError) as exc:
         print(f"rsmgi: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # `rsmgi scenes | head`: the reader left; stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # Python's flush at exit must not fail again
+        return 1

@@ -28,12 +28,20 @@ def _check_directory(p: Path, flag: str) -> None:
         raise InputError(f"{flag}: directory '{parent}' does not exist; create it first")
     if p.is_dir():
         raise InputError(f"{flag}: '{p}' is a directory; give a file name")
+    if p.exists() and not _file_writable(p):
+        raise InputError(f"{flag}: '{p}' is read-only; make it writable or pick another name")
     try:
         fd, probe = tempfile.mkstemp(prefix=f".{p.name}.", dir=parent)
         os.close(fd)
         os.unlink(probe)
     except OSError as exc:
         raise InputError(f"{flag}: cannot create a file in '{parent}' ({exc.strerror})") from None
+
+
+def _file_writable(p: Path) -> bool:
+    """Like `open(p, 'w')` would decide, except that root is refused too where the file has
+    no write bit (replacing it by a rename would silently bypass that)."""
+    return os.access(p, os.W_OK) and bool(p.stat().st_mode & 0o222)
 
 
 def check_writable(path: str | os.PathLike) -> Path:
@@ -53,9 +61,9 @@ def _atomic(path: Path, write: Callable[[str], None], flag: str = "--out") -> No
     os.close(fd)
     try:
         write(tmp)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual file mode
+        if path.exists() and not _file_writable(path):  # made read-only while we rendered
+            raise InputError(f"{flag}: '{path}' is read-only; make it writable or pick another")
+        os.chmod(tmp, _mode_for(path))  # mkstemp makes 0600
         os.replace(tmp, path)
     except OSError as exc:
         Path(tmp).unlink(missing_ok=True)
@@ -63,6 +71,16 @@ def _atomic(path: Path, write: Callable[[str], None], flag: str = "--out") -> No
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _mode_for(path: Path) -> int:
+    """The mode a replaced file had, else the usual mode of a new file."""
+    try:
+        return path.stat().st_mode & 0o7777
+    except FileNotFoundError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
 
 
 def write_png(path: str | os.PathLike, rgb8: np.ndarray) -> None:

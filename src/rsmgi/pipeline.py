@@ -13,13 +13,15 @@ scene's camera, light and mesh transforms anew, and no pass reads GPU data back.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from contextlib import contextmanager
+from dataclasses import dataclass, replace
 
 import moderngl
 import numpy as np
 
 from .errors import InputError
 from .gpu import PassTimer, max_image_size
+from .gpu.resources import release_all
 from .passes.compose import Composed, ComposePass
 from .passes.defines import PRESENT_COLOR, PRESENT_GRAY, PRESENT_NORMAL, PRESENT_RADIANCE
 from .passes.direct import DirectPass
@@ -56,7 +58,13 @@ class Frame:
 
 
 class Renderer:
+    """The GPU resources for one set of `RenderSettings` (frozen: build a new renderer to
+    change one). Release them with `release()` or by using the renderer as a context
+    manager; the context itself belongs to the caller."""
+
     def __init__(self, ctx: moderngl.Context, settings: RenderSettings) -> None:
+        if not isinstance(settings, RenderSettings):
+            raise InputError(f"settings: expected RenderSettings, not {type(settings).__name__}")
         settings.validate()
         limit = max_image_size(ctx)
         for name, v in (
@@ -67,41 +75,82 @@ class Renderer:
             if v > limit:
                 raise InputError(f"--{name}: {v} is above this GL's limit of {limit}")
         self.ctx = ctx
-        self.settings = s = settings
-        w, h = s.width, s.height
-        self.timer = PassTimer(ctx)
-        self.geometry = SceneGeometry(ctx)
-        self.rsm = RsmPass(ctx, s.rsm_size)
-        self.gbuffer = GBufferPass(ctx, w, h)
-        self.direct = DirectPass(ctx, w, h)
-        k = s.interleave if s.indirect == "interleaved" else 1
-        self.vpls = VplSamplePass(ctx, s.vpls, s.vpl_sampling, k, s.rsm_size)
-        half = s.indirect_scale < 1
-        self.downsample = DownsamplePass(ctx, w, h) if half else None
-        self.upsample = UpsamplePass(ctx, w, h) if half else None
-        iw, ih = ((w + 1) // 2, (h + 1) // 2) if half else (w, h)
-        depth = self.downsample.out.depth if half else self.gbuffer.out.depth
-        ism = s.visibility == "ism"
-        self.ism = (
-            IsmPass(ctx, s.vpls, s.ism_points, s.ism_size, s.seed, s.ism_splat) if ism else None
-        )
-        if s.indirect in SPLAT_MODES:
-            self.indirect = SplatPass(ctx, iw, ih, depth, s.indirect, ism=ism)
-        else:
-            self.indirect = GatherPass(ctx, iw, ih, s.indirect, s.interleave, ism=ism)
-        interleaved = s.indirect == "interleaved" and s.interleave > 1
-        self.filter = InterleaveFilterPass(ctx, iw, ih, s.interleave) if interleaved else None
-        final = (self.upsample or self.filter or self.indirect).irradiance
-        self._no_gi = ctx.framebuffer([final])
-        self.compose = ComposePass(ctx, w, h)
-        self.vpl_view = VplViewPass(ctx, w, h, self.gbuffer.out) if s.view == "vpls" else None
-        self.present = PresentPass(ctx, w, h)
+        self.settings = settings
         self.frame: Frame | None = None
         self._ism_scale = 1.0
+        self._checked_frame = False
+        pending = ctx.error
+        if pending != "GL_NO_ERROR":
+            raise RuntimeError(f"a GL error ({pending}) was pending before the renderer was built")
+        try:
+            self._build(ctx, settings)
+        except BaseException:
+            self.release()
+            raise
+
+    def _build(self, ctx: moderngl.Context, s: RenderSettings) -> None:
+        w, h = s.width, s.height
+        size = ("--width/--height", f"{w}x{h}")
+        self.timer = PassTimer(ctx)
+        self.geometry = SceneGeometry(ctx)
+        with _allocating(ctx, "--rsm-size", s.rsm_size):
+            self.rsm = RsmPass(ctx, s.rsm_size)
+        with _allocating(ctx, *size):
+            self.gbuffer = GBufferPass(ctx, w, h)
+            self.direct = DirectPass(ctx, w, h)
+        k = s.interleave if s.indirect == "interleaved" else 1
+        with _allocating(ctx, "--vpls", s.vpls):
+            self.vpls = VplSamplePass(ctx, s.vpls, s.vpl_sampling, k, s.rsm_size)
+        half = s.indirect_scale < 1
+        ism = s.visibility == "ism"
+        with _allocating(ctx, "--ism-size/--ism-points", f"{s.ism_size}/{s.ism_points}"):
+            self.ism = (
+                IsmPass(ctx, s.vpls, s.ism_points, s.ism_size, s.seed, s.ism_splat) if ism else None
+            )
+        with _allocating(ctx, *size):
+            self.downsample = DownsamplePass(ctx, w, h) if half else None
+            self.upsample = UpsamplePass(ctx, w, h) if half else None
+            iw, ih = ((w + 1) // 2, (h + 1) // 2) if half else (w, h)
+            depth = self.downsample.out.depth if half else self.gbuffer.out.depth
+            if s.indirect in SPLAT_MODES:
+                self.indirect = SplatPass(ctx, iw, ih, depth, s.indirect, ism=ism)
+            else:
+                self.indirect = GatherPass(ctx, iw, ih, s.indirect, s.interleave, ism=ism)
+            interleaved = s.indirect == "interleaved" and s.interleave > 1
+            self.filter = InterleaveFilterPass(ctx, iw, ih, s.interleave) if interleaved else None
+            final = (self.upsample or self.filter or self.indirect).irradiance
+            self._no_gi = ctx.framebuffer([final])
+            self.compose = ComposePass(ctx, w, h)
+            self.vpl_view = VplViewPass(ctx, w, h, self.gbuffer.out) if s.view == "vpls" else None
+            self.present = PresentPass(ctx, w, h)
+
+    def release(self) -> None:
+        """Release every GPU object of this renderer (safe to call twice)."""
+        passes = {k: v for k, v in vars(self).items() if k not in ("ctx", "settings")}
+        # moderngl rebinds the last-used framebuffer after creating one: don't leave it ours.
+        self.ctx.detect_framebuffer(0).use()
+        release_all(passes)  # the passes, their caches and the timer's queries
+        for name, value in passes.items():
+            if not isinstance(value, bool | int | float):
+                setattr(self, name, None)
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()
 
     # ---- the frame ------------------------------------------------------------------------
-    def render_frame(self, scene: Scene) -> Frame:
+    def render_frame(self, scene: Scene, *, seed: int | None = None) -> Frame:
+        """Render one frame of `scene`. `seed` overrides settings.seed for this frame (the
+        jitter and importance samplers draw new VPLs for each seed)."""
+        if not isinstance(scene, Scene):
+            raise InputError(f"scene: expected a Scene, not {type(scene).__name__}")
+        if getattr(self, "rsm", None) is None:
+            raise RuntimeError("this renderer was released; build a new one")
         s, t = self.settings, self.timer
+        if seed is not None:
+            s = replace(s, seed=seed)  # validates the seed
         scene.validate()
         sphere = centre, radius = scene.bounding_sphere()  # once: it moves every vertex
         light = LightSetup.from_scene(scene, s.rsm_size, sphere)
@@ -150,6 +199,9 @@ class Renderer:
         self.frame = Frame(
             rsm, gbuf, direct, vpls, indirect, composed, overlay, atlas, light, camera
         )
+        if not self._checked_frame:  # once: glGetError may stall the pipeline
+            self._checked_frame = True
+            _check_gl(self.ctx, "--width/--height/--rsm-size", "the first frame")
         return self.frame
 
     def cut_irradiance(self, light: LightSetup, scene_radius: float) -> float:
@@ -199,6 +251,34 @@ class Renderer:
         if self.frame is None:
             raise RuntimeError("render_frame() has not run yet")
         return self.frame
+
+
+@contextmanager
+def _allocating(ctx: moderngl.Context, flag: str, value: object):
+    """GPU allocation failures (moderngl errors, GL_OUT_OF_MEMORY) as bad input naming the
+    setting that asked for too much."""
+    try:
+        yield
+    except moderngl.Error as exc:
+        reason = str(exc).strip().splitlines()[0]
+        _drain_errors(ctx)  # leave the caller's context clean
+        raise InputError(
+            f"{flag}: {value} needs more than this GPU could allocate ({reason}); use less"
+        ) from None
+    _check_gl(ctx, flag, value)
+
+
+def _drain_errors(ctx: moderngl.Context) -> None:
+    for _ in range(16):  # GL keeps one flag per error kind; each read clears one
+        if ctx.error == "GL_NO_ERROR":
+            return
+
+
+def _check_gl(ctx: moderngl.Context, flag: str, value: object) -> None:
+    error = ctx.error
+    if error != "GL_NO_ERROR":
+        _drain_errors(ctx)
+        raise InputError(f"{flag}: {value} failed on this GPU ({error}); use smaller sizes")
 
 
 def read_texture(tex: moderngl.Texture) -> np.ndarray:

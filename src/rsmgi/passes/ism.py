@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..gpu import compute, max_image_size, program, set_uniforms
+from ..gpu.resources import release_all
 from ..scene import Scene
 from ..scene.sampling import sample_surface, split_by_area, triangle_areas
 from .defines import DEFINES
@@ -96,11 +97,12 @@ class IsmPass:
 
     def _sample(self, scene: Scene) -> None:
         """Draw the point pool once for this set of meshes."""
-        key = tuple(id(m) for m in scene.meshes)
+        key = tuple(m.uid for m in scene.meshes)
         if key == self._key:
             return
         rng = np.random.default_rng(self.seed)
         counts = split_by_area(scene.meshes, self.points)
+        release_all(self._meshes)  # the previous scene's points
         self._meshes = []
         for index, (mesh, n) in enumerate(zip(scene.meshes, counts, strict=True)):
             if n == 0:

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .limits import MAX_COORDINATE
 
 
 def look_at(eye, target, up) -> np.ndarray:
@@ -56,9 +57,14 @@ class Camera:
     fov_y: float = 45.0  # full vertical field of view in degrees
 
     def validate(self) -> None:
-        vals = np.array([*self.eye, *self.target, *self.up, self.fov_y], np.float64)
-        if not np.isfinite(vals).all():
-            raise InputError("camera: eye, target, up and fov_y must be finite")
+        try:
+            vals = np.array([*self.eye, *self.target, *self.up, self.fov_y], np.float64)
+        except (TypeError, ValueError):
+            vals = np.array([np.nan])
+        if vals.shape != (10,) or not np.isfinite(vals).all():
+            raise InputError("camera: eye, target and up must be 3 finite numbers, fov_y one")
+        if not (np.abs(vals[:6]) <= MAX_COORDINATE).all():
+            raise InputError(f"camera: eye and target must lie within ±{MAX_COORDINATE:g} m")
         if not 0 < self.fov_y < 180:
             raise InputError(f"camera: fov_y {self.fov_y} must be in (0, 180) degrees")
         d = np.subtract(self.target, self.eye)

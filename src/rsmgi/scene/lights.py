@@ -8,6 +8,7 @@ import numpy as np
 
 from ..errors import InputError
 from .camera import look_at, orthographic, perspective
+from .limits import MAX_COORDINATE, MAX_LIGHT_VALUE
 
 
 def _unit(v) -> np.ndarray:
@@ -29,16 +30,20 @@ def _as_vec3(value) -> np.ndarray | None:
 
 def _check_rgb(where: str, name: str, value) -> None:
     v = _as_vec3(value)
-    if v is None or not np.isfinite(v).all() or (v < 0).any():
-        raise InputError(f"{where}: {name} {value!r} must be three finite values >= 0 (RGB)")
+    if v is None or not np.isfinite(v).all() or (v < 0).any() or (v > MAX_LIGHT_VALUE).any():
+        raise InputError(
+            f"{where}: {name} {value!r} must be three finite values from 0 to "
+            f"{MAX_LIGHT_VALUE:g} (RGB)"
+        )
 
 
 def _check_vec(where: str, name: str, value, nonzero: bool = False) -> None:
     v = _as_vec3(value)
-    if v is None or not np.isfinite(v).all() or (nonzero and not np.linalg.norm(v) > 0):
+    ok = v is not None and np.isfinite(v).all() and (np.abs(v) <= MAX_COORDINATE).all()
+    if not ok or (nonzero and not np.linalg.norm(v) > 0):
         raise InputError(
-            f"{where}: {name} {value!r} must be three finite values"
-            + (", not all zero" if nonzero else "")
+            f"{where}: {name} {value!r} must be three finite values within "
+            f"±{MAX_COORDINATE:g}" + (", not all zero" if nonzero else "")
         )
 
 
@@ -117,8 +122,8 @@ class DirectionalLight:
         _check_vec(where, "direction", self.direction, nonzero=True)
         _check_vec(where, "center", self.center)
         _check_rgb(where, "irradiance", self.irradiance)
-        if not (np.isfinite(self.extent) and self.extent > 0):
-            raise InputError(f"{where}: extent {self.extent} must be > 0")
+        if not (np.isfinite(self.extent) and 0 < self.extent <= MAX_COORDINATE):
+            raise InputError(f"{where}: extent {self.extent} must be > 0 and <= {MAX_COORDINATE:g}")
 
     def eye(self, distance: float) -> np.ndarray:
         return np.asarray(self.center, np.float64) - _unit(self.direction) * distance

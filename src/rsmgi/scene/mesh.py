@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import InputError
+from .limits import MAX_COORDINATE, MIN_TRANSFORM_CONDITION
 from .material import Material
+
+_serial = itertools.count(1)
 
 
 @dataclass
@@ -15,7 +19,8 @@ class Mesh:
     """An indexed triangle mesh in object space with one material and a world transform.
 
     `transform` maps object space to world space and may change between frames; the
-    geometry itself is uploaded once per renderer.
+    geometry itself is uploaded once per Mesh object (`uid`) and released when the Mesh is
+    garbage-collected. Assign new arrays, don't edit them in place, to change the geometry.
     """
 
     positions: np.ndarray  # (V, 3) float32
@@ -25,11 +30,14 @@ class Mesh:
     uvs: np.ndarray | None = None  # (V, 2) float32
     transform: np.ndarray = field(default_factory=lambda: np.eye(4, dtype=np.float32))
     name: str = "mesh"
+    # Unique per Mesh object for the process's lifetime (id() is reused after deletion):
+    # GPU caches are keyed by it.
+    uid: int = field(default_factory=lambda: next(_serial), init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self.positions = np.ascontiguousarray(self.positions, dtype=np.float32)
         self.normals = np.ascontiguousarray(self.normals, dtype=np.float32)
-        self.indices = np.ascontiguousarray(self.indices, dtype=np.uint32).reshape(-1, 3)
+        self.indices = _triangles(self.name, self.indices)
         if self.uvs is None:
             self.uvs = np.zeros((len(self.positions), 2), np.float32)
         self.uvs = np.ascontiguousarray(self.uvs, dtype=np.float32)
@@ -47,15 +55,50 @@ class Mesh:
         for label, arr in (("positions", self.positions), ("normals", self.normals)):
             if not np.isfinite(arr).all():
                 raise InputError(f"{where}: {label} contain NaN or infinite values")
+        length = np.linalg.norm(self.normals, axis=1)
+        if (bad := np.flatnonzero(length < 1e-6)).size:
+            raise InputError(
+                f"{where}: {bad.size} normal(s) have zero length (first: vertex {bad[0]}); "
+                "give every vertex a unit normal"
+            )
         if len(self.indices) == 0 or self.indices.max() >= n:
             raise InputError(f"{where}: indices must be non-empty and below the vertex count {n}")
-        if self.transform.shape != (4, 4) or not np.isfinite(self.transform).all():
-            raise InputError(f"{where}: transform must be a finite 4x4 matrix")
+        self._validate_transform(where)
+        world = self.world_positions()
+        if not np.abs(world).max() <= MAX_COORDINATE:
+            raise InputError(
+                f"{where}: world-space positions reach {np.abs(world).max():.3g} m, beyond "
+                f"±{MAX_COORDINATE:g} m that float32 shading can carry; scale the scene down"
+            )
         self.material.validate(where)
+
+    def _validate_transform(self, where: str) -> None:
+        m = self.transform
+        if m.shape != (4, 4) or not np.isfinite(m).all():
+            raise InputError(f"{where}: transform must be a finite 4x4 matrix")
+        if not np.array_equal(m[3], [0, 0, 0, 1]):
+            raise InputError(f"{where}: transform must be affine (last row 0 0 0 1)")
+        sv = np.linalg.svd(m[:3, :3].astype(np.float64), compute_uv=False)
+        if not sv[-1] > MIN_TRANSFORM_CONDITION * sv[0]:
+            raise InputError(
+                f"{where}: transform is singular (it flattens the mesh, so its normals are "
+                "undefined); give every axis a non-zero scale"
+            )
 
     def world_positions(self) -> np.ndarray:
         p = np.c_[self.positions, np.ones(len(self.positions), np.float32)]
         return (p @ self.transform.T)[:, :3]
+
+
+def _triangles(name: str, indices) -> np.ndarray:
+    """(T, 3) uint32 from any integer array whose size is a multiple of 3."""
+    a = np.asarray(indices)
+    where = f"mesh '{name}'"
+    if a.size % 3:
+        raise InputError(f"{where}: {a.size} indices is not a multiple of 3 (triangles)")
+    if a.size and (not np.issubdtype(a.dtype, np.integer) or a.min() < 0):
+        raise InputError(f"{where}: indices must be whole numbers >= 0")
+    return np.ascontiguousarray(a, dtype=np.uint32).reshape(-1, 3)
 
 
 def translate(offset) -> np.ndarray:

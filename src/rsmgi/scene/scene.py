@@ -9,6 +9,7 @@ import numpy as np
 from ..errors import InputError
 from .camera import Camera
 from .lights import DirectionalLight, Light, SpotLight
+from .limits import MIN_SCENE_RADIUS
 from .mesh import Mesh
 
 
@@ -22,11 +23,21 @@ class Scene:
     extra: dict = field(default_factory=dict)
 
     def validate(self) -> None:
-        if not self.meshes:
-            raise InputError(f"scene '{self.name}': it has no meshes")
+        where = f"scene '{self.name}'"
+        if not isinstance(self.meshes, list | tuple) or not self.meshes:
+            raise InputError(f"{where}: meshes must be a non-empty list of Mesh")
         for m in self.meshes:
+            if not isinstance(m, Mesh):
+                raise InputError(f"{where}: meshes must be Mesh objects, not {type(m).__name__}")
             m.validate()
+        if not isinstance(self.camera, Camera):
+            raise InputError(f"{where}: camera must be a Camera, not {type(self.camera).__name__}")
         self.camera.validate()
+        if self.bounding_sphere()[1] < MIN_SCENE_RADIUS:
+            raise InputError(
+                f"{where}: all its vertices lie within {MIN_SCENE_RADIUS:g} m of one point; "
+                "there is nothing to light"
+            )
         if not isinstance(self.light, SpotLight | DirectionalLight):
             raise InputError(f"scene '{self.name}': light must be a SpotLight or DirectionalLight")
         self.light.validate()
