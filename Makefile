@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint format check-gl clean goldens docs-img
+.PHONY: demo test test-scalar lint format check-gl clean goldens docs-img
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -27,6 +27,12 @@ test: $(STAMP) check-gl
 	$(BIN)/ruff check src tests bench
 	$(BIN)/ruff format --check src tests bench
 	$(BIN)/pytest -q
+
+# The path-tracer tests on Mitsuba's portable scalar_rgb variant (.ci/run runs this too).
+# Nothing needs the fast llvm_ad_rgb variant; it is used where Debian's libllvm19 (or
+# another working libLLVM) is installed, and every result names the variant it used.
+test-scalar: $(STAMP) check-gl
+	RSMGI_MITSUBA_VARIANT=scalar_rgb $(BIN)/pytest -q -m mitsuba
 
 # Rewrite the golden images after an intended change of the picture (review the diff!).
 goldens: $(STAMP) check-gl

@@ -7,6 +7,15 @@ import pytest
 from rsmgi.gpu import create_context
 
 
+def pytest_report_header(config) -> str:
+    try:
+        from rsmgi.reference.mitsuba_backend import choose_variant
+
+        return f"Mitsuba variant for the reference tests: {choose_variant()}"
+    except Exception as exc:  # no Mitsuba: its tests skip and say why
+        return f"Mitsuba: not usable ({exc})"
+
+
 @pytest.fixture(scope="session")
 def gl_context():
     ctx = create_context()

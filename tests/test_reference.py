@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import sys
 
 import numpy as np
@@ -9,7 +10,7 @@ import pytest
 
 from helpers import plane_under_spot
 from rsmgi.cli import main
-from rsmgi.image_io import read_exr
+from rsmgi.image_io import read_exr, read_exr_header
 from rsmgi.reference.compare import compare, metrics, render_references
 from rsmgi.reference.export import BOUNCES, export_scene
 from rsmgi.scene import DirectionalLight, load
@@ -104,55 +105,99 @@ def test05_metrics_of_a_scaled_image_and_of_synthetic_noise():
     assert m["ratio_within_noise"]
 
 
+# The estimator's own error on these scenes, beside the reference's noise: direct light is
+# within 0.2-0.8% of the path tracer and one bounce within 3% (docs/validation.md). Each
+# check allows that plus 4 standard deviations of the reference's measured noise.
+DIRECT_MODEL_ERROR = 0.01
+INDIRECT_MODEL_ERROR = 0.03
+Z = 4.0
+SPP = 1024  # two 512-spp halves per path depth: about 1 s at 48² with scalar_rgb
+
+
 @pytest.fixture(scope="module")
-def spheres_reference():
-    return render_references(load("spheres"), 48, 48, 16)
+def variant():
+    pytest.importorskip(
+        "mitsuba", reason="needs the reference extra: pip install 'rsmgi[reference]'"
+    )
+    from rsmgi.reference.mitsuba_backend import choose_variant
+
+    return choose_variant()
 
 
-def test06_direct_light_agrees_with_the_path_tracer(ctx, spheres_reference):
+@pytest.fixture(scope="module")
+def spheres_reference(variant):
+    return render_references(load("spheres"), 48, 48, SPP)
+
+
+def assert_ratio(m: dict, expected: float, model_error: float, what: str) -> None:
+    """mean ratio within model_error + Z·noise of `expected`, the noise measured from the
+    reference's two independent halves."""
+    ratio, noise = np.asarray(m["mean_ratio"]), np.asarray(m["mean_ratio_noise"])
+    bound = model_error + Z * noise
+    assert (np.abs(ratio - expected) <= bound).all(), (
+        f"{what}: mean ratio {np.round(ratio, 4)} not within {np.round(bound, 4)} of "
+        f"{expected} (noise {np.round(noise, 4)})"
+    )
+
+
+@pytest.mark.mitsuba
+def test06_direct_and_indirect_light_agree_with_the_path_tracer(ctx, spheres_reference):
     from rsmgi import Renderer
 
-    settings = RenderSettings(width=48, height=48, vpls=256)
-    result = compare(Renderer(ctx, settings), load("spheres"), spheres_reference)
-    direct = result["components"]["direct"]
-    np.testing.assert_allclose(direct["mean_ratio"], 1.0, atol=0.05)
-    indirect = result["components"]["indirect"]
-    # At 48² and 16 spp the reference indirect is noisy (±3–4%) and the grid VPLs alias.
-    np.testing.assert_allclose(indirect["mean_ratio"], 1.0, atol=0.15)
+    v = spheres_reference.variant
+    with Renderer(ctx, RenderSettings(width=48, height=48, vpls=256)) as r:
+        result = compare(r, load("spheres"), spheres_reference)
+    assert result["variant"] == v
+    assert_ratio(result["components"]["direct"], 1.0, DIRECT_MODEL_ERROR, f"direct ({v})")
+    assert_ratio(result["components"]["indirect"], 1.0, INDIRECT_MODEL_ERROR, f"indirect ({v})")
 
 
+@pytest.mark.mitsuba
 def test07_a_wrong_intensity_is_detected(ctx, spheres_reference):
     from rsmgi import Renderer
 
     scene = load("spheres")
     scene.light.intensity = tuple(1.15 * v for v in scene.light.intensity)
-    result = compare(
-        Renderer(ctx, RenderSettings(width=48, height=48, vpls=256)), scene, spheres_reference
-    )
+    with Renderer(ctx, RenderSettings(width=48, height=48, vpls=256)) as r:
+        result = compare(r, scene, spheres_reference)
     direct = result["components"]["direct"]
-    np.testing.assert_allclose(direct["mean_ratio"], 1.15, atol=0.05)
+    assert_ratio(direct, 1.15, DIRECT_MODEL_ERROR, f"direct ×1.15 ({spheres_reference.variant})")
     assert not direct["ratio_within_noise"]
 
 
-def test08_plane_under_spot_matches_mitsuba_to_one_percent():
+def direct_ratio(scene, size: int, spp: int) -> tuple[float, float]:
+    """rsmgi's total direct radiance over the path tracer's, and that ratio's noise from two
+    independent half-spp references."""
     from rsmgi import render
     from rsmgi.reference.mitsuba_backend import render_reference
 
-    scene = plane_under_spot()
-    ref = render_reference(scene, 32, 32, 16, "direct")
-    ours = render(scene, width=32, height=32, vpls=64, view="direct")
-    np.testing.assert_allclose(ours.sum((0, 1)) / ref.sum((0, 1)), 1.0, atol=0.01)
+    a, b = (render_reference(scene, size, size, spp // 2, "direct", seed=s) for s in (1, 2))
+    ours = render(scene, width=size, height=size, vpls=64, view="direct")
+    ref = 0.5 * (a + b)
+    noise = np.sqrt((0.25 * (a - b).astype(np.float64) ** 2).sum()) / ref.sum()
+    return float(ours.sum() / ref.sum()), float(noise)
 
 
-def test09_reference_and_compare_commands(tmp_path, capsys):
+@pytest.mark.mitsuba
+def test08_plane_under_spot_matches_mitsuba_to_one_percent(variant):
+    ratio, noise = direct_ratio(plane_under_spot(), 32, 256)
+    assert abs(ratio - 1) <= DIRECT_MODEL_ERROR + Z * noise, (ratio, noise, variant)
+
+
+@pytest.mark.mitsuba
+def test09_reference_and_compare_commands(tmp_path, capsys, variant):
     out = tmp_path / "ref.exr"
     args = ["--scene", "spheres", "--width", "24", "--height", "24", "--spp", "4"]
     assert main(["reference", *args, "--bounces", "direct", "--out", str(out)]) == 0
     assert read_exr(out).shape == (24, 24, 3)
+    header = read_exr_header(out)
+    assert header["rsmgi_variant"] == variant and header["rsmgi_spp"] == 4
+    assert variant in capsys.readouterr().out
     fig, js = tmp_path / "f.png", tmp_path / "m.json"
     assert main(["compare", *args, "--vpls", "64", "--figure", str(fig), "--json", str(js)]) == 0
-    assert fig.stat().st_size > 0 and js.stat().st_size > 0
-    assert "indirect" in capsys.readouterr().out
+    assert fig.stat().st_size > 0 and json.loads(js.read_text())["variant"] == variant
+    printed = capsys.readouterr().out
+    assert "indirect" in printed and variant in printed
 
 
 def test10_without_mitsuba_one_line_says_how_to_install(tmp_path, capsys, monkeypatch):
@@ -164,14 +209,12 @@ def test10_without_mitsuba_one_line_says_how_to_install(tmp_path, capsys, monkey
     assert not out.exists()
 
 
-def test11_directional_light_agrees_with_the_path_tracer():
-    from rsmgi import render
-    from rsmgi.reference.mitsuba_backend import render_reference
-
+@pytest.mark.mitsuba
+def test11_directional_light_agrees_with_the_path_tracer(variant):
     scene = load("spheres")
     scene.light = DirectionalLight(
         direction=(0.3, -1.0, 0.2), irradiance=(2.0, 2.5, 3.0), extent=3.5
     )
-    ref = render_reference(scene, 32, 32, 16, "direct")
-    ours = render(scene, width=32, height=32, vpls=64, view="direct")
-    np.testing.assert_allclose(ours.sum((0, 1)) / ref.sum((0, 1)), 1.0, atol=0.03)
+    ratio, noise = direct_ratio(scene, 32, 256)
+    # The directional RSM's shadow map resolves the spheres' shadow edges less well: 3%.
+    assert abs(ratio - 1) <= 0.03 + Z * noise, (ratio, noise, variant)

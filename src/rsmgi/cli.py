@@ -319,20 +319,29 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def cmd_reference(args: argparse.Namespace) -> int:
+    from .progress import progress
     from .reference.mitsuba_backend import choose_variant, render_reference
 
     RenderSettings.from_kwargs(width=args.width, height=args.height)  # size checks
     _positive_int("--spp", args.spp)
+    if not 0 <= args.seed < 1 << 20:
+        raise InputError(f"--seed: {args.seed} must be a whole number from 0 to {(1 << 20) - 1}")
     out = check_writable(args.out)
     if out.suffix.lower() != ".exr":
         raise InputError(f"--out: '{out}' must end in .exr (the reference is linear radiance)")
     scene = load(args.scene)
+    variant = choose_variant()
     t0 = time.perf_counter()
-    image = render_reference(scene, args.width, args.height, args.spp, args.bounces, args.seed)
-    write_exr(out, image)
+    with progress(args.spp, f"Mitsuba {variant}") as update:
+        image = render_reference(
+            scene, args.width, args.height, args.spp, args.bounces, args.seed, update
+        )
+    check_finite(image)
+    about = {"scene": args.scene, "spp": args.spp, "bounces": args.bounces, "seed": args.seed}
+    write_exr(out, image, {f"rsmgi_{k}": v for k, v in {**about, "variant": variant}.items()})
     print(
         f"wrote {out} ({args.width}x{args.height}, {args.scene}, {args.spp} spp, "
-        f"bounces {args.bounces}, {choose_variant()}, {time.perf_counter() - t0:.1f} s)"
+        f"bounces {args.bounces}, Mitsuba {variant}, {time.perf_counter() - t0:.1f} s)"
     )
     return 0
 

@@ -88,9 +88,11 @@ def write_png(path: str | os.PathLike, rgb8: np.ndarray) -> None:
     _atomic(p, lambda tmp: Image.fromarray(np.ascontiguousarray(rgb8, np.uint8)).save(tmp, "PNG"))
 
 
-def write_exr(path: str | os.PathLike, rgb: np.ndarray) -> None:
+def write_exr(path: str | os.PathLike, rgb: np.ndarray, attributes: dict | None = None) -> None:
+    """`attributes` (str → str or int) go into the EXR header, e.g. how a reference was made."""
     p = check_writable(path)
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
+    header.update(attributes or {})
     data = np.ascontiguousarray(rgb, np.float32)
 
     def write(tmp: str) -> None:
@@ -112,6 +114,11 @@ def check_text_output(path: str | os.PathLike, flag: str, suffix: str) -> Path:
         raise InputError(f"{flag}: '{p}' must end in {suffix}")
     _check_directory(p, flag)
     return p
+
+
+def read_exr_header(path: str | os.PathLike) -> dict:
+    with OpenEXR.File(str(path)) as f:
+        return dict(f.header())
 
 
 def read_exr(path: str | os.PathLike) -> np.ndarray:

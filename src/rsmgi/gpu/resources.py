@@ -51,4 +51,3 @@ def release_all(*owners: object) -> int:
         elif hasattr(obj, "__dict__") and type(obj).__module__.startswith(OWNERS):
             stack.extend(vars(obj).values())
     return count
-

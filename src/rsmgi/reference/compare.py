@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..pipeline import Renderer
+from ..progress import progress
 from ..scene import Scene
 from .mitsuba_backend import choose_variant, render_reference
 
@@ -34,18 +35,34 @@ class Reference:
 
 def render_references(scene: Scene, width: int, height: int, spp: int) -> Reference:
     half = max(spp // 2, 1)
-    images = {
-        b: tuple(render_reference(scene, width, height, half, b, seed=s) for s in (1, 2))
-        for b in ("direct", "one")
-    }
-    return Reference(images["direct"], images["one"], 2 * half, choose_variant())
+    variant = choose_variant()
+    with progress(4 * half, f"Mitsuba {variant}") as update:
+        images = {
+            b: tuple(
+                render_reference(scene, width, height, half, b, seed=s, progress=update)
+                for s in (1, 2)
+            )
+            for b in ("direct", "one")
+        }
+    return Reference(images["direct"], images["one"], 2 * half, variant)
 
 
-def metrics(ours: np.ndarray, ref_a: np.ndarray, ref_b: np.ndarray, threshold: float) -> dict:
-    """Per-channel mean ratio, relative L1 and relative RMSE over pixels where the
-    reference's luminance-ish mean is above `threshold`, with the reference's noise."""
+def metrics(
+    ours: np.ndarray,
+    ref_a: np.ndarray,
+    ref_b: np.ndarray,
+    threshold: float,
+    mask: np.ndarray | None = None,
+) -> dict:
+    """Per-channel mean ratio, relative L1 and relative RMSE over `mask` (default: pixels
+    where the reference's channel mean is above `threshold`), with the reference's noise.
+
+    Pass a mask chosen from something other than this reference when its noise is large
+    next to its values (the indirect term): selecting pixels by their own noisy values
+    keeps the ones whose noise is positive, and biases the reference up."""
     ref = 0.5 * (ref_a + ref_b)
-    mask = ref.mean(-1) > threshold
+    if mask is None:
+        mask = ref.mean(-1) > threshold
     if not mask.any():
         return {"pixels": 0}
     o, r = ours[mask].astype(np.float64), ref[mask].astype(np.float64)
@@ -80,11 +97,13 @@ def compare(
         "combined": renderer.read("combined"),
     }
     combined_ref = 0.5 * sum(reference.one_bounce)
-    # One threshold for every component: a small fraction of the combined mean radiance.
+    # One threshold and one set of pixels for every component, chosen on the combined
+    # reference (whose noise is small next to its values): a small fraction of its mean.
     threshold = threshold_fraction * float(combined_ref.mean())
-    result = {"threshold": threshold, "components": {}, "images": {}}
+    mask = combined_ref.mean(-1) > threshold
+    result = {"threshold": threshold, "variant": reference.variant, "components": {}, "images": {}}
     for name in COMPONENTS:
         a, b = reference.component(name)
-        result["components"][name] = metrics(ours[name], a, b, threshold)
+        result["components"][name] = metrics(ours[name], a, b, threshold, mask)
         result["images"][name] = (ours[name], 0.5 * (a + b))
     return result

@@ -6,7 +6,8 @@ import os
 import subprocess
 import sys
 import tempfile
-from functools import lru_cache
+from collections.abc import Callable
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -16,9 +17,15 @@ from ..scene import Scene
 from .export import export_scene
 
 INSTALL_HINT = "the reference renderer needs Mitsuba 3: pip install 'rsmgi[reference]'"
+# RGB variants only: the exporter's values are RGB. cuda_ad_rgb runs on NVIDIA GPUs.
+VARIANTS = ("llvm_ad_rgb", "scalar_rgb", "cuda_ad_rgb")
+VARIANT_ENV = "RSMGI_MITSUBA_VARIANT"
+NEEDS = {
+    "llvm_ad_rgb": "a working libLLVM, e.g. Debian's libllvm19",
+    "cuda_ad_rgb": "an NVIDIA GPU with its driver",
+}
 _PROBE = (
-    "import mitsuba as mi; mi.set_variant('llvm_ad_rgb'); "
-    "mi.render(mi.load_dict(mi.cornell_box()), spp=1)"
+    "import mitsuba as mi; mi.set_variant({!r}); mi.render(mi.load_dict(mi.cornell_box()), spp=1)"
 )
 
 
@@ -30,25 +37,37 @@ def require_mitsuba():
     return mitsuba
 
 
-@lru_cache(maxsize=1)
 def choose_variant() -> str:
     """`llvm_ad_rgb` where it runs (it needs a working libLLVM, e.g. Debian's libllvm19),
-    else `scalar_rgb`. A broken LLVM can abort the process, so it is tried in a child.
-    RSMGI_MITSUBA_VARIANT overrides the choice."""
-    forced = os.environ.get("RSMGI_MITSUBA_VARIANT")
-    if forced:
-        return forced
+    else `scalar_rgb`; RSMGI_MITSUBA_VARIANT forces one. Every result names the variant:
+    both give the same expected image, scalar_rgb is only slower."""
+    forced = os.environ.get(VARIANT_ENV)
+    if not forced:
+        return "llvm_ad_rgb" if variant_runs("llvm_ad_rgb") else "scalar_rgb"
+    mi = require_mitsuba()
+    usable = [v for v in VARIANTS if v in mi.variants()]
+    if forced not in usable:
+        raise InputError(
+            f"{VARIANT_ENV}={forced} is not a usable Mitsuba variant; "
+            f"choose one of {', '.join(usable)}"
+        )
+    if forced != "scalar_rgb" and not variant_runs(forced):
+        raise InputError(
+            f"{VARIANT_ENV}={forced} does not run here (it needs {NEEDS[forced]}); "
+            "use scalar_rgb or unset it"
+        )
+    return forced
+
+
+@cache
+def variant_runs(variant: str) -> bool:
+    """A JIT variant with a broken LLVM or CUDA can abort the process: try it in a child."""
     require_mitsuba()
     try:
-        ok = (
-            subprocess.run(
-                [sys.executable, "-c", _PROBE], capture_output=True, timeout=120
-            ).returncode
-            == 0
-        )
+        probe = [sys.executable, "-c", _PROBE.format(variant)]
+        return subprocess.run(probe, capture_output=True, timeout=120).returncode == 0
     except subprocess.TimeoutExpired:
-        ok = False
-    return "llvm_ad_rgb" if ok else "scalar_rgb"
+        return False
 
 
 def to_mitsuba(value, mi):
@@ -60,14 +79,41 @@ def to_mitsuba(value, mi):
     return value
 
 
+MAX_PASSES = 16  # a long render is split into passes (independent seeds) for progress
+PASS_SEEDS = 1 << 12  # pass k of seed s renders with seed s·PASS_SEEDS + k
+
+
 def render_reference(
-    scene: Scene, width: int, height: int, spp: int, bounces: str, seed: int = 0
+    scene: Scene,
+    width: int,
+    height: int,
+    spp: int,
+    bounces: str,
+    seed: int = 0,
+    progress: Callable[[int], object] | None = None,
 ) -> np.ndarray:
-    """A path-traced image (H, W, 3) float32 of linear radiance."""
+    """A path-traced image (H, W, 3) float32 of linear radiance.
+
+    At 64 spp and more it renders in up to 16 passes of independent seeds, averaged by
+    their sample counts (the same estimator as one pass); `progress(n)` is called with the
+    samples per pixel of each finished pass."""
     mi = require_mitsuba()
     mi.set_variant(choose_variant())
+    passes = split_passes(spp)
+    total = np.zeros((height, width, 3), np.float64)
     with tempfile.TemporaryDirectory(prefix="rsmgi-mitsuba-") as tmp:
         desc = export_scene(scene, width, height, spp, bounces, Path(tmp))
         mscene = mi.load_dict(to_mitsuba(desc, mi))
-        image = mi.render(mscene, spp=spp, seed=seed)
-    return np.array(image, dtype=np.float32)[..., :3]
+        for k, n in enumerate(passes):
+            image = mi.render(mscene, spp=n, seed=seed * PASS_SEEDS + k)
+            total += n * np.array(image, dtype=np.float64)[..., :3]
+            if progress:
+                progress(n)
+    return (total / spp).astype(np.float32)
+
+
+def split_passes(spp: int) -> list[int]:
+    """spp as at most MAX_PASSES nearly equal passes (one pass below 64 spp)."""
+    count = 1 if spp < 64 else min(MAX_PASSES, spp // 16)
+    base, extra = divmod(spp, count)
+    return [base + (k < extra) for k in range(count)]
