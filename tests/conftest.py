@@ -25,6 +25,7 @@ def gl_context():
 
 @pytest.fixture
 def ctx(gl_context):
+    gl_context.__enter__()  # current again after a test that made and released its own
     assert gl_context.error == "GL_NO_ERROR", "a GL error was left by an earlier test"
     yield gl_context
     assert gl_context.error == "GL_NO_ERROR"

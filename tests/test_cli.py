@@ -58,6 +58,12 @@ def test02_every_view_renders(tmp_path, view):
         (["--ism-size", "12"], "--ism-size"),
         (["--indirect-scale", "0.3"], "--indirect-scale"),
         (["--view", "ism"], "--view"),
+        (["--gi-intensity", "1e39"], "--gi-intensity"),
+        (["--exposure", "1e39"], "--exposure"),
+        (["--seed", "4294967299"], "--seed"),
+        (["--seed", "-1"], "--seed"),
+        (["--clamp-distance", "1e39"], "--clamp-distance"),
+        (["--vpls", "4194304", "--rsm-size", "4096"], "--vpls"),
     ],
 )
 def test03_bad_input_gives_one_line_exit_2_and_no_file(tmp_path, capsys, args, needle):
@@ -177,3 +183,108 @@ def test07_bench_writes_every_pass_and_the_settings(tmp_path, capsys):
     assert result["settings"]["vpls"] == 64 and result["settings"]["width"] == 48
     assert result["gpu"] and result["frames"] == 3
     assert "indirect" in capsys.readouterr().out
+
+
+def test08_sizes_the_gpu_cannot_allocate_exit_2_naming_the_setting(tmp_path, capsys, ctx):
+    from rsmgi.gpu import is_software, max_image_size
+
+    if not is_software(ctx):
+        pytest.skip("a GPU may well allocate 16384² targets; llvmpipe refuses them")
+    n = str(max_image_size(ctx))
+    for args, needle in (
+        (["--width", n, "--height", n], "--width/--height"),
+        (["--rsm-size", n], "--rsm-size"),
+    ):
+        out = tmp_path / "x.png"
+        assert main(["render", *SMALL, *args, "--out", str(out)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and needle in err, err
+        assert list(tmp_path.iterdir()) == []
+
+
+def test09_a_read_only_output_is_refused_and_kept(tmp_path, capsys):
+    out = tmp_path / "x.png"
+    out.write_bytes(b"keep")
+    out.chmod(0o444)
+    assert main(["render", *SMALL, "--out", str(out)]) == 2
+    assert "read-only" in capsys.readouterr().err
+    assert out.read_bytes() == b"keep" and out.stat().st_mode & 0o777 == 0o444
+    assert [p.name for p in tmp_path.iterdir()] == ["x.png"]
+
+
+def test10_a_replaced_output_keeps_its_mode(tmp_path):
+    out = tmp_path / "x.png"
+    out.write_bytes(b"old")
+    out.chmod(0o640)
+    assert main(["render", *SMALL, "--out", str(out)]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG" and out.stat().st_mode & 0o777 == 0o640
+
+
+def test11_help_shows_every_default_and_the_choices(capsys):
+    with pytest.raises(SystemExit):
+        main(["render", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for needle in (
+        "(default: 640)",
+        "(default: 1024)",
+        "(default: tiled)",
+        "{tiled,interleaved,splat,splat-gs}",
+        "{grid,importance,jitter}",
+        "{combined,direct,indirect,albedo,normal,rsm-flux,rsm-normal,vpls,ism}",
+        "{spheres,cornell,wall}",
+        ".exr stays linear",
+    ):
+        assert needle in text, needle
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    top = capsys.readouterr().out
+    assert all(c in top for c in ("render", "reference", "bench"))
+
+
+def test12_bare_rsmgi_prints_usage(capsys):
+    assert main([]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("usage: rsmgi") and "render" in err and "scenes" in err
+
+
+@pytest.mark.parametrize("command", [["scenes"], ["--help"], ["render", "--help"]])
+def test13_a_closed_pipe_ends_quietly(command):
+    # As `rsmgi scenes | head -0`: the reader is gone before rsmgi writes.
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "rsmgi", *command], stdout=subprocess.PIPE, stderr=subprocess.PIPE
+    )
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    proc.wait()
+    assert "Traceback" not in err and "Error" not in err, err
+
+
+def test14_side_by_side_reports_the_file_size_and_spaces_its_labels(tmp_path, capsys):
+    from rsmgi.cli import side_by_side
+
+    out = tmp_path / "s.png"
+    assert main(["render", *SMALL, "--side-by-side", "--out", str(out)]) == 0
+    assert "(96x36," in capsys.readouterr().out
+    black = np.zeros((240, 320, 3), np.uint8)
+    label = side_by_side(black, black, ("direct only", "x"))[:24, :160].max(axis=(0, 2))
+    lit = np.flatnonzero(label)
+    gaps = np.diff(lit)
+    # The widest gap between lit columns is the space, as wide as a narrow letter at least.
+    assert gaps.max() >= 4, gaps
+
+
+def test15_exposure_with_an_exr_is_said_to_be_ignored(tmp_path, capsys):
+    assert main(["render", *SMALL, "--exposure", "2", "--out", str(tmp_path / "a.exr")]) == 0
+    err = capsys.readouterr().err
+    assert "--exposure 2 is not applied" in err
+    assert main(["render", *SMALL, "--exposure", "2", "--out", str(tmp_path / "a.png")]) == 0
+    assert capsys.readouterr().err == ""
+
+
+def test16_non_finite_radiance_is_never_written():
+    from rsmgi.cli import check_finite
+    from rsmgi.errors import InputError
+
+    check_finite(np.ones((2, 2, 3), np.float32))
+    with pytest.raises(InputError, match="not finite"):
+        check_finite(np.array([[[1.0, np.inf, 0.0]]], np.float32))

@@ -92,7 +92,7 @@ def _add_render_args(p: argparse.ArgumentParser) -> None:
         default=d.visibility,
         choices=VISIBILITIES,
         help="ism: imperfect shadow maps for every VPL (no light through walls; "
-        "about 20x the frame time on llvmpipe)",
+        "about 3x the frame time on llvmpipe)",
     )
     p.add_argument(
         "--ism-points",
@@ -432,7 +432,9 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     try:
         args = parser.parse_args(argv)
-        return COMMANDS[args.command](args)
+        code = COMMANDS[args.command](args)
+        sys.stdout.flush()  # a closed pipe shows here, inside the try, not at exit
+        return code
     except (InputError, ContextError) as exc:
         print(f"rsmgi: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -79,6 +79,7 @@ class Renderer:
         self.frame: Frame | None = None
         self._ism_scale = 1.0
         self._checked_frame = False
+        make_current(ctx)
         pending = ctx.error
         if pending != "GL_NO_ERROR":
             raise RuntimeError(f"a GL error ({pending}) was pending before the renderer was built")
@@ -126,6 +127,7 @@ class Renderer:
 
     def release(self) -> None:
         """Release every GPU object of this renderer (safe to call twice)."""
+        make_current(self.ctx)
         passes = {k: v for k, v in vars(self).items() if k not in ("ctx", "settings")}
         # moderngl rebinds the last-used framebuffer after creating one: don't leave it ours.
         self.ctx.detect_framebuffer(0).use()
@@ -148,6 +150,7 @@ class Renderer:
             raise InputError(f"scene: expected a Scene, not {type(scene).__name__}")
         if getattr(self, "rsm", None) is None:
             raise RuntimeError("this renderer was released; build a new one")
+        make_current(self.ctx)
         s, t = self.settings, self.timer
         if seed is not None:
             s = replace(s, seed=seed)  # validates the seed
@@ -235,6 +238,7 @@ class Renderer:
 
     def read(self, view: str | None = None) -> np.ndarray:
         """Linear float32 (H, W, 3), top row first: radiance, or the view's raw values."""
+        make_current(self.ctx)
         tex, _, _ = self.view_texture(view)
         if tex.size != (self.settings.width, self.settings.height):
             tex = self.present.resample(tex)
@@ -242,6 +246,7 @@ class Renderer:
 
     def read_display(self, view: str | None = None) -> np.ndarray:
         """8-bit sRGB (H, W, 3) after exposure and tone mapping."""
+        make_current(self.ctx)
         if (view or self.settings.view) == "combined":
             return read_texture(self._need_frame().composed.display)  # made by compose
         tex, mode, scale = self.view_texture(view)
@@ -251,6 +256,12 @@ class Renderer:
         if self.frame is None:
             raise RuntimeError("render_frame() has not run yet")
         return self.frame
+
+
+def make_current(ctx: moderngl.Context) -> None:
+    """Make `ctx` the thread's current context and leave it so: with several contexts (a
+    caller's and one the CLI made and released), GL calls must not go to another one."""
+    ctx.__enter__()
 
 
 @contextmanager

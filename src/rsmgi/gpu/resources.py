@@ -7,6 +7,8 @@ in their attributes, containers and dataclasses, exactly once.
 
 from __future__ import annotations
 
+import ctypes
+
 import moderngl
 
 GL_TYPES = (
@@ -51,3 +53,28 @@ def release_all(*owners: object) -> int:
         elif hasattr(obj, "__dict__") and type(obj).__module__.startswith(OWNERS):
             stack.extend(vars(obj).values())
     return count
+
+
+GL_KINDS = ("Buffer", "Texture", "Framebuffer", "VertexArray", "Program", "Query", "Sampler")
+
+
+def live_gl_objects(names: int = 1 << 15) -> dict[str, int]:
+    """How many GL objects of each kind exist in the current context, by asking GL itself
+    (glIsBuffer, glIsTexture, ... over the first `names` names): a leak check that does
+    not trust our own bookkeeping. For tests and the soak script; not for frames."""
+    gl = _libgl()
+    counts = {}
+    for kind in GL_KINDS:
+        is_kind = getattr(gl, f"glIs{kind}")
+        is_kind.restype, is_kind.argtypes = ctypes.c_ubyte, [ctypes.c_uint]
+        counts[kind] = sum(is_kind(i) for i in range(1, names))
+    return counts
+
+
+def _libgl() -> ctypes.CDLL:
+    for name in ("libGL.so.1", "libOpenGL.so.0"):  # glcontext's EGL backend loads libGL
+        try:
+            return ctypes.CDLL(name)
+        except OSError:
+            continue
+    raise RuntimeError("neither libGL.so.1 nor libOpenGL.so.0 can be loaded")
