@@ -288,3 +288,37 @@ def test16_non_finite_radiance_is_never_written():
     check_finite(np.ones((2, 2, 3), np.float32))
     with pytest.raises(InputError, match="not finite"):
         check_finite(np.array([[[1.0, np.inf, 0.0]]], np.float32))
+
+
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["reference", "--spp", "0", "--out", "x.exr"], "--spp"),
+        (["reference", "--spp", str(1 << 30), "--out", "x.exr"], "--spp"),
+        (["reference", "--seed", str(1 << 30), "--out", "x.exr"], "--seed"),
+        (["reference", "--out", "x.png"], "--out"),
+        (["bench", *SMALL, "--frames", "0"], "--frames"),
+        (["bench", *SMALL, "--warmup", "-1"], "--warmup"),
+        (["compare", *SMALL, "--spp", "-4"], "--spp"),
+        (["render", *SMALL], "--out"),
+    ],
+)
+def test17_other_commands_refuse_bad_numbers_in_one_line(
+    tmp_path, monkeypatch, capsys, argv, needle
+):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and needle in err, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test18_ctrl_c_ends_without_a_traceback(monkeypatch, capsys):
+    from rsmgi import cli
+
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setitem(cli.COMMANDS, "scenes", interrupted)
+    assert main(["scenes"]) == 130
+    assert capsys.readouterr().err == "rsmgi: interrupted\n"

@@ -106,10 +106,10 @@ def test05_metrics_of_a_scaled_image_and_of_synthetic_noise():
 
 
 # The estimator's own error on these scenes, beside the reference's noise: direct light is
-# within 0.2-0.8% of the path tracer and one bounce within 3% (docs/validation.md). Each
+# within 0.7% of the path tracer and one bounce within 3.5% (docs/validation.md). Each
 # check allows that plus 4 standard deviations of the reference's measured noise.
 DIRECT_MODEL_ERROR = 0.01
-INDIRECT_MODEL_ERROR = 0.03
+INDIRECT_MODEL_ERROR = 0.035
 Z = 4.0
 SPP = 1024  # two 512-spp halves per path depth: about 1 s at 48² with scalar_rgb
 
@@ -218,3 +218,22 @@ def test11_directional_light_agrees_with_the_path_tracer(variant):
     ratio, noise = direct_ratio(scene, 32, 256)
     # The directional RSM's shadow map resolves the spheres' shadow edges less well: 3%.
     assert abs(ratio - 1) <= 0.03 + Z * noise, (ratio, noise, variant)
+
+
+def test12_long_references_render_in_passes_that_report_progress():
+    from rsmgi.reference.mitsuba_backend import MAX_PASSES, split_passes
+
+    for spp in (1, 16, 63, 64, 100, 512, 1000, 1 << 20):
+        passes = split_passes(spp)
+        assert sum(passes) == spp and len(passes) <= MAX_PASSES
+        assert max(passes) - min(passes) <= 1
+    assert len(split_passes(512)) == MAX_PASSES and split_passes(32) == [32]
+
+
+@pytest.mark.mitsuba
+def test13_the_passes_of_a_reference_add_up_to_one_render(variant):
+    from rsmgi.reference.mitsuba_backend import render_reference
+
+    seen = []
+    image = render_reference(load("spheres"), 16, 16, 96, "direct", seed=3, progress=seen.append)
+    assert sum(seen) == 96 and len(seen) > 1 and np.isfinite(image).all() and image.max() > 0

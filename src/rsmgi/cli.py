@@ -303,8 +303,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from .bench import format_table, run_bench
 
     settings = _settings(args)
-    if args.frames <= 0 or args.warmup < 0:
-        raise InputError("--frames must be > 0 and --warmup >= 0")
+    _positive_int("--frames", args.frames, MAX_FRAMES)
+    if not 0 <= args.warmup <= MAX_FRAMES:
+        raise InputError(f"--warmup: {args.warmup} must be a whole number from 0 to {MAX_FRAMES}")
     json_path = check_text_output(args.json, "--json", ".json") if args.json else None
     scene = load(args.scene)
     ctx = create_context(args.gpu)
@@ -346,9 +347,13 @@ def cmd_reference(args: argparse.Namespace) -> int:
     return 0
 
 
-def _positive_int(flag: str, value: int) -> None:
-    if value <= 0:
-        raise InputError(f"{flag}: {value} must be a whole number > 0")
+MAX_SPP = 1 << 24  # Mitsuba's sample count is 32-bit; far beyond any useful reference
+MAX_FRAMES = 1 << 20
+
+
+def _positive_int(flag: str, value: int, limit: int = MAX_SPP) -> None:
+    if not 0 < value <= limit:
+        raise InputError(f"{flag}: {value} must be a whole number from 1 to {limit}")
 
 
 def _output_path(flag: str, value: str | None, suffix: str) -> Path | None:
@@ -438,6 +443,9 @@ def main(argv: list[str] | None = None) -> int:
     except (InputError, ContextError) as exc:
         print(f"rsmgi: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:  # Ctrl-C: no traceback; atomic writes left no partial file
+        print("rsmgi: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:  # `rsmgi scenes | head`: the reader left; stop quietly
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())  # Python's flush at exit must not fail again
