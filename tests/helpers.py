@@ -99,3 +99,29 @@ def render(ctx, scene: Scene, **settings) -> Renderer:
     r = Renderer(ctx, RenderSettings.from_kwargs(**settings))
     r.render_frame(scene)
     return r
+
+
+def run_stage(
+    ctx, cls, inputs: dict, outputs: tuple[str, ...], sphere=None, params=None, **options
+):
+    """Build one stage of class `cls` on its own and run it on injected inputs (roles named
+    like the resources); returns the frame's table with its outputs."""
+    from rsmgi.passes.factory import CATALOGUE
+    from rsmgi.passes.stage import FrameState, StageSpec
+    from rsmgi.settings import FrameParams
+
+    spec = StageSpec(
+        cls, cls.__name__, {r: r for r in inputs}, {r: CATALOGUE[r] for r in outputs}, options
+    )
+    stage = cls(ctx, spec, **options)
+    f = FrameState(params or FrameParams(), sphere or (np.zeros(3), 1.0), dict(inputs))
+    stage.execute(f)
+    return f, stage
+
+
+def rerun_after(renderer: Renderer, name: str) -> None:
+    """Run again every stage of the last frame after the one called `name` (a test changed
+    that stage's outputs in place)."""
+    names = [s.name for s in renderer.stages]
+    for stage in renderer.stages[names.index(name) + 1 :]:
+        stage.execute(renderer.frame)

@@ -104,8 +104,8 @@ def test05b_every_render_setting_flag_reaches_the_renderer(monkeypatch, tmp_path
     seen = {}
     real = cli._settings
 
-    def spy(args, view="combined"):
-        seen["settings"] = real(args, view)
+    def spy(args):
+        seen["settings"] = real(args)
         return seen["settings"]
 
     monkeypatch.setattr(cli, "_settings", spy)
@@ -147,7 +147,7 @@ def test05b_every_render_setting_flag_reaches_the_renderer(monkeypatch, tmp_path
         "jitter",
         7,
     )
-    assert (s.visibility, s.ism_points, s.ism_size, s.view) == ("ism", 4096, 8, "ism")
+    assert (s.visibility, s.ism_points, s.ism_size) == ("ism", 4096, 8)
     assert (s.exposure, s.gi_intensity, s.splat_threshold, s.radius_scale, s.clamp_distance) == (
         2.0,
         0.5,
@@ -229,14 +229,16 @@ def test11_help_shows_every_default_and_the_choices(capsys):
         "(default: 1024)",
         "(default: tiled)",
         "{tiled,interleaved,splat,splat-gs}",
-        "{grid,importance,jitter}",
-        "{combined,direct,indirect,albedo,normal,rsm-flux,rsm-normal,vpls,ism}",
+        "{auto,grid,importance,jitter}",
+        "--view {combined,",
         "{spheres,cornell,wall}",
         ".exr stays linear",
     ):
         assert needle in text, needle
     with pytest.raises(SystemExit):
         main(["--help"])
+    for view in ("direct", "indirect", "albedo", "normal", "rsm-flux", "rsm-normal", "vpls", "ism"):
+        assert f",{view}," in text or f",{view}}}" in text, view
     top = capsys.readouterr().out
     assert all(c in top for c in ("render", "reference", "bench"))
 

@@ -6,13 +6,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from helpers import brute_force_irradiance, gbuffer_arrays, render
+from helpers import brute_force_irradiance, gbuffer_arrays, render, rerun_after, run_stage
 from rsmgi import Renderer, RenderSettings
-from rsmgi.passes.gather import GatherPass
-from rsmgi.passes.setup import CameraSetup
+from rsmgi.passes.gather import TiledGather
 from rsmgi.passes.vpl import VplBuffer
 from rsmgi.pipeline import read_texture
 from rsmgi.scene import Camera, Material, Scene, SpotLight, load, quad
+from rsmgi.settings import FrameParams
 
 
 def random_gbuffer(ctx, w, h, rng):
@@ -52,9 +52,17 @@ def test01_tiled_equals_brute_force_on_random_gbuffers(ctx, size):
     w, h = size
     g, gb = random_gbuffer(ctx, w, h, rng)
     vpl_buffer, vpls = random_vpls(ctx, 300, rng)  # not a multiple of the batch size
-    cam = CameraSetup(np.eye(4), np.eye(4), np.zeros(3), 0.1, None, w, h)
-    gather = GatherPass(ctx, w, h, "tiled", 1)
-    got = read_texture(gather.execute(g, vpl_buffer, cam, 0.05, np.array([0.1, -0.2, 0.3])))
+    f, _ = run_stage(
+        ctx,
+        TiledGather,
+        {"gbuffer": g, "vpls": vpl_buffer},
+        ("irradiance",),
+        sphere=(np.array([0.1, -0.2, 0.3]), 1.0),
+        params=FrameParams(clamp_distance=0.05),
+        width=w,
+        height=h,
+    )
+    got = read_texture(f["irradiance"])
     expected = brute_force_irradiance(gb, vpls, 0.05, cut=False)
     np.testing.assert_allclose(got, expected, rtol=2e-4, atol=2e-5 * expected.max())
 
@@ -89,13 +97,17 @@ def test01b_tiled_stays_exact_where_a_vpl_nearly_touches_the_pixels(ctx):
         "flux": np.ones((1, 3)),
         "radius": np.array([1e9]),
     }
-    cam = CameraSetup(np.eye(4), np.eye(4), np.zeros(3), 0.1, None, w, h)
     clamp = 0.05
-    got = read_texture(
-        GatherPass(ctx, w, h, "tiled", 1).execute(
-            G, VplBuffer(ctx.buffer(data.tobytes()), 1, 1), cam, clamp, np.zeros(3)
-        )
+    f, _ = run_stage(
+        ctx,
+        TiledGather,
+        {"gbuffer": G, "vpls": VplBuffer(ctx.buffer(data.tobytes()), 1, 1)},
+        ("irradiance",),
+        params=FrameParams(clamp_distance=clamp),
+        width=w,
+        height=h,
     )
+    got = read_texture(f["irradiance"])
     expected = brute_force_irradiance(gb, vpls, clamp, cut=False)
     assert got.max() <= 1.0 / (np.pi * clamp**2) * 1.001
     np.testing.assert_allclose(got, expected, rtol=1e-3, atol=1e-6)
@@ -107,7 +119,7 @@ def test02_tiled_equals_brute_force_on_builtin_scenes(ctx, name):
     r = render(ctx, scene, width=75, height=50, vpls=256, indirect="tiled")
     clamp = 0.02 * scene.bounding_sphere()[1]
     expected = brute_force_irradiance(gbuffer_arrays(r), r.frame.vpls.read(), clamp, cut=False)
-    got = read_texture(r.frame.indirect_irradiance)
+    got = read_texture(r.frame.irradiance)
     np.testing.assert_allclose(got, expected, rtol=1e-3, atol=1e-5 * expected.max())
 
 
@@ -170,12 +182,8 @@ def test05_half_resolution_upsampling_does_not_bleed_across_depth_edges(ctx):
         data = np.zeros((1, 3, 4), np.float32)
         data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = (-1.0, 0.0, -1.0), (0, 0, -1), 1.0
         f.vpls.buffer.write(data.tobytes())
-        target = r.downsample.execute(f.gbuffer) if r.downsample else f.gbuffer
-        centre = scene.bounding_sphere()[0]
-        irr = r.indirect.execute(target, f.vpls, f.camera, 0.01, centre)
-        if r.upsample:
-            irr = r.upsample.execute(irr, target, f.gbuffer, f.camera)
-        results[scale] = read_texture(irr).mean(-1)
+        rerun_after(r, "vpls")  # the indirect stages on the injected VPL
+        results[scale] = read_texture(f.irradiance).mean(-1)
         pos = gbuffer_arrays(r)["position"]
     near = pos[..., 2] > 0
     full, half = results[1.0], results[0.5]
@@ -190,7 +198,10 @@ def test05_half_resolution_upsampling_does_not_bleed_across_depth_edges(ctx):
 
 
 def _energy(r: Renderer, scene: Scene, seed: int | None = None) -> float:
-    r.render_frame(scene, seed=seed)
+    if seed is None:
+        r.render_frame(scene)
+    else:
+        r.render_frame(scene, seed=seed)
     return float(r.read("indirect").sum())
 
 

@@ -12,6 +12,7 @@ from helpers import (
     plane_under_spot,
     project,
     render,
+    rerun_after,
 )
 from rsmgi.passes.vpl import VplBuffer
 from rsmgi.pipeline import read_texture
@@ -31,16 +32,16 @@ def test01_one_vpl_lights_a_plane_as_flux_cos_cos_over_pi_d2(ctx, mode):
     w = h = 64
     r = render(ctx, scene, width=w, height=h, vpls=1, indirect=mode, clamp_distance=0.01)
     vpl_pos, flux, height = np.array([0.3, 0.5, -0.2]), np.array([0.2, 0.4, 0.6]), 0.5
-    vpls = inject_vpls(r, [vpl_pos], [(0, -1, 0)], [flux], [100.0])
+    inject_vpls(r, [vpl_pos], [(0, -1, 0)], [flux], [100.0])
     f = r.frame
-    irr = read_texture(r.indirect.execute(f.gbuffer, vpls, f.camera, 0.01))
+    rerun_after(r, "vpls")
+    irr = read_texture(f.irradiance)
     p = hit_plane_y0(scene.camera, w, h)
     d2 = ((p - vpl_pos) ** 2).sum(-1)
     expected = flux * (height**2 / (np.pi * d2**2))[..., None]  # cosθ = h/d at both ends
     np.testing.assert_allclose(irr, expected, rtol=2e-3)
     # Composed radiance is albedo/π times that irradiance.
-    composed = r.compose.execute(f.direct, r.indirect.irradiance, f.gbuffer.albedo, 1.0)
-    np.testing.assert_allclose(read_texture(composed.indirect), 0.5 / np.pi * expected, rtol=2e-3)
+    np.testing.assert_allclose(read_texture(f.indirect), 0.5 / np.pi * expected, rtol=2e-3)
 
 
 @pytest.mark.parametrize("mode", ["splat", "splat-gs"])
@@ -50,9 +51,10 @@ def test01b_the_distance_clamp_bounds_a_vpl_right_above_the_plane(ctx, mode):
     clamp, height = 0.3, 0.05
     r = render(ctx, scene, width=w, height=h, vpls=1, indirect=mode, clamp_distance=clamp)
     vpl_pos, flux = np.array([0.0, height, 0.0]), np.array([0.3, 0.3, 0.3])
-    vpls = inject_vpls(r, [vpl_pos], [(0, -1, 0)], [flux], [100.0])
+    inject_vpls(r, [vpl_pos], [(0, -1, 0)], [flux], [100.0])
     f = r.frame
-    irr = read_texture(r.indirect.execute(f.gbuffer, vpls, f.camera, clamp))
+    rerun_after(r, "vpls")
+    irr = read_texture(f.irradiance)
     p = hit_plane_y0(scene.camera, w, h)
     d2 = ((p - vpl_pos) ** 2).sum(-1)
     cos2 = height**2 / d2
@@ -83,7 +85,7 @@ def test02_splat_equals_brute_force_sum_with_the_same_cut(ctx, mode, case):
     gb = gbuffer_arrays(r)
     clamp = 0.02 * scene.bounding_sphere()[1]
     expected = brute_force_irradiance(gb, vpls, clamp)
-    got = read_texture(r.frame.indirect_irradiance)
+    got = read_texture(r.frame.irradiance)
     assert expected.max() > 0.05
     np.testing.assert_allclose(got, expected, rtol=1e-3, atol=1e-4 * expected.max())
 

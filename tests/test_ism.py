@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from helpers import gbuffer_arrays
+from helpers import gbuffer_arrays, rerun_after
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import shaders
 from rsmgi.pipeline import read_texture
@@ -78,10 +78,8 @@ def one_vpl_irradiance(r: Renderer, scene: Scene) -> np.ndarray:
     data = np.zeros((1, 3, 4), np.float32)
     data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = (0.0, 1.0, 0.0), (0, -1, 0), 1.0
     f.vpls.buffer.write(data.tobytes())
-    atlas = r.ism.execute(scene, f.vpls) if r.ism else None
-    centre = scene.bounding_sphere()[0]
-    irr = r.indirect.execute(f.gbuffer, f.vpls, f.camera, 0.01, centre, atlas)
-    return read_texture(irr).mean(-1)
+    rerun_after(r, "vpls")  # the ISM (if any) and the gather on the injected VPL
+    return read_texture(f.irradiance).mean(-1)
 
 
 def test02_a_vpl_behind_an_opaque_card_lights_nothing_behind_it_and_all_beside(ctx):
@@ -119,8 +117,9 @@ def test03_pull_push_closes_a_sparsely_sampled_plane(ctx):
     data = np.zeros((1, 3, 4), np.float32)
     data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = (0.0, 1.0, 0.0), (0, -1, 0), 1.0
     f.vpls.buffer.write(data.tobytes())
-    ism = r.ism.execute(scene, f.vpls)
-    raw = np.frombuffer(r.ism.atlas.read(), np.uint32).reshape(32, 32)
+    rerun_after(r, "vpls")
+    ism = f.ism
+    raw = np.frombuffer(r.stage("ism").atlas.read(), np.uint32).reshape(32, 32)
     depth = np.frombuffer(ism.texture.read(), np.float32).reshape(32, 32)
     # Texel centres as directions; those within 60° of the normal hit the 5 m floor.
     st = (np.stack(np.meshgrid(np.arange(32), np.arange(32)), -1) + 0.5) / 32
@@ -156,7 +155,7 @@ def test04_wall_blocks_the_leak_and_keeps_the_lit_side(ctx):
 
 
 def test05_view_ism_shows_the_atlas(ctx):
-    r = Renderer(ctx, RenderSettings(width=64, height=64, vpls=64, visibility="ism", view="ism"))
+    r = Renderer(ctx, RenderSettings(width=64, height=64, vpls=64, visibility="ism"))
     r.render_frame(load("cornell"))
     shown = np.flipud(r.read("ism")[..., 0])  # the atlas resampled (nearest), GL rows
     t = r.frame.ism.texture
@@ -165,7 +164,7 @@ def test05_view_ism_shows_the_atlas(ctx):
     cols = ((np.arange(64) + 0.5) / 64 * atlas.shape[1]).astype(int)
     np.testing.assert_array_equal(shown, atlas[rows][:, cols])
     assert (shown > 0).mean() > 0.3
-    img = r.read_display()
+    img = r.read_display("ism")
     assert img.shape == (64, 64, 3) and img.std() > 5
 
 

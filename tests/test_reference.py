@@ -46,7 +46,7 @@ def test01_exported_camera_film_and_integrator(tmp_path):
 
 def test02_exported_spot_light_has_the_same_cone_and_intensity(tmp_path):
     scene = load("spheres")
-    light = export_scene(scene, 8, 8, 1, "one", tmp_path)["light"]
+    light = export_scene(scene, 8, 8, 1, "one", tmp_path)["light0"]
     assert light["type"] == "spot"
     assert light["intensity"]["value"] == list(map(float, scene.light.intensity))
     assert light["cutoff_angle"] == scene.light.cutoff
@@ -58,7 +58,7 @@ def test02_exported_spot_light_has_the_same_cone_and_intensity(tmp_path):
 def test03_exported_directional_light(tmp_path):
     scene = load("spheres")
     scene.light = DirectionalLight(direction=(0.0, -1.0, 0.5), irradiance=(1.0, 2.0, 3.0))
-    light = export_scene(scene, 8, 8, 1, "one", tmp_path)["light"]
+    light = export_scene(scene, 8, 8, 1, "one", tmp_path)["light0"]
     assert light == {
         "type": "directional",
         "irradiance": {"type": "rgb", "value": [1, 2, 3]},

@@ -36,7 +36,7 @@ def test03_numpy_scalars_are_settings_like_python_numbers(ctx):
     assert s == RenderSettings(
         width=32, height=24, vpls=64, rsm_size=64, exposure=1.5, gi_intensity=0.5, seed=7
     )
-    image = rsmgi.render("spheres", ctx=ctx, **dataclasses.asdict(s))
+    image = rsmgi.render("spheres", ctx=ctx, **s.as_dict())
     assert image.shape == (24, 32, 3) and np.isfinite(image).all()
 
 
@@ -146,7 +146,7 @@ def test09b_any_gpu_allocation_error_becomes_bad_input(ctx, monkeypatch):
     def refuse(*args, **kwargs):
         raise moderngl.Error("the framebuffer is not complete (INCOMPLETE_ATTACHMENT)")
 
-    monkeypatch.setattr(ism.IsmPass, "__init__", refuse)
+    monkeypatch.setattr(ism.IsmStage, "__init__", refuse)
     before = _gl_counts()
     with pytest.raises(InputError, match="--ism-size/--ism-points: 32/65536 needs more"):
         Renderer(ctx, RenderSettings(visibility="ism", **TINY))

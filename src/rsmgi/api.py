@@ -21,15 +21,16 @@ def render(
     ctx: moderngl.Context | None = None,
     gpu: int | None = None,
     out: str | os.PathLike | None = None,
+    view: str = "combined",
     **settings,
 ) -> np.ndarray:
-    """Render one frame; returns linear HDR radiance (or the chosen view) as (H, W, 3) float32.
+    """Render one frame; returns linear HDR radiance (or `view`) as (H, W, 3) float32.
 
-    `scene` is a Scene or a built-in name; settings are those of RenderSettings
-    (width, height, vpls, rsm_size, indirect, gi, view, exposure, gi_intensity, ...).
+    `scene` is a Scene or a built-in name; settings are the fields of BuildConfig and
+    FrameParams (width, height, vpls, rsm_size, indirect, gi, exposure, gi_intensity, ...).
     `out` also writes the image: `.png` tone-mapped sRGB (as `rsmgi render`), `.exr` linear.
     """
-    s = RenderSettings.from_kwargs(**settings)
+    s = RenderSettings(**settings)
     scene = _scene(scene)
     path = check_writable(out) if out is not None else None
     own = ctx is None
@@ -37,8 +38,9 @@ def render(
     try:
         with Renderer(ctx, s) as renderer:
             renderer.render_frame(scene)
-            image = renderer.read()
-            display = renderer.read_display() if path and path.suffix.lower() == ".png" else None
+            image = renderer.read(view)
+            png = path is not None and path.suffix.lower() == ".png"
+            display = renderer.read_display(view) if png else None
     finally:
         if own:
             ctx.release()

@@ -20,18 +20,10 @@ from . import __version__
 from .errors import ContextError, InputError
 from .gpu import create_context, describe
 from .image_io import check_text_output, check_writable, write_exr, write_png, write_text
+from .passes.factory import VIEWS
 from .pipeline import Renderer
 from .scene import SCENES, load
-from .settings import (
-    INDIRECT_MODES,
-    INDIRECT_SCALES,
-    ISM_SIZES,
-    ISM_SPLATS,
-    VIEWS,
-    VISIBILITIES,
-    VPL_SAMPLERS,
-    RenderSettings,
-)
+from .settings import BuildConfig, FrameParams, RenderSettings, flag
 
 EXIT_BAD_INPUT = 2
 
@@ -50,100 +42,24 @@ class _Help(argparse.ArgumentDefaultsHelpFormatter):
         return super()._get_help_string(action)
 
 
-def _add_render_args(p: argparse.ArgumentParser) -> None:
-    d = RenderSettings()
+def _add_settings(p: argparse.ArgumentParser, cls: type, defaults: dict | None = None) -> None:
+    """One flag per field of BuildConfig or FrameParams, from its declaration."""
+    for f in fields(cls):
+        meta, name = f.metadata, flag(f.name)
+        default = (defaults or {}).get(f.name, f.default)
+        if f.type == "bool":  # every bool setting defaults to on: the flag turns it off
+            p.add_argument(
+                name.replace("--", "--no-"), dest=f.name, action="store_false", help=meta["help"]
+            )
+            continue
+        kind = int if f.type == "int" else float if f.type.startswith("float") else str
+        p.add_argument(name, type=kind, default=default, choices=meta["choices"], help=meta["help"])
+
+
+def _add_render_args(p: argparse.ArgumentParser, defaults: dict | None = None) -> None:
     p.add_argument("--scene", default="spheres", choices=SCENES, help="built-in scene")
-    p.add_argument("--width", type=int, default=d.width, help="image width in pixels")
-    p.add_argument("--height", type=int, default=d.height, help="image height in pixels")
-    p.add_argument(
-        "--vpls", type=int, default=d.vpls, help="VPL count, a perfect square (√N×√N grid)"
-    )
-    p.add_argument("--rsm-size", type=int, default=d.rsm_size, help="RSM width and height")
-    p.add_argument(
-        "--indirect",
-        default=d.indirect,
-        choices=INDIRECT_MODES,
-        help="how the VPLs light the image: compute gathers or light-volume splats",
-    )
-    p.add_argument(
-        "--interleave",
-        type=int,
-        default=d.interleave,
-        help="K: interleaved mode sums 1/K² of the VPLs per pixel, then filters",
-    )
-    p.add_argument(
-        "--indirect-scale",
-        type=float,
-        default=d.indirect_scale,
-        choices=INDIRECT_SCALES,
-        help="0.5: indirect light at half resolution, depth/normal-aware upsampling",
-    )
-    p.add_argument(
-        "--vpl-sampling",
-        default=d.vpl_sampling,
-        choices=VPL_SAMPLERS,
-        help="VPL placement: √N×√N grid, ∝ flux luminance, or jittered grid",
-    )
-    p.add_argument(
-        "--seed", type=int, default=d.seed, help="seed of jitter/importance (0 to 2³²−1)"
-    )
-    p.add_argument(
-        "--visibility",
-        default=d.visibility,
-        choices=VISIBILITIES,
-        help="ism: imperfect shadow maps for every VPL (no light through walls; "
-        "about 3x the frame time on llvmpipe)",
-    )
-    p.add_argument(
-        "--ism-points",
-        type=int,
-        default=d.ism_points,
-        help="scene points for the ISMs (each VPL splats a quarter of them)",
-    )
-    p.add_argument(
-        "--ism-size",
-        type=int,
-        default=d.ism_size,
-        choices=ISM_SIZES,
-        help="side of each VPL's paraboloid map",
-    )
-    p.add_argument(
-        "--ism-splat",
-        default=d.ism_splat,
-        choices=ISM_SPLATS,
-        help="splat ISM points with compute atomics or as GL points (MIN blending)",
-    )
-    p.add_argument("--no-gi", action="store_true", help="direct light only (indirect = 0)")
-    p.add_argument(
-        "--exposure",
-        type=float,
-        default=d.exposure,
-        help="radiance multiplier before tone mapping (PNG only: .exr stays linear)",
-    )
-    p.add_argument(
-        "--gi-intensity",
-        type=float,
-        default=d.gi_intensity,
-        help="artist scale of the indirect term (1 = physical)",
-    )
-    p.add_argument(
-        "--splat-threshold",
-        type=float,
-        default=d.splat_threshold,
-        help="light-volume cut T: all volumes together cut at most T·E_ref (docs/technique.md)",
-    )
-    p.add_argument(
-        "--radius-scale",
-        type=float,
-        default=d.radius_scale,
-        help="artist scale of every light volume's radius",
-    )
-    p.add_argument(
-        "--clamp-distance",
-        type=float,
-        default=None,
-        help="VPL distance clamp in metres (default: 2%% of the scene radius)",
-    )
+    _add_settings(p, BuildConfig, defaults)
+    _add_settings(p, FrameParams, defaults)
     p.add_argument("--gpu", type=int, default=None, help="EGL device index (default: the first)")
 
 
@@ -165,13 +81,20 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = command("render", "render a scene to .png (tone-mapped sRGB) or .exr (linear radiance)")
     _add_render_args(r)
-    r.add_argument("--view", default="combined", choices=VIEWS, help="what to write")
+    r.add_argument(
+        "--view", default="combined", choices=VIEWS, help="what to write (`rsmgi views` lists them)"
+    )
     r.add_argument(
         "--side-by-side", action="store_true", help="write direct only | with GI next to each other"
     )
     r.add_argument("--out", required=True, help="output .png or .exr")
 
     command("scenes", "list the built-in scenes")
+    v = command("views", "list the views (--view) of a configuration, without a GPU")
+    _add_settings(v, BuildConfig)
+    g = command("graph", "the stage graph of a configuration as a Mermaid flowchart")
+    _add_settings(g, BuildConfig)
+    g.add_argument("--out", default=None, help="write it to this .md file instead of stdout")
     i = command("info", "print the GL renderer, version and limits")
     i.add_argument("--gpu", type=int, default=None, help="EGL device index (default: the first)")
 
@@ -190,8 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
     ref.add_argument("--out", required=True, help="output .exr (linear radiance)")
 
     c = command("compare", "rsmgi against the Mitsuba reference, per component")
-    _add_render_args(c)
-    c.set_defaults(width=256, height=256)
+    _add_render_args(c, {"width": 256, "height": 256})
     c.add_argument("--spp", type=int, default=256, help="reference samples per pixel")
     c.add_argument("--json", default=None, help="write the metrics as JSON here")
     c.add_argument("--figure", default=None, help="write the comparison figure (.png) here")
@@ -204,22 +126,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _settings(args: argparse.Namespace, view: str = "combined") -> RenderSettings:
-    """Every RenderSettings field that has a flag of the same name (dashes for _)."""
+def _settings(args: argparse.Namespace) -> RenderSettings:
+    """Every BuildConfig and FrameParams field from the flag generated for it."""
     given = vars(args)
-    names = [f.name for f in fields(RenderSettings)]
-    kwargs = {name: given[name] for name in names if name in given}
-    kwargs.update(gi=not args.no_gi, view=view)
-    return RenderSettings.from_kwargs(**kwargs)
+    names = [f.name for cls in (BuildConfig, FrameParams) for f in fields(cls)]
+    return RenderSettings(**{name: given[name] for name in names if name in given})
+
+
+def _config(args: argparse.Namespace) -> BuildConfig:
+    given = vars(args)
+    return BuildConfig(**{f.name: given[f.name] for f in fields(BuildConfig)})
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    settings = _settings(args, args.view)
+    settings = _settings(args)
     scene = load(args.scene)
     out = check_writable(args.out)
     if args.side_by_side and args.view != "combined":
         raise InputError("--side-by-side: shows direct | combined; leave --view at combined")
-    if args.side_by_side and args.no_gi:
+    if args.side_by_side and not settings.gi:
         raise InputError("--side-by-side: compares with GI; drop --no-gi")
     exr = out.suffix.lower() == ".exr"
     if exr and settings.exposure != 1.0:
@@ -236,7 +161,7 @@ def cmd_render(args: argparse.Namespace) -> int:
             ctx.finish()
             seconds = time.perf_counter() - t0
             check_finite(renderer.read("combined"))
-            image = _render_image(renderer, args.side_by_side, exr)
+            image = _render_image(renderer, args.view, args.side_by_side, exr)
     finally:
         ctx.release()
     (write_exr if exr else write_png)(out, image)
@@ -249,12 +174,12 @@ def cmd_render(args: argparse.Namespace) -> int:
     return 0
 
 
-def _render_image(renderer: Renderer, side: bool, exr: bool) -> np.ndarray:
+def _render_image(renderer: Renderer, view: str, side: bool, exr: bool) -> np.ndarray:
     if side and exr:
         return np.concatenate([renderer.read("direct"), renderer.read("combined")], 1)
     if side:
         return side_by_side(renderer.read_display("direct"), renderer.read_display("combined"))
-    return renderer.read() if exr else renderer.read_display()
+    return renderer.read(view) if exr else renderer.read_display(view)
 
 
 def check_finite(radiance: np.ndarray) -> None:
@@ -288,6 +213,26 @@ def side_by_side(
 def cmd_scenes(_: argparse.Namespace) -> int:
     for name, make in SCENES.items():
         print(f"{name:<10}{make().description}")
+    return 0
+
+
+def cmd_views(args: argparse.Namespace) -> int:
+    from .passes.factory import CATALOGUE, VIEW_ALIASES, available_views, plan
+
+    for name in available_views(*plan(_config(args))):
+        print(f"{name:<16}{CATALOGUE[VIEW_ALIASES.get(name, name)].about}")
+    return 0
+
+
+def cmd_graph(args: argparse.Namespace) -> int:
+    from .passes.factory import mermaid, plan
+
+    text = mermaid(*plan(_config(args)))
+    if args.out:
+        path = check_text_output(args.out, "--out", ".md")
+        write_text(path, f"```mermaid\n{text}\n```\n", "--out")
+    else:
+        print(text)
     return 0
 
 
@@ -422,6 +367,8 @@ def format_comparison(report: dict) -> str:
 COMMANDS = {
     "render": cmd_render,
     "scenes": cmd_scenes,
+    "views": cmd_views,
+    "graph": cmd_graph,
     "info": cmd_info,
     "bench": cmd_bench,
     "reference": cmd_reference,

@@ -1,106 +1,87 @@
-"""Render settings, checked once, with messages that name the parameter to fix.
+"""Settings by lifetime, declared once: the CLI flags, their help and their checks are all
+generated from the fields below.
 
-`RenderSettings` is frozen: a renderer is built for one set of settings, and changing one
-means building a new renderer (`dataclasses.replace(settings, width=...)`), so a setting can
-never be half applied. Every number is range-checked against what float32 and the GPU can
-carry; numpy scalars are accepted and stored as Python numbers.
+* `BuildConfig`: what the stages are built for (sizes, VPL count, technique, visibility,
+  map sizes). Changing it means building a new renderer; the factory (passes/factory.py)
+  is the only code that reads its technique choices.
+* `FrameParams`: read every frame (exposure, GI intensity, clamp, seed, splat threshold,
+  radius scale). Changing one compiles no shader and allocates nothing on the GPU.
+
+Both are frozen, range-checked against what float32 and the GPU can carry, and accept
+numpy scalars (stored as Python numbers). `RenderSettings(**kwargs)` takes the fields of
+both and splits them.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, field, fields
+from typing import Any
 
 from .errors import InputError
 
-INDIRECT_MODES = ("tiled", "interleaved", "splat", "splat-gs")
-VPL_SAMPLERS = ("grid", "importance", "jitter")
-INDIRECT_SCALES = (1.0, 0.5)
-VISIBILITIES = ("none", "ism")
-ISM_SPLATS = ("compute", "raster")
-ISM_SIZES = (8, 16, 32, 64, 128)
-VIEWS = (
-    "combined",
-    "direct",
-    "indirect",
-    "albedo",
-    "normal",
-    "rsm-flux",
-    "rsm-normal",
-    "vpls",
-    "ism",
-)
 MAX_VPLS = 1 << 20  # a 1024² grid: 64 MiB of VPLs
 MAX_SEED = (1 << 32) - 1  # the shaders' seed is a uint
 # Artist scales and the exposure stay within 1e±6, so that a float32 product of a radiance
 # (see scene.limits) and all of them cannot overflow.
-SCALE_RANGE = (1e-6, 1e6)
+SCALE = (1e-6, 1e6)
 MAX_DISTANCE = 1e6  # metres: the same bound as scene coordinates
 
 
+def setting(default: Any, help: str, choices: tuple | None = None, lo=None, hi=None, flag=None):
+    """A declared setting: its default, help line, allowed choices or range, CLI flag."""
+    meta = {"help": help, "choices": choices, "lo": lo, "hi": hi, "flag": flag}
+    return field(default=default, metadata=meta)
+
+
+INDIRECT_MODES = ("tiled", "interleaved", "splat", "splat-gs")
+VPL_SAMPLERS = ("auto", "grid", "importance", "jitter")
+VISIBILITIES = ("none", "ism")
+ISM_SPLATS = ("compute", "raster")
+ISM_SIZES = (8, 16, 32, 64, 128)
+INDIRECT_SCALES = (1.0, 0.5)
+
+
 @dataclass(frozen=True)
-class RenderSettings:
-    width: int = 640
-    height: int = 480
-    vpls: int = 1024  # a perfect square: sqrt(N) x sqrt(N) grid over the RSM
-    rsm_size: int = 512
-    indirect: str = "tiled"
-    interleave: int = 4  # K: interleaved mode sums a 1/K² subset of the VPLs per pixel
-    indirect_scale: float = 1.0  # 0.5: indirect light at half resolution, then upsampled
-    vpl_sampling: str = "grid"
-    seed: int = 0  # per-frame seed of the jitter and importance samplers
-    visibility: str = "none"  # "ism": imperfect shadow maps for every VPL
-    ism_points: int = 65536  # scene points in the pool; each VPL splats a quarter of them
-    ism_size: int = 32  # each VPL's paraboloid map is ism_size × ism_size
-    ism_splat: str = "compute"  # "raster": GL points with MIN blending instead of atomics
-    gi: bool = True
-    view: str = "combined"
-    exposure: float = 1.0  # radiance multiplier before the tone curve
-    gi_intensity: float = 1.0  # artist scale of the indirect term (1 = physical)
-    # Light volumes end where a VPL's irradiance falls below T·E_ref/N, E_ref being the
-    # light's power spread over a disc of the scene's radius: all N volumes together cut at
-    # most T·E_ref of irradiance at any point (docs/technique.md).
-    splat_threshold: float = 0.03
-    radius_scale: float = 1.0  # artist scale of every light volume's radius
-    # d² in the VPL term is clamped at clamp_distance²; None = 2% of the scene's radius.
-    clamp_distance: float | None = None
+class BuildConfig:
+    """Read when the stages are built."""
+
+    width: int = setting(640, "image width in pixels", lo=1)
+    height: int = setting(480, "image height in pixels", lo=1)
+    vpls: int = setting(1024, "VPL count, a perfect square (√N×√N grid)", lo=1, hi=MAX_VPLS)
+    rsm_size: int = setting(512, "side of each light view's RSM, a power of two", lo=1)
+    indirect: str = setting(
+        "tiled", "how the VPLs light the image: compute gathers or light-volume splats",
+        INDIRECT_MODES,
+    )  # fmt: skip
+    interleave: int = setting(
+        4, "K: interleaved mode sums 1/K² of the VPLs per pixel, then filters", lo=1, hi=8
+    )
+    indirect_scale: float = setting(
+        1.0, "0.5: indirect light at half resolution, depth/normal-aware upsampling",
+        INDIRECT_SCALES,
+    )  # fmt: skip
+    vpl_sampling: str = setting(
+        "auto", "VPL placement: grid, ∝ flux luminance over all lights' RSMs, jittered grid; "
+        "auto = grid for one light view, importance for several", VPL_SAMPLERS,
+    )  # fmt: skip
+    visibility: str = setting(
+        "none", "ism: imperfect shadow maps for every VPL (no light through walls; "
+        "about 3x the frame time on llvmpipe)", VISIBILITIES,
+    )  # fmt: skip
+    ism_points: int = setting(
+        65536, "scene points for the ISMs (each VPL splats a quarter of them)", lo=64, hi=1 << 22
+    )
+    ism_size: int = setting(32, "side of each VPL's paraboloid map", ISM_SIZES)
+    ism_splat: str = setting(
+        "compute", "splat ISM points with compute atomics or as GL points", ISM_SPLATS
+    )
+    gi: bool = setting(True, "indirect light (--no-gi: direct only, indirect exactly 0)")
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = _normalised(f.name, getattr(self, f.name), f.type)
-            object.__setattr__(self, f.name, value)
-        self.validate()
-
-    @classmethod
-    def from_kwargs(cls, **kwargs) -> RenderSettings:
-        names = {f.name for f in fields(cls)}
-        unknown = sorted(set(kwargs) - names)
-        if unknown:
-            raise InputError(
-                f"unknown render setting(s) {', '.join(unknown)}; known: {', '.join(sorted(names))}"
-            )
-        return cls(**kwargs)
-
-    def as_dict(self) -> dict:
-        return asdict(self)
-
-    def validate(self) -> None:
-        self._check_sizes()
-        self._check_choices()
-        self._check_ism()
-        for name in ("exposure", "radius_scale"):
-            _in_range(name, getattr(self, name), *SCALE_RANGE)
-        _in_range("gi_intensity", self.gi_intensity, 0.0, SCALE_RANGE[1])
-        _in_range("splat_threshold", self.splat_threshold, 1e-12, SCALE_RANGE[1])  # 1e-12: uncut
-        if self.clamp_distance is not None:
-            _in_range("clamp_distance", self.clamp_distance, 1e-6, MAX_DISTANCE)
-
-    def _check_sizes(self) -> None:
-        for name in ("width", "height", "rsm_size"):
-            _whole(name, getattr(self, name), 1)
-        _whole("vpls", self.vpls, 1, MAX_VPLS)
-        _whole("seed", self.seed, 0, MAX_SEED)
+        _normalise_and_check(self)
         grid = math.isqrt(self.vpls)
         if grid * grid != self.vpls:
             lo, hi = grid * grid, (grid + 1) ** 2
@@ -108,75 +89,143 @@ class RenderSettings:
                 f"--vpls: {self.vpls} is not a perfect square (the VPLs form a "
                 f"√N×√N grid); use {lo} or {hi}"
             )
+        if self.rsm_size & (self.rsm_size - 1):
+            raise InputError(
+                f"--rsm-size: {self.rsm_size} must be a power of two (the RSM atlas and "
+                "importance sampling halve it)"
+            )
         if grid > self.rsm_size:
             raise InputError(f"--vpls: a {grid}×{grid} grid needs --rsm-size of at least {grid}")
-        if self.indirect_scale not in INDIRECT_SCALES:
-            raise InputError(f"--indirect-scale: {self.indirect_scale!r} must be 1 or 0.5")
-        k = _whole("interleave", self.interleave, 1, 8)
-        if self.indirect == "interleaved" and grid % k:
-            better = ((grid // k + 1) * k) ** 2
-            raise InputError(
-                f"--interleave: {k} must divide the VPL grid's side {grid} "
-                f"(--vpls {self.vpls}); try --vpls {better}"
-            )
-
-    def _check_choices(self) -> None:
-        for name, choices in (
-            ("indirect", INDIRECT_MODES),
-            ("vpl_sampling", VPL_SAMPLERS),
-            ("visibility", VISIBILITIES),
-            ("ism_splat", ISM_SPLATS),
-            ("view", VIEWS),
-        ):
-            value = getattr(self, name)
-            if value not in choices:
-                raise InputError(
-                    f"--{_flag(name)}: unknown '{value}'; choose one of {', '.join(choices)}"
-                )
-        if not isinstance(self.gi, bool):
-            raise InputError(f"gi: {self.gi!r} must be True or False")
-        if self.vpl_sampling == "importance" and self.rsm_size & (self.rsm_size - 1):
-            raise InputError(
-                f"--rsm-size: importance sampling needs a power of two, not {self.rsm_size}"
-            )
-        if self.view == "ism" and self.visibility != "ism":
-            raise InputError("--view: 'ism' shows the imperfect shadow maps; add --visibility ism")
-
-    def _check_ism(self) -> None:
-        _whole("ism_points", self.ism_points, 64, 1 << 22)
-        if self.ism_size not in ISM_SIZES:
-            raise InputError(
-                f"--ism-size: {self.ism_size!r} must be one of {', '.join(map(str, ISM_SIZES))}"
-            )
 
 
-def _flag(name: str) -> str:
-    return name.replace("_", "-")
+@dataclass(frozen=True)
+class FrameParams:
+    """Read every frame: change them freely between frames."""
+
+    exposure: float = setting(
+        1.0, "radiance multiplier before tone mapping (PNG only: .exr stays linear)", lo=SCALE[0],
+        hi=SCALE[1],
+    )  # fmt: skip
+    gi_intensity: float = setting(
+        1.0, "artist scale of the indirect term (1 = physical)", lo=0.0, hi=SCALE[1]
+    )
+    clamp_distance: float | None = setting(
+        None, "VPL distance clamp in metres (default: 2%% of the scene radius)", lo=1e-6,
+        hi=MAX_DISTANCE,
+    )  # fmt: skip
+    seed: int = setting(0, "seed of the jitter and importance samplers", lo=0, hi=MAX_SEED)
+    splat_threshold: float = setting(
+        0.03, "light-volume cut T: all volumes together cut at most T·E_ref (docs/technique.md)",
+        lo=1e-12, hi=SCALE[1],
+    )  # fmt: skip
+    radius_scale: float = setting(
+        1.0, "artist scale of every light volume's radius", lo=SCALE[0], hi=SCALE[1]
+    )
+
+    def __post_init__(self) -> None:
+        _normalise_and_check(self)
 
 
-def _normalised(name: str, value, kind: str):
-    """numpy scalars (np.int64(32), np.float32(1)) become the Python int or float."""
+class RenderSettings:
+    """The fields of BuildConfig and FrameParams as one set of keyword arguments, split by
+    lifetime: `.config` and `.params`. Read-only; its fields read through (`s.width`)."""
+
+    __slots__ = ("config", "params")
+
+    def __init__(self, **kwargs) -> None:
+        config, params = split(kwargs)
+        object.__setattr__(self, "config", config)
+        object.__setattr__(self, "params", params)
+
+    @classmethod
+    def from_kwargs(cls, **kwargs) -> RenderSettings:
+        return cls(**kwargs)
+
+    def __getattr__(self, name: str):
+        for part in (self.config, self.params):
+            if name in NAMES[type(part)]:
+                return getattr(part, name)
+        raise AttributeError(f"RenderSettings has no setting {name!r}")
+
+    def __setattr__(self, name: str, value) -> None:
+        raise dataclasses.FrozenInstanceError(
+            f"cannot assign to {name!r}: settings are frozen (build a new renderer for a "
+            "BuildConfig change; pass FrameParams to render_frame for a per-frame one)"
+        )
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, RenderSettings) and self.as_dict() == other.as_dict()
+
+    def __repr__(self) -> str:
+        return f"RenderSettings({self.config!r}, {self.params!r})"
+
+    def as_dict(self) -> dict:
+        return {**dataclasses.asdict(self.config), **dataclasses.asdict(self.params)}
+
+    def replace(self, **changes) -> RenderSettings:
+        return RenderSettings(**{**self.as_dict(), **changes})
+
+
+NAMES = {cls: {f.name for f in fields(cls)} for cls in (BuildConfig, FrameParams)}
+
+
+def split(kwargs: dict) -> tuple[BuildConfig, FrameParams]:
+    """Keyword settings into (BuildConfig, FrameParams); unknown names are refused."""
+    known = NAMES[BuildConfig] | NAMES[FrameParams]
+    unknown = sorted(set(kwargs) - known)
+    if unknown:
+        raise InputError(
+            f"unknown render setting(s) {', '.join(unknown)}; known: {', '.join(sorted(known))}"
+        )
+    pick = {cls: {k: v for k, v in kwargs.items() if k in NAMES[cls]} for cls in NAMES}
+    return BuildConfig(**pick[BuildConfig]), FrameParams(**pick[FrameParams])
+
+
+def flag(name: str) -> str:
+    return "--" + name.replace("_", "-")
+
+
+def _normalise_and_check(obj) -> None:
+    for f in fields(obj):
+        value = _normalised(getattr(obj, f.name), f.type)
+        object.__setattr__(obj, f.name, value)
+        _check(f, value)
+
+
+def _normalised(value, kind: str):
+    """numpy scalars (np.int64(32), np.float32(1), np.bool_) become Python numbers."""
     if isinstance(value, bool) or value is None or isinstance(value, str):
         return value
-    if "int" in kind and isinstance(value, numbers.Integral):
-        return int(value)
-    if "float" in kind and isinstance(value, numbers.Real):
-        return float(value)
-    if kind == "bool" and type(value).__name__ == "bool_":  # np.bool_
+    if kind == "bool" and type(value).__name__ == "bool_":
         return bool(value)
+    if kind == "int" and isinstance(value, numbers.Integral):
+        return int(value)
+    if kind.startswith("float") and isinstance(value, numbers.Real):
+        return float(value)
     return value
 
 
-def _whole(name: str, v, lo: int, hi: int | None = None) -> int:
-    ok = isinstance(v, int) and not isinstance(v, bool) and v >= lo and (hi is None or v <= hi)
-    if not ok:
-        upto = f" and <= {hi}" if hi is not None else ""
-        raise InputError(f"--{_flag(name)}: {v!r} must be a whole number >= {lo}{upto}")
-    return v
-
-
-def _in_range(name: str, v, lo: float, hi: float) -> None:
+def _check(f: dataclasses.Field, v) -> None:
+    meta, name = f.metadata, flag(f.name)
+    if f.type == "bool":
+        if not isinstance(v, bool):
+            raise InputError(f"{name}: {v!r} must be True or False")
+        return
+    if v is None and "None" in f.type:
+        return
+    if meta["choices"] is not None:
+        if v not in meta["choices"]:
+            options = ", ".join(str(c) for c in meta["choices"])
+            raise InputError(f"{name}: unknown {v!r}; choose one of {options}")
+        return
+    lo, hi = meta["lo"], meta["hi"]
+    if f.type == "int":
+        ok = isinstance(v, int) and not isinstance(v, bool) and v >= lo and (hi is None or v <= hi)
+        if not ok:
+            upto = f" and <= {hi}" if hi is not None else ""
+            raise InputError(f"{name}: {v!r} must be a whole number >= {lo}{upto}")
+        return
     if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-        raise InputError(f"--{_flag(name)}: {v!r} must be a finite number")
+        raise InputError(f"{name}: {v!r} must be a finite number")
     if not lo <= v <= hi:
-        raise InputError(f"--{_flag(name)}: {v!r} must be from {lo:g} to {hi:g}")
+        raise InputError(f"{name}: {v!r} must be from {lo:g} to {hi:g}")

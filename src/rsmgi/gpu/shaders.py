@@ -22,18 +22,43 @@ def _read(name: str) -> str:
     return resources.files("rsmgi.shaders").joinpath(name).read_text(encoding="utf-8")
 
 
-def resolve(name: str, depth: int = 0) -> str:
+def resolve(name: str, depth: int = 0, seen: set[str] | None = None) -> str:
+    """The text of `name` with its includes expanded, each file at most once per program
+    (`seen`), so that a light module and the program calling it can both include common."""
     if depth > MAX_INCLUDE_DEPTH:
         raise RuntimeError(f"shader include depth above {MAX_INCLUDE_DEPTH} at {name}")
-    return _INCLUDE.sub(lambda m: resolve(m.group(1), depth + 1), _read(name))
+    seen = set() if seen is None else seen
+
+    def include(m: re.Match) -> str:
+        child = m.group(1)
+        if child in seen:
+            return f"// {child}: included above"
+        seen.add(child)
+        return resolve(child, depth + 1, seen)
+
+    return _INCLUDE.sub(include, _read(name))
 
 
-def source(name: str, stage: str, defines: dict[str, object] | None = None) -> str:
-    """The full text of `name` for one stage (VERTEX_SHADER, FRAGMENT_SHADER, ...)."""
+Names = str | tuple[str, ...]
+
+
+def source(name: Names, stage: str, defines: dict[str, object] | None = None) -> str:
+    """The full text of `name` for one stage (VERTEX_SHADER, FRAGMENT_SHADER, ...). A tuple
+    of names is concatenated in order: modules first (a light kind's functions), then the
+    program that calls them."""
     lines = ["#version 430 core", f"#define {stage}"]
     for key, value in (defines or {}).items():
         lines.append(f"#define {key} {_glsl_value(value)}")
-    return "\n".join(lines) + "\n#line 1\n" + resolve(name)
+    names = (name,) if isinstance(name, str) else name
+    seen: set[str] = set(names)
+    body = "".join(f"\n#line 1\n{resolve(n, 0, seen)}" for n in names)
+    return "\n".join(lines) + body
+
+
+class Compiles:
+    """How many programs this process has compiled: per-frame work must add none."""
+
+    count = 0
 
 
 def _glsl_value(value: object) -> str:
@@ -53,7 +78,7 @@ STAGES = {
 
 def program(
     ctx: moderngl.Context,
-    name: str,
+    name: Names,
     stages: tuple[str, ...] = ("vertex", "fragment"),
     defines: dict[str, object] | None = None,
 ) -> moderngl.Program:
@@ -66,26 +91,61 @@ def program(
             "fragment": "fragment_shader",
         }[stage]
         kwargs[kw] = source(name, STAGES[stage], defines)
-    return ctx.program(**kwargs)
+    Compiles.count += 1
+    prog = ctx.program(**kwargs)
+    prog.extra = {"name": name}
+    return prog
 
 
 def compute(
-    ctx: moderngl.Context, name: str, defines: dict[str, object] | None = None
+    ctx: moderngl.Context, name: Names, defines: dict[str, object] | None = None
 ) -> moderngl.ComputeShader:
-    return ctx.compute_shader(source(name, "COMPUTE_SHADER", defines))
+    Compiles.count += 1
+    prog = ctx.compute_shader(source(name, "COMPUTE_SHADER", defines))
+    prog.extra = {"name": name}
+    return prog
 
 
-def set_uniforms(prog: moderngl.Program | moderngl.ComputeShader, values: dict) -> None:
-    """Set the uniforms `prog` uses; names the compiler removed are skipped.
+class UniformError(KeyError):
+    """A uniform or sampler the program does not have (misspelt, or removed by the
+    compiler because unused) that was not declared optional."""
 
-    numpy matrices are row-major here and go to GL column-major.
+
+def _member(prog, name: str, optional) -> object | None:
+    if name in prog:
+        return prog[name]
+    if optional is True or name in optional:
+        return None
+    label = (getattr(prog, "extra", None) or {}).get("name", "program")
+    raise UniformError(
+        f"{label} has no active uniform {name!r}: misspelt, or unused by this program "
+        "(declare it optional where a variant does not use it)"
+    )
+
+
+def set_uniforms(
+    prog: moderngl.Program | moderngl.ComputeShader,
+    values: dict,
+    optional: tuple[str, ...] | set[str] | bool = (),
+) -> None:
+    """Set uniforms by name. A name the program lacks is an error unless listed in
+    `optional` (True: all of them optional, for a light's uniforms shared by programs).
+
+    numpy matrices are row-major here and go to GL column-major; a 3-D array is an array
+    of matrices.
     """
     for name, value in values.items():
-        if name not in prog:
+        member = _member(prog, name, optional)
+        if member is None:
             continue
-        member = prog[name]
-        if isinstance(value, np.ndarray) and value.ndim == 2:
+        if isinstance(value, np.ndarray) and value.ndim == 3:
+            data = np.ascontiguousarray(value.transpose(0, 2, 1), dtype=np.float32)
+            member.write(data[: member.array_length].tobytes())
+        elif isinstance(value, np.ndarray) and value.ndim == 2 and value.shape[0] == value.shape[1]:
             member.write(np.ascontiguousarray(value.T, dtype=np.float32).tobytes())
+        elif isinstance(value, np.ndarray) and value.ndim == 2:  # an array of vectors
+            flat = np.ascontiguousarray(value, dtype=np.float32)
+            member.write(flat[: member.array_length].tobytes())
         elif isinstance(value, np.ndarray):
             member.value = tuple(float(x) for x in value)
         else:

@@ -1,55 +1,70 @@
-"""Pass 6, compose (compute): radiance = direct + K · albedo/π · indirect irradiance,
-tone-mapped for display in the same pass.
+"""Stage: compose (compute): radiance = direct + K · albedo/π · indirect irradiance,
+tone-mapped for display in the same pass. NoIndirect stands in for the indirect stages
+with `--no-gi`: an irradiance image that is exactly zero.
 
-inputs: direct radiance, indirect irradiance, G-buffer albedo  ->  combined and indirect
-radiance (RGBA32F), display image (RGBA8 sRGB)
+needs: direct, irradiance, gbuffer, params  ->  makes: combined, indirect (radiance,
+RGBA32F), display (RGBA8 sRGB of combined)
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import moderngl
 
 from ..gpu import compute, set_uniforms
-from .defines import DEFINES
+from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3
 from .fullscreen import bind_textures, groups
+from .stage import Stage, StageSpec
 
 
-@dataclass
-class Composed:
-    combined: moderngl.Texture
-    indirect: moderngl.Texture
-    display: moderngl.Texture  # RGBA8 sRGB of `combined`
+class Compose(Stage):
+    needs = ("direct", "irradiance", "gbuffer", "params")
+    makes = ("combined", "indirect", "display")
 
-
-class ComposePass:
-    def __init__(self, ctx: moderngl.Context, width: int, height: int) -> None:
-        self.ctx = ctx
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec)
         self.size = (width, height)
         self.prog = compute(ctx, "compose.glsl", DEFINES)
-        self.out = Composed(
-            *(ctx.texture(self.size, 4, dtype="f4") for _ in range(2)), ctx.texture(self.size, 4)
-        )
+        self.combined, self.indirect = (ctx.texture(self.size, 4, dtype="f4") for _ in range(2))
+        self.display = ctx.texture(self.size, 4)
 
-    def execute(
-        self,
-        direct: moderngl.Texture,
-        indirect: moderngl.Texture,
-        albedo: moderngl.Texture,
-        gi_intensity: float,
-        exposure: float = 1.0,
-    ) -> Composed:
-        set_uniforms(self.prog, {"u_gi_intensity": gi_intensity, "u_exposure": exposure})
-        bind_textures(self.prog, {"u_direct": direct, "u_indirect": indirect, "u_albedo": albedo})
-        self.out.combined.bind_to_image(0, read=False, write=True)
-        self.out.indirect.bind_to_image(1, read=False, write=True)
-        self.out.display.bind_to_image(2, read=False, write=True)
-        self.prog.run(*groups(self.size))
+    def execute(self, f) -> None:
+        params = self.get(f, "params")
+        set_uniforms(
+            self.prog, {"u_gi_intensity": params.gi_intensity, "u_exposure": params.exposure}
+        )
+        bind_textures(
+            self.prog,
+            {
+                "u_direct": self.get(f, "direct"),
+                "u_indirect": self.get(f, "irradiance"),
+                "u_albedo": self.get(f, "gbuffer").albedo,
+            },
+        )
+        self.combined.bind_to_image(OUT_IMAGE, read=False, write=True)
+        self.indirect.bind_to_image(OUT_IMAGE_2, read=False, write=True)
+        self.display.bind_to_image(OUT_IMAGE_3, read=False, write=True)
+        self.prog.run(*groups(self.size, IMAGE_GROUP))
         # Later passes sample these, read them back or blit them (the vpls view).
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT
             | moderngl.TEXTURE_UPDATE_BARRIER_BIT
             | moderngl.FRAMEBUFFER_BARRIER_BIT
         )
-        return self.out
+        self.put(f, "combined", self.combined)
+        self.put(f, "indirect", self.indirect)
+        self.put(f, "display", self.display)
+
+
+class NoIndirect(Stage):
+    """`--no-gi`: irradiance exactly zero, written once when built."""
+
+    makes = ("irradiance",)
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec)
+        self.irradiance = ctx.texture((width, height), 4, dtype="f4")
+        self.fbo = ctx.framebuffer([self.irradiance])
+        self.fbo.clear(0.0, 0.0, 0.0, 0.0)
+
+    def execute(self, f) -> None:
+        self.put(f, "irradiance", self.irradiance)

@@ -1,30 +1,45 @@
-"""Numbers that Python and the shaders share. They reach GLSL only as #defines from here."""
+"""Numbers that Python and the shaders share. They reach GLSL only as #defines from here
+(tests/test_shaders.py checks that no shader types a work-group size or binding itself)."""
 
-LIGHT_SPOT = 0
-LIGHT_DIRECTIONAL = 1
-VPL_BINDING = 0
+from ..lights import MAX_VIEWS
+
+VPL_BINDING = 0  # storage buffer: the VPLs
+ISM_OBJECT_POINTS_BINDING = 1  # storage buffer: ISM points in object space
+ISM_WORLD_POINTS_BINDING = 2  # storage buffer: ISM points in world space
+PAD_BINDING = 7  # storage buffer: the benchmark's GPU pad
 VPL_STRIDE_VEC4 = 3  # vec4s per VPL in the buffer; vpl.glsl checks its struct against it
 VPL_LOCAL_SIZE = 64
-VPL_MODE_GRID = 0
-VPL_MODE_JITTER = 1
-VPL_MODE_IMPORTANCE = 2
+IMAGE_GROUP = 16  # work groups of IMAGE_GROUP² threads for per-pixel passes
+PYRAMID_GROUP = 8  # work groups of 8² for the luminance pyramid and the ISM pull-push
+POINT_GROUP = 256  # work groups for per-point passes (ISM points, GPU pad)
+FILTER_LONG, FILTER_SHORT = 64, 4  # the interleave filter's strips: 64×4, then 4×64
+OUT_IMAGE = 0  # image units: a pass's first, second and third output
+OUT_IMAGE_2 = 1
+OUT_IMAGE_3 = 2
 PRESENT_RADIANCE = 0
 PRESENT_COLOR = 1
 PRESENT_NORMAL = 2
 PRESENT_GRAY = 3
 
 DEFINES: dict[str, int] = {
-    "LIGHT_SPOT": LIGHT_SPOT,
-    "LIGHT_DIRECTIONAL": LIGHT_DIRECTIONAL,
     "VPL_BINDING": VPL_BINDING,
+    "ISM_OBJECT_POINTS_BINDING": ISM_OBJECT_POINTS_BINDING,
+    "ISM_WORLD_POINTS_BINDING": ISM_WORLD_POINTS_BINDING,
+    "PAD_BINDING": PAD_BINDING,
     "VPL_STRIDE_VEC4": VPL_STRIDE_VEC4,
     "VPL_LOCAL_SIZE": VPL_LOCAL_SIZE,
-    "VPL_MODE_GRID": VPL_MODE_GRID,
-    "VPL_MODE_JITTER": VPL_MODE_JITTER,
-    "VPL_MODE_IMPORTANCE": VPL_MODE_IMPORTANCE,
+    "IMAGE_GROUP": IMAGE_GROUP,
+    "PYRAMID_GROUP": PYRAMID_GROUP,
+    "POINT_GROUP": POINT_GROUP,
+    "FILTER_LONG": FILTER_LONG,
+    "FILTER_SHORT": FILTER_SHORT,
+    "OUT_IMAGE": OUT_IMAGE,
+    "OUT_IMAGE_2": OUT_IMAGE_2,
+    "OUT_IMAGE_3": OUT_IMAGE_3,
+    "LIGHT_VIEWS": MAX_VIEWS,
     "PRESENT_RADIANCE": PRESENT_RADIANCE,
     "PRESENT_COLOR": PRESENT_COLOR,
     "PRESENT_NORMAL": PRESENT_NORMAL,
     "PRESENT_GRAY": PRESENT_GRAY,
-    "ISM": 0,  # 1 in the indirect programs when imperfect shadow maps are on
+    "ISM": 0,  # 1 in the indirect programs that read the imperfect shadow maps
 }

@@ -1,6 +1,7 @@
-"""Pass 3, direct light, deferred (compute shader).
+"""Stage: direct light, deferred (compute), one dispatch per light into one image: the
+light kind's module (shaders/lights/) + direct.glsl, shadows from its RSM views.
 
-inputs: G-buffer, RSM (as shadow map), light  ->  output: direct radiance (RGBA32F)
+needs: gbuffer, rsm, lights  ->  makes: direct (radiance, RGBA32F)
 """
 
 from __future__ import annotations
@@ -8,32 +9,43 @@ from __future__ import annotations
 import moderngl
 
 from ..gpu import compute, set_uniforms
-from .defines import DEFINES
+from ..lights import KINDS, LightsSetup
+from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
 from .fullscreen import bind_textures, groups
-from .gbuffer import GBuffer
-from .rsm import RsmOutputs
-from .setup import LightSetup
+from .stage import Stage, StageSpec
 
 
-class DirectPass:
-    def __init__(self, ctx: moderngl.Context, width: int, height: int) -> None:
-        self.ctx = ctx
+class DirectStage(Stage):
+    needs = ("gbuffer", "rsm", "lights")
+    makes = ("direct",)
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec)
         self.size = (width, height)
-        self.prog = compute(ctx, "direct.glsl", DEFINES)
+        self.progs = {
+            kind: compute(ctx, (kind.module, "direct.glsl"), DEFINES) for kind in KINDS.values()
+        }
         self.radiance = ctx.texture(self.size, 4, dtype="f4")
 
-    def execute(self, gbuf: GBuffer, rsm: RsmOutputs, light: LightSetup) -> moderngl.Texture:
-        set_uniforms(self.prog, light.uniforms())
-        bind_textures(
-            self.prog,
-            {
-                "u_position": gbuf.position,
-                "u_normal": gbuf.normal,
-                "u_albedo": gbuf.albedo,
-                "u_rsm_position": rsm.position,
-            },
-        )
-        self.radiance.bind_to_image(0, read=False, write=True)
-        self.prog.run(*groups(self.size))
+    def execute(self, f) -> None:
+        gbuf, rsm = self.get(f, "gbuffer"), self.get(f, "rsm")
+        lights: LightsSetup = self.get(f, "lights")
+        self.radiance.bind_to_image(OUT_IMAGE, read=True, write=True)
+        for i, light in enumerate(lights.lights):
+            prog = self.progs[light.kind]
+            set_uniforms(prog, light.uniforms, optional=True)
+            set_uniforms(prog, {**lights.shadow_uniforms(light), "u_accumulate": i > 0})
+            bind_textures(
+                prog,
+                {
+                    "u_position": gbuf.position,
+                    "u_normal": gbuf.normal,
+                    "u_albedo": gbuf.albedo,
+                    "u_rsm_position": rsm.position,
+                },
+            )
+            prog.run(*groups(self.size, IMAGE_GROUP))
+            # The next light reads what this one wrote.
+            self.ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
-        return self.radiance
+        self.put(f, "direct", self.radiance)

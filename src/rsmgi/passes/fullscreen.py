@@ -14,15 +14,21 @@ def draw_fullscreen(vao: moderngl.VertexArray) -> None:
     vao.render(moderngl.TRIANGLES, vertices=3)
 
 
-def bind_textures(prog: moderngl.Program, textures: dict[str, moderngl.Texture]) -> None:
-    """Bind textures to consecutive units and point the named samplers at them."""
+def bind_textures(
+    prog: moderngl.Program, textures: dict[str, moderngl.Texture], optional=()
+) -> None:
+    """Bind textures to consecutive units and point the named samplers at them; a sampler
+    the program lacks is an error unless listed in `optional`."""
+    from ..gpu.shaders import _member
+
     for unit, (name, tex) in enumerate(textures.items()):
         tex.use(unit)
-        if name in prog:
-            prog[name].value = unit
+        member = _member(prog, name, optional)
+        if member is not None:
+            member.value = unit
 
 
-def groups(size: tuple[int, int], local: int = 16) -> tuple[int, int]:
+def groups(size: tuple[int, int], local: int) -> tuple[int, int]:
     """Work groups of local × local threads that cover an image of `size`."""
     return (size[0] + local - 1) // local, (size[1] + local - 1) // local
 

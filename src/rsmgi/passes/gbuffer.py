@@ -1,6 +1,6 @@
-"""Pass 2, the G-buffer from the camera.
+"""Stage: the G-buffer from the camera.
 
-inputs: scene geometry, camera  ->  outputs: position (w = coverage), normal, albedo, depth
+needs: scene, geometry, camera  ->  makes: gbuffer (position, normal, albedo, depth)
 """
 
 from __future__ import annotations
@@ -10,11 +10,9 @@ from dataclasses import dataclass
 import moderngl
 
 from ..gpu import program
-from ..scene import Scene
 from .defines import DEFINES
 from .fullscreen import BackgroundClear
-from .geometry import SceneGeometry
-from .setup import CameraSetup
+from .stage import Stage, StageSpec
 
 
 @dataclass
@@ -25,9 +23,12 @@ class GBuffer:
     depth: moderngl.Texture
 
 
-class GBufferPass:
-    def __init__(self, ctx: moderngl.Context, width: int, height: int) -> None:
-        self.ctx = ctx
+class GBufferStage(Stage):
+    needs = ("scene", "geometry", "camera")
+    makes = ("gbuffer", "position", "normal", "albedo")
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec)
         self.prog = program(ctx, "gbuffer.glsl", defines=DEFINES)
         size = (width, height)
         color = [ctx.texture(size, 4, dtype=d) for d in ("f4", "f2", "f2")]
@@ -39,10 +40,14 @@ class GBufferPass:
         self.background = BackgroundClear(ctx)
         self.fbo = ctx.framebuffer(color, depth)
 
-    def execute(self, geometry: SceneGeometry, scene: Scene, camera: CameraSetup) -> GBuffer:
+    def execute(self, f) -> None:
         self.fbo.use()
         self.background.draw()  # depth 1, targets 0
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "<"
-        geometry.draw(self.prog, scene, camera.view_proj)
-        return self.out
+        self.get(f, "geometry").draw(
+            self.prog, self.get(f, "scene"), self.get(f, "camera").view_proj
+        )
+        self.put(f, "gbuffer", self.out)
+        for role in ("position", "normal", "albedo"):
+            self.put(f, role, getattr(self.out, role))

@@ -1,9 +1,12 @@
-"""Pass 4b, imperfect shadow maps: visibility for every VPL, every frame.
+"""Stage: imperfect shadow maps, visibility for every VPL (of every light), every frame.
 
 Scene points are drawn once per mesh (uniform by area, object space) and moved with the
 mesh's transform each frame; every VPL splats a different random subset of them into its
-own small paraboloid depth map of one atlas, and pull-push closes the holes.
-inputs: scene meshes and transforms, VPLs  ->  output: the filled ISM atlas (R32F)
+own small paraboloid depth map of one atlas, and pull-push closes the holes. Two
+variants: IsmStage splats with compute atomics, RasterIsmStage as GL points with MIN
+blending (the same maps).
+
+needs: scene, vpls  ->  makes: ism (the filled atlas, R32F distances, -1 = nothing seen)
 """
 
 from __future__ import annotations
@@ -19,8 +22,17 @@ from ..gpu import compute, max_image_size, program, set_uniforms
 from ..gpu.resources import release_all
 from ..scene import Scene
 from ..scene.sampling import sample_surface, split_by_area, triangle_areas
-from .defines import DEFINES
+from .defines import (
+    DEFINES,
+    ISM_OBJECT_POINTS_BINDING,
+    ISM_WORLD_POINTS_BINDING,
+    OUT_IMAGE,
+    OUT_IMAGE_2,
+    POINT_GROUP,
+    PYRAMID_GROUP,
+)
 from .fullscreen import bind_textures
+from .stage import Stage, StageSpec
 from .vpl import VplBuffer
 
 SUBSET_FRACTION = 4  # each VPL splats 1/4 of the point pool
@@ -53,18 +65,18 @@ def _coprime_stride(n: int) -> int:
     return stride
 
 
-class IsmPass:
+POOL_SEED = 0  # the point pool is drawn once per set of meshes, always the same way
+
+
+class IsmStage(Stage):
+    needs = ("scene", "vpls")
+    makes = ("ism", "ism-maps")
+
     def __init__(
-        self,
-        ctx: moderngl.Context,
-        vpl_count: int,
-        points: int,
-        map_size: int,
-        seed: int = 0,
-        splat: str = "compute",
+        self, ctx: moderngl.Context, spec: StageSpec, vpl_count: int, points: int, map_size: int
     ) -> None:
-        self.ctx = ctx
-        self.points, self.map_size, self.seed = points, map_size, seed
+        super().__init__(ctx, spec)
+        self.points, self.map_size, self.seed = points, map_size, POOL_SEED
         self.tiles_x = math.ceil(math.sqrt(vpl_count))
         tiles_y = math.ceil(vpl_count / self.tiles_x)
         size = (self.tiles_x * map_size, tiles_y * map_size)
@@ -83,14 +95,6 @@ class IsmPass:
         self.prog_points = compute(ctx, "ism_points.glsl", DEFINES)
         self.prog_splat = compute(ctx, "ism_splat.glsl", DEFINES)
         self.prog_pull = compute(ctx, "ism_pullpush.glsl", DEFINES)
-        self.splat = splat
-        if splat == "raster":
-            # The same splats as GL points with MIN blending into an R32F atlas.
-            self.raster_atlas = ctx.texture(size, 1, dtype="f4")
-            self.raster_atlas.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self.raster_fbo = ctx.framebuffer([self.raster_atlas])
-            self.prog_raster = program(ctx, "ism_splat_raster.glsl", defines=DEFINES)
-            self.raster_vao = ctx.vertex_array(self.prog_raster, [])
         self._meshes: list[tuple[int, moderngl.Buffer, int]] = []
         self._key: tuple | None = None
         self.bias_abs = self.point_radius = 0.0
@@ -118,14 +122,15 @@ class IsmPass:
         self.bias_abs = 3.0 * spacing
         self._key = key
 
-    def execute(self, scene: Scene, vpls: VplBuffer) -> IsmAtlas:
+    def execute(self, f) -> None:
+        scene: Scene = self.get(f, "scene")
+        vpls: VplBuffer = self.get(f, "vpls")
         self._sample(scene)
-        ctx = self.ctx
         # 1. points to world space, with this frame's transforms
-        self.world.bind_to_storage_buffer(2)
+        self.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
         offset = 0
         for index, buffer, n in self._meshes:
-            buffer.bind_to_storage_buffer(1)
+            buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
             set_uniforms(
                 self.prog_points,
                 {
@@ -135,9 +140,9 @@ class IsmPass:
                     "u_offset": offset,
                 },
             )
-            self.prog_points.run((n + 255) // 256)
+            self.prog_points.run((n + POINT_GROUP - 1) // POINT_GROUP)
             offset += n
-        ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
         # 2. splat: each VPL its own subset of the pool
         per_vpl = max(self.points // SUBSET_FRACTION, 1)
         uniforms = {
@@ -150,57 +155,77 @@ class IsmPass:
             "u_atlas_size": tuple(float(v) for v in self.depth.size),
         }
         vpls.bind()
-        self.world.bind_to_storage_buffer(2)
-        if self.splat == "raster":
-            self._splat_raster(uniforms, per_vpl, vpls.count)
-        else:
-            self._run_stage(3, 0)  # all bits set = empty (binds images only)
-            set_uniforms(self.prog_splat, uniforms)
-            self.atlas.bind_to_image(0, read=True, write=True)
-            # One row of work groups per VPL, at most 65535 rows (GL's minimum limit) a go.
-            for first in range(0, vpls.count, MAX_GROUPS):
-                set_uniforms(self.prog_splat, {"u_first_vpl": first})
-                self.prog_splat.run((per_vpl + 255) // 256, min(MAX_GROUPS, vpls.count - first))
-            ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
+        self.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
+        self._splat(uniforms, per_vpl, vpls.count)
         # 3. pull-push
         self._pull_push()
-        return IsmAtlas(self.depth, self.map_size, self.tiles_x, self.bias_abs)
+        self.put(f, "ism", IsmAtlas(self.depth, self.map_size, self.tiles_x, self.bias_abs))
+        self.put(f, "ism-maps", self.depth)
+
+    def _splat(self, uniforms: dict, per_vpl: int, count: int) -> None:
+        self._run_stage(3, 0)  # all bits set = empty (binds images only)
+        set_uniforms(self.prog_splat, uniforms, optional=("u_atlas_size",))
+        self.atlas.bind_to_image(OUT_IMAGE, read=True, write=True)
+        # One row of work groups per VPL, at most 65535 rows (GL's minimum limit) a go.
+        for first in range(0, count, MAX_GROUPS):
+            set_uniforms(self.prog_splat, {"u_first_vpl": first})
+            self.prog_splat.run(
+                (per_vpl + POINT_GROUP - 1) // POINT_GROUP, min(MAX_GROUPS, count - first)
+            )
+        self.ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
+
+    def _pull_push(self) -> None:
+        self._run_stage(0, 0)
+        self._pull_push_levels()
+
+    def _pull_push_levels(self) -> None:
+        for level in range(1, self.levels):
+            self._run_stage(1, level)
+        for level in range(self.levels - 2, -1, -1):
+            self._run_stage(2, level)
 
     def _run_stage(self, stage: int, level: int, target=None, bind: bool = True) -> None:
         w, h = self.depth.size
         n = (max(w >> level, 1), max(h >> level, 1))
         set_uniforms(self.prog_pull, {"u_stage": stage, "u_level": level})
         if bind:
-            bind_textures(self.prog_pull, {"u_pyramid": self.depth})
-        (target or self.depth).bind_to_image(0, read=True, write=True, level=level)
-        self.atlas.bind_to_image(1, read=True, write=True)
-        self.prog_pull.run((n[0] + 7) // 8, (n[1] + 7) // 8)
+            bind_textures(self.prog_pull, {"u_pyramid": self.depth}, optional=("u_pyramid",))
+        (target or self.depth).bind_to_image(OUT_IMAGE, read=True, write=True, level=level)
+        self.atlas.bind_to_image(OUT_IMAGE_2, read=True, write=True)
+        g = PYRAMID_GROUP
+        self.prog_pull.run((n[0] + g - 1) // g, (n[1] + g - 1) // g)
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
         )
 
-    def _splat_raster(self, uniforms: dict, per_vpl: int, count: int) -> None:
+
+class RasterIsmStage(IsmStage):
+    """The same splats as GL points with MIN blending into an R32F atlas."""
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, **options) -> None:
+        super().__init__(ctx, spec, **options)
+        self.raster_atlas = ctx.texture(self.depth.size, 1, dtype="f4")
+        self.raster_atlas.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.raster_fbo = ctx.framebuffer([self.raster_atlas])
+        self.prog_raster = program(ctx, "ism_splat_raster.glsl", defines=DEFINES)
+        self.raster_vao = ctx.vertex_array(self.prog_raster, [])
+
+    def _splat(self, uniforms: dict, per_vpl: int, count: int) -> None:
         ctx = self.ctx
         self._run_stage(4, 0, target=self.raster_atlas)  # 1e30 = empty
         self.raster_fbo.use()
         ctx.enable_only(moderngl.BLEND | moderngl.PROGRAM_POINT_SIZE)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
         ctx.blend_equation = moderngl.MIN
-        set_uniforms(self.prog_raster, uniforms)
+        set_uniforms(self.prog_raster, uniforms, optional=("u_pool", "u_stride", "u_per_vpl"))
         self.raster_vao.render(moderngl.POINTS, vertices=per_vpl, instances=count)
         ctx.blend_equation = moderngl.FUNC_ADD
         ctx.enable_only(moderngl.NOTHING)
         ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
 
     def _pull_push(self) -> None:
-        if self.splat == "raster":
-            bind_textures(
-                self.prog_pull, {"u_pyramid": self.depth, "u_raster_atlas": self.raster_atlas}
-            )
-            self._run_stage(5, 0, bind=False)
-        else:
-            self._run_stage(0, 0)
-        for level in range(1, self.levels):
-            self._run_stage(1, level)
-        for level in range(self.levels - 2, -1, -1):
-            self._run_stage(2, level)
+        bind_textures(
+            self.prog_pull, {"u_pyramid": self.depth, "u_raster_atlas": self.raster_atlas}
+        )
+        self._run_stage(5, 0, bind=False)
+        self._pull_push_levels()

@@ -10,7 +10,7 @@ from __future__ import annotations
 import moderngl
 
 from ..gpu import compute, set_uniforms
-from .defines import DEFINES
+from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
 from .fullscreen import bind_textures, groups
 
 
@@ -36,10 +36,10 @@ class PresentPass:
         # pyramid, for one, relies on its mip filter).
         previous = source.filter
         source.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        set_uniforms(prog, {"u_mode": mode, "u_exposure": scale})
+        set_uniforms(prog, {"u_mode": mode, "u_exposure": scale}, optional=("u_mode", "u_exposure"))
         bind_textures(prog, {"u_source": source})
-        target.bind_to_image(0, read=False, write=True)
-        prog.run(*groups(self.size))
+        target.bind_to_image(OUT_IMAGE, read=False, write=True)
+        prog.run(*groups(self.size, IMAGE_GROUP))
         source.filter = previous
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.TEXTURE_UPDATE_BARRIER_BIT

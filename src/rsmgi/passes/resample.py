@@ -1,7 +1,7 @@
-"""`--indirect-scale 0.5`: indirect light at half resolution.
+"""Stages for `--indirect-scale 0.5`: indirect light at half resolution.
 
-downsample: G-buffer -> half-res position, normal, depth (point-sampled, never averaged)
-upsample:   half-res irradiance + both G-buffers -> full-res irradiance, depth/normal aware
+Downsample: gbuffer -> gbuffer-half (position, normal, depth; point-sampled, never averaged)
+Upsample:   irradiance-half, gbuffer-half, gbuffer, camera -> irradiance, depth/normal aware
 """
 
 from __future__ import annotations
@@ -11,10 +11,9 @@ from dataclasses import dataclass
 import moderngl
 
 from ..gpu import compute, program, set_uniforms
-from .defines import DEFINES
-from .fullscreen import bind_textures, draw_fullscreen, fullscreen_vao
-from .gbuffer import GBuffer
-from .setup import CameraSetup
+from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
+from .fullscreen import bind_textures, draw_fullscreen, fullscreen_vao, groups
+from .stage import Stage, StageSpec
 
 PLANE_TOLERANCE = 0.02
 NORMAL_COS = 0.9
@@ -27,9 +26,12 @@ class HalfGBuffer:
     depth: moderngl.Texture
 
 
-class DownsamplePass:
-    def __init__(self, ctx: moderngl.Context, width: int, height: int) -> None:
-        self.ctx = ctx
+class Downsample(Stage):
+    needs = ("gbuffer",)
+    makes = ("gbuffer-half",)
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec)
         size = ((width + 1) // 2, (height + 1) // 2)
         self.prog = program(ctx, "downsample.glsl", defines=DEFINES)
         self.vao = fullscreen_vao(ctx, self.prog)
@@ -40,7 +42,8 @@ class DownsamplePass:
         self.out = HalfGBuffer(*color, depth)
         self.fbo = ctx.framebuffer(color, depth)
 
-    def execute(self, gbuf: GBuffer) -> HalfGBuffer:
+    def execute(self, f) -> None:
+        gbuf = self.get(f, "gbuffer")
         self.fbo.use()
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "1"  # always: write every texel's depth
@@ -50,19 +53,22 @@ class DownsamplePass:
         draw_fullscreen(self.vao)
         self.ctx.depth_func = "<"
         self.ctx.enable_only(moderngl.NOTHING)
-        return self.out
+        self.put(f, "gbuffer-half", self.out)
 
 
-class UpsamplePass:
-    def __init__(self, ctx: moderngl.Context, width: int, height: int) -> None:
-        self.ctx = ctx
+class Upsample(Stage):
+    needs = ("low", "gbuffer-half", "gbuffer", "camera")
+    makes = ("irradiance",)
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec)
         self.size = (width, height)
         self.prog = compute(ctx, "upsample.glsl", DEFINES)
         self.irradiance = ctx.texture(self.size, 4, dtype="f4")
 
-    def execute(
-        self, low: moderngl.Texture, half: HalfGBuffer, gbuf: GBuffer, camera: CameraSetup
-    ) -> moderngl.Texture:
+    def execute(self, f) -> None:
+        low, half = self.get(f, "low"), self.get(f, "gbuffer-half")
+        gbuf, camera = self.get(f, "gbuffer"), self.get(f, "camera")
         bind_textures(
             self.prog,
             {
@@ -77,8 +83,7 @@ class UpsamplePass:
             self.prog,
             {"u_eye": camera.eye, "u_plane_tolerance": PLANE_TOLERANCE, "u_normal_cos": NORMAL_COS},
         )
-        self.irradiance.bind_to_image(0, read=False, write=True)
-        w, h = self.size
-        self.prog.run((w + 15) // 16, (h + 15) // 16)
+        self.irradiance.bind_to_image(OUT_IMAGE, read=False, write=True)
+        self.prog.run(*groups(self.size, IMAGE_GROUP))
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
-        return self.irradiance
+        self.put(f, "irradiance", self.irradiance)

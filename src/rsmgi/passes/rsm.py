@@ -1,6 +1,9 @@
-"""Pass 1, the reflective shadow map.
+"""Stage: the reflective shadow maps of every light, as square tiles of one atlas (a light
+has one view, a point light six). Each light kind's program is its GLSL module
+(shaders/lights/) followed by rsm.glsl.
 
-inputs: scene geometry, light  ->  outputs: position (xyz, light distance), normal, flux, depth
+needs: scene, geometry, lights  ->  makes: rsm (the atlas: position + distance, normal,
+flux, depth), rsm-position, rsm-normal, rsm-flux
 """
 
 from __future__ import annotations
@@ -9,40 +12,91 @@ from dataclasses import dataclass
 
 import moderngl
 
-from ..gpu import program, set_uniforms
-from ..scene import Scene
+from ..errors import InputError
+from ..gpu import max_image_size, program, set_uniforms
+from ..gpu.resources import release_all
+from ..lights import KINDS, LightsSetup
 from .defines import DEFINES
 from .fullscreen import BackgroundClear
-from .geometry import SceneGeometry
-from .setup import LightSetup
+from .stage import Stage, StageSpec
 
 
 @dataclass
-class RsmOutputs:
-    position: moderngl.Texture
-    normal: moderngl.Texture
-    flux: moderngl.Texture
+class RsmAtlas:
+    position: moderngl.Texture  # xyz world, w = the light's distance (shadows compare it)
+    normal: moderngl.Texture  # xyz, w = 1 where a surface was seen
+    flux: moderngl.Texture  # rgb watts reflected by each texel
     depth: moderngl.Texture
+    size: int  # side of the atlas in texels
 
 
-class RsmPass:
-    def __init__(self, ctx: moderngl.Context, size: int) -> None:
-        self.ctx = ctx
-        self.prog = program(ctx, "rsm.glsl", defines=DEFINES)
-        tex = [ctx.texture((size, size), 4, dtype="f4") for _ in range(3)]
+class RsmStage(Stage):
+    needs = ("scene", "geometry", "lights")
+    makes = ("rsm", "rsm-position", "rsm-normal", "rsm-flux")
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, rsm_size: int) -> None:
+        super().__init__(ctx, spec)
+        self.rsm_size = rsm_size
+        self.progs = {
+            kind: program(ctx, (kind.module, "rsm.glsl"), defines=DEFINES)
+            for kind in KINDS.values()
+        }
+        self.background = BackgroundClear(ctx)
+        self.atlas: RsmAtlas | None = None
+        self.fbo: moderngl.Framebuffer | None = None
+        self._allocate(rsm_size)  # one view; more lights grow it once, on their first frame
+
+    def _allocate(self, size: int) -> None:
+        release_all(self.atlas, self.fbo)
+        tex = [self.ctx.texture((size, size), 4, dtype="f4") for _ in range(3)]
         for t in tex:
             t.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            t.repeat_x = t.repeat_y = False  # the shadow filter clamps at the edges
-        depth = ctx.depth_texture((size, size))
-        self.out = RsmOutputs(*tex, depth)
-        self.background = BackgroundClear(ctx)
-        self.fbo = ctx.framebuffer(tex, depth)
+            t.repeat_x = t.repeat_y = False
+        depth = self.ctx.depth_texture((size, size))
+        self.atlas = RsmAtlas(*tex, depth, size)
+        self.fbo = self.ctx.framebuffer(tex, depth)
 
-    def execute(self, geometry: SceneGeometry, scene: Scene, light: LightSetup) -> RsmOutputs:
+    def _fit(self, lights: LightsSetup) -> None:
+        size = lights.atlas_size
+        if size == self.atlas.size:
+            return
+        limit = max_image_size(self.ctx)
+        if size > limit:
+            raise InputError(
+                f"--rsm-size: {lights.views} light views of {self.rsm_size}² need a "
+                f"{size}² RSM atlas, above this GL's limit of {limit}; use a smaller "
+                "--rsm-size or fewer lights"
+            )
+        self._allocate(size)
+
+    def execute(self, f) -> None:
+        lights: LightsSetup = self.get(f, "lights")
+        scene, geometry = self.get(f, "scene"), self.get(f, "geometry")
+        self._fit(lights)
+        ctx, s = self.ctx, self.rsm_size
         self.fbo.use()
-        self.background.draw()  # depth 1, targets 0
-        self.ctx.enable_only(moderngl.DEPTH_TEST)  # both faces: every surface blocks light
-        self.ctx.depth_func = "<"
-        set_uniforms(self.prog, light.uniforms())
-        geometry.draw(self.prog, scene, light.view_proj)
-        return self.out
+        self.fbo.scissor = None
+        self.fbo.viewport = (0, 0, self.atlas.size, self.atlas.size)
+        self.background.draw()  # depth 1, targets 0: empty tiles reflect nothing
+        ctx.enable_only(moderngl.DEPTH_TEST)  # both faces: every surface blocks light
+        ctx.depth_func = "<"
+        for light in lights.lights:
+            prog = self.progs[light.kind]
+            set_uniforms(prog, light.uniforms, optional=True)  # not every kind reads each
+            # A directional light's texels all carry the same power: it reads no tile.
+            tile_uniforms = ("u_tile", "u_tile_size")
+            set_uniforms(prog, {"u_tile_size": float(s)}, optional=tile_uniforms)
+            for v, view_proj in enumerate(light.views):
+                x, y = lights.tile_origin(light.first_tile + v)
+                self.fbo.viewport = self.fbo.scissor = (x, y, s, s)
+                set_uniforms(prog, {"u_tile": (float(x), float(y))}, optional=tile_uniforms)
+                geometry.draw(prog, scene, view_proj)
+        self.fbo.scissor = None
+        a = self.atlas
+        self.put(f, "rsm", a)
+        for role, tex in (
+            ("rsm-position", a.position),
+            ("rsm-normal", a.normal),
+            ("rsm-flux", a.flux),
+        ):
+            self.put(f, role, tex)

@@ -1,7 +1,9 @@
-"""Pass 5, indirect light by splatting one light volume per VPL (additive blending).
+"""Stages: indirect light by splatting one light volume per VPL (additive blending).
 
-modes: `splat` (instanced low-poly spheres) and `splat-gs` (points expanded to bounding
-quads by a geometry shader). inputs: G-buffer, VPLs  ->  output: indirect irradiance (W/m²)
+SphereSplat (`splat`: instanced low-poly spheres) and QuadSplat (`splat-gs`: points
+expanded to bounding quads by a geometry shader).
+
+needs: gbuffer (or its half-resolution copy), vpls, camera, [ism]  ->  makes: irradiance
 """
 
 from __future__ import annotations
@@ -14,11 +16,7 @@ import numpy as np
 from ..gpu import program, set_uniforms
 from .defines import DEFINES
 from .fullscreen import BackgroundClear, bind_textures
-from .gbuffer import GBuffer
-from .setup import CameraSetup
-from .vpl import VplBuffer
-
-MODES = ("splat", "splat-gs")
+from .stage import Stage, StageSpec
 
 
 @lru_cache(maxsize=4)
@@ -82,52 +80,46 @@ def enclosing_icosphere(subdivisions: int = 1) -> np.ndarray:
     return (tris / inradius).reshape(-1, 3).astype(np.float32)
 
 
-class SplatPass:
-    def __init__(
-        self,
-        ctx: moderngl.Context,
-        width: int,
-        height: int,
-        depth: moderngl.Texture,
-        mode: str,
-        ism: bool = False,
-    ) -> None:
-        defines = {**DEFINES, "ISM": int(ism)}
-        self.ctx = ctx
-        self.mode = mode
-        self.irradiance = ctx.texture((width, height), 4, dtype="f4")
-        # The G-buffer's depth (at the indirect resolution) is attached read-only for the
-        # depth-bounds test; the depth mask also keeps clear() from wiping it.
-        self.fbo = ctx.framebuffer([self.irradiance], depth)
-        self.fbo.depth_mask = False
-        self.background = BackgroundClear(ctx)
-        if mode == "splat":
-            self.prog = program(ctx, "splat.glsl", defines=defines)
-            self.sphere = ctx.buffer(enclosing_icosphere().tobytes())
-            self.vao = ctx.vertex_array(self.prog, [(self.sphere, "3f", "in_position")])
-            self.sphere_vertices = len(enclosing_icosphere())
-        else:
-            self.prog = program(ctx, "splat_gs.glsl", ("vertex", "geometry", "fragment"), defines)
-            self.vao = ctx.vertex_array(self.prog, [])
+class SphereSplat(Stage):
+    needs = ("gbuffer", "vpls", "camera")
+    may_need = ("ism",)
+    makes = ("irradiance",)
 
-    def execute(
-        self,
-        gbuf: GBuffer,
-        vpls: VplBuffer,
-        camera: CameraSetup,
-        clamp_distance: float,
-        origin=None,
-        ism=None,
-    ) -> moderngl.Texture:
-        """`origin` is unused: splat shades each fragment from world positions directly."""
-        self.fbo.use()
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec)
+        self.irradiance = ctx.texture((width, height), 4, dtype="f4")
+        self.background = BackgroundClear(ctx)
+        self.fbo: moderngl.Framebuffer | None = None
+        self._depth_glo = None
+        self._build_program({**DEFINES, "ISM": int(self.has("ism"))})
+
+    def _build_program(self, defines: dict) -> None:
+        self.prog = program(self.ctx, "splat.glsl", defines=defines)
+        self.sphere = self.ctx.buffer(enclosing_icosphere().tobytes())
+        self.vao = self.ctx.vertex_array(self.prog, [(self.sphere, "3f", "in_position")])
+        self.sphere_vertices = len(enclosing_icosphere())
+
+    def _draw(self, count: int) -> None:
+        self.vao.render(moderngl.TRIANGLES, vertices=self.sphere_vertices, instances=count)
+
+    def _framebuffer(self, depth: moderngl.Texture) -> moderngl.Framebuffer:
+        # The G-buffer's depth (at the indirect resolution) is attached read-only for the
+        # depth-bounds test; the depth mask also keeps the clear from wiping it. Made once.
+        if self._depth_glo != depth.glo:
+            if self.fbo is not None:
+                self.fbo.release()
+            self.fbo = self.ctx.framebuffer([self.irradiance], depth)
+            self.fbo.depth_mask = False
+            self._depth_glo = depth.glo
+        return self.fbo
+
+    def execute(self, f) -> None:
+        gbuf, vpls, camera = self.get(f, "gbuffer"), self.get(f, "vpls"), self.get(f, "camera")
+        self._framebuffer(gbuf.depth).use()
         self.background.draw()  # zero the accumulation buffer (depth is write-masked)
         ctx = self.ctx
-        ctx.enable_only(
-            moderngl.DEPTH_TEST
-            | moderngl.BLEND
-            | (moderngl.CULL_FACE if self.mode == "splat" else 0)
-        )
+        cull = 0 if self.quads else moderngl.CULL_FACE  # quads face the camera
+        ctx.enable_only(moderngl.DEPTH_TEST | moderngl.BLEND | cull)
         ctx.depth_func = ">="
         ctx.cull_face = "front"
         ctx.blend_func = moderngl.ONE, moderngl.ONE
@@ -139,19 +131,33 @@ class SplatPass:
                 "u_view": camera.view,
                 "u_proj": camera.proj,
                 "u_near": camera.near,
-                "u_clamp_distance": clamp_distance,
+                "u_clamp_distance": f.clamp_distance,
             },
+            optional=("u_view", "u_proj", "u_near", "u_view_proj"),  # spheres vs quads
         )
         textures = {"u_position": gbuf.position, "u_normal": gbuf.normal}
-        if ism is not None:
+        if self.has("ism"):
+            ism = self.get(f, "ism")
             textures["u_ism"] = ism.texture
             set_uniforms(self.prog, ism.uniforms())
         bind_textures(self.prog, textures)
         vpls.bind()
-        if self.mode == "splat":
-            self.vao.render(moderngl.TRIANGLES, vertices=self.sphere_vertices, instances=vpls.count)
-        else:
-            self.vao.render(moderngl.POINTS, vertices=vpls.count)
+        self._draw(vpls.count)
         ctx.cull_face = "back"
         ctx.enable_only(moderngl.NOTHING)
-        return self.irradiance
+        self.put(f, "irradiance", self.irradiance)
+
+    quads = False
+
+
+class QuadSplat(SphereSplat):
+    """Points expanded to screen-space bounding quads by a geometry shader."""
+
+    quads = True
+
+    def _build_program(self, defines: dict) -> None:
+        self.prog = program(self.ctx, "splat_gs.glsl", ("vertex", "geometry", "fragment"), defines)
+        self.vao = self.ctx.vertex_array(self.prog, [])
+
+    def _draw(self, count: int) -> None:
+        self.vao.render(moderngl.POINTS, vertices=count)

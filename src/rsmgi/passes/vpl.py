@@ -1,8 +1,11 @@
-"""Pass 4, VPLs from the RSM, on the GPU (nothing is read back).
+"""Stages: VPLs from the RSM atlas, on the GPU (nothing is read back). One class per
+sampler: GridVpls (√N×√N cells over the atlas tiles in use), JitterVpls (a random texel
+per cell, per-frame seed), ImportanceVpls (∝ flux luminance over every light's views by
+hierarchical warping down a luminance pyramid, so lights share the budget by reflected
+power), AutoVpls (grid for one light view, importance for several).
 
-samplers: grid, jitter (stratified, per-frame seed), importance (∝ flux luminance, by
-hierarchical warping down a luminance pyramid). inputs: RSM  ->  output: VPL buffer
-(position, normal, flux, light-volume radius), ordered by interleaving subset.
+needs: rsm, lights, params  ->  makes: vpls (position, normal, flux, light-volume radius),
+ordered by interleaving subset
 """
 
 from __future__ import annotations
@@ -14,20 +17,21 @@ import moderngl
 import numpy as np
 
 from ..gpu import compute, set_uniforms
+from ..gpu.resources import release_all
+from ..lights import LightsSetup
 from .defines import (
     DEFINES,
+    OUT_IMAGE,
+    PYRAMID_GROUP,
     VPL_BINDING,
     VPL_LOCAL_SIZE,
-    VPL_MODE_GRID,
-    VPL_MODE_IMPORTANCE,
-    VPL_MODE_JITTER,
     VPL_STRIDE_VEC4,
 )
 from .fullscreen import bind_textures
-from .rsm import RsmOutputs
+from .rsm import RsmAtlas
+from .stage import Stage, StageSpec
 
 VPL_BYTES = VPL_STRIDE_VEC4 * 16
-SAMPLERS = {"grid": VPL_MODE_GRID, "jitter": VPL_MODE_JITTER, "importance": VPL_MODE_IMPORTANCE}
 
 
 @dataclass
@@ -52,64 +56,112 @@ class VplBuffer:
 
 
 class LuminancePyramid:
-    """R32F mip chain of flux-luminance sums: level l texel = sum over 2^l × 2^l texels."""
+    """R32F mip chain of flux-luminance sums over the atlas: level l texel = sum over
+    2^l × 2^l texels. Sized to the atlas; regrown only when the atlas grows."""
 
-    def __init__(self, ctx: moderngl.Context, size: int) -> None:
+    def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
+        self.prog = compute(ctx, "lum_pyramid.glsl", DEFINES)
+        self.texture: moderngl.Texture | None = None
+
+    def _fit(self, size: int) -> None:
+        if self.texture is not None and self.texture.size[0] == size:
+            return
+        release_all(self.texture)
         self.levels = int(math.log2(size)) + 1
-        self.texture = ctx.texture((size, size), 1, dtype="f4")
+        self.texture = self.ctx.texture((size, size), 1, dtype="f4")
         self.texture.build_mipmaps()  # allocates the chain; the sums overwrite it
         self.texture.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
-        self.prog = compute(ctx, "lum_pyramid.glsl", DEFINES)
 
-    def build(self, rsm: RsmOutputs) -> moderngl.Texture:
-        size = self.texture.size[0]
+    def build(self, rsm: RsmAtlas) -> moderngl.Texture:
+        self._fit(rsm.size)
         for level in range(self.levels):
-            n = max(size >> level, 1)
-            if level == 0:
-                bind_textures(self.prog, {"u_src": rsm.flux, "u_src_normal": rsm.normal})
-            else:
-                bind_textures(self.prog, {"u_src": self.texture, "u_src_normal": rsm.normal})
+            n = max(rsm.size >> level, 1)
+            src = rsm.flux if level == 0 else self.texture
+            bind_textures(self.prog, {"u_src": src, "u_src_normal": rsm.normal})
             set_uniforms(self.prog, {"u_src_level": level - 1})
-            self.texture.bind_to_image(0, read=False, write=True, level=level)
-            self.prog.run((n + 7) // 8, (n + 7) // 8)
+            self.texture.bind_to_image(OUT_IMAGE, read=False, write=True, level=level)
+            groups = (n + PYRAMID_GROUP - 1) // PYRAMID_GROUP
+            self.prog.run(groups, groups)
             self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         return self.texture
 
 
-class VplSamplePass:
-    def __init__(
-        self, ctx: moderngl.Context, count: int, sampler: str, k: int, rsm_size: int
-    ) -> None:
-        self.ctx = ctx
-        self.count, self.mode, self.k = count, SAMPLERS[sampler], k
-        self.grid = math.isqrt(count)
-        self.prog = compute(ctx, "vpl_sample.glsl", DEFINES)
-        self.pyramid = LuminancePyramid(ctx, rsm_size) if sampler == "importance" else None
+class VplStage(Stage):
+    needs = ("rsm", "lights", "params")
+    makes = ("vpls",)
+    SAMPLERS: tuple[str, ...] = ()  # the SAMPLER_* programs this stage compiles
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, count: int, k: int) -> None:
+        super().__init__(ctx, spec)
+        self.count, self.k, self.grid = count, k, math.isqrt(count)
+        self.progs = {
+            s: compute(ctx, "vpl_sample.glsl", {**DEFINES, f"SAMPLER_{s.upper()}": 1})
+            for s in self.SAMPLERS
+        }
+        self.pyramid = LuminancePyramid(ctx) if "importance" in self.progs else None
         self.out = VplBuffer(ctx.buffer(reserve=count * VPL_BYTES), count, k)
 
-    def execute(self, rsm: RsmOutputs, e_cut: float, radius_scale: float, seed: int) -> VplBuffer:
+    def sampler(self, lights: LightsSetup) -> str:
+        return self.SAMPLERS[0]
+
+    def execute(self, f) -> None:
+        rsm: RsmAtlas = self.get(f, "rsm")
+        lights: LightsSetup = self.get(f, "lights")
+        params = self.get(f, "params")
+        which = self.sampler(lights)
+        prog = self.progs[which]
         textures = {
             "u_rsm_position": rsm.position,
             "u_rsm_normal": rsm.normal,
             "u_rsm_flux": rsm.flux,
         }
-        if self.pyramid:
+        uniforms = {
+            "u_count": self.count,
+            "u_grid": self.grid,
+            "u_k": self.k,
+            "u_seed": params.seed,
+            "u_e_cut": cut_irradiance(lights, f.sphere[1], params.splat_threshold, self.count),
+            "u_radius_scale": params.radius_scale,
+        }
+        optional = ("u_seed", "u_grid")  # the grid has no seed, importance no grid
+        if which == "importance":
             textures["u_lum_pyramid"] = self.pyramid.build(rsm)
-        bind_textures(self.prog, textures)
-        set_uniforms(
-            self.prog,
-            {
-                "u_mode": self.mode,
-                "u_count": self.count,
-                "u_grid": self.grid,
-                "u_k": self.k,
-                "u_seed": seed & 0xFFFFFFFF,
-                "u_e_cut": e_cut,
-                "u_radius_scale": radius_scale,
-            },
-        )
+        else:
+            uniforms["u_region"] = lights.region
+        bind_textures(prog, textures)
+        set_uniforms(prog, uniforms, optional=optional)
         self.out.bind()
-        self.prog.run(group_x=(self.count + VPL_LOCAL_SIZE - 1) // VPL_LOCAL_SIZE)
+        prog.run(group_x=(self.count + VPL_LOCAL_SIZE - 1) // VPL_LOCAL_SIZE)
         self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
-        return self.out
+        self.put(f, "vpls", self.out)
+
+
+class GridVpls(VplStage):
+    SAMPLERS = ("grid",)
+
+
+class JitterVpls(VplStage):
+    SAMPLERS = ("jitter",)
+
+
+class ImportanceVpls(VplStage):
+    SAMPLERS = ("importance",)
+
+
+class AutoVpls(VplStage):
+    """The grid while one light view fills the atlas (the fewest VPLs wasted on empty
+    tiles, no noise), importance sampling once several views share it."""
+
+    SAMPLERS = ("grid", "importance")
+
+    def sampler(self, lights: LightsSetup) -> str:
+        return "grid" if lights.views == 1 else "importance"
+
+
+def cut_irradiance(lights: LightsSetup, scene_radius: float, threshold: float, n: int) -> float:
+    """E_cut (W/m²) = T · E_ref / N with E_ref = Y(Φ_lights) / (π R²), the irradiance of
+    every light's power spread over a disc of the scene's radius: the N volumes together
+    cut at most T·E_ref at any point (docs/technique.md)."""
+    e_ref = lights.emitted_luminance / (np.pi * scene_radius**2)
+    return threshold * e_ref / n

@@ -1,6 +1,7 @@
-"""Debug view `vpls`: each VPL's light volume shrunk to a small sphere over the image.
+"""View stage `vpls`: each VPL drawn as a small sphere over the combined image. A view
+stage runs only when its view is read, after the frame.
 
-inputs: combined radiance, G-buffer depth, VPLs  ->  output: radiance with the VPLs drawn in
+needs: combined, gbuffer, vpls, camera, params  ->  makes: the `vpls` view (radiance)
 """
 
 from __future__ import annotations
@@ -9,32 +10,34 @@ import moderngl
 
 from ..gpu import program, set_uniforms
 from .defines import DEFINES
-from .gbuffer import GBuffer
-from .setup import CameraSetup
 from .splat import enclosing_icosphere
-from .vpl import VplBuffer
+from .stage import Stage, StageSpec
 
 SHRINK = 0.015  # fraction of the light-volume radius drawn
 
 
-class VplViewPass:
-    def __init__(self, ctx: moderngl.Context, width: int, height: int, gbuf: GBuffer) -> None:
-        self.ctx = ctx
+class VplOverlay(Stage):
+    needs = ("combined", "gbuffer", "vpls", "camera", "params")
+    makes = ("view",)
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec)
         self.prog = program(ctx, "vpl_view.glsl", defines=DEFINES)
         self.sphere = ctx.buffer(enclosing_icosphere(2).tobytes())
         self.vao = ctx.vertex_array(self.prog, [(self.sphere, "3f", "in_position")])
         self.vertices = len(enclosing_icosphere(2))
         self.radiance = ctx.texture((width, height), 4, dtype="f4")
-        # The scene's depth hides VPLs behind surfaces; it is only read (no depth writes),
-        # so overlapping VPL spheres draw in buffer order.
-        self.fbo = ctx.framebuffer([self.radiance], gbuf.depth)
-        self.fbo.depth_mask = False
+        self.fbo: moderngl.Framebuffer | None = None
         self.source_fbo: moderngl.Framebuffer | None = None
 
-    def execute(
-        self, combined: moderngl.Texture, vpls: VplBuffer, camera: CameraSetup, exposure: float
-    ) -> moderngl.Texture:
-        if self.source_fbo is None:
+    def execute(self, f) -> None:
+        combined, vpls = self.get(f, "combined"), self.get(f, "vpls")
+        camera, exposure = self.get(f, "camera"), self.get(f, "params").exposure
+        if self.fbo is None:  # made on first use, from the frame's textures
+            # The scene's depth hides VPLs behind surfaces; it is only read (no depth
+            # writes), so overlapping VPL spheres draw in buffer order.
+            self.fbo = self.ctx.framebuffer([self.radiance], self.get(f, "gbuffer").depth)
+            self.fbo.depth_mask = False
             self.source_fbo = self.ctx.framebuffer([combined])
         self.ctx.copy_framebuffer(self.radiance, self.source_fbo)
         self.fbo.use()
@@ -47,4 +50,4 @@ class VplViewPass:
         vpls.bind()
         self.vao.render(moderngl.TRIANGLES, vertices=self.vertices, instances=vpls.count)
         self.ctx.enable_only(moderngl.NOTHING)
-        return self.radiance
+        self.put(f, "view", self.radiance)

@@ -12,17 +12,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scene import DirectionalLight, Mesh, Scene, SpotLight
-from ..scene.camera import look_at
+from ..lights import kind_of
+from ..scene import Mesh, Scene
+from ..scene.camera import mitsuba_to_world as camera_to_world
 
 BOUNCES = {"direct": 2, "one": 3}  # Mitsuba path depth: 2 = direct only, 3 = + one bounce
-
-
-def camera_to_world(eye, target, up) -> np.ndarray:
-    """Mitsuba's look_at: the camera looks down +z with +x to the left, so world = view⁻¹
-    with x and z flipped."""
-    m = np.linalg.inv(look_at(eye, target, up))
-    return m @ np.diag([-1.0, 1.0, -1.0, 1.0])
 
 
 def write_ply(path: Path, mesh: Mesh) -> None:
@@ -57,27 +51,9 @@ def _bsdf(mesh: Mesh) -> dict:
     return {"type": "twosided", "material": diffuse} if mesh.material.two_sided else diffuse
 
 
-def light_dict(scene: Scene) -> dict:
-    light = scene.light
-    if isinstance(light, SpotLight):
-        d = np.asarray(light.direction, np.float64)
-        up = (1.0, 0.0, 0.0) if abs(d[1] / np.linalg.norm(d)) > 0.99 else (0.0, 1.0, 0.0)
-        target = np.asarray(light.position, np.float64) + d
-        # Mitsuba's spot: intensity on the axis, 1 within beam_width, linear in angle to
-        # 0 at cutoff_angle — the same profile as rsmgi's SpotLight.
-        return {
-            "type": "spot",
-            "intensity": _rgb(light.intensity),
-            "cutoff_angle": float(light.cutoff),
-            "beam_width": float(light.beam_width),
-            "to_world": camera_to_world(light.position, target, up),
-        }
-    assert isinstance(light, DirectionalLight)
-    return {
-        "type": "directional",
-        "irradiance": _rgb(light.irradiance),
-        "direction": [float(v) for v in light.direction],
-    }
+def light_dicts(scene: Scene) -> dict[str, dict]:
+    """Every light as its kind exports it (rsmgi.lights), named light0, light1, ..."""
+    return {f"light{i}": kind_of(light).mitsuba(light) for i, light in enumerate(scene.lights)}
 
 
 def export_scene(
@@ -109,7 +85,7 @@ def export_scene(
                 "pixel_format": "rgb",
             },
         },
-        "light": light_dict(scene),
+        **light_dicts(scene),
     }
     mesh_dir.mkdir(parents=True, exist_ok=True)
     for k, mesh in enumerate(scene.meshes):

@@ -2,7 +2,7 @@
 
 from .builtin import SCENES, load
 from .camera import Camera
-from .lights import DirectionalLight, SpotLight
+from .lights import DirectionalLight, PointLight, SpotLight
 from .material import Material
 from .mesh import Mesh, box, quad, rotate_y, translate, uv_sphere
 from .scene import Scene
@@ -13,6 +13,7 @@ __all__ = [
     "DirectionalLight",
     "Material",
     "Mesh",
+    "PointLight",
     "Scene",
     "SpotLight",
     "box",

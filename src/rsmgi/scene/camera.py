@@ -24,6 +24,13 @@ def look_at(eye, target, up) -> np.ndarray:
     return m
 
 
+def mitsuba_to_world(eye, target, up) -> np.ndarray:
+    """Mitsuba's look_at: the camera looks down +z with +x to the left, so world = view⁻¹
+    with x and z flipped."""
+    m = np.linalg.inv(look_at(eye, target, up))
+    return m @ np.diag([-1.0, 1.0, -1.0, 1.0])
+
+
 def perspective(fov_y_deg: float, aspect: float, near: float, far: float | None) -> np.ndarray:
     """OpenGL clip matrix for a full vertical field of view; `far=None` puts the far plane
     at infinity (with a small epsilon so that nothing is ever clipped there)."""

@@ -144,4 +144,29 @@ class DirectionalLight:
         return float(max(self.irradiance))
 
 
-Light = SpotLight | DirectionalLight
+@dataclass
+class PointLight:
+    """An isotropic point light (Mitsuba's `point`): `intensity` W/sr per channel in every
+    direction. Its RSM is a cube of six 90° views."""
+
+    position: tuple[float, float, float] = (0.0, 2.0, 0.0)
+    intensity: tuple[float, float, float] = (10.0, 10.0, 10.0)
+
+    kind = "point"
+
+    def validate(self) -> None:
+        _check_vec("point light", "position", self.position)
+        _check_rgb("point light", "intensity", self.intensity)
+
+    def irradiance_at(self, points, normals) -> np.ndarray:
+        """Unshadowed irradiance (W/m² per channel) at points with the given normals."""
+        p = np.asarray(points, np.float64).reshape(-1, 3)
+        n = np.asarray(normals, np.float64).reshape(-1, 3)
+        to_light = np.asarray(self.position) - p
+        d2 = (to_light**2).sum(-1)
+        cos_x = np.maximum((to_light / np.sqrt(d2)[:, None] * n).sum(-1), 0)
+        return np.asarray(self.intensity)[None] * (cos_x / d2)[:, None]
+
+
+Light = SpotLight | DirectionalLight | PointLight
+LIGHT_TYPES = (SpotLight, DirectionalLight, PointLight)

@@ -8,19 +8,36 @@ import numpy as np
 
 from ..errors import InputError
 from .camera import Camera
-from .lights import DirectionalLight, Light, SpotLight
+from .lights import LIGHT_TYPES, Light
 from .limits import MIN_SCENE_RADIUS
 from .mesh import Mesh
+
+MAX_LIGHTS = 16
 
 
 @dataclass
 class Scene:
+    """`lights`: one light or a list of up to MAX_LIGHTS of any kind (spot, directional,
+    point). `scene.light` is the first, for one-light scenes."""
+
     meshes: list[Mesh]
     camera: Camera
-    light: Light
+    lights: list[Light] | Light
     name: str = "scene"
     description: str = ""
     extra: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.lights, LIGHT_TYPES):
+            self.lights = [self.lights]
+
+    @property
+    def light(self) -> Light:
+        return self.lights[0]
+
+    @light.setter
+    def light(self, value: Light) -> None:
+        self.lights = [value]
 
     def validate(self) -> None:
         where = f"scene '{self.name}'"
@@ -38,9 +55,17 @@ class Scene:
                 f"{where}: all its vertices lie within {MIN_SCENE_RADIUS:g} m of one point; "
                 "there is nothing to light"
             )
-        if not isinstance(self.light, SpotLight | DirectionalLight):
-            raise InputError(f"scene '{self.name}': light must be a SpotLight or DirectionalLight")
-        self.light.validate()
+        if isinstance(self.lights, LIGHT_TYPES):
+            self.lights = [self.lights]
+        kinds = ", ".join(t.__name__ for t in LIGHT_TYPES)
+        if not isinstance(self.lights, list | tuple) or not 1 <= len(self.lights) <= MAX_LIGHTS:
+            raise InputError(f"{where}: lights must be a list of 1 to {MAX_LIGHTS} lights")
+        for light in self.lights:
+            if not isinstance(light, LIGHT_TYPES):
+                raise InputError(
+                    f"{where}: a light must be one of {kinds}, not {type(light).__name__}"
+                )
+            light.validate()
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         pts = np.concatenate([m.world_positions() for m in self.meshes])

@@ -4,10 +4,10 @@
 #include "tonemap.glsl"
 
 #if defined COMPUTE_SHADER
-layout(local_size_x = 16, local_size_y = 16) in;
-layout(rgba32f, binding = 0) writeonly uniform image2D u_combined;
-layout(rgba32f, binding = 1) writeonly uniform image2D u_indirect_radiance;
-layout(rgba8, binding = 2) writeonly uniform image2D u_display;
+layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
+layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_combined;
+layout(rgba32f, binding = OUT_IMAGE_2) writeonly uniform image2D u_indirect_radiance;
+layout(rgba8, binding = OUT_IMAGE_3) writeonly uniform image2D u_display;
 uniform float u_exposure;
 uniform sampler2D u_direct;
 uniform sampler2D u_indirect;  // irradiance, W/m²
@@ -18,7 +18,7 @@ void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, textureSize(u_direct, 0)))) return;
     vec3 albedo = texelFetch(u_albedo, px, 0).rgb;
-    vec3 indirect = u_gi_intensity * albedo / PI * texelFetch(u_indirect, px, 0).rgb;
+    vec3 indirect = u_gi_intensity * diffuse_brdf(albedo) * texelFetch(u_indirect, px, 0).rgb;
     imageStore(u_indirect_radiance, px, vec4(indirect, 1.0));
     vec3 combined = texelFetch(u_direct, px, 0).rgb + indirect;
     imageStore(u_combined, px, vec4(combined, 1.0));

@@ -7,8 +7,7 @@
 // savings, neither changing the result:
 //  * a VPL whose plane has the whole tile's bounding box behind it (cosθ_vpl ≤ 0 for every
 //    pixel) or that carries no flux is dropped for the tile before the pixel loop;
-//  * per pair, no square root: Φ·(n·d)(n_y·(x−y)) / (d² · max(d², d_min²)) needs one
-//    reciprocal (see below).
+//  * per pair, no square root: vpl_geometry_pi (vpl.glsl) needs one reciprocal.
 // Positions are taken relative to u_origin (the scene's centre).
 #include "common.glsl"
 #include "vpl.glsl"
@@ -19,7 +18,7 @@
 #if defined COMPUTE_SHADER
 layout(local_size_x = TILE_X, local_size_y = TILE_Y) in;
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
-layout(OUT_FORMAT, binding = 0) writeonly uniform image2D u_out;
+layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
 uniform vec3 u_origin;
@@ -111,19 +110,11 @@ void main() {
             vec4 a = s_a[j], b = s_b[j];
             vec3 flux = s_c[j].rgb;
             for (int q = 0; q < PIXELS; ++q) {
-                // d = y − x directly: expanding |d|² = |y|² + |x|² − 2x·y saves two
-                // operations but loses all precision where a VPL nearly touches a pixel.
                 vec3 d = a.xyz - pos[q];
-                float d2 = dot(d, d);
-                float dn = dot(n[q], d);
-                float dl = -dot(b.xyz, d);
-                float inv = 1.0 / max(d2, 1e-12);
-                // Φ cosθ_x cosθ_vpl / (π max(d², d_min²)) with cosθ = (n·d)/|d|; the 1/π
-                // is applied once at the end.
-                float w = max(dn, 0.0) * max(dl, 0.0) * inv * min(inv, u_inv_clamp2);
+                float w = vpl_geometry_pi(d, n[q], b.xyz, u_inv_clamp2);  // 1/π at the end
 #if ISM
                 if (w > 0.0) {  // only pairs that carry light pay for the lookup
-                    w *= ism_visibility(int(s_c[j].w), -d, sqrt(max(d2, 1e-20)), b.xyz);
+                    w *= ism_visibility(int(s_c[j].w), -d, length(d), b.xyz);
                 }
 #endif
                 acc[q] += flux * w;

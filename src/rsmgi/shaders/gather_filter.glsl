@@ -10,16 +10,16 @@
 
 #if defined COMPUTE_SHADER
 #if HORIZONTAL
-layout(local_size_x = 64, local_size_y = 4) in;
+layout(local_size_x = FILTER_LONG, local_size_y = FILTER_SHORT) in;
 const int ALONG = 64, ACROSS = 4;
 const ivec2 STEP = ivec2(1, 0);
 #else
-layout(local_size_x = 4, local_size_y = 64) in;
+layout(local_size_x = FILTER_SHORT, local_size_y = FILTER_LONG) in;
 const int ALONG = 64, ACROSS = 4;
 const ivec2 STEP = ivec2(0, 1);
 #endif
 const int APRON = K - 1, ROW = ALONG + 2 * APRON;
-layout(OUT_FORMAT, binding = 0) writeonly uniform image2D u_out;
+layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform sampler2D u_irradiance;
 uniform sampler2D u_position;
 uniform sampler2D u_normal;

@@ -2,8 +2,8 @@
 // submitted the whole frame before the GPU reaches it: the frame's timer queries then
 // measure the GPU's work, not the gaps while Python issues commands.
 #if defined COMPUTE_SHADER
-layout(local_size_x = 256) in;
-layout(std430, binding = 7) buffer Sink { float sink[]; };
+layout(local_size_x = POINT_GROUP) in;
+layout(std430, binding = PAD_BINDING) buffer Sink { float sink[]; };
 uniform int u_iterations;
 void main() {
     float a = float(gl_GlobalInvocationID.x) * 1e-7, b = 0.9999, c = 1e-7;

@@ -1,10 +1,10 @@
 // Imperfect shadow maps, step 1: move one mesh's surface points (sampled once, uniformly
 // by area, in object space) to world space with the mesh's current transform.
 #if defined COMPUTE_SHADER
-layout(local_size_x = 256) in;
+layout(local_size_x = POINT_GROUP) in;
 // Each point is two vec4s: position and its surface's normal.
-layout(std430, binding = 1) readonly buffer ObjectPoints { vec4 object_points[]; };
-layout(std430, binding = 2) writeonly buffer WorldPoints { vec4 world_points[]; };
+layout(std430, binding = ISM_OBJECT_POINTS_BINDING) readonly buffer ObjectPoints { vec4 object_points[]; };
+layout(std430, binding = ISM_WORLD_POINTS_BINDING) writeonly buffer WorldPoints { vec4 world_points[]; };
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 uniform int u_count;

@@ -3,9 +3,9 @@
 // the next level; push fills every empty texel from its (already filled) parent. Levels
 // stop at one texel per map, so maps never mix.
 #if defined COMPUTE_SHADER
-layout(local_size_x = 8, local_size_y = 8) in;
-layout(r32f, binding = 0) uniform image2D u_dst;
-layout(r32ui, binding = 1) uniform uimage2D u_atlas;
+layout(local_size_x = PYRAMID_GROUP, local_size_y = PYRAMID_GROUP) in;
+layout(r32f, binding = OUT_IMAGE) uniform image2D u_dst;
+layout(r32ui, binding = OUT_IMAGE_2) uniform uimage2D u_atlas;
 uniform sampler2D u_raster_atlas;  // --ism-splat raster: R32F nearest distances, 1e30 = empty
 uniform sampler2D u_pyramid;
 // 3: empty the atlas (all bits set) before splatting; 0: level 0 from the atlas;

@@ -4,8 +4,8 @@
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
-layout(local_size_x = 8, local_size_y = 8) in;
-layout(r32f, binding = 0) writeonly uniform image2D u_dst;
+layout(local_size_x = PYRAMID_GROUP, local_size_y = PYRAMID_GROUP) in;
+layout(r32f, binding = OUT_IMAGE) writeonly uniform image2D u_dst;
 uniform sampler2D u_src;       // the RSM flux (level 0) or the pyramid itself
 uniform sampler2D u_src_normal;
 uniform int u_src_level;       // -1: build level 0 from the flux

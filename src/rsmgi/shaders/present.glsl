@@ -3,11 +3,11 @@
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
-layout(local_size_x = 16, local_size_y = 16) in;
+layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
 #if defined LINEAR_COPY
-layout(rgba32f, binding = 0) writeonly uniform image2D u_out;
+layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 #else
-layout(rgba8, binding = 0) writeonly uniform image2D u_out;
+layout(rgba8, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 #endif
 uniform sampler2D u_source;
 uniform int u_mode;        // PRESENT_* defines
@@ -27,7 +27,7 @@ void main() {
     if (u_mode == PRESENT_RADIANCE) c = srgb_encode(aces(c * u_exposure));
     else if (u_mode == PRESENT_COLOR) c = srgb_encode(c * u_exposure);
     else if (u_mode == PRESENT_GRAY) c = c.r < 0.0 ? vec3(0.0, 0.0, 0.25) : vec3(clamp(c.r * u_exposure, 0.0, 1.0));
-    else c = clamp(c * 0.5 + 0.5, 0.0, 1.0);  // PRESENT_NORMAL
+    else c = clamp(c * u_exposure * 0.5 + 0.5, 0.0, 1.0);  // PRESENT_NORMAL: signed, scaled
     imageStore(u_out, px, vec4(c, 1.0));
 }
 #endif

@@ -1,34 +1,32 @@
-// Shadow lookup in the RSM's distance channel with 3x3 bilinear percentage-closer filtering.
-uniform sampler2D u_rsm_position;  // w = distance along the light
-uniform mat4 u_light_view_proj;
-uniform float u_texel_world;       // world size of one RSM texel at unit distance (spot) or absolute
-
-float light_distance(vec3 p) {
-    if (u_light_kind == LIGHT_SPOT) return length(p - u_light_pos);
-    return dot(p - u_light_pos, u_light_axis);
-}
+// Shadow lookup in the light's RSM views (tiles of the atlas), from their distance
+// channel, with 3x3 bilinear percentage-closer filtering kept inside the view's tile.
+// Needs the light module's functions.
+uniform sampler2D u_rsm_position;             // the atlas; w = the light's distance
+uniform mat4 u_light_view_proj[LIGHT_VIEWS];  // world → clip of each of the light's views
+uniform vec2 u_tile_origin[LIGHT_VIEWS];      // their tiles' origins in the atlas (texels)
+uniform float u_rsm_size;                     // texels per view
 
 float shadow_visibility(vec3 p, vec3 n) {
-    float dist = light_distance(p);
-    float texel = u_light_kind == LIGHT_SPOT ? u_texel_world * dist : u_texel_world;
+    float texel = light_texel(p);
     // The filter compares against texels up to two texels away; on a surface tilted by θ
     // from the light those lie up to 2·texel·tanθ nearer the light. A normal offset plus
     // that slope-scaled bias keep lit surfaces free of acne.
-    vec3 wl = u_light_kind == LIGHT_SPOT ? normalize(u_light_pos - p) : -u_light_axis;
-    float c = clamp(dot(n, wl), 0.05, 1.0);
+    float c = clamp(dot(n, light_toward(p)), 0.05, 1.0);
     float tan_theta = min(sqrt(1.0 - c * c) / c, 10.0);
     vec3 q = p + n * (1.0 * texel);
-    vec4 clip = u_light_view_proj * vec4(q, 1.0);
+    int view = light_view(q);
+    vec4 clip = u_light_view_proj[view] * vec4(q, 1.0);
     vec2 uv = clip.xy / clip.w * 0.5 + 0.5;
     float d_recv = light_distance(q) - texel * (0.5 + 3.0 * tan_theta);
-    ivec2 size = textureSize(u_rsm_position, 0);
-    vec2 st = uv * vec2(size) - 0.5;
+    // The 4×4 texels the filter reads stay inside this view's tile.
+    vec2 tile = u_tile_origin[view];
+    vec2 st = clamp(uv * u_rsm_size - 0.5, vec2(1.0), vec2(u_rsm_size - 2.001)) + tile;
     vec2 base = floor(st);
     vec2 f = st - base;
     // The tent over the 4×4 texels around the sample, from four textureGathers of the
     // distance channel (each returns 2×2 texels: (0,1), (1,1), (1,0), (0,0)).
     vec4 wx = vec4(1.0 - f.x, 1.0, 1.0, f.x), wy = vec4(1.0 - f.y, 1.0, 1.0, f.y);
-    vec2 inv_size = 1.0 / vec2(size);
+    vec2 inv_size = 1.0 / vec2(textureSize(u_rsm_position, 0));
     float lit = 0.0;
     for (int j = 0; j < 2; ++j) {
         for (int i = 0; i < 2; ++i) {

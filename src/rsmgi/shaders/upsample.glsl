@@ -4,8 +4,8 @@
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
-layout(local_size_x = 16, local_size_y = 16) in;
-layout(rgba32f, binding = 0) writeonly uniform image2D u_out;
+layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
+layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform sampler2D u_low_irradiance;
 uniform sampler2D u_low_position;
 uniform sampler2D u_low_normal;

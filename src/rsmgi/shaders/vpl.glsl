@@ -15,12 +15,18 @@ float volume_radius(vec3 flux, float e_cut, float radius_scale) {
     return radius_scale * sqrt(max(luminance(flux), 0.0) / (PI * e_cut));
 }
 
+// The VPL term, the one place it is written: π times the geometry factor of a diffuse
+// VPL at y (normal n_y) lighting x (normal n_x), cosθ_x cosθ_y / max(d², d_min²), with
+// d = y − x and cosθ = (n·d)/|d|, so (n_x·d)⁺(−n_y·d)⁺ / (d² · max(d², d_min²)): one
+// reciprocal, no square root. d is taken as y − x directly: expanding |d|² = |y|² + |x|²
+// − 2x·y saves two operations but loses all precision where a VPL nearly touches x.
+float vpl_geometry_pi(vec3 d, vec3 n_x, vec3 n_y, float inv_clamp2) {
+    float inv = 1.0 / max(dot(d, d), 1e-12);
+    return max(dot(n_x, d), 0.0) * max(-dot(n_y, d), 0.0) * inv * min(inv, inv_clamp2);
+}
+
 // Irradiance (W/m²) at x with normal n from one VPL, singularity clamped at clamp_d.
 vec3 vpl_irradiance(Vpl v, vec3 x, vec3 n, float clamp_d) {
-    vec3 d = v.position.xyz - x;
-    float d2 = dot(d, d);
-    vec3 w = d * inversesqrt(max(d2, 1e-20));
-    float cos_x = max(dot(n, w), 0.0);
-    float cos_v = max(dot(v.normal.xyz, -w), 0.0);
-    return v.flux.rgb * (cos_x * cos_v / (PI * max(d2, clamp_d * clamp_d)));
+    float w = vpl_geometry_pi(v.position.xyz - x, n, v.normal.xyz, 1.0 / (clamp_d * clamp_d));
+    return v.flux.rgb * (w / PI);
 }

@@ -1,9 +1,13 @@
-// VPLs from the RSM, on the GPU. Three samplers (VPL_MODE):
-//  grid       the texel at the centre of each of the sqrt(N) x sqrt(N) cells
-//  jitter     a uniformly random texel in each cell (stratified, per-frame seed)
-//  importance texels drawn with probability ∝ flux luminance by hierarchical warping down
-//             the luminance pyramid; each VPL's flux is Φ_texel / (N · pdf), so the sum is
-//             unbiased and every VPL carries total/N of the luminance.
+// VPLs from the RSM atlas (every view of every light), on the GPU. Three samplers, one
+// program each (SAMPLER is defined by the stage that compiles it):
+//  SAMPLER_GRID       the texel at the centre of each of the sqrt(N) x sqrt(N) cells over
+//                     the atlas tiles in use (u_region)
+//  SAMPLER_JITTER     a uniformly random texel in each cell (stratified, per-frame seed)
+//  SAMPLER_IMPORTANCE texels drawn with probability ∝ flux luminance by hierarchical
+//                     warping down the atlas's luminance pyramid, so the budget is shared
+//                     among lights by their reflected power; each VPL's flux is
+//                     Φ_texel / (N · pdf): the sum is unbiased and every VPL carries
+//                     total/N of the luminance.
 // The output is ordered by interleaving subset: VPLs of subset s occupy
 // [s·N/K², (s+1)·N/K²), each subset spread over the whole RSM.
 #include "common.glsl"
@@ -16,8 +20,11 @@ layout(std430, binding = VPL_BINDING) writeonly buffer VplBuffer { Vpl vpls[]; }
 uniform sampler2D u_rsm_position;
 uniform sampler2D u_rsm_normal;
 uniform sampler2D u_rsm_flux;
+#if defined SAMPLER_IMPORTANCE
 uniform sampler2D u_lum_pyramid;  // level l: sums of 2^l x 2^l texels' flux luminance
-uniform int u_mode;
+#else
+uniform ivec2 u_region;           // the atlas texels in use (whole rows of tiles)
+#endif
 uniform int u_count;
 uniform int u_grid;
 uniform int u_k;                  // interleaving pattern size (subsets = k²)
@@ -25,6 +32,7 @@ uniform uint u_seed;
 uniform float u_e_cut;
 uniform float u_radius_scale;
 
+#if defined SAMPLER_IMPORTANCE
 // Importance: descend from the 1x1 top to a texel; returns it and its probability.
 ivec2 warp_down(vec2 u, int top, out float pdf) {
     ivec2 node = ivec2(0);
@@ -49,16 +57,17 @@ ivec2 warp_down(vec2 u, int top, out float pdf) {
     pdf = texelFetch(u_lum_pyramid, node, 0).r / max(total, 1e-30);
     return node;
 }
+#endif
 
 void main() {
     int i = int(gl_GlobalInvocationID.x);
     if (i >= u_count) return;
-    ivec2 size = textureSize(u_rsm_flux, 0);
     int subsets = u_k * u_k, per_subset = u_count / subsets;
     ivec2 texel;
     float weight;  // how many texels' worth of flux this VPL carries
     int slot;
-    if (u_mode == VPL_MODE_IMPORTANCE) {
+#if defined SAMPLER_IMPORTANCE
+    {
         int top = textureQueryLevels(u_lum_pyramid) - 1;
         float pdf;
         // Each interleaving subset is a Hammersley set of its own (rotated per subset and
@@ -68,10 +77,16 @@ void main() {
         texel = warp_down(u, top, pdf);
         weight = pdf > 0.0 ? 1.0 / (float(u_count) * pdf) : 0.0;
         slot = subset * per_subset + j;
-    } else {
+    }
+#else
+    {
         ivec2 cell = ivec2(i % u_grid, i / u_grid);
-        ivec2 lo = cell * size / u_grid, hi = (cell + 1) * size / u_grid;
-        vec2 u = u_mode == VPL_MODE_JITTER ? random2(uint(i), u_seed) : vec2(0.5);
+        ivec2 lo = cell * u_region / u_grid, hi = (cell + 1) * u_region / u_grid;
+#if defined SAMPLER_JITTER
+        vec2 u = random2(uint(i), u_seed);
+#else
+        vec2 u = vec2(0.5);
+#endif
         texel = min(lo + ivec2(u * vec2(hi - lo)), hi - 1);
         weight = float((hi.x - lo.x) * (hi.y - lo.y));
         // Cells (x mod k, y mod k) form subset s: a regular sub-grid across the RSM.
@@ -79,6 +94,7 @@ void main() {
         slot = ((cell.x % u_k) + u_k * (cell.y % u_k)) * per_subset
              + (cell.x / u_k) + g * (cell.y / u_k);
     }
+#endif
     vec4 n = texelFetch(u_rsm_normal, texel, 0);
     vec3 flux = texelFetch(u_rsm_flux, texel, 0).rgb * weight;
     if (n.w == 0.0) flux = vec3(0.0);  // the light saw nothing there

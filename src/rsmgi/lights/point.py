@@ -1,0 +1,55 @@
+"""A point light: isotropic, intensity in W/sr (Mitsuba's `point`); its RSM is a cube of
+six 90° perspective views (docs/technique.md says why a cube and not two paraboloids)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..scene import PointLight, Scene
+from ..scene.camera import look_at, perspective
+from .base import LightKind, LightSetup, luminance, register, rgb
+
+# Cube faces in the order point.glsl's light_view() numbers them: +x −x +y −y +z −z,
+# with an up vector for each that is not parallel to it.
+FACES = (
+    ((1, 0, 0), (0, 1, 0)),
+    ((-1, 0, 0), (0, 1, 0)),
+    ((0, 1, 0), (0, 0, 1)),
+    ((0, -1, 0), (0, 0, 1)),
+    ((0, 0, 1), (0, 1, 0)),
+    ((0, 0, -1), (0, 1, 0)),
+)
+
+
+class Point(LightKind):
+    data = PointLight
+    module = "lights/point.glsl"
+
+    def setup(self, light: PointLight, scene: Scene, sphere, rsm_size: int) -> LightSetup:
+        near, far = scene.depth_range(light.position, sphere)
+        pos = np.asarray(light.position, np.float64)
+        proj = perspective(90.0, 1.0, near, far)
+        views = np.stack([proj @ look_at(pos, pos + np.asarray(d), up) for d, up in FACES])
+        texel = 2.0 / rsm_size  # at unit distance on a face
+        power = np.asarray(light.intensity, np.float64)
+        return LightSetup(
+            self,
+            views,
+            {
+                "u_light_pos": pos,
+                "u_light_power": power,
+                "u_texel_world": texel,
+            },
+            luminance(power) * 4 * np.pi,
+            float(power.max()) * texel**2,
+        )
+
+    def mitsuba(self, light: PointLight) -> dict:
+        return {
+            "type": "point",
+            "intensity": rgb(light.intensity),
+            "position": [float(v) for v in light.position],
+        }
+
+
+register(Point())

@@ -1,0 +1,307 @@
+"""The factory: the only code that reads technique choices. It plans a frame as a list of
+stages from a BuildConfig (no GL needed: `rsmgi graph` draws the plan), checks that every
+input has a producer, and builds the stages. Each variant is its own stage class.
+"""
+
+from __future__ import annotations
+
+import math
+
+import moderngl
+
+from ..errors import InputError
+from ..settings import BuildConfig
+from .compose import Compose, NoIndirect
+from .direct import DirectStage
+from .gather import InterleavedGather, InterleaveFilter, TiledGather
+from .gbuffer import GBufferStage
+from .ism import IsmStage, RasterIsmStage
+from .resample import Downsample, Upsample
+from .rsm import RsmStage
+from .splat import QuadSplat, SphereSplat
+from .stage import FRAME_INPUTS, Output, Stage, StageSpec, color, data, gray, normal, radiance
+from .vpl import AutoVpls, GridVpls, ImportanceVpls, JitterVpls
+from .vpl_view import VplOverlay
+
+VPL_SAMPLERS = {
+    "auto": AutoVpls,
+    "grid": GridVpls,
+    "jitter": JitterVpls,
+    "importance": ImportanceVpls,
+}
+INDIRECT = {
+    "tiled": TiledGather,
+    "interleaved": InterleavedGather,
+    "splat": SphereSplat,
+    "splat-gs": QuadSplat,
+}
+ISM_SPLATS = {"compute": IsmStage, "raster": RasterIsmStage}
+
+
+def _rsm_flux_scale(f) -> float:
+    return f["lights"].flux_display_scale()
+
+
+def _per_diameter(f) -> float:
+    return 1.0 / (2.0 * f.sphere[1])
+
+
+def _per_radius(f) -> float:
+    return 1.0 / f.sphere[1]
+
+
+# Every resource a frame can hold, with how it is shown as a view.
+CATALOGUE: dict[str, Output] = {
+    o.name: o
+    for o in (
+        data("rsm", "the RSM atlas: every view of every light as a tile"),
+        gray("rsm-position", "RSM world positions (signed, per scene radius)", _per_radius),
+        normal("rsm-normal", "RSM normals"),
+        color(
+            "rsm-flux", "RSM texel flux, per the brightest light's on-axis texel", _rsm_flux_scale
+        ),
+        data("gbuffer", "the G-buffer"),
+        gray("position", "G-buffer world positions (signed, per scene radius)", _per_radius),
+        normal("normal", "G-buffer normals"),
+        color("albedo", "G-buffer albedo"),
+        radiance("direct", "direct radiance of every light, shadowed"),
+        data("vpls", "the VPL buffer"),
+        data("ism", "the imperfect shadow maps and their lookup parameters"),
+        gray(
+            "ism-maps",
+            "imperfect shadow maps: distance per scene diameter, blue = nothing",
+            _per_diameter,
+        ),
+        data("gbuffer-half", "the G-buffer at half resolution"),
+        color("irradiance-raw", "interleaved irradiance before the filter (W/m²)"),
+        color("irradiance-half", "indirect irradiance at half resolution (W/m²)"),
+        color("irradiance", "indirect irradiance (W/m²)"),
+        radiance("combined", "direct + indirect radiance"),
+        radiance("indirect", "indirect radiance: gi-intensity · albedo/π · irradiance"),
+        Output("display", -1, about="the tone-mapped sRGB image of combined"),
+        radiance("vpls-view", "combined with every VPL drawn as a small sphere"),
+    )
+}
+# View names that differ from their resource: `--view vpls` shows the overlay.
+VIEW_ALIASES = {"vpls": "vpls-view", "ism": "ism-maps"}
+_ALIAS_OF = {target: name for name, target in VIEW_ALIASES.items()}
+VIEWS = tuple(
+    _ALIAS_OF.get(n, n)
+    for n in ["combined", *(n for n, o in CATALOGUE.items() if o.viewable and n != "combined")]
+)
+
+
+class GraphError(RuntimeError):
+    """A stage's input that no earlier stage produces (a bug in a plan, not bad input)."""
+
+
+def _same(*names: str) -> dict[str, str]:
+    """Roles named like the resources they bind to."""
+    return {n: n for n in names}
+
+
+def _spec(
+    cls: type[Stage], name: str, inputs: dict[str, str], outputs: dict[str, str], **options
+) -> StageSpec:
+    return StageSpec(
+        cls, name, inputs, {role: CATALOGUE[res] for role, res in outputs.items()}, options
+    )
+
+
+def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
+    """The frame's stages in order, and the view stages (run only when their view is read)."""
+    w, h = config.width, config.height
+    size = {"width": w, "height": h}
+    rsm = {
+        "rsm": "rsm",
+        "rsm-position": "rsm-position",
+        "rsm-normal": "rsm-normal",
+        "rsm-flux": "rsm-flux",
+    }
+    gbuf = _same("gbuffer", "position", "normal", "albedo")
+    frame = [
+        _spec(
+            RsmStage,
+            "rsm",
+            _same("scene", "geometry", "lights"),
+            rsm,
+            rsm_size=config.rsm_size,
+        ),
+        _spec(GBufferStage, "gbuffer", _same("scene", "geometry", "camera"), gbuf, **size),
+        _spec(
+            DirectStage,
+            "direct",
+            _same("gbuffer", "rsm", "lights"),
+            {"direct": "direct"},
+            **size,
+        ),
+    ]
+    views = []
+    if config.gi:
+        frame += _indirect(config)
+        views.append(
+            _spec(
+                VplOverlay,
+                "vpls-view",
+                _same("combined", "gbuffer", "vpls", "camera", "params"),
+                {"view": "vpls-view"},
+                **size,
+            )
+        )
+    else:
+        frame.append(_spec(NoIndirect, "indirect", {}, {"irradiance": "irradiance"}, **size))
+    frame.append(
+        _spec(
+            Compose,
+            "compose",
+            _same("direct", "irradiance", "gbuffer", "params"),
+            _same("combined", "indirect", "display"),
+            **size,
+        )
+    )
+    check(frame, views)
+    return frame, views
+
+
+def _indirect(config: BuildConfig) -> list[StageSpec]:
+    mode = config.indirect
+    interleaved = mode == "interleaved" and config.interleave > 1
+    k = config.interleave if mode == "interleaved" else 1
+    grid = math.isqrt(config.vpls)
+    if mode == "interleaved" and grid % k:
+        better = ((grid // k + 1) * k) ** 2
+        raise InputError(
+            f"--interleave: {k} must divide the VPL grid's side {grid} "
+            f"(--vpls {config.vpls}); try --vpls {better}"
+        )
+    # The one route by which K reaches the sampler, the gather and the filter.
+    stages = [
+        _spec(
+            VPL_SAMPLERS[config.vpl_sampling],
+            "vpls",
+            _same("rsm", "lights", "params"),
+            {"vpls": "vpls"},
+            count=config.vpls,
+            k=k,
+        )
+    ]
+    visibility = {}
+    if config.visibility == "ism":
+        stages.append(
+            _spec(
+                ISM_SPLATS[config.ism_splat],
+                "ism",
+                {"scene": "scene", "vpls": "vpls"},
+                _same("ism", "ism-maps"),
+                vpl_count=config.vpls,
+                points=config.ism_points,
+                map_size=config.ism_size,
+            )
+        )
+        visibility = {"ism": "ism"}
+    w, h = config.width, config.height
+    half = config.indirect_scale < 1
+    target, iw, ih = "gbuffer", w, h
+    if half:
+        stages.append(
+            _spec(
+                Downsample,
+                "downsample",
+                {"gbuffer": "gbuffer"},
+                {"gbuffer-half": "gbuffer-half"},
+                width=w,
+                height=h,
+            )
+        )
+        target, iw, ih = "gbuffer-half", (w + 1) // 2, (h + 1) // 2
+    out = "irradiance-half" if half else "irradiance"
+    raw = "irradiance-raw" if interleaved else out
+    inputs = {"gbuffer": target, "vpls": "vpls", **visibility}
+    cls = INDIRECT[mode]
+    options = {"width": iw, "height": ih}
+    if cls in (TiledGather, InterleavedGather):
+        options["k"] = k
+    if cls in (SphereSplat, QuadSplat):
+        inputs["camera"] = "camera"
+    stages.append(_spec(cls, "indirect", inputs, {"irradiance": raw}, **options))
+    if interleaved:
+        stages.append(
+            _spec(
+                InterleaveFilter,
+                "filter",
+                {"raw": raw, "gbuffer": target, "camera": "camera"},
+                {"irradiance": out},
+                width=iw,
+                height=ih,
+                k=k,
+            )
+        )
+    if half:
+        stages.append(
+            _spec(
+                Upsample,
+                "upsample",
+                {
+                    "low": out,
+                    "gbuffer-half": "gbuffer-half",
+                    "gbuffer": "gbuffer",
+                    "camera": "camera",
+                },
+                {"irradiance": "irradiance"},
+                width=w,
+                height=h,
+            )
+        )
+    return stages
+
+
+def check(frame: list[StageSpec], views: list[StageSpec]) -> None:
+    """Every input has a producer before it; every stage gets exactly its roles."""
+    available = set(FRAME_INPUTS)
+    for spec in [*frame, *views]:
+        cls = spec.cls
+        roles = set(spec.inputs)
+        if not set(cls.needs) <= roles <= set(cls.needs) | set(cls.may_need):
+            raise GraphError(
+                f"stage '{spec.name}' ({cls.__name__}) takes {sorted(cls.needs)} "
+                f"(optional {sorted(cls.may_need)}), not {sorted(roles)}"
+            )
+        if set(spec.outputs) != set(cls.makes):
+            raise GraphError(f"stage '{spec.name}' ({cls.__name__}) makes {sorted(cls.makes)}")
+        for role, resource in spec.inputs.items():
+            if resource not in available:
+                raise GraphError(
+                    f"stage '{spec.name}' ({cls.__name__}) needs '{resource}' as its {role}, "
+                    "which no earlier stage produces"
+                )
+        if spec in frame:
+            available |= {o.name for o in spec.outputs.values()}
+
+
+def available_views(frame: list[StageSpec], views: list[StageSpec]) -> list[str]:
+    """The views of a plan: each texture its frame stages make, and its view stages'."""
+    made = [o.name for spec in [*frame, *views] for o in spec.outputs.values() if o.viewable]
+    return [_ALIAS_OF.get(name, name) for name in made]
+
+
+def build(ctx: moderngl.Context, specs: list[StageSpec]) -> list[Stage]:
+    return [spec.cls(ctx, spec, **spec.options) for spec in specs]
+
+
+def mermaid(frame: list[StageSpec], views: list[StageSpec] = ()) -> str:
+    """The plan as a Mermaid flowchart: stages are boxes, resources label the edges."""
+    lines = ["flowchart TD"]
+    producer = {name: "frame" for name in FRAME_INPUTS}
+    lines.append('    frame(["scene, camera, lights, params"])')
+    for i, spec in enumerate([*frame, *views]):
+        node = f"s{i}"
+        dashed = spec in views
+        label = f"{spec.name}<br/><small>{spec.cls.__name__}</small>"
+        lines.append(f'    {node}{"[/" if dashed else "["}"{label}"{"/]" if dashed else "]"}')
+        for resource in spec.inputs.values():
+            source = producer[resource]
+            if source != "frame" or resource in ("scene", "lights", "camera"):
+                lines.append(f"    {source} -->|{resource}| {node}")
+        for o in spec.outputs.values():
+            producer[o.name] = node
+    return "\n".join(lines)

@@ -1,0 +1,140 @@
+"""Stages: one step of a frame with named inputs and outputs.
+
+A stage reads its inputs from the frame's table of named resources (`FrameState`) and
+writes its outputs there; the factory (factory.py) builds the list once and checks that
+every input has a producer. A stage is built for one BuildConfig and owns the GPU objects
+it creates; `execute` allocates nothing and compiles nothing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..settings import FrameParams
+from .defines import PRESENT_COLOR, PRESENT_GRAY, PRESENT_NORMAL, PRESENT_RADIANCE
+
+
+def _exposure(f: FrameState) -> float:
+    return f.params.exposure
+
+
+def _one(f: FrameState) -> float:
+    return 1.0
+
+
+@dataclass(frozen=True)
+class Output:
+    """A named output and how to show it as a view: the present shader's mode and a scale
+    taken from the frame (exposure for radiance, 1 for albedo and normals, ...)."""
+
+    name: str
+    mode: int = PRESENT_RADIANCE
+    scale: Callable[[FrameState], float] = _exposure
+    about: str = ""
+
+    @property
+    def viewable(self) -> bool:
+        return self.mode >= 0
+
+
+def radiance(name: str, about: str) -> Output:
+    return Output(name, PRESENT_RADIANCE, _exposure, about)
+
+
+def color(name: str, about: str, scale: Callable[[FrameState], float] = _one) -> Output:
+    return Output(name, PRESENT_COLOR, scale, about)
+
+
+def normal(name: str, about: str) -> Output:
+    return Output(name, PRESENT_NORMAL, _one, about)
+
+
+def gray(name: str, about: str, scale: Callable[[FrameState], float] = _one) -> Output:
+    return Output(name, PRESENT_GRAY, scale, about)
+
+
+def data(name: str, about: str) -> Output:
+    """A buffer or CPU object: not shown directly."""
+    return Output(name, -1, _one, about)
+
+
+# What every frame starts with, produced by the renderer from the scene (CPU only).
+FRAME_INPUTS = ("scene", "geometry", "camera", "lights", "params")
+
+
+@dataclass
+class FrameState:
+    """One frame's table of named resources, and the per-frame values stages share.
+    `f["name"]` or, for names without dashes, `f.name`."""
+
+    params: FrameParams
+    sphere: tuple[np.ndarray, float]
+    resources: dict[str, Any] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> Any:
+        return self.resources[name]
+
+    def __setitem__(self, name: str, value: Any) -> None:
+        self.resources[name] = value
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.resources
+
+    def __getattr__(self, name: str) -> Any:
+        resources = self.__dict__.get("resources", {})
+        if name in resources:
+            return resources[name]
+        raise AttributeError(f"this frame has no resource {name!r}")
+
+    @property
+    def clamp_distance(self) -> float:
+        return self.params.clamp_distance or 0.02 * self.sphere[1]
+
+
+@dataclass(frozen=True)
+class StageSpec:
+    """A stage as the factory plans it, before any GL object exists: its class, its name
+    (for timings and the graph), its inputs and outputs by role (the stage's own word for
+    them) → resource name (the graph's word), and its constructor options."""
+
+    cls: type[Stage]
+    name: str
+    inputs: dict[str, str]
+    outputs: dict[str, Output]
+    options: dict = field(default_factory=dict)
+
+
+class Stage:
+    """One step of the frame. Subclasses declare the roles they read (`needs`, and
+    `may_need` for optional ones) and write (`makes`), and implement `execute`; the
+    factory maps each role to a resource name."""
+
+    needs: tuple[str, ...] = ()
+    may_need: tuple[str, ...] = ()
+    makes: tuple[str, ...] = ()
+
+    def __init__(self, ctx, spec: StageSpec) -> None:
+        self.ctx = ctx
+        self.spec = spec
+        self.name = spec.name
+
+    def has(self, role: str) -> bool:
+        return role in self.spec.inputs
+
+    def get(self, f: FrameState, role: str) -> Any:
+        return f[self.spec.inputs[role]]
+
+    def put(self, f: FrameState, role: str, value: Any) -> None:
+        f[self.spec.outputs[role].name] = value
+
+    def execute(self, f: FrameState) -> None:
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        ins = ", ".join(self.spec.inputs.values())
+        outs = ", ".join(o.name for o in self.spec.outputs.values())
+        return f"{type(self).__name__}({ins} -> {outs})"
