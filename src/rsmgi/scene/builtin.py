@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 from ..errors import InputError
 from .camera import Camera
-from .lights import SpotLight
+from .lights import PointLight, SpotLight
 from .material import Material
 from .mesh import box, quad, rotate_y, translate, uv_sphere
 from .scene import Scene
@@ -96,7 +96,68 @@ def wall() -> Scene:
     )
 
 
-SCENES: dict[str, Callable[[], Scene]] = {"spheres": spheres, "cornell": cornell, "wall": wall}
+def _placed(mesh, at, turn: float = 0.0):
+    mesh.transform = translate(at) @ rotate_y(turn)
+    return mesh
+
+
+def room() -> Scene:
+    """A closed 5 × 2.8 × 4 m room: one-sided walls facing in, a point light under the
+    ceiling and a spot light on the back wall aimed at the floor, furniture of boxes."""
+    w, h, d = 5.0, 2.8, 4.0
+    plaster, blue = (
+        Material((0.75, 0.73, 0.7), name="plaster"),
+        Material((0.2, 0.3, 0.65), name="blue"),
+    )
+    wood, fabric = (
+        Material((0.5, 0.33, 0.18), name="wood"),
+        Material((0.65, 0.12, 0.1), name="fabric"),
+    )
+    walls = [
+        quad((-w / 2, 0, d / 2), (w, 0, 0), (0, 0, -d), wood, "floor"),
+        quad((-w / 2, h, -d / 2), (w, 0, 0), (0, 0, d), plaster, "ceiling"),
+        quad((-w / 2, 0, -d / 2), (w, 0, 0), (0, h, 0), plaster, "back"),
+        quad((w / 2, 0, d / 2), (-w, 0, 0), (0, h, 0), plaster, "front"),
+        quad((-w / 2, 0, d / 2), (0, 0, -d), (0, h, 0), blue, "left"),
+        quad((w / 2, 0, -d / 2), (0, 0, d), (0, h, 0), plaster, "right"),
+    ]
+    at_table = translate((0.4, 0.0, 0.0)) @ rotate_y(10)  # the table and its legs turn together
+    table = [box((1.4, 0.05, 0.8), wood, "table_top")]
+    table[0].transform = at_table @ translate((0.0, 0.75, 0.0))
+    for i, (x, z) in enumerate(((-0.62, -0.32), (0.62, -0.32), (-0.62, 0.32), (0.62, 0.32))):
+        leg = box((0.06, 0.72, 0.06), wood, f"table_leg{i}")
+        leg.transform = at_table @ translate((x, 0.36, z))
+        table.append(leg)
+    furniture = [
+        *table,
+        _placed(box((1.8, 0.45, 0.8), fabric, "sofa_seat"), (-1.2, 0.225, -1.5)),
+        _placed(box((1.8, 0.5, 0.2), fabric, "sofa_back"), (-1.2, 0.7, -1.82)),
+        _placed(box((0.5, 1.8, 1.2), plaster, "cabinet"), (2.2, 0.9, -1.0)),
+    ]
+    return Scene(
+        [*walls, *furniture],
+        Camera(eye=(0.3, 1.55, 1.85), target=(-0.3, 0.9, -1.0), fov_y=60.0),
+        [
+            PointLight(position=(0.3, 2.45, 0.2), intensity=(4.0, 3.8, 3.4)),
+            SpotLight(  # from the front corner onto the sofa
+                position=(1.9, 2.6, 1.7),
+                direction=(-3.1, -2.1, -3.2),
+                intensity=(14.0, 13.0, 11.0),
+                beam_width=15,
+                cutoff=25,
+            ),
+        ],
+        name="room",
+        description="a closed room with furniture, a point light and a spot light",
+    )
+
+
+SCENES: dict[str, Callable[[], Scene]] = {
+    "spheres": spheres,
+    "cornell": cornell,
+    "wall": wall,
+    "room": room,
+}
 
 
 def load(name: str) -> Scene:
