@@ -35,6 +35,9 @@ CASES["cornell-interleaved-importance-ism"] = (
         "ism_points": 16384,
     },
 )
+# Several lights of two kinds (a point light's six cube views and a spot in one RSM
+# atlas, importance-sampled VPLs), with visibility.
+CASES["room-ism"] = ("room", {"visibility": "ism", "ism_points": 16384})
 CASES["spheres-half-res-jitter"] = (
     "spheres",
     {"indirect_scale": 0.5, "vpl_sampling": "jitter", "seed": 3},

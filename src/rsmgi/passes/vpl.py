@@ -87,34 +87,63 @@ class LuminancePyramid:
         return self.texture
 
 
+class _Sampler:
+    """One vpl_sample.glsl program (SAMPLER_* define) and what it reads."""
+
+    define = ""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.prog = compute(ctx, "vpl_sample.glsl", {**DEFINES, self.define: 1})
+
+    def inputs(self, rsm: RsmAtlas, lights: LightsSetup) -> tuple[dict, dict]:
+        """(textures, uniforms) beyond the RSM and the common uniforms."""
+        return {}, {"u_region": lights.region}
+
+
+class _Grid(_Sampler):
+    define = "SAMPLER_GRID"
+
+
+class _Jitter(_Sampler):
+    define = "SAMPLER_JITTER"
+
+
+class _Importance(_Sampler):
+    define = "SAMPLER_IMPORTANCE"
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        super().__init__(ctx)
+        self.pyramid = LuminancePyramid(ctx)
+
+    def inputs(self, rsm: RsmAtlas, lights: LightsSetup) -> tuple[dict, dict]:
+        return {"u_lum_pyramid": self.pyramid.build(rsm)}, {}
+
+
 class VplStage(Stage):
     needs = ("rsm", "lights", "params")
     makes = ("vpls",)
-    SAMPLERS: tuple[str, ...] = ()  # the SAMPLER_* programs this stage compiles
+    SAMPLERS: tuple[type[_Sampler], ...] = ()
 
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, count: int, k: int) -> None:
         super().__init__(ctx, spec)
         self.count, self.k, self.grid = count, k, math.isqrt(count)
-        self.progs = {
-            s: compute(ctx, "vpl_sample.glsl", {**DEFINES, f"SAMPLER_{s.upper()}": 1})
-            for s in self.SAMPLERS
-        }
-        self.pyramid = LuminancePyramid(ctx) if "importance" in self.progs else None
+        self.samplers = [cls(ctx) for cls in self.SAMPLERS]
         self.out = VplBuffer(ctx.buffer(reserve=count * VPL_BYTES), count, k)
 
-    def sampler(self, lights: LightsSetup) -> str:
-        return self.SAMPLERS[0]
+    def sampler(self, lights: LightsSetup) -> _Sampler:
+        return self.samplers[0]
 
     def execute(self, f) -> None:
         rsm: RsmAtlas = self.get(f, "rsm")
         lights: LightsSetup = self.get(f, "lights")
         params = self.get(f, "params")
-        which = self.sampler(lights)
-        prog = self.progs[which]
+        sampler = self.sampler(lights)
+        textures, uniforms = sampler.inputs(rsm, lights)
         textures = {
             "u_rsm_position": rsm.position,
             "u_rsm_normal": rsm.normal,
             "u_rsm_flux": rsm.flux,
+            **textures,
         }
         uniforms = {
             "u_count": self.count,
@@ -123,40 +152,37 @@ class VplStage(Stage):
             "u_seed": params.seed,
             "u_e_cut": cut_irradiance(lights, f.sphere[1], params.splat_threshold, self.count),
             "u_radius_scale": params.radius_scale,
+            **uniforms,
         }
-        optional = ("u_seed", "u_grid")  # the grid has no seed, importance no grid
-        if which == "importance":
-            textures["u_lum_pyramid"] = self.pyramid.build(rsm)
-        else:
-            uniforms["u_region"] = lights.region
-        bind_textures(prog, textures)
-        set_uniforms(prog, uniforms, optional=optional)
+        bind_textures(sampler.prog, textures)
+        # The grid has no seed, importance sampling no grid.
+        set_uniforms(sampler.prog, uniforms, optional=("u_seed", "u_grid"))
         self.out.bind()
-        prog.run(group_x=(self.count + VPL_LOCAL_SIZE - 1) // VPL_LOCAL_SIZE)
+        sampler.prog.run(group_x=(self.count + VPL_LOCAL_SIZE - 1) // VPL_LOCAL_SIZE)
         self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
         self.put(f, "vpls", self.out)
 
 
 class GridVpls(VplStage):
-    SAMPLERS = ("grid",)
+    SAMPLERS = (_Grid,)
 
 
 class JitterVpls(VplStage):
-    SAMPLERS = ("jitter",)
+    SAMPLERS = (_Jitter,)
 
 
 class ImportanceVpls(VplStage):
-    SAMPLERS = ("importance",)
+    SAMPLERS = (_Importance,)
 
 
 class AutoVpls(VplStage):
     """The grid while one light view fills the atlas (the fewest VPLs wasted on empty
     tiles, no noise), importance sampling once several views share it."""
 
-    SAMPLERS = ("grid", "importance")
+    SAMPLERS = (_Grid, _Importance)
 
-    def sampler(self, lights: LightsSetup) -> str:
-        return "grid" if lights.views == 1 else "importance"
+    def sampler(self, lights: LightsSetup) -> _Sampler:
+        return self.samplers[0] if lights.views == 1 else self.samplers[1]
 
 
 def cut_irradiance(lights: LightsSetup, scene_radius: float, threshold: float, n: int) -> float:

@@ -1,0 +1,221 @@
+"""The frame as stages: the factory's plan and its checks, views and the graph, settings by
+lifetime (per-frame changes compile and allocate nothing), and the rules that keep
+technique choices in one place and shared numbers in defines.py."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import fields
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rsmgi import Renderer, RenderSettings
+from rsmgi.cli import main
+from rsmgi.gpu.resources import live_gl_objects
+from rsmgi.gpu.shaders import Compiles, UniformError, compute, set_uniforms
+from rsmgi.passes import factory
+from rsmgi.passes.gather import TiledGather
+from rsmgi.passes.stage import StageSpec
+from rsmgi.scene import PointLight, load, translate
+from rsmgi.settings import BuildConfig, FrameParams
+
+SRC = Path(__file__).resolve().parent.parent / "src" / "rsmgi"
+TINY = {"width": 40, "height": 30, "vpls": 64, "rsm_size": 64}
+CONFIGS = {
+    "default": {},
+    "interleaved-half-ism": {
+        "indirect": "interleaved",
+        "interleave": 2,
+        "indirect_scale": 0.5,
+        "visibility": "ism",
+        "ism_points": 1024,
+    },
+    "splat-raster-ism": {
+        "indirect": "splat",
+        "visibility": "ism",
+        "ism_splat": "raster",
+        "ism_points": 1024,
+    },
+    "splat-gs-jitter": {"indirect": "splat-gs", "vpl_sampling": "jitter"},
+    "no-gi": {"gi": False},
+}
+
+
+@pytest.mark.parametrize("name", list(CONFIGS))
+def test01_every_plan_is_checked_and_every_output_is_a_view_or_data(name):
+    frame, views = factory.plan(BuildConfig(**TINY, **CONFIGS[name]))
+    factory.check(frame, views)
+    for spec in [*frame, *views]:
+        for out in spec.outputs.values():
+            assert out.name in factory.CATALOGUE
+    listed = factory.available_views(frame, views)
+    assert "combined" in listed and set(listed) <= set(factory.VIEWS)
+
+
+def test02_an_input_without_producer_is_refused_with_a_clear_message():
+    frame, views = factory.plan(BuildConfig(**TINY))
+    gather = next(s for s in frame if s.name == "indirect")
+    broken = StageSpec(TiledGather, "indirect", {**gather.inputs, "ism": "ism"}, gather.outputs)
+    plan = [s if s is not gather else broken for s in frame]
+    with pytest.raises(factory.GraphError, match="needs 'ism' as its ism, which no earlier stage"):
+        factory.check(plan, views)
+    wrong_role = StageSpec(TiledGather, "indirect", {"vpls": "vpls"}, gather.outputs)
+    with pytest.raises(factory.GraphError, match="takes"):
+        factory.check([wrong_role], [])
+
+
+def test03_views_and_graph_commands_need_no_gpu(capsys, tmp_path):
+    assert main(["views", "--visibility", "ism"]) == 0
+    listed = capsys.readouterr().out
+    for view in ("combined", "direct", "indirect", "rsm-flux", "ism", "vpls", "irradiance"):
+        assert re.search(rf"^{view}\s", listed, re.M), view
+    assert main(["graph", "--indirect", "interleaved"]) == 0
+    graph = capsys.readouterr().out
+    assert graph.startswith("flowchart TD")
+    for stage in ("rsm", "gbuffer", "direct", "vpls", "indirect", "filter", "compose"):
+        assert f'"{stage}<br/>' in graph, stage
+    assert "-->|irradiance-raw|" in graph
+    out = tmp_path / "g.md"
+    assert main(["graph", "--out", str(out)]) == 0
+    assert out.read_text().startswith("```mermaid\nflowchart TD")
+
+
+@pytest.mark.parametrize("name", list(CONFIGS))
+def test04_every_view_of_a_config_renders(ctx, name):
+    with Renderer(ctx, RenderSettings(**TINY, **CONFIGS[name])) as r:
+        r.render_frame(load("cornell"))
+        for view in r.views():
+            img = r.read_display(view)
+            assert img.shape == (30, 40, 3), view
+            assert np.isfinite(r.read(view)).all(), view
+
+
+def _gl_state() -> tuple[int, dict]:
+    return Compiles.count, live_gl_objects(1 << 13)
+
+
+@pytest.mark.parametrize("name", list(CONFIGS))
+def test05_moving_lights_and_changing_frame_params_compile_and_allocate_nothing(ctx, name):
+    scene = load("room")  # a point light and a spot: seven RSM views
+    with Renderer(ctx, RenderSettings(**TINY, **CONFIGS[name])) as r:
+        r.render_frame(scene)
+        r.read("combined")
+        before = _gl_state()
+        changes = [
+            {"exposure": 2.5},
+            {"gi_intensity": 0.3, "seed": 7},
+            {"clamp_distance": 0.2, "radius_scale": 1.5},
+            {"splat_threshold": 0.3},
+        ]
+        for k, change in enumerate(changes):
+            scene.lights[0].position = (0.3 + 0.2 * k, 2.4, 0.1)
+            scene.lights[1].direction = (-3.0, -2.0 - 0.2 * k, -3.2)
+            scene.meshes[-1].transform = translate((2.2 - 0.1 * k, 0.9, -1.0))
+            scene.camera.eye = (0.3, 1.5 + 0.05 * k, 1.85)
+            r.render_frame(scene, **change)
+            r.read("combined")
+        assert _gl_state() == before
+        assert r.params == FrameParams(
+            exposure=2.5, gi_intensity=0.3, seed=7, clamp_distance=0.2, radius_scale=1.5,
+            splat_threshold=0.3,
+        )  # fmt: skip
+
+
+def test06_a_per_frame_parameter_changes_the_image_without_a_rebuild(ctx):
+    with Renderer(ctx, RenderSettings(**TINY)) as r:
+        base = r.render_frame(load("spheres")) and r.read("indirect")
+        r.render_frame(load("spheres"), gi_intensity=0.5)
+        np.testing.assert_allclose(r.read("indirect"), 0.5 * base, rtol=1e-5, atol=1e-7)
+        dim = r.read_display().mean()
+        r.params = FrameParams(exposure=2.0)
+        r.render_frame(load("spheres"))
+        assert r.read_display().mean() > dim + 5
+
+
+def test07_config_flags_are_generated_from_the_declarations(capsys):
+    with pytest.raises(SystemExit):
+        main(["render", "--help"])
+    text = capsys.readouterr().out
+    for cls in (BuildConfig, FrameParams):
+        for f in fields(cls):
+            name = f.name.replace("_", "-")
+            assert (f"--{name}" in text) or (f"--no-{name}" in text), name
+
+
+def test08_a_uniform_the_program_lacks_is_an_error_unless_optional(ctx):
+    prog = compute(ctx, "lum_pyramid.glsl", {"PYRAMID_GROUP": 8, "OUT_IMAGE": 0})
+    set_uniforms(prog, {"u_src_level": 0})
+    with pytest.raises(UniformError, match="u_src_levle"):
+        set_uniforms(prog, {"u_src_levle": 0})
+    set_uniforms(prog, {"u_src_levle": 0}, optional=("u_src_levle",))
+    prog.release()
+
+
+MODE_STRINGS = (
+    "tiled|interleaved|splat|splat-gs|grid|jitter|importance|auto|ism|none|compute|raster"
+)
+
+
+def test09_no_technique_choice_is_compared_outside_the_factory():
+    compare = re.compile(rf"""(==|!=|\bin\b)\s*\(?["']({MODE_STRINGS})["']""")
+    offenders = []
+    for path in SRC.rglob("*.py"):
+        if path.name == "factory.py":
+            continue
+        for i, line in enumerate(path.read_text().splitlines(), 1):
+            if compare.search(line):
+                offenders.append(f"{path.relative_to(SRC)}:{i}: {line.strip()}")
+    assert not offenders, "\n".join(offenders)
+
+
+def test10_shaders_take_work_group_sizes_and_bindings_from_defines():
+    literal = re.compile(r"(local_size_[xyz]|binding)\s*=\s*\d")
+    offenders = [
+        f"{p.name}: {line.strip()}"
+        for p in (SRC / "shaders").rglob("*.glsl")
+        for line in p.read_text().splitlines()
+        if literal.search(line)
+    ]
+    assert not offenders, "\n".join(offenders)
+
+
+def test11_settings_split_by_lifetime_and_stay_frozen(ctx):
+    s = RenderSettings(width=32, exposure=2.0, seed=5)
+    assert (s.config.width, s.params.exposure, s.params.seed) == (32, 2.0, 5)
+    assert not set(f.name for f in fields(BuildConfig)) & set(f.name for f in fields(FrameParams))
+    with Renderer(ctx, RenderSettings(**TINY)) as r, pytest.raises(AttributeError):
+        r.config.width = 64
+
+
+def test12_one_stage_runs_on_injected_inputs(ctx):
+    # The compose stage alone: radiance = direct + K·albedo/π·E on hand-made images.
+    from helpers import run_stage
+    from rsmgi.passes.compose import Compose
+    from rsmgi.pipeline import read_texture
+
+    w, h = 8, 4
+    direct = ctx.texture((w, h), 4, np.full((h, w, 4), 0.25, "f4").tobytes(), dtype="f4")
+    irradiance = ctx.texture((w, h), 4, np.full((h, w, 4), np.pi, "f4").tobytes(), dtype="f4")
+    albedo = ctx.texture((w, h), 4, np.full((h, w, 4), 0.5, "f2").tobytes(), dtype="f2")
+
+    class G:
+        pass
+
+    G.albedo = albedo
+    inputs = {"direct": direct, "irradiance": irradiance, "gbuffer": G}
+    inputs["params"] = FrameParams(gi_intensity=2)
+    outputs = ("combined", "indirect", "display")
+    f, stage = run_stage(ctx, Compose, inputs, outputs, width=w, height=h)
+    np.testing.assert_allclose(read_texture(f["combined"]), 0.25 + 2 * 0.5, rtol=1e-5)
+    from rsmgi.gpu.resources import release_all
+
+    release_all(stage, direct, irradiance, albedo)
+
+
+def test13_point_light_kind_is_registered_with_its_module():
+    from rsmgi.lights import KINDS, Point
+
+    assert isinstance(KINDS[PointLight], Point)
+    assert (SRC / "shaders" / KINDS[PointLight].module).exists()
