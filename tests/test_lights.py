@@ -96,9 +96,14 @@ def _up(d: np.ndarray) -> tuple[float, float, float]:
 def _two_lights() -> list:
     return [
         PointLight(position=(0.3, 2.3, 0.3), intensity=(3.0, 3.0, 3.0)),
-        SpotLight(position=(-1.5, 2.5, 1.0), direction=(1.0, -1.2, -1.5), intensity=(12, 10, 8),
-                  beam_width=25, cutoff=35),
-    ]  # fmt: skip
+        SpotLight(
+            position=(-1.5, 2.5, 1.0),
+            direction=(1.0, -1.2, -1.5),
+            intensity=(12, 10, 8),
+            beam_width=25,
+            cutoff=35,
+        ),
+    ]
 
 
 def test04_two_lights_render_as_the_sum_of_each_alone(ctx):
@@ -122,8 +127,12 @@ def test04_two_lights_render_as_the_sum_of_each_alone(ctx):
     for view in ("direct", "indirect"):
         both, parts = images["both"][view], images["a"][view] + images["b"][view]
         assert abs(both.sum() / parts.sum() - 1) < 0.01, view
-    np.testing.assert_allclose(images["both"]["direct"], images["a"]["direct"] + images["b"]["direct"],
-                               rtol=1e-4, atol=1e-6)  # fmt: skip
+    np.testing.assert_allclose(
+        images["both"]["direct"],
+        images["a"]["direct"] + images["b"]["direct"],
+        rtol=1e-4,
+        atol=1e-6,
+    )
 
 
 def eight_lights() -> list:
@@ -147,7 +156,7 @@ def eight_lights() -> list:
             lights.append(
                 DirectionalLight(direction=(-x, -3.0, -z), irradiance=(0.2, 0.2, 0.25), extent=3.5)
             )
-    return lights  # fmt: skip
+    return lights
 
 
 def test05_eight_lights_of_three_kinds_each_shadowed_and_summed(ctx):
@@ -197,9 +206,9 @@ def test07_more_lights_than_the_atlas_can_hold_is_one_clear_error(ctx):
     scene.lights = [PointLight(position=(0.1 * i, 2.0, 0.0)) for i in range(16)]  # 96 views
     limit = ctx.info["GL_MAX_TEXTURE_SIZE"]
     size = limit // 8  # 16 tiles a side would need twice the limit
-    with Renderer(ctx, RenderSettings(width=16, height=16, vpls=64, rsm_size=size)) as r:
-        with pytest.raises(InputError, match="--rsm-size: 96 light views"):
-            r.render_frame(scene)
+    settings = RenderSettings(width=16, height=16, vpls=64, rsm_size=size)
+    with Renderer(ctx, settings) as r, pytest.raises(InputError, match="--rsm-size: 96 light"):
+        r.render_frame(scene)
 
 
 @pytest.fixture(scope="module")

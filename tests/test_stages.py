@@ -118,9 +118,13 @@ def test05_moving_lights_and_changing_frame_params_compile_and_allocate_nothing(
             r.read("combined")
         assert _gl_state() == before
         assert r.params == FrameParams(
-            exposure=2.5, gi_intensity=0.3, seed=7, clamp_distance=0.2, radius_scale=1.5,
+            exposure=2.5,
+            gi_intensity=0.3,
+            seed=7,
+            clamp_distance=0.2,
+            radius_scale=1.5,
             splat_threshold=0.3,
-        )  # fmt: skip
+        )
 
 
 def test06_a_per_frame_parameter_changes_the_image_without_a_rebuild(ctx):

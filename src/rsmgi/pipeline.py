@@ -21,7 +21,7 @@ from .errors import InputError
 from .gpu import PassTimer, max_image_size
 from .gpu.resources import release_all
 from .lights import LightsSetup
-from .passes.factory import CATALOGUE, VIEW_ALIASES, available_views, build, plan
+from .passes.factory import CATALOGUE, VIEW_ALIASES, available_views, build, light_kinds, plan
 from .passes.geometry import SceneGeometry
 from .passes.present import PresentPass
 from .passes.setup import CameraSetup
@@ -66,6 +66,7 @@ class Renderer:
         self.frame: FrameState | None = None
         self._checked_frame = False
         self.specs, self.view_specs = plan(config)  # checks the plan before any GL work
+        self.kinds = light_kinds(config)
         make_current(ctx)
         pending = ctx.error
         if pending != "GL_NO_ERROR":
@@ -148,7 +149,7 @@ class Renderer:
             scene=scene,
             geometry=self.geometry,
             camera=CameraSetup.from_scene(scene, c.width, c.height, sphere),
-            lights=LightsSetup.from_scene(scene, c.rsm_size, sphere),
+            lights=LightsSetup.from_scene(scene, c.rsm_size, sphere, self.kinds),
             params=params,
         )
         for stage in self.stages:

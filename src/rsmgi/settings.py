@@ -40,6 +40,7 @@ INDIRECT_MODES = ("tiled", "interleaved", "splat", "splat-gs")
 VPL_SAMPLERS = ("auto", "grid", "importance", "jitter")
 VISIBILITIES = ("none", "ism")
 ISM_SPLATS = ("compute", "raster")
+POINT_RSMS = ("cube", "paraboloid")
 ISM_SIZES = (8, 16, 32, 64, 128)
 INDIRECT_SCALES = (1.0, 0.5)
 
@@ -78,6 +79,11 @@ class BuildConfig:
     ism_splat: str = setting(
         "compute", "splat ISM points with compute atomics or as GL points", ISM_SPLATS
     )
+    point_rsm: str = setting(
+        "cube", "a point light's RSM: six cube views, or two paraboloids (half the raster "
+        "work, but wrong where large triangles cross their rim: docs/technique.md)",
+        POINT_RSMS,
+    )  # fmt: skip
     gi: bool = setting(True, "indirect light (--no-gi: direct only, indirect exactly 0)")
 
     def __post_init__(self) -> None:

@@ -42,11 +42,17 @@ class LightsSetup:
         self.tiles_side = 1 << math.ceil(math.log2(math.ceil(math.sqrt(tile))))
 
     @classmethod
-    def from_scene(cls, scene: Scene, rsm_size: int, sphere) -> LightsSetup:
-        return cls(
-            [kind_of(light).setup(light, scene, sphere, rsm_size) for light in scene.lights],
-            rsm_size,
-        )
+    def from_scene(
+        cls, scene: Scene, rsm_size: int, sphere, kinds: dict | None = None
+    ) -> LightsSetup:
+        """`kinds`: light class → kind, where the BuildConfig picks another than the default
+        (passes/factory.py, `light_kinds`)."""
+        kinds = kinds or {}
+        setups = []
+        for light in scene.lights:
+            kind = kinds.get(type(light)) or kind_of(light)
+            setups.append(kind.setup(light, scene, sphere, rsm_size))
+        return cls(setups, rsm_size)
 
     @property
     def views(self) -> int:

@@ -53,3 +53,35 @@ class Point(LightKind):
 
 
 register(Point())
+
+
+class ParaboloidPoint(Point):
+    """A point light with a dual-paraboloid RSM (two hemispheres): `--point-rsm
+    paraboloid`, kept to measure against the cube (docs/technique.md)."""
+
+    module = "lights/point_paraboloid.glsl"
+
+    def setup(self, light: PointLight, scene: Scene, sphere, rsm_size: int) -> LightSetup:
+        far = scene.depth_range(light.position, sphere)[1]
+        pos = np.asarray(light.position, np.float64)
+        # look_at looks down −z: turn half a turn about y (a rotation, not a mirror, so the
+        # winding and gl_FrontFacing stay) to put the pole on +z.
+        flip = np.diag([-1.0, 1.0, -1.0, 1.0])
+        views = np.stack(
+            [flip @ look_at(pos, pos + pole, (0.0, 0.0, 1.0)) for pole in ((0, 1, 0), (0, -1, 0))]
+        )
+        texel = 2.0 / rsm_size
+        power = np.asarray(light.intensity, np.float64)
+        return LightSetup(
+            self,
+            views,
+            {
+                "u_light_pos": pos,
+                "u_light_power": power,
+                "u_texel_world": texel,
+                "u_near": 0.0,
+                "u_far": 1.01 * far,
+            },
+            luminance(power) * 4 * np.pi,
+            float(power.max()) * 4 * texel**2,
+        )

@@ -9,7 +9,7 @@ from __future__ import annotations
 import moderngl
 
 from ..gpu import compute, set_uniforms
-from ..lights import KINDS, LightsSetup
+from ..lights import LightKind, LightsSetup
 from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
 from .fullscreen import bind_textures, groups
 from .stage import Stage, StageSpec
@@ -19,12 +19,17 @@ class DirectStage(Stage):
     needs = ("gbuffer", "rsm", "lights")
     makes = ("direct",)
 
-    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        spec: StageSpec,
+        width: int,
+        height: int,
+        kinds: tuple[LightKind, ...],
+    ) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
-        self.progs = {
-            kind: compute(ctx, (kind.module, "direct.glsl"), DEFINES) for kind in KINDS.values()
-        }
+        self.progs = {kind: compute(ctx, (kind.module, "direct.glsl"), DEFINES) for kind in kinds}
         self.radiance = ctx.texture(self.size, 4, dtype="f4")
 
     def execute(self, f) -> None:

@@ -10,6 +10,9 @@ import math
 import moderngl
 
 from ..errors import InputError
+from ..lights import KINDS
+from ..lights.point import ParaboloidPoint
+from ..scene import PointLight
 from ..settings import BuildConfig
 from .compose import Compose, NoIndirect
 from .direct import DirectStage
@@ -36,6 +39,18 @@ INDIRECT = {
     "splat-gs": QuadSplat,
 }
 ISM_SPLATS = {"compute": IsmStage, "raster": RasterIsmStage}
+POINT_RSMS = {"cube": {}, "paraboloid": {PointLight: ParaboloidPoint()}}
+
+
+def light_kinds(config: BuildConfig) -> dict:
+    """Light class → kind where the config replaces the default kind (rsmgi.lights)."""
+    return POINT_RSMS[config.point_rsm]
+
+
+def _programs(config: BuildConfig) -> tuple:
+    """Every light kind the stages compile a program for."""
+    kinds = {**{cls: kind for cls, kind in KINDS.items()}, **light_kinds(config)}
+    return tuple(kinds.values())
 
 
 def _rsm_flux_scale(f) -> float:
@@ -126,6 +141,7 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
             _same("scene", "geometry", "lights"),
             rsm,
             rsm_size=config.rsm_size,
+            kinds=_programs(config),
         ),
         _spec(GBufferStage, "gbuffer", _same("scene", "geometry", "camera"), gbuf, **size),
         _spec(
@@ -133,6 +149,7 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
             "direct",
             _same("gbuffer", "rsm", "lights"),
             {"direct": "direct"},
+            kinds=_programs(config),
             **size,
         ),
     ]

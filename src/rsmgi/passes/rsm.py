@@ -15,7 +15,7 @@ import moderngl
 from ..errors import InputError
 from ..gpu import max_image_size, program, set_uniforms
 from ..gpu.resources import release_all
-from ..lights import KINDS, LightsSetup
+from ..lights import LightKind, LightsSetup
 from .defines import DEFINES
 from .fullscreen import BackgroundClear
 from .stage import Stage, StageSpec
@@ -34,12 +34,13 @@ class RsmStage(Stage):
     needs = ("scene", "geometry", "lights")
     makes = ("rsm", "rsm-position", "rsm-normal", "rsm-flux")
 
-    def __init__(self, ctx: moderngl.Context, spec: StageSpec, rsm_size: int) -> None:
+    def __init__(
+        self, ctx: moderngl.Context, spec: StageSpec, rsm_size: int, kinds: tuple[LightKind, ...]
+    ) -> None:
         super().__init__(ctx, spec)
         self.rsm_size = rsm_size
         self.progs = {
-            kind: program(ctx, (kind.module, "rsm.glsl"), defines=DEFINES)
-            for kind in KINDS.values()
+            kind: program(ctx, (kind.module, "rsm.glsl"), defines=DEFINES) for kind in kinds
         }
         self.background = BackgroundClear(ctx)
         self.atlas: RsmAtlas | None = None

@@ -19,8 +19,15 @@ void main() {
     vec3 n = normalize(v_normal);
     vec2 ndc = (gl_FragCoord.xy - u_tile) / u_tile_size * 2.0 - 1.0;
     vec3 incident = light_texel_power(v_position, ndc);  // watts arriving through this texel
+#if defined LIGHT_CLIP
+    // A module with its own projection: which side faces the light, geometrically.
+    if (!light_texel_valid(v_position, ndc)) discard;
+    bool front = dot(n, light_toward(v_position)) > 0.0;
+#else
+    bool front = gl_FrontFacing;
+#endif
     // The light sees this face from behind: a one-sided surface reflects nothing there.
-    if (!gl_FrontFacing) {
+    if (!front) {
         if (u_two_sided) n = -n; else incident = vec3(0.0);
     }
     out_position = vec4(v_position, light_distance(v_position));

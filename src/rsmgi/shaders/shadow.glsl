@@ -1,10 +1,9 @@
 // Shadow lookup in the light's RSM views (tiles of the atlas), from their distance
 // channel, with 3x3 bilinear percentage-closer filtering kept inside the view's tile.
 // Needs the light module's functions.
-uniform sampler2D u_rsm_position;             // the atlas; w = the light's distance
-uniform mat4 u_light_view_proj[LIGHT_VIEWS];  // world → clip of each of the light's views
-uniform vec2 u_tile_origin[LIGHT_VIEWS];      // their tiles' origins in the atlas (texels)
-uniform float u_rsm_size;                     // texels per view
+#include "lights/views.glsl"
+uniform sampler2D u_rsm_position;  // the atlas; w = the light's distance
+uniform float u_rsm_size;          // texels per view
 
 float shadow_visibility(vec3 p, vec3 n) {
     float texel = light_texel(p);
@@ -15,8 +14,7 @@ float shadow_visibility(vec3 p, vec3 n) {
     float tan_theta = min(sqrt(1.0 - c * c) / c, 10.0);
     vec3 q = p + n * (1.0 * texel);
     int view = light_view(q);
-    vec4 clip = u_light_view_proj[view] * vec4(q, 1.0);
-    vec2 uv = clip.xy / clip.w * 0.5 + 0.5;
+    vec2 uv = light_uv(q, view);
     float d_recv = light_distance(q) - texel * (0.5 + 3.0 * tan_theta);
     // The 4×4 texels the filter reads stay inside this view's tile.
     vec2 tile = u_tile_origin[view];

@@ -2,6 +2,7 @@
 // +x −x +y −y +z −z (lights/point.py builds them in that order). See spot.glsl for the
 // interface every light module defines.
 #include "common.glsl"
+#include "lights/views.glsl"
 uniform vec3 u_light_pos;
 uniform vec3 u_light_power;     // W/sr in every direction
 uniform float u_texel_world;    // face texel size at unit distance (2 / RSM size)
@@ -19,6 +20,7 @@ int light_view(vec3 p) {
     if (a.y >= a.z) return d.y >= 0.0 ? 2 : 3;
     return d.z >= 0.0 ? 4 : 5;
 }
+vec2 light_uv(vec3 p, int view) { return projected_uv(p, view); }
 
 vec3 light_irradiance(vec3 p, vec3 n) {
     vec3 to_l = u_light_pos - p;
