@@ -8,7 +8,9 @@ from .errors import ContextError, InputError
 
 __version__ = "0.1.0"
 __all__ = [
+    "BuildConfig",
     "ContextError",
+    "FrameParams",
     "InputError",
     "RenderSettings",
     "Renderer",
@@ -32,8 +34,8 @@ def __getattr__(name: str):
         from .pipeline import Renderer
 
         return Renderer
-    if name == "RenderSettings":
-        from .settings import RenderSettings
+    if name in ("RenderSettings", "BuildConfig", "FrameParams"):
+        from . import settings
 
-        return RenderSettings
+        return getattr(settings, name)
     raise AttributeError(f"module 'rsmgi' has no attribute {name!r}")
