@@ -44,6 +44,7 @@ docs-img: $(STAMP) check-gl
 	$(BIN)/rsmgi render --scene cornell --width 480 --height 360 --side-by-side --out docs/img/cornell-direct-vs-gi.png
 	$(BIN)/rsmgi render --scene wall --width 480 --height 360 --side-by-side --out docs/img/wall-direct-vs-gi.png
 	$(BIN)/rsmgi render --scene spheres --width 480 --height 360 --vpls 256 --view vpls --out docs/img/spheres-vpls.png
+	$(BIN)/rsmgi render --scene room --width 480 --height 360 --visibility ism --side-by-side --out docs/img/room-direct-vs-gi.png
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench

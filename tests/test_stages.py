@@ -223,3 +223,15 @@ def test13_point_light_kind_is_registered_with_its_module():
 
     assert isinstance(KINDS[PointLight], Point)
     assert (SRC / "shaders" / KINDS[PointLight].module).exists()
+
+
+def test14_the_benchmarks_gpu_pad_compiles_with_the_shared_defines(ctx):
+    # The pad runs only on a GPU (rsmgi bench); compile it here so a missing #define
+    # cannot first show up on the device.
+    from rsmgi.bench import GpuPad
+    from rsmgi.gpu.resources import release_all
+
+    pad = GpuPad(ctx)
+    pad.run()
+    ctx.finish()
+    release_all(pad)

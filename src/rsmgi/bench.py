@@ -18,6 +18,7 @@ import time
 import moderngl
 
 from .gpu import compute, describe, is_software, set_uniforms
+from .passes.defines import DEFINES, PAD_BINDING
 from .pipeline import Renderer
 from .scene import Scene
 from .settings import RenderSettings
@@ -32,7 +33,7 @@ class GpuPad:
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self.prog = compute(ctx, "gpu_pad.glsl")
+        self.prog = compute(ctx, "gpu_pad.glsl", DEFINES)
         self.sink = ctx.buffer(reserve=16)
         self.iterations = 1024
         q = ctx.query(time=True)
@@ -44,7 +45,7 @@ class GpuPad:
             self.iterations = min(max(16, int(self.iterations * PAD_MS / ms)), 1 << 24)
 
     def run(self) -> None:
-        self.sink.bind_to_storage_buffer(7)
+        self.sink.bind_to_storage_buffer(PAD_BINDING)
         set_uniforms(self.prog, {"u_iterations": self.iterations})
         self.prog.run(132 * 16)
 

@@ -10,10 +10,10 @@ from ..scene.camera import mitsuba_to_world
 from .base import LightKind, LightSetup, luminance, register, rgb
 
 
-def cone_power_factor(beam: float, cutoff: float) -> float:
-    """∫ f dω over the cone (sr) for Mitsuba's profile: 1 to `beam`, linear to `cutoff`."""
-    theta = np.linspace(0.0, cutoff, 4097)
-    f = np.where(theta <= beam, 1.0, np.clip((cutoff - theta) / max(cutoff - beam, 1e-9), 0, 1))
+def cone_power_factor(light: SpotLight) -> float:
+    """∫ f dω over the cone (sr) of the light's profile (SpotLight.falloff)."""
+    theta = np.linspace(0.0, np.radians(light.cutoff), 4097)
+    f = light.falloff(np.cos(theta))
     return 2 * np.pi * float(np.trapezoid(f * np.sin(theta), theta))
 
 
@@ -41,7 +41,7 @@ class Spot(LightKind):
                 "u_tan_half_fov": tan_half,
                 "u_texel_world": texel,
             },
-            luminance(power) * cone_power_factor(beam, cutoff),
+            luminance(power) * cone_power_factor(light),
             float(power.max()) * texel**2,
         )
 
