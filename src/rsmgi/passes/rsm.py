@@ -58,8 +58,10 @@ class RsmStage(Stage):
         self.fbo = self.ctx.framebuffer(tex, depth)
 
     def _fit(self, lights: LightsSetup) -> None:
+        """Grow the atlas (never shrink it: scenes that alternate light counts would
+        reallocate every frame); the tiles in use always start at its origin."""
         size = lights.atlas_size
-        if size == self.atlas.size:
+        if size <= self.atlas.size:
             return
         limit = max_image_size(self.ctx)
         if size > limit:
