@@ -239,3 +239,26 @@ def test08_the_room_against_the_path_tracer(ctx, variant):
         m = result["components"][name]
         ratio, noise = np.asarray(m["mean_ratio"]), np.asarray(m["mean_ratio_noise"])
         assert (np.abs(ratio - 1) <= allowed + Z * noise).all(), (name, ratio, noise, variant)
+
+
+def test09_a_refused_atlas_growth_is_one_error_and_the_renderer_stays_usable(ctx, monkeypatch):
+    import moderngl
+
+    from rsmgi import InputError
+
+    with Renderer(ctx, RenderSettings(width=16, height=16, vpls=64, rsm_size=128)) as r:
+        r.render_frame(load("spheres"))
+        before = r.read()
+        real = ctx.texture
+
+        def small_only(size, *args, **kwargs):
+            if max(size) > 256:
+                raise moderngl.Error("the framebuffer is not complete (INCOMPLETE_ATTACHMENT)")
+            return real(size, *args, **kwargs)
+
+        monkeypatch.setattr(ctx, "texture", small_only)
+        with pytest.raises(InputError, match="--rsm-size: 512² atlas"):
+            r.render_frame(load("room"))  # seven views need a 4×4-tile atlas
+        monkeypatch.undo()
+        r.render_frame(load("spheres"))  # the old atlas is still there
+        np.testing.assert_array_equal(r.read(), before)

@@ -37,7 +37,8 @@ class _Help(argparse.ArgumentDefaultsHelpFormatter):
     """Every default in the help, except where there is none to show."""
 
     def _get_help_string(self, action: argparse.Action) -> str | None:
-        if action.default in (None, False, argparse.SUPPRESS) or action.required:
+        flag_off = isinstance(action, argparse._StoreFalseAction)  # --no-gi: no "True"
+        if action.default in (None, False, argparse.SUPPRESS) or action.required or flag_off:
             return action.help
         return super()._get_help_string(action)
 

@@ -11,7 +11,6 @@ camera, lights and mesh transforms anew, and no stage reads GPU data back.
 
 from __future__ import annotations
 
-from contextlib import contextmanager
 from dataclasses import asdict, replace
 
 import moderngl
@@ -19,6 +18,7 @@ import numpy as np
 
 from .errors import InputError
 from .gpu import PassTimer, max_image_size
+from .gpu.allocation import check_gl, guard
 from .gpu.resources import release_all
 from .lights import LightsSetup
 from .passes.factory import CATALOGUE, VIEW_ALIASES, available_views, build, light_kinds, plan
@@ -217,32 +217,8 @@ def make_current(ctx: moderngl.Context) -> None:
     ctx.__enter__()
 
 
-@contextmanager
-def _allocating(ctx: moderngl.Context, flag: str, value: object):
-    """GPU allocation failures (moderngl errors, GL_OUT_OF_MEMORY) as bad input naming the
-    setting that asked for too much."""
-    try:
-        yield
-    except moderngl.Error as exc:
-        reason = str(exc).strip().splitlines()[0]
-        _drain_errors(ctx)  # leave the caller's context clean
-        raise InputError(
-            f"{flag}: {value} needs more than this GPU could allocate ({reason}); use less"
-        ) from None
-    _check_gl(ctx, flag, value)
-
-
-def _drain_errors(ctx: moderngl.Context) -> None:
-    for _ in range(16):  # GL keeps one flag per error kind; each read clears one
-        if ctx.error == "GL_NO_ERROR":
-            return
-
-
-def _check_gl(ctx: moderngl.Context, flag: str, value: object) -> None:
-    error = ctx.error
-    if error != "GL_NO_ERROR":
-        _drain_errors(ctx)
-        raise InputError(f"{flag}: {value} failed on this GPU ({error}); use smaller sizes")
+_allocating = guard
+_check_gl = check_gl
 
 
 def read_texture(tex: moderngl.Texture) -> np.ndarray:

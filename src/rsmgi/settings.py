@@ -52,7 +52,7 @@ class BuildConfig:
     width: int = setting(640, "image width in pixels", lo=1)
     height: int = setting(480, "image height in pixels", lo=1)
     vpls: int = setting(1024, "VPL count, a perfect square (√N×√N grid)", lo=1, hi=MAX_VPLS)
-    rsm_size: int = setting(512, "side of each light view's RSM, a power of two", lo=1)
+    rsm_size: int = setting(512, "side of each light view's RSM, a power of two", lo=4)
     indirect: str = setting(
         "tiled", "how the VPLs light the image: compute gathers or light-volume splats",
         INDIRECT_MODES,

@@ -14,6 +14,7 @@ import moderngl
 
 from ..errors import InputError
 from ..gpu import max_image_size, program, set_uniforms
+from ..gpu.allocation import guard
 from ..gpu.resources import release_all
 from ..lights import LightKind, LightsSetup
 from .defines import DEFINES
@@ -45,17 +46,28 @@ class RsmStage(Stage):
         self.background = BackgroundClear(ctx)
         self.atlas: RsmAtlas | None = None
         self.fbo: moderngl.Framebuffer | None = None
-        self._allocate(rsm_size)  # one view; more lights grow it once, on their first frame
+        # One view; more light views grow it once, on the first frame that has them (a
+        # lazy allocation, like a few others on a stage's first frame: none per frame).
+        self._allocate(rsm_size)
 
     def _allocate(self, size: int) -> None:
-        release_all(self.atlas, self.fbo)
-        tex = [self.ctx.texture((size, size), 4, dtype="f4") for _ in range(3)]
-        for t in tex:
+        """A new atlas of `size`²; the old one is released only once the new one exists, so
+        a refused allocation leaves the renderer as it was."""
+        made: list = []
+        with guard(self.ctx, "--rsm-size", f"{size}² atlas ({size // self.rsm_size}² tiles)"):
+            try:
+                made = [self.ctx.texture((size, size), 4, dtype="f4") for _ in range(3)]
+                made.append(self.ctx.depth_texture((size, size)))
+                fbo = self.ctx.framebuffer(made[:3], made[3])
+            except BaseException:
+                release_all(made)
+                raise
+        for t in made[:3]:
             t.filter = (moderngl.NEAREST, moderngl.NEAREST)
             t.repeat_x = t.repeat_y = False
-        depth = self.ctx.depth_texture((size, size))
-        self.atlas = RsmAtlas(*tex, depth, size)
-        self.fbo = self.ctx.framebuffer(tex, depth)
+        release_all(self.atlas, self.fbo)
+        self.atlas = RsmAtlas(*made, size)
+        self.fbo = fbo
 
     def _fit(self, lights: LightsSetup) -> None:
         """Grow the atlas (never shrink it: scenes that alternate light counts would

@@ -3,7 +3,9 @@
 A stage reads its inputs from the frame's table of named resources (`FrameState`) and
 writes its outputs there; the factory (factory.py) builds the list once and checks that
 every input has a producer. A stage is built for one BuildConfig and owns the GPU objects
-it creates; `execute` allocates nothing and compiles nothing.
+it creates; `execute` compiles nothing and allocates nothing per frame. A few objects are
+made lazily on a stage's first frame and then kept: the RSM atlas grows once for more
+light views, the splat and overlay framebuffers attach the frame's depth texture.
 """
 
 from __future__ import annotations

@@ -17,6 +17,7 @@ import moderngl
 import numpy as np
 
 from ..gpu import compute, set_uniforms
+from ..gpu.allocation import guard
 from ..gpu.resources import release_all
 from ..lights import LightsSetup
 from .defines import (
@@ -67,11 +68,12 @@ class LuminancePyramid:
     def _fit(self, size: int) -> None:
         if self.texture is not None and self.texture.size[0] == size:
             return
+        with guard(self.ctx, "--rsm-size", f"a {size}² luminance pyramid"):
+            texture = self.ctx.texture((size, size), 1, dtype="f4")
+            texture.build_mipmaps()  # allocates the chain; the sums overwrite it
+        texture.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
         release_all(self.texture)
-        self.levels = int(math.log2(size)) + 1
-        self.texture = self.ctx.texture((size, size), 1, dtype="f4")
-        self.texture.build_mipmaps()  # allocates the chain; the sums overwrite it
-        self.texture.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
+        self.texture, self.levels = texture, int(math.log2(size)) + 1
 
     def build(self, rsm: RsmAtlas) -> moderngl.Texture:
         self._fit(rsm.size)
