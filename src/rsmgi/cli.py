@@ -57,8 +57,29 @@ def _add_settings(p: argparse.ArgumentParser, cls: type, defaults: dict | None =
         p.add_argument(name, type=kind, default=default, choices=meta["choices"], help=meta["help"])
 
 
+def _add_scene_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "model", nargs="?", default=None, metavar="SCENE",
+        help="a model file (.gltf, .glb, .obj) or built-in scene; overrides --scene",
+    )  # fmt: skip
+    p.add_argument(
+        "--scene", default="spheres",
+        help=f"built-in scene ({', '.join(SCENES)}) or model file",
+    )  # fmt: skip
+    p.add_argument(
+        "--allow-missing-textures", action="store_true",
+        help="a texture file that is missing: warn and use the material's factor",
+    )  # fmt: skip
+
+
+def _scene(args: argparse.Namespace):
+    name = args.model or args.scene
+    args.scene = Path(name).stem if Path(name).suffix else name  # for reports
+    return load(name, args.allow_missing_textures)
+
+
 def _add_render_args(p: argparse.ArgumentParser, defaults: dict | None = None) -> None:
-    p.add_argument("--scene", default="spheres", choices=SCENES, help="built-in scene")
+    _add_scene_args(p)
     _add_settings(p, BuildConfig, defaults)
     _add_settings(p, FrameParams, defaults)
     p.add_argument("--gpu", type=int, default=None, help="EGL device index (default: the first)")
@@ -100,7 +121,7 @@ def build_parser() -> argparse.ArgumentParser:
     i.add_argument("--gpu", type=int, default=None, help="EGL device index (default: the first)")
 
     ref = command("reference", "path-traced reference with Mitsuba 3 (.exr)")
-    ref.add_argument("--scene", default="spheres", choices=SCENES, help="built-in scene")
+    _add_scene_args(ref)
     ref.add_argument("--width", type=int, default=256, help="image width in pixels")
     ref.add_argument("--height", type=int, default=256, help="image height in pixels")
     ref.add_argument("--spp", type=int, default=256, help="samples per pixel")
@@ -141,7 +162,7 @@ def _config(args: argparse.Namespace) -> BuildConfig:
 
 def cmd_render(args: argparse.Namespace) -> int:
     settings = _settings(args)
-    scene = load(args.scene)
+    scene = _scene(args)
     out = check_writable(args.out)
     if args.side_by_side and args.view != "combined":
         raise InputError("--side-by-side: shows direct | combined; leave --view at combined")
@@ -253,7 +274,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if not 0 <= args.warmup <= MAX_FRAMES:
         raise InputError(f"--warmup: {args.warmup} must be a whole number from 0 to {MAX_FRAMES}")
     json_path = check_text_output(args.json, "--json", ".json") if args.json else None
-    scene = load(args.scene)
+    scene = _scene(args)
     ctx = create_context(args.gpu)
     try:
         result = run_bench(ctx, scene, settings, args.frames, args.warmup)
@@ -276,7 +297,7 @@ def cmd_reference(args: argparse.Namespace) -> int:
     out = check_writable(args.out)
     if out.suffix.lower() != ".exr":
         raise InputError(f"--out: '{out}' must end in .exr (the reference is linear radiance)")
-    scene = load(args.scene)
+    scene = _scene(args)
     variant = choose_variant()
     t0 = time.perf_counter()
     with progress(args.spp, f"Mitsuba {variant}") as update:
@@ -317,7 +338,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     if not settings.gi:
         raise InputError("--no-gi: compare measures the indirect term too; drop it")
     require_mitsuba()
-    scene = load(args.scene)
+    scene = _scene(args)
     reference = render_references(scene, settings.width, settings.height, args.spp)
     ctx = create_context(args.gpu)
     try:

@@ -16,6 +16,7 @@ FILTER_LONG, FILTER_SHORT = 64, 4  # the interleave filter's strips: 64×4, then
 OUT_IMAGE = 0  # image units: a pass's first, second and third output
 OUT_IMAGE_2 = 1
 OUT_IMAGE_3 = 2
+ALBEDO_UNIT = 0  # texture unit of a mesh's base colour texture (G-buffer and RSM draws)
 PRESENT_RADIANCE = 0
 PRESENT_COLOR = 1
 PRESENT_NORMAL = 2

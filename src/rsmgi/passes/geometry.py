@@ -17,6 +17,9 @@ import numpy as np
 from ..gpu import set_uniforms
 from ..gpu.resources import release_all
 from ..scene import Mesh, Scene
+from .defines import ALBEDO_UNIT
+
+SRGB8_ALPHA8 = 0x8C43  # GL internal format: the texture unit decodes sRGB to linear
 
 
 @dataclass
@@ -28,19 +31,55 @@ class _Upload:
     vaos: dict[int, moderngl.VertexArray] = field(default_factory=dict)  # by program glo
 
 
+@dataclass
+class _Texture:
+    array: weakref.ref  # the material's texture array
+    texture: moderngl.Texture
+
+
 class SceneGeometry:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self._uploads: dict[int, _Upload] = {}  # by Mesh.uid
+        self._textures: dict[int, _Texture] = {}  # by id() of the material's texture array
+        self.white = self._make_texture(np.full((1, 1, 4), 255, np.uint8))
+
+    def _make_texture(self, image: np.ndarray) -> moderngl.Texture:
+        rgba = (
+            image
+            if image.shape[2] == 4
+            else np.concatenate([image, np.full(image.shape[:2] + (1,), 255, np.uint8)], -1)
+        )
+        h, w = rgba.shape[:2]
+        # Rows top first: texture coordinate v = 0 is the image's top row, as in glTF.
+        tex = self.ctx.texture(
+            (w, h), 4, np.ascontiguousarray(rgba).tobytes(), internal_format=SRGB8_ALPHA8
+        )
+        tex.build_mipmaps()
+        tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        tex.anisotropy = 8.0
+        return tex
+
+    def texture(self, image: np.ndarray | None) -> moderngl.Texture:
+        """The GPU copy of a material texture, uploaded once per array."""
+        if image is None:
+            return self.white
+        entry = self._textures.get(id(image))
+        if entry is None or entry.array() is not image:
+            if entry is not None:
+                entry.texture.release()
+            entry = _Texture(weakref.ref(image), self._make_texture(image))
+            self._textures[id(image)] = entry
+        return entry.texture
 
     def _entry(self, mesh: Mesh) -> _Upload:
-        arrays = (mesh.positions, mesh.normals, mesh.indices)
+        arrays = (mesh.positions, mesh.normals, mesh.uvs, mesh.indices)
         entry = self._uploads.get(mesh.uid)
         if entry is not None and all(a is b for a, b in zip(entry.arrays, arrays, strict=True)):
             return entry
         if entry is not None:
             release_all(entry)
-        data = np.hstack([mesh.positions, mesh.normals]).astype(np.float32)
+        data = np.hstack([mesh.positions, mesh.normals, mesh.uvs]).astype(np.float32)
         entry = _Upload(
             weakref.ref(mesh),
             arrays,
@@ -54,23 +93,34 @@ class SceneGeometry:
         entry = self._entry(mesh)
         vao = entry.vaos.get(prog.glo)
         if vao is None:
-            if "in_normal" in prog:
-                layout = (entry.vbo, "3f 3f", "in_position", "in_normal")
-            else:  # e.g. a depth-only program
-                layout = (entry.vbo, "3f 12x", "in_position")
+            names = [n for n in ("in_position", "in_normal", "in_uv") if n in prog]
+            fmt = " ".join(
+                f if n in names else pad
+                for n, f, pad in (
+                    ("in_position", "3f", "12x"),
+                    ("in_normal", "3f", "12x"),
+                    ("in_uv", "2f", "8x"),
+                )
+            )
+            layout = (entry.vbo, fmt, *names)
             vao = entry.vaos[prog.glo] = self.ctx.vertex_array(prog, [layout], entry.ibo)
         return vao
 
     def purge(self) -> None:
-        """Release the GPU copies of meshes that no longer exist."""
+        """Release the GPU copies of meshes and textures that no longer exist."""
         dead = [uid for uid, e in self._uploads.items() if e.mesh() is None]
         for uid in dead:
             release_all(self._uploads.pop(uid))
+        gone = [key for key, e in self._textures.items() if e.array() is None]
+        for key in gone:
+            self._textures.pop(key).texture.release()
 
     def release(self) -> None:
         for entry in self._uploads.values():
             release_all(entry)
         self._uploads.clear()
+        release_all([e.texture for e in self._textures.values()], self.white)
+        self._textures.clear()
 
     def draw(self, prog: moderngl.Program, scene: Scene, view_proj: np.ndarray) -> None:
         """Draw every mesh with its transform and material uniforms."""
@@ -78,14 +128,17 @@ class SceneGeometry:
         for mesh in scene.meshes:
             model = mesh.transform.astype(np.float64)
             normal_matrix = np.linalg.inv(model[:3, :3]).T
+            material = mesh.material
+            self.texture(material.texture).use(ALBEDO_UNIT)
             set_uniforms(
                 prog,
                 {
                     "u_model": model,
                     "u_normal_matrix": normal_matrix,
                     "u_view_proj": view_proj,
-                    "u_albedo": np.asarray(mesh.material.albedo, np.float64),
-                    "u_two_sided": bool(mesh.material.two_sided),
+                    "u_albedo": material.shading_albedo(),
+                    "u_albedo_tex": ALBEDO_UNIT,
+                    "u_two_sided": bool(material.two_sided),
                 },
             )
             self._vao(prog, mesh).render(moderngl.TRIANGLES)

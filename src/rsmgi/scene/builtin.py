@@ -160,11 +160,19 @@ SCENES: dict[str, Callable[[], Scene]] = {
 }
 
 
-def load(name: str) -> Scene:
+def load(name: str, allow_missing_textures: bool = False) -> Scene:
+    """A built-in scene by name, or a model file (.gltf, .glb, .obj) by path."""
+    from pathlib import Path
+
+    from .formats.model import FORMATS, load_model
+
+    if Path(name).suffix.lower() in FORMATS:
+        return load_model(name, allow_missing_textures)
     try:
         return SCENES[name]()
     except KeyError:
         choices = ", ".join(SCENES)
         raise InputError(
-            f"--scene: unknown scene '{name}'; choose one of {choices} (see `rsmgi scenes`)"
+            f"--scene: unknown scene '{name}'; choose one of {choices} (see `rsmgi scenes`) "
+            "or give a .gltf, .glb or .obj file"
         ) from None

@@ -5,15 +5,15 @@
 #if defined FRAGMENT_SHADER
 in vec3 v_position;
 in vec3 v_normal;
-uniform vec3 u_albedo;
-uniform bool u_two_sided;
+in vec2 v_uv;
+#include "material.glsl"
 layout(location = 0) out vec4 out_position;  // xyz world, w = 1 where covered
 layout(location = 1) out vec4 out_normal;
 layout(location = 2) out vec4 out_albedo;
 
 void main() {
     vec3 n = normalize(v_normal);
-    vec3 albedo = u_albedo;
+    vec3 albedo = material_albedo(v_uv);
     // Seen from behind: a one-sided surface is black there, a two-sided one turns round.
     if (!gl_FrontFacing) {
         if (u_two_sided) n = -n; else albedo = vec3(0.0);

@@ -6,10 +6,10 @@
 #if defined FRAGMENT_SHADER
 in vec3 v_position;
 in vec3 v_normal;
+in vec2 v_uv;
+#include "material.glsl"
 uniform vec2 u_tile;            // the view's tile origin in the atlas (texels)
 uniform float u_tile_size;      // RSM size of one view
-uniform vec3 u_albedo;
-uniform bool u_two_sided;
 
 layout(location = 0) out vec4 out_position;  // xyz world, w = the light's distance
 layout(location = 1) out vec4 out_normal;    // xyz, w = 1 where a surface was seen
@@ -32,6 +32,6 @@ void main() {
     }
     out_position = vec4(v_position, light_distance(v_position));
     out_normal = vec4(n, 1.0);
-    out_flux = vec4(incident * u_albedo, 0.0);
+    out_flux = vec4(incident * material_albedo(v_uv), 0.0);
 }
 #endif
