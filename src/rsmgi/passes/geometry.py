@@ -57,7 +57,6 @@ class SceneGeometry:
         )
         tex.build_mipmaps()
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-        tex.anisotropy = 8.0
         return tex
 
     def texture(self, image: np.ndarray | None) -> moderngl.Texture:

@@ -164,9 +164,9 @@ def load(name: str, allow_missing_textures: bool = False) -> Scene:
     """A built-in scene by name, or a model file (.gltf, .glb, .obj) by path."""
     from pathlib import Path
 
-    from .formats.model import FORMATS, load_model
+    from .formats.model import load_model
 
-    if Path(name).suffix.lower() in FORMATS:
+    if Path(name).suffix or Path(name).is_file():  # a file, of a known format or not
         return load_model(name, allow_missing_textures)
     try:
         return SCENES[name]()

@@ -44,5 +44,8 @@ def load_model(
             )
     scene = Scene(meshes, content["camera"] or framing_camera(box), lights, name=path.stem)
     scene.description = f"{path.name}: {len(meshes)} meshes, {len(lights)} light(s)"
-    scene.validate()
+    try:
+        scene.validate()
+    except InputError as exc:
+        raise InputError(f"{path}: {exc}") from None
     return scene

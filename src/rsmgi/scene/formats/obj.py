@@ -30,9 +30,9 @@ def _floats(where: str, parts: list[str], n: int) -> list[float]:
     return values
 
 
-def read_mtl(path: Path, allow_missing_textures: bool) -> dict[str, Material]:
+def read_mtl(path: Path, allow_missing_textures: bool, where: str = "") -> dict[str, Material]:
     if not path.is_file():
-        raise InputError(f"{path}: the material library does not exist")
+        raise InputError(f"{where or path}: the material library {path.name} does not exist")
     materials: dict[str, dict] = {}
     current = None
     for number, raw in enumerate(
@@ -90,7 +90,7 @@ def load_obj(path: str | Path, allow_missing_textures: bool = False) -> dict:
             current = " ".join(args) or "default"
         elif key == "mtllib":
             for name in args:
-                materials.update(read_mtl(path.parent / name, allow_missing_textures))
+                materials.update(read_mtl(path.parent / name, allow_missing_textures, where))
     if not faces:
         raise InputError(f"{path}: has no faces")
     positions = np.asarray(v, np.float64).reshape(-1, 3)
