@@ -359,3 +359,20 @@ def test09_a_missing_texture_can_be_allowed_with_a_warning(tmp_path, capsys):
     assert main([*args, "--allow-missing-textures"]) == 0
     assert "gone.png is missing; using the factor" in capsys.readouterr().err
     assert out.exists()
+
+
+@pytest.mark.mitsuba
+@pytest.mark.parametrize("name", ["BoxTextured.gltf", "CornellBox-Original.obj"])
+def test10_loaded_scenes_against_the_path_tracer_direct_within_2_percent(ctx, name):
+    pytest.importorskip(
+        "mitsuba", reason="needs the reference extra: pip install 'rsmgi[reference]'"
+    )
+    from rsmgi import Renderer, RenderSettings
+    from rsmgi.reference.compare import compare, render_references
+
+    scene = load(str(DATA / name))
+    ref = render_references(scene, 64, 64, 256)
+    with Renderer(ctx, RenderSettings(width=64, height=64, vpls=256)) as r:
+        m = compare(r, scene, ref)["components"]["direct"]
+    ratio, noise = np.asarray(m["mean_ratio"]), np.asarray(m["mean_ratio_noise"])
+    assert (np.abs(ratio - 1) <= 0.02 + 4 * noise).all(), (name, ratio, noise, ref.variant)

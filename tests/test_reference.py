@@ -22,8 +22,8 @@ def read_ply(path):
     end = data.index(b"end_header\n") + len(b"end_header\n")
     header = data[:end].decode()
     nv = int(header.split("element vertex ")[1].split()[0])
-    verts = np.frombuffer(data[end : end + nv * 24], "<f4").reshape(nv, 6)
-    return verts[:, :3], verts[:, 3:]
+    verts = np.frombuffer(data[end : end + nv * 32], "<f4").reshape(nv, 8)
+    return verts[:, :3], verts[:, 3:6]
 
 
 def test01_exported_camera_film_and_integrator(tmp_path):

@@ -63,7 +63,7 @@ def metrics(
     ref = 0.5 * (ref_a + ref_b)
     if mask is None:
         mask = ref.mean(-1) > threshold
-    if not mask.any():
+    if not mask.any() or not (ref[mask].sum(0) > 0).all():  # e.g. no indirect light at all
         return {"pixels": 0}
     o, r = ours[mask].astype(np.float64), ref[mask].astype(np.float64)
     # Noise of the mean of two independent renders: σ ≈ |a − b| / 2 per pixel.

@@ -30,14 +30,16 @@ def write_ply(path: Path, mesh: Mesh) -> None:
         f"element vertex {len(pos)}\n"
         "property float x\nproperty float y\nproperty float z\n"
         "property float nx\nproperty float ny\nproperty float nz\n"
+        "property float u\nproperty float v\n"
         f"element face {len(mesh.indices)}\n"
         "property list uchar int vertex_indices\nend_header\n"
     )
+    uv = mesh.uvs  # Mitsuba's bitmap, like glTF and rsmgi, has v = 0 at the top row
     faces = np.zeros(len(mesh.indices), dtype=[("n", "u1"), ("i", "<i4", (3,))])
     faces["n"], faces["i"] = 3, mesh.indices
     with open(path, "wb") as f:
         f.write(header.encode("ascii"))
-        f.write(np.hstack([pos, nrm]).astype("<f4").tobytes())
+        f.write(np.hstack([pos, nrm, uv]).astype("<f4").tobytes())
         f.write(faces.tobytes())
 
 
@@ -45,10 +47,25 @@ def _rgb(value) -> dict:
     return {"type": "rgb", "value": [float(v) for v in value]}
 
 
-def _bsdf(mesh: Mesh) -> dict:
-    diffuse = {"type": "diffuse", "reflectance": _rgb(mesh.material.albedo)}
+def _bsdf(mesh: Mesh, mesh_dir: Path, key: str) -> dict:
+    material = mesh.material
+    reflectance = _rgb(material.shading_albedo())
+    if material.texture is not None:
+        reflectance = _bitmap(material, mesh_dir / f"{key}_albedo.exr")
+    diffuse = {"type": "diffuse", "reflectance": reflectance}
     # Mitsuba's diffuse is one-sided (black from behind), as rsmgi's default.
     return {"type": "twosided", "material": diffuse} if mesh.material.two_sided else diffuse
+
+
+def _bitmap(material, path: Path) -> dict:
+    """The base colour texture, sRGB-decoded and times the factor, as a linear EXR (exactly
+    what rsmgi's shaders sample before filtering)."""
+    from ..image_io import write_exr
+
+    srgb = material.texture[..., :3].astype(np.float64) / 255.0
+    linear = np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** 2.4)
+    write_exr(path, (linear * material.shading_albedo()).astype(np.float32))
+    return {"type": "bitmap", "filename": str(path), "raw": True, "filter_type": "bilinear"}
 
 
 def light_dicts(scene: Scene) -> dict[str, dict]:
@@ -89,12 +106,14 @@ def export_scene(
     }
     mesh_dir.mkdir(parents=True, exist_ok=True)
     for k, mesh in enumerate(scene.meshes):
-        path = mesh_dir / f"mesh{k:03d}_{mesh.name}.ply"
+        # Mitsuba reserves '.' in keys; keep names readable but safe.
+        safe = "".join(c if c.isalnum() or c in "_-" else "_" for c in mesh.name)
+        path = mesh_dir / f"mesh{k:03d}_{safe}.ply"
         write_ply(path, mesh)
-        out[f"mesh{k:03d}_{mesh.name}"] = {
+        out[f"mesh{k:03d}_{safe}"] = {
             "type": "ply",
             "filename": str(path),
             "face_normals": False,
-            "bsdf": _bsdf(mesh),
+            "bsdf": _bsdf(mesh, mesh_dir, f"mesh{k:03d}"),
         }
     return out
