@@ -75,7 +75,26 @@ def _add_scene_args(p: argparse.ArgumentParser) -> None:
 def _scene(args: argparse.Namespace):
     name = args.model or args.scene
     args.scene = Path(name).stem if Path(name).suffix else name  # for reports
-    return load(name, args.allow_missing_textures)
+    time = getattr(args, "time", None)
+    if time is not None and Path(name).suffix.lower() != ".toml":
+        raise InputError("--time: only a scene file (.toml) has a timeline")
+    return load(name, args.allow_missing_textures, time)
+
+
+def _file_settings(args: argparse.Namespace) -> dict:
+    """A scene file's [render] table: flags typed on the command line win over it."""
+    name = args.model or args.scene
+    if Path(name).suffix.lower() != ".toml":
+        return {}
+    from .scene.formats.toml_scene import load_scene_file
+
+    typed = {a.split("=")[0] for a in getattr(args, "argv", []) if a.startswith("--")}
+    given = load_scene_file(name).render
+    return {
+        k: v
+        for k, v in given.items()
+        if flag(k) not in typed and flag(k).replace("--", "--no-") not in typed
+    }
 
 
 def _add_render_args(p: argparse.ArgumentParser, defaults: dict | None = None) -> None:
@@ -110,6 +129,14 @@ def build_parser() -> argparse.ArgumentParser:
         "--side-by-side", action="store_true", help="write direct only | with GI next to each other"
     )
     r.add_argument("--out", required=True, help="output .png or .exr")
+    r.add_argument("--time", type=float, default=None, help="a scene file's time in seconds")
+
+    q = command("sequence", "render a scene file's animation to numbered frames (and a video)")
+    _add_render_args(q)
+    q.add_argument("--out", required=True, help="directory for frame_00000.png ...")
+    q.add_argument("--format", default="png", choices=("png", "exr"), help="frame file type")
+    q.add_argument("--video", default=None, help="also encode the PNG frames to this .mp4")
+    q.add_argument("--resume", action="store_true", help="skip frames already written")
 
     command("scenes", "list the built-in scenes")
     v = command("views", "list the views (--view) of a configuration, without a GPU")
@@ -149,10 +176,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _settings(args: argparse.Namespace) -> RenderSettings:
-    """Every BuildConfig and FrameParams field from the flag generated for it."""
+    """Every BuildConfig and FrameParams field from the flag generated for it, or from a
+    scene file's [render] table where no flag was typed."""
     given = vars(args)
     names = [f.name for cls in (BuildConfig, FrameParams) for f in fields(cls)]
-    return RenderSettings(**{name: given[name] for name in names if name in given})
+    values = {name: given[name] for name in names if name in given}
+    if "model" in given:
+        values.update(_file_settings(args))
+    return RenderSettings(**values)
 
 
 def _config(args: argparse.Namespace) -> BuildConfig:
@@ -183,7 +214,7 @@ def cmd_render(args: argparse.Namespace) -> int:
             ctx.finish()
             seconds = time.perf_counter() - t0
             check_finite(renderer.read("combined"))
-            image = _render_image(renderer, args.view, args.side_by_side, exr)
+            image = render_image(renderer, args.view, args.side_by_side, exr)
     finally:
         ctx.release()
     (write_exr if exr else write_png)(out, image)
@@ -196,7 +227,7 @@ def cmd_render(args: argparse.Namespace) -> int:
     return 0
 
 
-def _render_image(renderer: Renderer, view: str, side: bool, exr: bool) -> np.ndarray:
+def render_image(renderer: Renderer, view: str, side: bool, exr: bool) -> np.ndarray:
     if side and exr:
         return np.concatenate([renderer.read("direct"), renderer.read("combined")], 1)
     if side:
@@ -236,6 +267,12 @@ def cmd_scenes(_: argparse.Namespace) -> int:
     for name, make in SCENES.items():
         print(f"{name:<10}{make().description}")
     return 0
+
+
+def cmd_sequence(args: argparse.Namespace) -> int:
+    from .sequence import cmd
+
+    return cmd(args)
 
 
 def cmd_views(args: argparse.Namespace) -> int:
@@ -390,6 +427,7 @@ COMMANDS = {
     "render": cmd_render,
     "scenes": cmd_scenes,
     "views": cmd_views,
+    "sequence": cmd_sequence,
     "graph": cmd_graph,
     "info": cmd_info,
     "bench": cmd_bench,
@@ -406,6 +444,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     try:
         args = parser.parse_args(argv)
+        args.argv = list(argv)
         code = COMMANDS[args.command](args)
         sys.stdout.flush()  # a closed pipe shows here, inside the try, not at exit
         return code

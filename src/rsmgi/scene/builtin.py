@@ -160,12 +160,18 @@ SCENES: dict[str, Callable[[], Scene]] = {
 }
 
 
-def load(name: str, allow_missing_textures: bool = False) -> Scene:
-    """A built-in scene by name, or a model file (.gltf, .glb, .obj) by path."""
+def load(name: str, allow_missing_textures: bool = False, time: float | None = None) -> Scene:
+    """A built-in scene by name, a model file (.gltf, .glb, .obj) or a scene file (.toml,
+    posed at `time` seconds, default its animation's start) by path."""
     from pathlib import Path
 
     from .formats.model import load_model
 
+    if Path(name).suffix.lower() == ".toml":
+        from .formats.toml_scene import load_scene_file
+
+        sf = load_scene_file(name)
+        return sf.scene_at(sf.start if time is None else time)
     if Path(name).suffix or Path(name).is_file():  # a file, of a known format or not
         return load_model(name, allow_missing_textures)
     try:
