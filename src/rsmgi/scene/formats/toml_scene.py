@@ -249,6 +249,13 @@ def load_scene_file(path: str | Path) -> SceneFile:
     from ...settings import NAMES, BuildConfig, FrameParams
 
     _keys(where, render, NAMES[BuildConfig] | NAMES[FrameParams], "[render]")
+    from ...settings import RenderSettings
+
+    try:
+        RenderSettings(**render)
+    except InputError as exc:  # the message starts with the flag: point at that key's line
+        flagged = str(exc).split(":", 1)[0].lstrip("-").replace("-", "_")
+        raise where.error(flagged if flagged in render else "render", str(exc)) from None
     sf = SceneFile(path, scene, objects, named_lights, [], render)
     _animation(where, data.get("animation"), sf)
     try:
@@ -332,7 +339,9 @@ def _override_materials(where: _Where, overrides: dict, meshes: list[Mesh]) -> N
         if name not in names:
             near = difflib.get_close_matches(name, sorted(names), n=1)
             hint = f"; did you mean '{near[0]}'?" if near else ""
-            raise where.error(name, f"[materials.{name}]: no material of that name{hint}")
+            raise where.error(
+                f"materials.{name}", f"[materials.{name}]: no material of that name{hint}"
+            )
         _keys(where, spec, MATERIAL_KEYS, f"[materials.{name}]")
         for mesh in meshes:
             m = mesh.material
