@@ -43,7 +43,7 @@ def test03_spot_profile_is_mitsubas_linear_ramp_in_angle():
 
 
 def test04_builtin_scenes_validate_and_are_listed():
-    assert set(SCENES) == {"spheres", "cornell", "wall", "room"}
+    assert set(SCENES) == {"spheres", "cornell", "wall", "room", "atrium"}
     for name in SCENES:
         scene = load(name)
         scene.validate()
@@ -104,3 +104,17 @@ def test08_wall_scene_wall_is_taller_than_the_view_and_splits_the_floor():
     cam = scene.camera
     dist = cam.eye[2] - hi[2]
     assert cam.eye[1] + dist * np.tan(np.radians(cam.fov_y / 2)) < hi[1]
+
+
+def test90_atrium_is_a_sponza_class_interior():
+    from rsmgi.scene import load
+
+    scene = load("atrium")
+    tris = sum(len(m.indices) for m in scene.meshes)
+    assert tris >= 200_000, tris
+    names = {m.name for m in scene.meshes}
+    assert {"columns", "arches", "walls", "floor"} <= names and any("banner" in n for n in names)
+    assert all(m.material.texture is not None for m in scene.meshes if m.name in ("walls", "floor"))
+    lo, hi = scene.bounds()
+    assert hi[1] - lo[1] >= 7.9  # two storeys
+    scene.validate()

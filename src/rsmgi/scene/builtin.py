@@ -96,6 +96,12 @@ def wall() -> Scene:
     )
 
 
+def _atrium() -> Scene:
+    from .atrium import atrium
+
+    return atrium()
+
+
 def _placed(mesh, at, turn: float = 0.0):
     mesh.transform = translate(at) @ rotate_y(turn)
     return mesh
@@ -157,6 +163,7 @@ SCENES: dict[str, Callable[[], Scene]] = {
     "cornell": cornell,
     "wall": wall,
     "room": room,
+    "atrium": _atrium,
 }
 
 
