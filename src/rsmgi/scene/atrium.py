@@ -6,6 +6,8 @@ a warm point light in the lower arcade. Textures are generated (value noise, bri
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from .camera import Camera
@@ -72,9 +74,13 @@ class _Builder:
 
     def mesh(self, material: Material, name: str) -> Mesh:
         return Mesh(
-            np.concatenate(self.p), np.concatenate(self.n), np.concatenate(self.i),
-            material, np.concatenate(self.uv), name=name,
-        )  # fmt: skip
+            np.concatenate(self.p),
+            np.concatenate(self.n),
+            np.concatenate(self.i),
+            material,
+            np.concatenate(self.uv),
+            name=name,
+        )
 
 
 def _grid(nu: int, nv: int) -> np.ndarray:
@@ -156,8 +162,12 @@ def banner(
     s, t = np.linspace(-0.5, 0.5, nu + 1), np.linspace(0, 1, nv + 1)
     S, T = np.meshgrid(s, t, indexing="ij")
     ripple = 0.06 * np.sin(2 * np.pi * (2 * S + phase)) * T
-    p = (np.array([x, top, z])[None, None] + S[..., None] * w * side + (-T * h)[..., None] * np.array([0, 1, 0])
-         + ripple[..., None] * facing)  # fmt: skip
+    p = (
+        np.array([x, top, z])[None, None]
+        + S[..., None] * w * side
+        + (-T * h)[..., None] * np.array([0, 1, 0])
+        + ripple[..., None] * facing
+    )
     dp_ds = (
         w * side[None, None]
         + (0.06 * 2 * np.pi * 2 * np.cos(2 * np.pi * (2 * S + phase)) * T)[..., None] * facing
@@ -200,7 +210,7 @@ def atrium() -> Scene:
         for e in edges:
             outward = np.sign(e[0]) * (np.abs(e[0]) >= np.array([hx, 0, hz]) - 1e-6)
             depth = outward * 0.5
-            for a, c in zip(e[:-1], e[1:], strict=True):
+            for a, c in itertools.pairwise(e):
                 arch(arches, a, c, y0 + STOREY - 1.0, depth)
     # Gallery floor and ceilings of the arcades, the courtyard floor, the outer walls.
     for y, normal in (
@@ -219,9 +229,11 @@ def atrium() -> Scene:
             slab(target, (lo[0], y, lo[1]), (hi[0], y, hi[1]), normal, subdiv=4)
     slab(ground, (-hx, 0, -hz), (hx, 0, hz), (0, 1, 0), subdiv=8)
     for lo, hi, normal in (
-        ((-ox, 0, -oz), (ox, 2 * STOREY, -oz), (0, 0, 1)), ((-ox, 0, oz), (ox, 2 * STOREY, oz), (0, 0, -1)),
-        ((-ox, 0, -oz), (-ox, 2 * STOREY, oz), (1, 0, 0)), ((ox, 0, -oz), (ox, 2 * STOREY, oz), (-1, 0, 0)),
-    ):  # fmt: skip
+        ((-ox, 0, -oz), (ox, 2 * STOREY, -oz), (0, 0, 1)),
+        ((-ox, 0, oz), (ox, 2 * STOREY, oz), (0, 0, -1)),
+        ((-ox, 0, -oz), (-ox, 2 * STOREY, oz), (1, 0, 0)),
+        ((ox, 0, -oz), (ox, 2 * STOREY, oz), (-1, 0, 0)),
+    ):
         slab(walls, lo, hi, normal, uv_scale=0.25, subdiv=4)
     # Banners hang from the gallery into the lower arcade on the long sides.
     names = list(colours)
@@ -237,9 +249,14 @@ def atrium() -> Scene:
                 phase=0.3 * k,
             )
     meshes = [
-        columns.mesh(stone, "columns"), arches.mesh(stone, "arches"),
-        walls.mesh(brick, "walls"), ground.mesh(floor, "floor"),
-    ] + [cloth[k].mesh(Material(colours[k], two_sided=True, name=f"banner_{k}"), f"banners_{k}") for k in names]  # fmt: skip
+        columns.mesh(stone, "columns"),
+        arches.mesh(stone, "arches"),
+        walls.mesh(brick, "walls"),
+        ground.mesh(floor, "floor"),
+    ] + [
+        cloth[k].mesh(Material(colours[k], two_sided=True, name=f"banner_{k}"), f"banners_{k}")
+        for k in names
+    ]
     return Scene(
         meshes,
         Camera(eye=(-4.5, 1.7, 8.5), target=(2.0, 3.2, -4.0), fov_y=60.0),
