@@ -182,3 +182,18 @@ def test10_point_lights_from_scene_files_are_point_lights(tmp_path):
         '[[primitives]]\nkind = "plane"\n[[lights]]\nkind = "point"\nposition = [0, 1, 0]\n'
     )
     assert isinstance(load(str(p)).light, PointLight)
+
+
+def test11_a_scene_file_can_start_from_a_built_in_scene():
+    sf = load_scene_file(ROOT / "examples" / "atrium-sweep.toml")
+    assert "columns" in sf.objects and set(sf.lights) == {"base0", "base1", "lamp"}
+    assert sf.frames == 25
+    first, last = (tuple(sf.scene_at(t).lights[-1].position) for t in (0.0, 3.0))
+    assert first[2] == -8.0 and last[2] == 8.0
+
+
+def test12_an_unknown_base_suggests_the_nearest(tmp_path, capsys):
+    p = tmp_path / "bad.toml"
+    p.write_text('base = "atrum"\n')
+    assert main(["render", str(p), *SMALL, "--out", str(tmp_path / "x.png")]) == 2
+    assert "did you mean 'atrium'" in capsys.readouterr().err

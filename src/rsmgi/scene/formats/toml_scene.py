@@ -22,7 +22,7 @@ from ..mesh import Mesh, box, quad, uv_sphere
 from ..scene import Scene
 from .common import bounds, default_light, framing_camera
 
-TOP = {"render", "camera", "models", "primitives", "lights", "materials", "animation"}
+TOP = {"base", "render", "camera", "models", "primitives", "lights", "materials", "animation"}
 OBJECT_KEYS = {"name", "translate", "rotate", "scale"}
 MODEL_KEYS = OBJECT_KEYS | {"file", "allow_missing_textures"}
 PRIMITIVE_KEYS = OBJECT_KEYS | {"kind", "size", "radius", "albedo", "two_sided"}
@@ -232,14 +232,21 @@ def load_scene_file(path: str | Path) -> SceneFile:
         raise InputError(f"{path}: TOML syntax error: {exc}") from None
     where = _Where(path, text)
     _keys(where, data, TOP, "the scene file")
+    base = _base(where, data.get("base"))
     objects = _objects(where, path, data)
+    if base is not None:  # the built-in's meshes are objects named as its meshes
+        for mesh in base.meshes:
+            _place(where, objects, {}, mesh.name, [mesh])
     meshes = [m for obj in objects.values() for m in obj.meshes]
     if not meshes:
         raise InputError(f"{path}: the scene has no [[models]] and no [[primitives]]")
     _override_materials(where, data.get("materials", {}), meshes)
     box_ = bounds(meshes)
-    named_lights = _lights(where, data.get("lights", []), box_)
-    camera = _camera(where, data.get("camera"), box_)
+    named_lights = {f"base{i}": light for i, light in enumerate(base.lights)} if base else {}
+    named_lights.update(_lights(where, data.get("lights", []), box_))
+    camera = (
+        _camera(where, data.get("camera"), box_) if "camera" in data or not base else base.camera
+    )
     scene = Scene(
         meshes, camera, list(named_lights.values()) or [default_light(box_)], name=path.stem
     )
@@ -263,6 +270,19 @@ def load_scene_file(path: str | Path) -> SceneFile:
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
     return sf
+
+
+def _base(where: _Where, name) -> Scene | None:
+    """`base = "atrium"`: start from a built-in scene (its lights are base0, base1, ...)."""
+    if name is None:
+        return None
+    from ..builtin import SCENES
+
+    if name not in SCENES:
+        near = difflib.get_close_matches(str(name), sorted(SCENES), n=1)
+        hint = f"; did you mean '{near[0]}'?" if near else f"; choose one of {', '.join(SCENES)}"
+        raise where.error("base", f"base {name!r} is not a built-in scene{hint}")
+    return SCENES[name]()
 
 
 def _objects(where: _Where, path: Path, data: dict) -> dict[str, Placed]:
