@@ -311,13 +311,18 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if not 0 <= args.warmup <= MAX_FRAMES:
         raise InputError(f"--warmup: {args.warmup} must be a whole number from 0 to {MAX_FRAMES}")
     json_path = check_text_output(args.json, "--json", ".json") if args.json else None
+    t0 = time.perf_counter()
     scene = _scene(args)
+    load_s = time.perf_counter() - t0
     ctx = create_context(args.gpu)
     try:
         result = run_bench(ctx, scene, settings, args.frames, args.warmup)
     finally:
         ctx.release()
+    result["scene_load_s"] = load_s  # building or reading the scene, on the CPU
+    result["triangles"] = sum(len(m.indices) for m in scene.meshes)
     print(format_table(result))
+    print(f"scene load   {load_s:.3f} s on the CPU ({result['triangles']} triangles)")
     if json_path:
         write_text(json_path, json.dumps(result, indent=2), "--json")
     return 0
