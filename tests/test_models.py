@@ -376,3 +376,92 @@ def test10_loaded_scenes_against_the_path_tracer_direct_within_2_percent(ctx, na
         m = compare(r, scene, ref)["components"]["direct"]
     ratio, noise = np.asarray(m["mean_ratio"]), np.asarray(m["mean_ratio_noise"])
     assert (np.abs(ratio - 1) <= 0.02 + 4 * noise).all(), (name, ratio, noise, ref.variant)
+
+
+def _mirrored() -> dict:
+    g = quad_gltf()
+    g["nodes"][1]["scale"] = [-1, 1, 1]
+    return g
+
+
+def test11_a_mirroring_transform_keeps_its_front_faces(ctx, tmp_path):
+    images = {}
+    for name, gltf in (("plain", quad_gltf()), ("mirror", _mirrored())):
+        scene = load(str(write(tmp_path, f"{name}.gltf", gltf)))
+        scene.camera.eye, scene.camera.target = (0, 1, 2.4), (0, 1, 0)
+        images[name] = render(ctx, scene, width=32, height=32, vpls=16, rsm_size=64, gi=False).read(
+            "albedo"
+        )
+    assert images["mirror"].mean() > 0.5 * images["plain"].mean() > 0
+    np.testing.assert_allclose(images["mirror"][:, ::-1], images["plain"], atol=0.02)
+
+
+def test12_the_first_camera_is_the_first_in_file_order(tmp_path):
+    g = quad_gltf()
+    g["nodes"].append({"camera": 0, "translation": [0, 0, 9]})
+    g["scenes"][0]["nodes"].append(4)
+    assert load(str(write(tmp_path, "c.gltf", g))).camera.eye == pytest.approx((0, 1, 4))
+
+
+def test13_sixteen_bit_grey_textures_decode_to_their_grey(tmp_path):
+    from rsmgi.scene.formats.common import decode_image
+
+    out = io.BytesIO()
+    Image.fromarray(np.full((4, 4), 32768, np.uint16)).save(out, "PNG")
+    img = decode_image("t", out.getvalue())
+    assert abs(int(img[0, 0, 0]) - 128) <= 1 and img[0, 0, 3] == 255
+
+
+def _field(path, value):
+    g = quad_gltf()
+    target = g
+    for key in path[:-1]:
+        target = target[key]
+    target[path[-1]] = value
+    return g
+
+
+MORE_BAD = {
+    "scene index": (_field(["scene"], 5), "malformed glTF"),
+    "short rotation": (_field(["nodes", 1, "rotation"], [0, 0, 1]), "malformed glTF"),
+    "string intensity": (_field(["extensions", "KHR_lights_punctual", "lights", 0, "intensity"], "x"), "malformed glTF"),
+    "negative offset": (_field(["bufferViews", 0, "byteOffset"], -8), "q.gltf"),
+    "missing count": (_field(["accessors", 0, "count"], None), "q.gltf"),
+    "null texture index": (_field(["materials", 0, "pbrMetallicRoughness", "baseColorTexture", "index"], None), "q.gltf"),
+    "string light index": (_field(["nodes", 3, "extensions", "KHR_lights_punctual", "light"], "a"), "q.gltf"),
+    "vec2 positions": (_field(["accessors", 0, "type"], "VEC2"), "q.gltf"),
+    "small stride": (_field(["bufferViews", 0, "byteStride"], 4), "byteStride 4"),
+    "NaN uvs": (None, "uvs contain NaN"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", list(MORE_BAD))
+def test14_more_malformed_gltf_is_one_line_not_a_traceback(tmp_path, capsys, case):
+    gltf, needle = MORE_BAD[case]
+    if gltf is None:  # NaN texture coordinates
+        gltf = quad_gltf()
+        blob = bytearray(base64.b64decode(gltf["buffers"][0]["uri"].split(",")[1]))
+        blob[96:100] = np.float32(np.nan).tobytes()
+        gltf["buffers"][0]["uri"] = (
+            "data:application/octet-stream;base64," + base64.b64encode(bytes(blob)).decode()
+        )
+    path = write(tmp_path, "q.gltf", gltf)
+    assert (
+        main(
+            [
+                "render",
+                str(path),
+                "--width",
+                "16",
+                "--height",
+                "16",
+                "--vpls",
+                "16",
+                "--out",
+                str(tmp_path / "o.png"),
+            ]
+        )
+        == 2
+    )
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "q.gltf" in err and needle in err, err

@@ -197,3 +197,39 @@ def test12_an_unknown_base_suggests_the_nearest(tmp_path, capsys):
     p.write_text('base = "atrum"\n')
     assert main(["render", str(p), *SMALL, "--out", str(tmp_path / "x.png")]) == 2
     assert "did you mean 'atrium'" in capsys.readouterr().err
+
+
+MORE_BAD = {
+    "animation not a table": ("animation = 5\n[[primitives]]\nkind = \"plane\"\n", "must be a table"),
+    "material not a table": ("[[primitives]]\nkind = \"box\"\nname = \"crate\"\n[materials]\ncrate = 5\n", "must be a table"),
+    "lights not tables": ("lights = [1, 2]\n[[primitives]]\nkind = \"plane\"\n", "array of tables"),
+    "kind a list": ("[[primitives]]\nkind = [\"box\"]\n", "kind"),
+    "base a list": ("base = [\"atrium\"]\n", "base must be"),
+    "name a list": ("[[primitives]]\nkind = \"plane\"\nname = [1]\n", "'name' must be"),
+    "string bool": ("[[primitives]]\nkind = \"plane\"\ntwo_sided = \"false\"\n", "true or false"),
+    "too many frames": ("[[primitives]]\nkind = \"plane\"\n[animation]\nend = 1e300\nfps = 1e300\n", "frames"),
+    "channel the light lacks": ("[[primitives]]\nkind = \"plane\"\n[[lights]]\nkind = \"point\"\nname = \"p\"\n[animation]\n[[animation.tracks]]\ntarget = \"light:p\"\nchannel = \"direction\"\nkeys = [[0, [0, -1, 0]]]\n", "has no direction"),
+    "bad key value": ("[[primitives]]\nkind = \"plane\"\n[animation]\nend = 1.0\n[[animation.tracks]]\ntarget = \"camera\"\nchannel = \"fov_y\"\nkeys = [[0, 45], [1, 200]]\n", "at t = 1 s"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", list(MORE_BAD))
+def test13_more_bad_scene_files_are_one_line(tmp_path, capsys, case):
+    text, needle = MORE_BAD[case]
+    p = tmp_path / "bad.toml"
+    p.write_text(text)
+    assert main(["render", str(p), *SMALL, "--out", str(tmp_path / "x.png")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "bad.toml" in err and needle in err, err
+
+
+def test14_time_nan_abbreviations_and_sequences_without_animation(tmp_path, capsys):
+    p = tmp_path / "s.toml"
+    p.write_text(_example("[render]"))
+    out = str(tmp_path / "x.png")
+    assert main(["render", str(p), *SMALL, "--time", "nan", "--out", out]) == 2
+    assert "--time" in capsys.readouterr().err
+    assert main(["render", str(p), "--wid", "20", "--out", out]) == 2  # no abbreviations
+    capsys.readouterr()
+    assert main(["sequence", str(p), "--out", str(tmp_path / "f")]) == 2
+    assert "no [animation]" in capsys.readouterr().err

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import time
@@ -29,6 +30,11 @@ EXIT_BAD_INPUT = 2
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs) -> None:
+        # No abbreviated flags: `--wid 20` must not lose silently to a scene file's width.
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+
     def error(self, message: str):  # one line, exit 2, like every other bad input
         raise InputError(message)
 
@@ -78,6 +84,8 @@ def _scene(args: argparse.Namespace):
     time = getattr(args, "time", None)
     if time is not None and Path(name).suffix.lower() != ".toml":
         raise InputError("--time: only a scene file (.toml) has a timeline")
+    if time is not None and not math.isfinite(time):
+        raise InputError(f"--time: {time} must be a finite number of seconds")
     return load(name, args.allow_missing_textures, time)
 
 
@@ -89,7 +97,7 @@ def _file_settings(args: argparse.Namespace) -> dict:
     from .scene.formats.toml_scene import load_scene_file
 
     typed = {a.split("=")[0] for a in getattr(args, "argv", []) if a.startswith("--")}
-    given = load_scene_file(name).render
+    given = load_scene_file(name, args.allow_missing_textures).render
     return {
         k: v
         for k, v in given.items()

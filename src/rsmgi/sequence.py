@@ -39,6 +39,10 @@ def render_sequence(
     from .scene.formats.toml_scene import load_scene_file
 
     sf = load_scene_file(path)
+    if not sf.tracks:
+        raise InputError(
+            f"sequence: {path} has no [animation] tracks; render it with `rsmgi render`"
+        )
     out.mkdir(parents=True, exist_ok=True)
     todo = [k for k in range(sf.frames) if not (resume and (out / frame_name(k, fmt)).is_file())]
     if not resume and any(out.glob(f"frame_*.{fmt}")):

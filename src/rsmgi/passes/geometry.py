@@ -51,6 +51,11 @@ class SceneGeometry:
             else np.concatenate([image, np.full(image.shape[:2] + (1,), 255, np.uint8)], -1)
         )
         h, w = rgba.shape[:2]
+        limit = self.ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384)
+        if max(w, h) > limit:
+            from ..errors import InputError
+
+            raise InputError(f"texture: {w}×{h} is above this GL's limit of {limit}; scale it down")
         # Rows top first: texture coordinate v = 0 is the image's top row, as in glTF.
         tex = self.ctx.texture(
             (w, h), 4, np.ascontiguousarray(rgba).tobytes(), internal_format=SRGB8_ALPHA8
@@ -128,6 +133,8 @@ class SceneGeometry:
             model = mesh.transform.astype(np.float64)
             normal_matrix = np.linalg.inv(model[:3, :3]).T
             material = mesh.material
+            # A mirroring transform flips the winding: keep its front faces front.
+            self.ctx.front_face = "cw" if np.linalg.det(model[:3, :3]) < 0 else "ccw"
             self.texture(material.texture).use(ALBEDO_UNIT)
             set_uniforms(
                 prog,
@@ -141,3 +148,4 @@ class SceneGeometry:
                 },
             )
             self._vao(prog, mesh).render(moderngl.TRIANGLES)
+        self.ctx.front_face = "ccw"

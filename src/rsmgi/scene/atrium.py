@@ -1,7 +1,7 @@
 """`atrium`: a generated Sponza-class interior (no Sponza can be had offline). Two storeys
 of arcades around an open courtyard: columns, round arches, a gallery floor, brick outer
 walls, textured stone, and cloth banners in saturated colours hanging from the gallery.
-About 230k triangles in 8 meshes (one per material), sunlight through the open roof and
+About 220k triangles in 8 meshes (one per material), sunlight through the open roof and
 a warm point light in the lower arcade. Textures are generated (value noise, bricks)."""
 
 from __future__ import annotations
@@ -270,5 +270,5 @@ def atrium() -> Scene:
             PointLight(position=(-7.2, 3.0, 3.0), intensity=(6.0, 4.5, 2.5)),
         ],
         name="atrium",
-        description="a generated two-storey courtyard: arcades, arches, banners (230k triangles)",
+        description="a generated two-storey courtyard: arcades, arches, banners (220k triangles)",
     )

@@ -177,7 +177,7 @@ def load(name: str, allow_missing_textures: bool = False, time: float | None = N
     if Path(name).suffix.lower() == ".toml":
         from .formats.toml_scene import load_scene_file
 
-        sf = load_scene_file(name)
+        sf = load_scene_file(name, allow_missing_textures)
         return sf.scene_at(sf.start if time is None else time)
     if Path(name).suffix or Path(name).is_file():  # a file, of a known format or not
         return load_model(name, allow_missing_textures)

@@ -52,7 +52,11 @@ class Mesh:
             raise InputError(f"{where}: normals must have the same shape as positions")
         if self.uvs.shape != (n, 2):
             raise InputError(f"{where}: uvs must be a (V, 2) array")
-        for label, arr in (("positions", self.positions), ("normals", self.normals)):
+        for label, arr in (
+            ("positions", self.positions),
+            ("normals", self.normals),
+            ("uvs", self.uvs),
+        ):
             if not np.isfinite(arr).all():
                 raise InputError(f"{where}: {label} contain NaN or infinite values")
         length = np.linalg.norm(self.normals, axis=1)

@@ -34,7 +34,7 @@ COMPONENTS = {
     5126: np.float32,
 }
 WIDTHS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
-SUPPORTED = {"KHR_lights_punctual", "KHR_materials_emissive_strength"}
+SUPPORTED = {"KHR_lights_punctual"}
 TRIANGLES = 4
 
 
@@ -102,6 +102,11 @@ class _Reader:
         if a.bufferView is None:
             return np.zeros((a.count, width), np.float64)
         data, start, length, stride = self.view(a.bufferView)
+        if stride is not None and stride < width * dtype.itemsize:
+            raise InputError(
+                f"{self.where}: buffer view {a.bufferView} has byteStride {stride}, less than "
+                f"accessor {index}'s element of {width * dtype.itemsize} bytes"
+            )
         stride = stride or width * dtype.itemsize
         first = a.byteOffset or 0
         need = first + stride * (a.count - 1) + width * dtype.itemsize if a.count else 0
@@ -175,6 +180,15 @@ class _Reader:
             raise InputError(f"{where}: has no POSITION")
         pos = self.accessor(attrs.POSITION)
         count = len(pos)
+        for name, index, width in (
+            ("POSITION", attrs.POSITION, 3),
+            ("NORMAL", attrs.NORMAL, 3),
+            ("TEXCOORD_0", attrs.TEXCOORD_0, 2),
+        ):
+            if index is not None and self.gltf.accessors[index].type != f"VEC{width}":
+                raise InputError(
+                    f"{where}: {name} must be VEC{width}, not {self.gltf.accessors[index].type}"
+                )
         indices = (
             self.accessor(prim.indices)[:, 0] if prim.indices is not None else np.arange(count)
         )
@@ -203,12 +217,29 @@ class _Reader:
 
 def load_gltf(path: str | Path, allow_missing_textures: bool = False) -> dict:
     """The file's meshes, cameras and lights: {"meshes", "camera", "lights"}."""
+    try:
+        return _load(path, allow_missing_textures)
+    except InputError:
+        raise
+    except (
+        ValueError,
+        TypeError,
+        IndexError,
+        KeyError,
+        AttributeError,
+        np.exceptions.AxisError,
+    ) as exc:
+        # A value of the wrong type or shape that the checks above did not anticipate.
+        raise InputError(f"{path}: malformed glTF ({type(exc).__name__}: {exc})") from None
+
+
+def _load(path: str | Path, allow_missing_textures: bool) -> dict:
     r = _Reader(Path(path), allow_missing_textures)
     g = r.gltf
     scene_index = g.scene if g.scene is not None else 0
     roots = g.scenes[scene_index].nodes if g.scenes else list(range(len(g.nodes)))
     meshes, cameras, lights, cache = [], [], [], {}
-    stack = [(n, np.eye(4)) for n in roots or []]
+    stack = [(n, np.eye(4)) for n in reversed(roots or [])]  # popped in file order
     seen = set()
     while stack:
         index, parent = stack.pop()
@@ -227,7 +258,7 @@ def load_gltf(path: str | Path, allow_missing_textures: bool = False) -> dict:
         light = (node.extensions or {}).get("KHR_lights_punctual", {}).get("light")
         if light is not None:
             lights.append((light, world))
-        stack.extend((c, world) for c in node.children or [])
+        stack.extend((c, world) for c in reversed(node.children or []))
     if not meshes:
         raise InputError(f"{r.where}: has no triangle meshes")
     return {

@@ -221,8 +221,20 @@ def _scalar(value, channel: str):
     return float(value[0]) if channel == "fov_y" else tuple(value)
 
 
-def load_scene_file(path: str | Path) -> SceneFile:
-    path = Path(path)
+MAX_FRAMES = 1_000_000
+
+
+def load_scene_file(path: str | Path, allow_missing_textures: bool = False) -> SceneFile:
+    """Read a scene file; any value of the wrong type is one error naming the file."""
+    try:
+        return _load(Path(path), allow_missing_textures)
+    except InputError:
+        raise
+    except (TypeError, ValueError, AttributeError, KeyError, IndexError, OverflowError) as exc:
+        raise InputError(f"{path}: malformed scene file ({type(exc).__name__}: {exc})") from None
+
+
+def _load(path: Path, allow_missing_textures: bool) -> SceneFile:
     if not path.is_file():
         raise InputError(f"{path}: no such file")
     text = path.read_text(encoding="utf-8", errors="replace")
@@ -233,7 +245,7 @@ def load_scene_file(path: str | Path) -> SceneFile:
     where = _Where(path, text)
     _keys(where, data, TOP, "the scene file")
     base = _base(where, data.get("base"))
-    objects = _objects(where, path, data)
+    objects = _objects(where, path, data, allow_missing_textures)
     if base is not None:  # the built-in's meshes are objects named as its meshes
         for mesh in base.meshes:
             _place(where, objects, {}, mesh.name, [mesh])
@@ -265,10 +277,13 @@ def load_scene_file(path: str | Path) -> SceneFile:
         raise where.error(flagged if flagged in render else "render", str(exc)) from None
     sf = SceneFile(path, scene, objects, named_lights, [], render)
     _animation(where, data.get("animation"), sf)
-    try:
-        sf.scene_at(sf.start).validate()
-    except InputError as exc:
-        raise InputError(f"{path}: {exc}") from None
+    times = sorted({sf.start, *(float(t) for track in sf.tracks for t in track.times)})
+    for t in times:  # every pose a key makes is checked now, not on some later frame
+        try:
+            sf.scene_at(t).validate()
+        except InputError as exc:
+            raise InputError(f"{path}: at t = {t:g} s: {exc}") from None
+    sf.scene_at(sf.start)
     return sf
 
 
@@ -278,6 +293,8 @@ def _base(where: _Where, name) -> Scene | None:
         return None
     from ..builtin import SCENES
 
+    if not isinstance(name, str):
+        raise where.error("base", f"base must be a built-in scene's name, not {name!r}")
     if name not in SCENES:
         near = difflib.get_close_matches(str(name), sorted(SCENES), n=1)
         hint = f"; did you mean '{near[0]}'?" if near else f"; choose one of {', '.join(SCENES)}"
@@ -285,7 +302,7 @@ def _base(where: _Where, name) -> Scene | None:
     return SCENES[name]()
 
 
-def _objects(where: _Where, path: Path, data: dict) -> dict[str, Placed]:
+def _objects(where: _Where, path: Path, data: dict, allow_missing: bool) -> dict[str, Placed]:
     from .model import load_model
 
     objects: dict[str, Placed] = {}
@@ -296,20 +313,23 @@ def _objects(where: _Where, path: Path, data: dict) -> dict[str, Placed]:
         file = path.parent / str(spec["file"])
         if not file.is_file():
             raise where.error("file", f"model file {file} does not exist")
-        model = load_model(file, bool(spec.get("allow_missing_textures", False)), quiet=True)
-        _place(where, objects, spec, spec.get("name", file.stem), model.meshes)
+        allow = _bool(where, "allow_missing_textures", spec.get("allow_missing_textures", False))
+        model = load_model(file, allow or allow_missing, quiet=True)
+        _place(where, objects, spec, _name(where, spec.get("name", file.stem)), model.meshes)
     for i, spec in enumerate(_list(where, data, "primitives")):
         _keys(where, spec, PRIMITIVE_KEYS, f"[[primitives]] #{i + 1}")
         kind = spec.get("kind")
-        if kind not in PRIMITIVES:
+        if not isinstance(kind, str) or kind not in PRIMITIVES:
             raise where.error(
                 "kind", f"primitive kind {kind!r} unknown; choose one of {', '.join(PRIMITIVES)}"
             )
         albedo = _vec(where, "albedo", spec.get("albedo", [0.8, 0.8, 0.8]), lo=0.0)
         material = Material(
-            albedo, two_sided=bool(spec.get("two_sided", False)), name=spec.get("name", kind)
+            albedo,
+            two_sided=_bool(where, "two_sided", spec.get("two_sided", False)),
+            name=_name(where, spec.get("name", kind)),
         )
-        name = spec.get("name", f"{kind}{i}")
+        name = _name(where, spec.get("name", f"{kind}{i}"))
         if kind == "box":
             mesh = box(_vec(where, "size", spec.get("size", [1, 1, 1]), lo=1e-6), material, name)
         elif kind == "sphere":
@@ -321,6 +341,24 @@ def _objects(where: _Where, path: Path, data: dict) -> dict[str, Placed]:
             mesh = quad((-s / 2, 0, s / 2), (s, 0, 0), (0, 0, -s), material, name)
         _place(where, objects, spec, name, [mesh])
     return objects
+
+
+def _bool(where: _Where, key: str, value) -> bool:
+    if not isinstance(value, bool):
+        raise where.error(key, f"'{key}' must be true or false, not {value!r}")
+    return value
+
+
+def _name(where: _Where, value) -> str:
+    if not isinstance(value, str) or not value:
+        raise where.error("name", f"'name' must be a non-empty string, not {value!r}")
+    return value
+
+
+def _table(where: _Where, key: str, value) -> dict:
+    if not isinstance(value, dict):
+        raise where.error(key, f"[{key}] must be a table, not {value!r}")
+    return value
 
 
 def _list(where: _Where, data: dict, key: str) -> list:
@@ -356,6 +394,7 @@ def _override_materials(where: _Where, overrides: dict, meshes: list[Mesh]) -> N
         raise where.error("materials", "[materials] must be tables named after materials")
     names = {m.material.name for m in meshes}
     for name, spec in overrides.items():
+        spec = _table(where, f"materials.{name}", spec)
         if name not in names:
             near = difflib.get_close_matches(name, sorted(names), n=1)
             hint = f"; did you mean '{near[0]}'?" if near else ""
@@ -373,21 +412,23 @@ def _override_materials(where: _Where, overrides: dict, meshes: list[Mesh]) -> N
                 if key in spec:
                     setattr(m, key, _number(where, key, spec[key], lo=0.0))
             if "two_sided" in spec:
-                m.two_sided = bool(spec["two_sided"])
+                m.two_sided = _bool(where, "two_sided", spec["two_sided"])
 
 
 def _lights(where: _Where, specs, box_) -> dict:
-    if not isinstance(specs, list):
+    if not isinstance(specs, list) or not all(isinstance(x, dict) for x in specs):
         raise where.error("lights", "'lights' must be an array of tables ([[lights]])")
     lights = {}
     for i, spec in enumerate(specs):
         kind = spec.get("kind")
+        if not isinstance(kind, str):
+            raise where.error("kind", f"light kind {kind!r} must be one of {', '.join(LIGHT_KEYS)}")
         if kind not in LIGHT_KEYS:
             raise where.error(
                 "kind", f"light kind {kind!r} unknown; choose one of {', '.join(LIGHT_KEYS)}"
             )
         _keys(where, spec, LIGHT_KEYS[kind], f"a {kind} light")
-        name = spec.get("name", f"light{i}")
+        name = _name(where, spec.get("name", f"light{i}"))
         if kind == "spot":
             light = SpotLight(
                 _vec(where, "position", spec.get("position", [0, 3, 0])),
@@ -433,12 +474,15 @@ def _camera(where: _Where, spec, box_) -> Camera:
 def _animation(where: _Where, spec, sf: SceneFile) -> None:
     if spec is None:
         return
+    spec = _table(where, "animation", spec)
     _keys(where, spec, ANIMATION_KEYS, "[animation]")
     sf.start = _number(where, "start", spec.get("start", 0.0))
     sf.end = _number(where, "end", spec.get("end", sf.start))
     sf.fps = _number(where, "fps", spec.get("fps", 24.0), lo=1e-3)
     if sf.end < sf.start:
         raise where.error("end", f"[animation] end {sf.end:g} is before start {sf.start:g}")
+    if (sf.end - sf.start) * sf.fps > MAX_FRAMES:
+        raise where.error("fps", f"[animation] makes more than {MAX_FRAMES} frames; shorten it")
     for i, t in enumerate(_list(where, spec, "tracks")):
         _keys(where, t, TRACK_KEYS, f"[[animation.tracks]] #{i + 1}")
         target, channel = str(t.get("target", "")), str(t.get("channel", ""))
@@ -451,6 +495,11 @@ def _animation(where: _Where, spec, sf: SceneFile) -> None:
             raise where.error("target", f"track target {target!r}: no object of that name")
         if kind == "light" and name not in sf.lights:
             raise where.error("target", f"track target {target!r}: no light of that name")
+        if kind == "light" and not hasattr(sf.lights[name], channel):
+            light_kind = type(sf.lights[name]).__name__
+            raise where.error(
+                "channel", f"track channel {channel!r}: a {light_kind} has no {channel}"
+            )
         if channel not in CHANNELS[kind]:
             raise where.error(
                 "channel",
