@@ -281,6 +281,12 @@ BAD_OBJ = {
 }
 
 
+def render_bad(path: Path, out: Path) -> int:
+    return main(
+        ["render", str(path), "--width", "16", "--height", "16", "--vpls", "16", "--out", str(out)]
+    )
+
+
 @pytest.mark.parametrize("case", list(BAD_GLTF))
 def test07_malformed_gltf_exits_2_with_one_line_naming_the_file(tmp_path, capsys, case):
     name, content, needle = BAD_GLTF[case]
@@ -292,23 +298,7 @@ def test07_malformed_gltf_exits_2_with_one_line_naming_the_file(tmp_path, capsys
             _glb(content) if name.endswith(".glb") and isinstance(content, dict) else content,
         )
     out = tmp_path / "out.png"
-    assert (
-        main(
-            [
-                "render",
-                str(path),
-                "--width",
-                "16",
-                "--height",
-                "16",
-                "--vpls",
-                "16",
-                "--out",
-                str(out),
-            ]
-        )
-        == 2
-    )
+    assert render_bad(path, out) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and name in err and needle in err, err
     assert not out.exists() and "Traceback" not in err
@@ -319,23 +309,7 @@ def test08_malformed_obj_exits_2_with_file_and_line(tmp_path, capsys, case):
     text, needle = BAD_OBJ[case]
     path = write(tmp_path, "m.obj", text)
     out = tmp_path / "out.png"
-    assert (
-        main(
-            [
-                "render",
-                str(path),
-                "--width",
-                "16",
-                "--height",
-                "16",
-                "--vpls",
-                "16",
-                "--out",
-                str(out),
-            ]
-        )
-        == 2
-    )
+    assert render_bad(path, out) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "m.obj" in err and needle in err, err
     assert not out.exists()

@@ -30,18 +30,26 @@ class Point(LightKind):
         pos = np.asarray(light.position, np.float64)
         proj = perspective(90.0, 1.0, near, far)
         views = np.stack([proj @ look_at(pos, pos + np.asarray(d), up) for d, up in FACES])
-        texel = 2.0 / rsm_size  # at unit distance on a face
+        return self._setup(light, views, rsm_size, {})
+
+    def _setup(
+        self, light: PointLight, views, rsm_size: int, extra: dict, peak: float = 1.0
+    ) -> LightSetup:
+        """`peak`: the on-axis texel's solid angle in units of texel² (4 on a paraboloid)."""
+        texel = 2.0 / rsm_size  # a texel's side at unit distance (cube) or in uv (paraboloid)
         power = np.asarray(light.intensity, np.float64)
+        uniforms = {
+            "u_light_pos": np.asarray(light.position, np.float64),
+            "u_light_power": power,
+            "u_texel_world": texel,
+            **extra,
+        }
         return LightSetup(
             self,
             views,
-            {
-                "u_light_pos": pos,
-                "u_light_power": power,
-                "u_texel_world": texel,
-            },
+            uniforms,
             luminance(power) * 4 * np.pi,
-            float(power.max()) * texel**2,
+            float(power.max()) * peak * texel**2,
         )
 
     def mitsuba(self, light: PointLight) -> dict:
@@ -70,18 +78,4 @@ class ParaboloidPoint(Point):
         views = np.stack(
             [flip @ look_at(pos, pos + pole, (0.0, 0.0, 1.0)) for pole in ((0, 1, 0), (0, -1, 0))]
         )
-        texel = 2.0 / rsm_size
-        power = np.asarray(light.intensity, np.float64)
-        return LightSetup(
-            self,
-            views,
-            {
-                "u_light_pos": pos,
-                "u_light_power": power,
-                "u_texel_world": texel,
-                "u_near": 0.0,
-                "u_far": 1.01 * far,
-            },
-            luminance(power) * 4 * np.pi,
-            float(power.max()) * 4 * texel**2,
-        )
+        return self._setup(light, views, rsm_size, {"u_near": 0.0, "u_far": 1.01 * far}, 4.0)
