@@ -141,9 +141,8 @@ class Renderer:
         self.params = params
         self.frame = None  # let the last frame's scene go: its meshes' GPU copies with it
         make_current(self.ctx)
-        scene.validate()
+        sphere = scene.validate()  # and the bounding sphere, once: it moves every vertex
         c = self.config
-        sphere = scene.bounding_sphere()  # once: it moves every vertex
         f = FrameState(params, sphere)
         f.resources.update(
             scene=scene,

@@ -33,6 +33,9 @@ class Mesh:
     # Unique per Mesh object for the process's lifetime (id() is reused after deletion):
     # GPU caches are keyed by it.
     uid: int = field(default_factory=lambda: next(_serial), init=False, repr=False, compare=False)
+    # The arrays last checked, and their object-space bounds: a frame that only moves the
+    # mesh re-checks its transform, not its 200k vertices.
+    _checked: tuple | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self.positions = np.ascontiguousarray(self.positions, dtype=np.float32)
@@ -45,6 +48,25 @@ class Mesh:
 
     def validate(self) -> None:
         where = f"mesh '{self.name}'"
+        arrays = tuple(id(a) for a in (self.positions, self.normals, self.uvs, self.indices))
+        if self._checked is None or self._checked[0] != arrays:
+            self._validate_arrays(where)
+            p = self.positions.astype(np.float64)
+            self._checked = (arrays, p.min(0), p.max(0))
+        self._validate_transform(where)
+        lo, hi = self._checked[1:]
+        corners = np.array(
+            [[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+        )
+        reach = np.abs(corners @ self.transform.astype(np.float64).T)[:, :3].max()
+        if not reach <= MAX_COORDINATE:
+            raise InputError(
+                f"{where}: world-space positions reach {reach:.3g} m, beyond "
+                f"±{MAX_COORDINATE:g} m that float32 shading can carry; scale the scene down"
+            )
+        self.material.validate(where)
+
+    def _validate_arrays(self, where: str) -> None:
         n = len(self.positions)
         if self.positions.ndim != 2 or self.positions.shape[1] != 3 or n == 0:
             raise InputError(f"{where}: positions must be a non-empty (V, 3) array")
@@ -67,14 +89,6 @@ class Mesh:
             )
         if len(self.indices) == 0 or self.indices.max() >= n:
             raise InputError(f"{where}: indices must be non-empty and below the vertex count {n}")
-        self._validate_transform(where)
-        world = self.world_positions()
-        if not np.abs(world).max() <= MAX_COORDINATE:
-            raise InputError(
-                f"{where}: world-space positions reach {np.abs(world).max():.3g} m, beyond "
-                f"±{MAX_COORDINATE:g} m that float32 shading can carry; scale the scene down"
-            )
-        self.material.validate(where)
 
     def _validate_transform(self, where: str) -> None:
         m = self.transform

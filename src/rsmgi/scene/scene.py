@@ -39,7 +39,8 @@ class Scene:
     def light(self, value: Light) -> None:
         self.lights = [value]
 
-    def validate(self) -> None:
+    def validate(self) -> tuple[np.ndarray, float]:
+        """Check everything; returns the bounding sphere it computed on the way."""
         where = f"scene '{self.name}'"
         if not isinstance(self.meshes, list | tuple) or not self.meshes:
             raise InputError(f"{where}: meshes must be a non-empty list of Mesh")
@@ -50,7 +51,8 @@ class Scene:
         if not isinstance(self.camera, Camera):
             raise InputError(f"{where}: camera must be a Camera, not {type(self.camera).__name__}")
         self.camera.validate()
-        if self.bounding_sphere()[1] < MIN_SCENE_RADIUS:
+        sphere = self.bounding_sphere()
+        if sphere[1] < MIN_SCENE_RADIUS:
             raise InputError(
                 f"{where}: all its vertices lie within {MIN_SCENE_RADIUS:g} m of one point; "
                 "there is nothing to light"
@@ -66,6 +68,7 @@ class Scene:
                     f"{where}: a light must be one of {kinds}, not {type(light).__name__}"
                 )
             light.validate()
+        return sphere
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         pts = np.concatenate([m.world_positions() for m in self.meshes])
