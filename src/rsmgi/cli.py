@@ -78,29 +78,45 @@ def _add_scene_args(p: argparse.ArgumentParser) -> None:
     )  # fmt: skip
 
 
-def _scene(args: argparse.Namespace):
+def _label(args: argparse.Namespace) -> str:
+    """The scene's name for reports: a built-in's name or a file's stem."""
     name = args.model or args.scene
-    args.scene = Path(name).stem if Path(name).suffix else name  # for reports
+    return Path(name).stem if Path(name).suffix else name
+
+
+def _scene_file(args: argparse.Namespace):
+    """The scene file named on the command line (read once per command), or None."""
+    name = args.model or args.scene
+    if Path(name).suffix.lower() != ".toml":
+        return None
+    if getattr(args, "_scene_file", None) is None:
+        from .scene.formats.toml_scene import load_scene_file
+
+        args._scene_file = load_scene_file(name, args.allow_missing_textures)
+    return args._scene_file
+
+
+def _scene(args: argparse.Namespace):
     time = getattr(args, "time", None)
-    if time is not None and Path(name).suffix.lower() != ".toml":
+    sf = _scene_file(args)
+    if time is not None and sf is None:
         raise InputError("--time: only a scene file (.toml) has a timeline")
     if time is not None and not math.isfinite(time):
         raise InputError(f"--time: {time} must be a finite number of seconds")
-    return load(name, args.allow_missing_textures, time)
+    if sf is not None:
+        return sf.scene_at(sf.start if time is None else time)
+    return load(args.model or args.scene, args.allow_missing_textures)
 
 
 def _file_settings(args: argparse.Namespace) -> dict:
     """A scene file's [render] table: flags typed on the command line win over it."""
-    name = args.model or args.scene
-    if Path(name).suffix.lower() != ".toml":
+    sf = _scene_file(args)
+    if sf is None:
         return {}
-    from .scene.formats.toml_scene import load_scene_file
-
     typed = {a.split("=")[0] for a in getattr(args, "argv", []) if a.startswith("--")}
-    given = load_scene_file(name, args.allow_missing_textures).render
     return {
         k: v
-        for k, v in given.items()
+        for k, v in sf.render.items()
         if flag(k) not in typed and flag(k).replace("--", "--no-") not in typed
     }
 
@@ -228,7 +244,7 @@ def cmd_render(args: argparse.Namespace) -> int:
     (write_exr if exr else write_png)(out, image)
     h, w = image.shape[:2]
     print(
-        f"wrote {out} ({w}x{h}, {args.scene}, view {args.view}"
+        f"wrote {out} ({w}x{h}, {_label(args)}, view {args.view}"
         f"{', direct | combined' if args.side_by_side else ''}, "
         f"{settings.vpls} VPLs, frame rendered in {seconds:.2f} s)"
     )
@@ -355,10 +371,10 @@ def cmd_reference(args: argparse.Namespace) -> int:
             scene, args.width, args.height, args.spp, args.bounces, args.seed, update
         )
     check_finite(image)
-    about = {"scene": args.scene, "spp": args.spp, "bounces": args.bounces, "seed": args.seed}
+    about = {"scene": _label(args), "spp": args.spp, "bounces": args.bounces, "seed": args.seed}
     write_exr(out, image, {f"rsmgi_{k}": v for k, v in {**about, "variant": variant}.items()})
     print(
-        f"wrote {out} ({args.width}x{args.height}, {args.scene}, {args.spp} spp, "
+        f"wrote {out} ({args.width}x{args.height}, {_label(args)}, {args.spp} spp, "
         f"bounces {args.bounces}, Mitsuba {variant}, {time.perf_counter() - t0:.1f} s)"
     )
     return 0
@@ -396,7 +412,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     finally:
         ctx.release()
     report = {
-        "scene": args.scene,
+        "scene": _label(args),
         "settings": settings.as_dict(),
         "spp": reference.spp,
         "variant": reference.variant,
@@ -410,7 +426,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         from .reference.figure import write_figure
 
         title = (
-            f"{args.scene} {settings.width}×{settings.height}, {settings.vpls} VPLs, "
+            f"{_label(args)} {settings.width}×{settings.height}, {settings.vpls} VPLs, "
             f"reference {reference.spp} spp ({reference.variant})"
         )
         write_figure(result, figure_path, title, settings.exposure)

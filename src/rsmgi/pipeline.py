@@ -90,13 +90,13 @@ class Renderer:
         }
         for spec in [*self.specs, *self.view_specs]:
             flag = ALLOCATION_FLAGS.get(spec.name, "--width/--height")
-            with _allocating(ctx, flag, sizes.get(flag, f"{c.width}x{c.height}")):
+            with guard(ctx, flag, sizes.get(flag, f"{c.width}x{c.height}")):
                 stage = build(ctx, [spec])[0]
             if spec in self.view_specs:
                 self.view_stages[next(iter(spec.outputs.values())).name] = stage
             else:
                 self.stages.append(stage)
-        with _allocating(ctx, "--width/--height", f"{c.width}x{c.height}"):
+        with guard(ctx, "--width/--height", f"{c.width}x{c.height}"):
             self.present = PresentPass(ctx, c.width, c.height)
 
     @property
@@ -157,7 +157,7 @@ class Renderer:
         self.frame = f
         if not self._checked_frame:  # once: glGetError may stall the pipeline
             self._checked_frame = True
-            _check_gl(self.ctx, "--width/--height/--rsm-size", "the first frame")
+            check_gl(self.ctx, "--width/--height/--rsm-size", "the first frame")
         return f
 
     # ---- reading results (after the frame) ----------------------------------------------------
@@ -214,10 +214,6 @@ def make_current(ctx: moderngl.Context) -> None:
     """Make `ctx` the thread's current context and leave it so: with several contexts (a
     caller's and one the CLI made and released), GL calls must not go to another one."""
     ctx.__enter__()
-
-
-_allocating = guard
-_check_gl = check_gl
 
 
 def read_texture(tex: moderngl.Texture) -> np.ndarray:

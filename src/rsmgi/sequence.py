@@ -26,22 +26,20 @@ def frame_name(k: int, fmt: str) -> str:
 
 
 def render_sequence(
-    path: str | Path,
+    sf,
     out: Path,
     settings: RenderSettings,
     fmt: str = "png",
     resume: bool = False,
     gpu: int | None = None,
 ) -> tuple[int, int, float]:
-    """Render every frame of the scene file's animation into `out`; returns (frames
+    """Render every frame of a SceneFile's animation into `out`; returns (frames
     rendered, frames skipped, seconds)."""
     from .cli import check_finite, render_image
-    from .scene.formats.toml_scene import load_scene_file
 
-    sf = load_scene_file(path)
     if not sf.tracks:
         raise InputError(
-            f"sequence: {path} has no [animation] tracks; render it with `rsmgi render`"
+            f"sequence: {sf.path} has no [animation] tracks; render it with `rsmgi render`"
         )
     out.mkdir(parents=True, exist_ok=True)
     todo = [k for k in range(sf.frames) if not (resume and (out / frame_name(k, fmt)).is_file())]
@@ -84,10 +82,11 @@ def encode_video(frames: Path, video: Path, fps: float) -> None:
 
 
 def cmd(args) -> int:
-    from .cli import _settings
+    from .cli import _scene_file, _settings
 
-    name = args.model or args.scene
-    if Path(name).suffix.lower() != ".toml":
+    sf = _scene_file(args)
+    if sf is None:
+        name = args.model or args.scene
         raise InputError(f"sequence: {name} is not a scene file (.toml) with an [animation]")
     settings = _settings(args)
     out = Path(args.out)
@@ -97,13 +96,10 @@ def cmd(args) -> int:
     if video and (args.format != "png" or video.suffix.lower() != ".mp4"):
         raise InputError("--video: encodes PNG frames (--format png) to an .mp4 file")
     rendered, skipped, seconds = render_sequence(
-        name, out, settings, args.format, args.resume, args.gpu
+        sf, out, settings, args.format, args.resume, args.gpu
     )
-    from .scene.formats.toml_scene import load_scene_file
-
-    fps = load_scene_file(name).fps
     if video:
-        encode_video(out, video, fps)
+        encode_video(out, video, sf.fps)
     print(
         f"wrote {rendered} frames to {out} ({skipped} already there) in {seconds:.1f} s"
         + (f", video {video}" if video else ""),

@@ -49,8 +49,7 @@ def light_kinds(config: BuildConfig) -> dict:
 
 def _programs(config: BuildConfig) -> tuple:
     """Every light kind the stages compile a program for."""
-    kinds = {**{cls: kind for cls, kind in KINDS.items()}, **light_kinds(config)}
-    return tuple(kinds.values())
+    return tuple({**KINDS, **light_kinds(config)}.values())
 
 
 def _rsm_flux_scale(f) -> float:

@@ -30,19 +30,21 @@ def _floats(where: str, parts: list[str], n: int) -> list[float]:
     return values
 
 
+def _statements(path: Path):
+    """(file:line, keyword, arguments) of every non-empty line, comments dropped."""
+    text = path.read_text(encoding="utf-8", errors="replace")
+    for number, raw in enumerate(text.splitlines(), 1):
+        parts = raw.split("#", 1)[0].split()
+        if parts:
+            yield f"{path}:{number}", parts[0], parts[1:]
+
+
 def read_mtl(path: Path, allow_missing_textures: bool, where: str = "") -> dict[str, Material]:
     if not path.is_file():
         raise InputError(f"{where or path}: the material library {path.name} does not exist")
     materials: dict[str, dict] = {}
     current = None
-    for number, raw in enumerate(
-        path.read_text(encoding="utf-8", errors="replace").splitlines(), 1
-    ):
-        parts = raw.split("#", 1)[0].split()
-        if not parts:
-            continue
-        where = f"{path}:{number}"
-        key, args = parts[0], parts[1:]
+    for where, key, args in _statements(path):
         if key == "newmtl":
             current = materials.setdefault(" ".join(args), {"kd": (0.8, 0.8, 0.8), "map": None})
         elif current is None and key in ("Kd", "map_Kd"):
@@ -65,13 +67,7 @@ def load_obj(path: str | Path, allow_missing_textures: bool = False) -> dict:
     faces: dict[str, list] = {}  # material → [(v, vt, vn) per corner, per triangle]
     materials: dict[str, Material] = {}
     current = "default"
-    text = path.read_text(encoding="utf-8", errors="replace")
-    for number, raw in enumerate(text.splitlines(), 1):
-        parts = raw.split("#", 1)[0].split()
-        if not parts:
-            continue
-        where = f"{path}:{number}"
-        key, args = parts[0], parts[1:]
+    for where, key, args in _statements(path):
         if key == "v":
             v.append(_floats(where, args, 3))
         elif key == "vt":
