@@ -6,7 +6,7 @@ import numpy as np
 
 from rsmgi import Renderer, RenderSettings
 from rsmgi.pipeline import read_texture
-from rsmgi.scene import Camera, Material, Scene, SpotLight, quad
+from rsmgi.scene import Camera, DirectionalLight, Material, Scene, SpotLight, quad, uv_sphere
 
 
 def pixel_rays(camera: Camera, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
@@ -125,3 +125,32 @@ def rerun_after(renderer: Renderer, name: str) -> None:
     names = [s.name for s in renderer.stages]
     for stage in renderer.stages[names.index(name) + 1 :]:
         stage.execute(renderer.frame)
+
+
+def tilted_plane(incidence: float) -> Scene:
+    """A 6 × 6 m plane at y = 0 under a sun `incidence` degrees from its normal."""
+    a = np.radians(incidence)
+    plane = quad((-3, 0, 3), (6, 0, 0), (0, 0, -6), Material((0.8, 0.8, 0.8)), "plane")
+    return Scene(
+        [plane],
+        Camera(eye=(0.0, 4.0, 0.01), target=(0.0, 0.0, 0.0), fov_y=60.0),
+        DirectionalLight(
+            direction=(np.sin(a), -np.cos(a), 0.0), irradiance=(1.0, 1.0, 1.0), extent=4.3
+        ),
+        name=f"plane at {incidence:g}°",
+    )
+
+
+def lone_sphere(incidence: float = 40.0) -> Scene:
+    """A tessellated sphere (48 × 24, interpolated normals) alone under a sun: convex, so
+    exactly every point facing the sun is lit."""
+    a = np.radians(incidence)
+    ball = uv_sphere(0.5, Material((0.8, 0.8, 0.8)), name="ball")
+    return Scene(
+        [ball],
+        Camera(eye=(0.0, 0.3, 1.6), target=(0.0, 0.0, 0.0), fov_y=45.0),
+        DirectionalLight(
+            direction=(np.sin(a), -np.cos(a), 0.0), irradiance=(1.0, 1.0, 1.0), extent=0.6
+        ),
+        name="sphere",
+    )

@@ -16,6 +16,8 @@ def guard(ctx: moderngl.Context, flag: str, value: object):
         yield
     except moderngl.Error as exc:
         reason = str(exc).strip().splitlines()[0]
+        if "Compiler failed" in reason or "Linker failed" in reason:
+            raise  # a shader of ours that does not build: a bug, not too large a setting
         drain_errors(ctx)  # leave the caller's context clean
         raise InputError(
             f"{flag}: {value} needs more than this GPU could allocate ({reason}); use less"

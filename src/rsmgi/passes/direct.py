@@ -47,6 +47,7 @@ class DirectStage(Stage):
                     "u_normal": gbuf.normal,
                     "u_albedo": gbuf.albedo,
                     "u_rsm_position": rsm.position,
+                    "u_rsm_flux": rsm.flux,
                 },
             )
             prog.run(*groups(self.size, IMAGE_GROUP))

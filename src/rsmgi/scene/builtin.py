@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 from ..errors import InputError
 from .camera import Camera
-from .lights import PointLight, SpotLight
+from .lights import DirectionalLight, PointLight, SpotLight
 from .material import Material
 from .mesh import box, quad, rotate_y, translate, uv_sphere
 from .scene import Scene
@@ -158,11 +158,47 @@ def room() -> Scene:
     )
 
 
+def skylight() -> Scene:
+    """A closed 4 × 2.6 × 3 m room of zero-thickness walls facing in, lit only by a sun
+    through a 1 × 0.8 m skylight: the light that reaches the room is exactly what falls
+    through the opening, so any light along the wall–ceiling junctions is a shadow leak."""
+    w, h, d = 4.0, 2.6, 3.0
+    plaster = Material((0.75, 0.73, 0.7), name="plaster")
+    floor_mat = Material((0.55, 0.45, 0.35), name="floor")
+    x0, x1, z0, z1 = -0.7, 0.3, -0.6, 0.2  # the opening
+    ceiling = [  # four quads around the opening, facing down
+        quad((-w / 2, h, -d / 2), (w, 0, 0), (0, 0, z0 + d / 2), plaster, "ceiling_back"),
+        quad((-w / 2, h, z1), (w, 0, 0), (0, 0, d / 2 - z1), plaster, "ceiling_front"),
+        quad((-w / 2, h, z0), (x0 + w / 2, 0, 0), (0, 0, z1 - z0), plaster, "ceiling_left"),
+        quad((x1, h, z0), (w / 2 - x1, 0, 0), (0, 0, z1 - z0), plaster, "ceiling_right"),
+    ]
+    walls = [
+        quad((-w / 2, 0, d / 2), (w, 0, 0), (0, 0, -d), floor_mat, "floor"),
+        quad((-w / 2, 0, -d / 2), (w, 0, 0), (0, h, 0), plaster, "back"),
+        quad((w / 2, 0, d / 2), (-w, 0, 0), (0, h, 0), plaster, "front"),
+        quad((-w / 2, 0, d / 2), (0, 0, -d), (0, h, 0), plaster, "left"),
+        quad((w / 2, 0, -d / 2), (0, 0, d), (0, h, 0), plaster, "right"),
+    ]
+    return Scene(
+        [*walls, *ceiling],
+        Camera(eye=(-1.6, 1.1, 1.2), target=(1.0, 1.7, -1.0), fov_y=70.0),
+        DirectionalLight(
+            direction=(0.55, -0.75, -0.35),  # the patch lands on the floor and the right wall
+            irradiance=(900.0, 850.0, 780.0),
+            center=(0.0, h / 2, 0.0),
+            extent=2.8,
+        ),
+        name="skylight",
+        description="a closed room lit by a sun through a skylight (shadow leaks at junctions)",
+    )
+
+
 SCENES: dict[str, Callable[[], Scene]] = {
     "spheres": spheres,
     "cornell": cornell,
     "wall": wall,
     "room": room,
+    "skylight": skylight,
     "atrium": _atrium,
 }
 

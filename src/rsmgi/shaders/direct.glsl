@@ -21,7 +21,8 @@ void main() {
     if (p.w != 0.0) {
         vec3 n = texelFetch(u_normal, px, 0).xyz;
         vec3 irradiance = light_irradiance(p.xyz, n);
-        if (any(greaterThan(irradiance, vec3(0.0)))) irradiance *= shadow_visibility(p.xyz, n);
+        if (any(greaterThan(irradiance, vec3(0.0))))  // p.w = 1 + its facet's normal
+            irradiance *= shadow_visibility(p.xyz, unpack_unit(p.w - 1.0));
         radiance = diffuse_brdf(texelFetch(u_albedo, px, 0).rgb) * irradiance;
     }
     if (u_accumulate) radiance += imageLoad(u_out, px).rgb;

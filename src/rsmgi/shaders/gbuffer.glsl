@@ -7,18 +7,20 @@ in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_uv;
 #include "material.glsl"
-layout(location = 0) out vec4 out_position;  // xyz world, w = 1 where covered
+layout(location = 0) out vec4 out_position;  // xyz world, w = 1 + facet normal (pack_unit): 0 = empty
 layout(location = 1) out vec4 out_normal;
 layout(location = 2) out vec4 out_albedo;
 
 void main() {
     vec3 n = normalize(v_normal);
+    vec3 facet = facet_normal(v_position, n);  // before the flip: dFdx needs uniform control
     vec3 albedo = material_albedo(v_uv);
     // Seen from behind: a one-sided surface is black there, a two-sided one turns round.
     if (!gl_FrontFacing) {
         if (u_two_sided) n = -n; else albedo = vec3(0.0);
+        facet = -facet;
     }
-    out_position = vec4(v_position, 1.0);
+    out_position = vec4(v_position, 1.0 + pack_unit(facet));
     out_normal = vec4(n, 0.0);
     out_albedo = vec4(albedo, 1.0);
 }

@@ -13,10 +13,11 @@ uniform float u_tile_size;      // RSM size of one view
 
 layout(location = 0) out vec4 out_position;  // xyz world, w = the light's distance
 layout(location = 1) out vec4 out_normal;    // xyz, w = 1 where a surface was seen
-layout(location = 2) out vec4 out_flux;      // rgb watts reflected by this texel
+layout(location = 2) out vec4 out_flux;      // rgb watts reflected, a = facet normal (pack_unit)
 
 void main() {
     vec3 n = normalize(v_normal);
+    vec3 facet = facet_normal(v_position, n);  // the plane the shadow test extends
     vec2 ndc = (gl_FragCoord.xy - u_tile) / u_tile_size * 2.0 - 1.0;
     vec3 incident = light_texel_power(v_position, ndc);  // watts arriving through this texel
 #if defined LIGHT_CLIP
@@ -32,6 +33,6 @@ void main() {
     }
     out_position = vec4(v_position, light_distance(v_position));
     out_normal = vec4(n, 1.0);
-    out_flux = vec4(incident * material_albedo(v_uv), 0.0);
+    out_flux = vec4(incident * material_albedo(v_uv), pack_unit(facet));
 }
 #endif

@@ -1,42 +1,72 @@
-// Shadow lookup in the light's RSM views (tiles of the atlas), from their distance
-// channel, with 3x3 bilinear percentage-closer filtering kept inside the view's tile.
+// Shadow lookup in the light's RSM views (tiles of the atlas): the 2×2 texels around p's
+// light ray, each read as a small plane (its stored position and facet normal), with
+// bilinear weights. No depth bias.
+//
+// A depth comparison needs a bias against acne, and on grazingly lit surfaces the bias
+// grows to many texels: light then leaks wherever an occluder touches its receiver (the
+// lines along wall–ceiling junctions in `skylight`). Here each texel's surface is extended
+// as a plane to p's own light ray instead, and the texel votes:
+//   * occluder: that plane crosses p's ray nearer the light than p, and the texel's point
+//     lies above p's tangent plane;
+//   * lit: its plane passes through p (p's own surface), or it curves away below p;
+//   * no vote: an empty texel, a surface behind p, or one that meets p's plane at an edge. These are the texels just past the
+//     edge of p's own surface, where p's plane does not exist: counting them as lit (as a
+//     depth test does) leaks light along every junction, and counting them as shadow
+//     darkens the floor beside a lit wall.
+// Visibility is the weighted share of occluder-free votes (1 where no texel votes).
 // Needs the light module's functions.
 #include "lights/views.glsl"
-uniform sampler2D u_rsm_position;  // the atlas; w = the light's distance
+uniform sampler2D u_rsm_position;  // the atlas; xyz world, w = the light's distance (0: empty)
+uniform sampler2D u_rsm_flux;      // a = the facet normal of the surface seen (pack_unit)
 uniform float u_rsm_size;          // texels per view
 
+// Tolerances of the votes, as slopes: a plane must cross p's ray more than 5% of the ray's
+// lateral distance to the texel in front of p to be an occluder, and the texel's point must
+// rise above p's tangent plane by more than 5% of its distance to p. Both planes are the
+// facets' own (interpolated normals bend away from them by half a facet's angle).
+const float SLOPE_TOLERANCE = 0.05;
+
+// 1: lit, 0: occluded, -1: no vote.
+float shadow_vote(vec3 p, vec3 n, vec3 toward, float reach, ivec2 texel) {
+    vec4 y = texelFetch(u_rsm_position, texel, 0);
+    if (y.w == 0.0) return -1.0;
+    vec3 n_y = unpack_unit(texelFetch(u_rsm_flux, texel, 0).a);
+    vec3 d = y.xyz - p;
+    float along = dot(d, toward);
+    float lateral = length(d - along * toward);
+    float facing = dot(toward, n_y);
+    // Where the texel's plane crosses p's ray (its own distance along the ray when the
+    // plane is nearly edge-on to the light, and extending it would be ill-conditioned).
+    float t = abs(facing) > 0.05 ? dot(d, n_y) / facing : along;
+    float tol = SLOPE_TOLERANCE * lateral + 1e-6 * reach;
+    if (t < -tol || t > reach) return -1.0;  // behind p, or beyond the light
+    if (t <= tol) return 1.0;                  // p's own surface
+    if (dot(d, n) > SLOPE_TOLERANCE * length(d)) return 0.0;  // an occluder
+    // In front along the ray but not above p: p's own surface curving away (lit), or
+    // another surface meeting p's plane at an edge (no vote).
+    return abs(dot(n_y, n)) > 0.7 ? 1.0 : -1.0;
+}
+
+// n: the facet normal at p.
 float shadow_visibility(vec3 p, vec3 n) {
-    float texel = light_texel(p);
-    // The filter compares against texels up to two texels away; on a surface tilted by θ
-    // from the light those lie up to 2·texel·tanθ nearer the light. A normal offset plus
-    // that slope-scaled bias keep lit surfaces free of acne.
-    float c = clamp(dot(n, light_toward(p)), 0.05, 1.0);
-    float tan_theta = min(sqrt(1.0 - c * c) / c, 10.0);
-    vec3 q = p + n * (1.0 * texel);
-    int view = light_view(q);
-    vec2 uv = light_uv(q, view);
-    float d_recv = light_distance(q) - texel * (0.5 + 3.0 * tan_theta);
-    // The 4×4 texels the filter reads stay inside this view's tile.
-    vec2 tile = u_tile_origin[view];
-    vec2 st = clamp(uv * u_rsm_size - 0.5, vec2(1.0), vec2(u_rsm_size - 2.001)) + tile;
+    int view = light_view(p);
+    vec2 uv = light_uv(p, view);
+    vec3 toward = light_toward(p);
+    float reach = light_distance(p);
+    vec2 st = clamp(uv * u_rsm_size - 0.5, vec2(0.0), vec2(u_rsm_size - 1.001));
     vec2 base = floor(st);
     vec2 f = st - base;
-    // The tent over the 4×4 texels around the sample, from four textureGathers of the
-    // distance channel (each returns 2×2 texels: (0,1), (1,1), (1,0), (0,0)).
-    vec4 wx = vec4(1.0 - f.x, 1.0, 1.0, f.x), wy = vec4(1.0 - f.y, 1.0, 1.0, f.y);
-    vec2 inv_size = 1.0 / vec2(textureSize(u_rsm_position, 0));
-    float lit = 0.0;
+    ivec2 origin = ivec2(base + u_tile_origin[view]);
+    float lit = 0.0, votes = 0.0;
     for (int j = 0; j < 2; ++j) {
         for (int i = 0; i < 2; ++i) {
-            // The corner shared by texels base + (2i-1, 2j-1) ... base + (2i, 2j).
-            vec2 corner = (base + vec2(2 * i, 2 * j)) * inv_size;
-            vec4 occ = textureGather(u_rsm_position, corner, 3);
-            // 0 = no surface in that texel: nothing to cast a shadow.
-            vec4 pass_ = vec4(equal(occ, vec4(0.0))) + vec4(greaterThanEqual(occ, vec4(d_recv)));
-            pass_ = min(pass_, vec4(1.0));
-            float x0 = wx[2 * i], x1 = wx[2 * i + 1], y0 = wy[2 * j], y1 = wy[2 * j + 1];
-            lit += pass_.w * x0 * y0 + pass_.z * x1 * y0 + pass_.x * x0 * y1 + pass_.y * x1 * y1;
+            float w = (i == 0 ? 1.0 - f.x : f.x) * (j == 0 ? 1.0 - f.y : f.y);
+            float v = shadow_vote(p, n, toward, reach, origin + ivec2(i, j));
+            if (v >= 0.0) {
+                lit += w * v;
+                votes += w;
+            }
         }
     }
-    return lit / 9.0;
+    return votes > 0.0 ? lit / votes : 1.0;
 }
