@@ -18,6 +18,7 @@ from helpers import brute_force_irradiance, gbuffer_arrays
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
 from rsmgi.reference.compare import render_references
+from rsmgi.reference.raycast import blocked as triangles_block
 from rsmgi.scene import load
 
 
@@ -34,20 +35,8 @@ def occluders(scene):
 
 
 def blocked(o, d, t_max, tris, spheres):
-    """Rays o + t·d, 0 < t < t_max, hitting any triangle (Möller–Trumbore) or sphere."""
-    hit = np.zeros(len(o), bool)
-    for tri in tris:
-        e1, e2 = tri[1] - tri[0], tri[2] - tri[0]
-        p = np.cross(d, e2)
-        det = p @ e1
-        ok = np.abs(det) > 1e-12
-        inv = np.where(ok, 1 / np.where(ok, det, 1), 0)
-        s = o - tri[0]
-        u = (s * p).sum(-1) * inv
-        q = np.cross(s, e1)
-        v = (d * q).sum(-1) * inv
-        t = (q @ e2) * inv
-        hit |= ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-4) & (t < t_max - 1e-4)
+    """Rays o + t·d, 0 < t < t_max, hitting any triangle or sphere."""
+    hit = triangles_block(o, d, t_max, tris)
     for c, r in spheres:
         oc = o - c
         b = (oc * d).sum(-1)
