@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from rsmgi import Renderer, RenderSettings
+from rsmgi.passes.defines import VPL_DISC_SCALE
 from rsmgi.pipeline import read_texture
 from rsmgi.scene import Camera, DirectionalLight, Material, Scene, SpotLight, quad, uv_sphere
 
@@ -77,20 +78,31 @@ def gbuffer_arrays(renderer: Renderer) -> dict[str, np.ndarray]:
     }
 
 
-def brute_force_irradiance(gb: dict, vpls: dict, clamp: float, cut: bool = True) -> np.ndarray:
-    """Σ over VPLs of Φ cosθ_v cosθ_x / (π max(d², clamp²)), inside each radius if `cut`."""
+def brute_force_irradiance(
+    gb: dict, vpls: dict, clamp: float | None = None, cut: bool = True, cap: float = np.inf
+) -> np.ndarray:
+    """Σ over VPLs of Φ cosθ_v cosθ_x / (π max(d², d_min²)), inside each radius if `cut`;
+    d_min = `clamp`, or by default each VPL's disc (vpl.glsl): d_min² = VPL_DISC_SCALE ·
+    Φ̄ / (π M), at most `cap`²."""
     P, N = gb["position"], gb["normal"]
     E = np.zeros_like(P)
-    for pos, nrm, flux, radius in zip(
-        vpls["position"], vpls["normal"], vpls["flux"], vpls["radius"], strict=True
+    for pos, nrm, flux, radius, exitance in zip(
+        vpls["position"],
+        vpls["normal"],
+        vpls["flux"],
+        vpls["radius"],
+        vpls["exitance"],
+        strict=True,
     ):
+        disc2 = VPL_DISC_SCALE * vpls["mean_flux"] / (np.pi * max(exitance, 1e-30))
+        d_min2 = clamp**2 if clamp is not None else min(disc2, cap**2)
         d = pos - P
         d2 = (d * d).sum(-1)
         w = d / np.sqrt(np.maximum(d2, 1e-20))[..., None]
         cos_x = np.maximum((N * w).sum(-1), 0)
         cos_v = np.maximum(-(w * nrm).sum(-1), 0)
         inside = gb["covered"] & ((d2 < radius**2) if cut else True)
-        term = cos_x * cos_v / (np.pi * np.maximum(d2, clamp**2))
+        term = cos_x * cos_v / (np.pi * np.maximum(d2, max(d_min2, 1e-12)))
         E += np.where(inside[..., None], flux * term[..., None], 0.0)
     return E
 

@@ -177,6 +177,8 @@ def test07_bench_writes_every_pass_and_the_settings(tmp_path, capsys):
         "direct",
         "vpls",
         "indirect",
+        "nearfield",
+        "filter",
         "compose",
     }
     assert all(p["median"] > 0 for p in result["passes_ms"].values())
@@ -231,7 +233,7 @@ def test11_help_shows_every_default_and_the_choices(capsys):
         "{tiled,interleaved,splat,splat-gs}",
         "{auto,grid,importance,jitter}",
         "--view {combined,",
-        "(spheres, cornell, wall, room, atrium)",
+        "(spheres, cornell, wall, room, skylight, atrium)",
         ".exr stays linear",
     ):
         assert needle in text, needle

@@ -9,6 +9,7 @@ import pytest
 from helpers import brute_force_irradiance, gbuffer_arrays, render, rerun_after, run_stage
 from rsmgi import Renderer, RenderSettings
 from rsmgi.passes.gather import TiledGather
+from rsmgi.passes.stage import CLAMP_CAP
 from rsmgi.passes.vpl import VplBuffer
 from rsmgi.pipeline import read_texture
 from rsmgi.scene import Camera, Material, Scene, SpotLight, load, quad
@@ -40,14 +41,26 @@ def random_vpls(ctx, n, rng) -> tuple[VplBuffer, dict]:
     nr /= np.linalg.norm(nr, axis=1, keepdims=True)
     flux = rng.uniform(0, 1, (n, 3)) / n
     flux[::7] = 0.0
+    exitance = rng.uniform(0.5, 5.0, n).astype(np.float32)  # discs of up to 8 cm, cap 10 cm
     data = np.zeros((n, 3, 4), np.float32)
     data[:, 0, :3], data[:, 1, :3], data[:, 2, :3], data[:, 2, 3] = p, nr, flux, 1e9
-    vpls = {"position": p, "normal": nr, "flux": flux, "radius": np.full(n, 1e9)}
-    return VplBuffer(ctx.buffer(data.tobytes()), n, 1), vpls
+    data[:, 0, 3] = exitance
+    mean_flux = 0.002
+    vpls = {
+        "position": p,
+        "normal": nr,
+        "flux": flux,
+        "radius": np.full(n, 1e9),
+        "exitance": exitance,
+        "mean_flux": mean_flux,
+    }
+    stats = ctx.buffer(np.array([mean_flux, n, 0, 0], np.float32).tobytes())
+    return VplBuffer(ctx.buffer(data.tobytes()), n, 1, stats), vpls
 
 
+@pytest.mark.parametrize("clamp", [0.05, None])  # global, or each VPL's disc
 @pytest.mark.parametrize("size", [(37, 23), (64, 48), (16, 16)])
-def test01_tiled_equals_brute_force_on_random_gbuffers(ctx, size):
+def test01_tiled_equals_brute_force_on_random_gbuffers(ctx, size, clamp):
     rng = np.random.default_rng(size[0])
     w, h = size
     g, gb = random_gbuffer(ctx, w, h, rng)
@@ -58,12 +71,13 @@ def test01_tiled_equals_brute_force_on_random_gbuffers(ctx, size):
         {"gbuffer": g, "vpls": vpl_buffer},
         ("irradiance",),
         sphere=(np.array([0.1, -0.2, 0.3]), 1.0),
-        params=FrameParams(clamp_distance=0.05),
+        params=FrameParams(clamp_distance=clamp),
         width=w,
         height=h,
     )
     got = read_texture(f["irradiance"])
-    expected = brute_force_irradiance(gb, vpls, 0.05, cut=False)
+    cap = CLAMP_CAP * 1.0  # of the sphere's radius
+    expected = brute_force_irradiance(gb, vpls, clamp, cut=False, cap=cap)
     np.testing.assert_allclose(got, expected, rtol=2e-4, atol=2e-5 * expected.max())
 
 
@@ -96,6 +110,8 @@ def test01b_tiled_stays_exact_where_a_vpl_nearly_touches_the_pixels(ctx):
         "normal": np.array([[0.0, 0.0, 1.0]]),
         "flux": np.ones((1, 3)),
         "radius": np.array([1e9]),
+        "exitance": np.array([1.0]),
+        "mean_flux": 0.0,
     }
     clamp = 0.05
     f, _ = run_stage(
@@ -117,9 +133,10 @@ def test01b_tiled_stays_exact_where_a_vpl_nearly_touches_the_pixels(ctx):
 def test02_tiled_equals_brute_force_on_builtin_scenes(ctx, name):
     scene = load(name)
     r = render(ctx, scene, width=75, height=50, vpls=256, indirect="tiled")
-    clamp = 0.02 * scene.bounding_sphere()[1]
-    expected = brute_force_irradiance(gbuffer_arrays(r), r.frame.vpls.read(), clamp, cut=False)
-    got = read_texture(r.frame.irradiance)
+    cap = CLAMP_CAP * scene.bounding_sphere()[1]
+    vpls = r.frame.vpls.read()
+    expected = brute_force_irradiance(gbuffer_arrays(r), vpls, cut=False, cap=cap)
+    got = read_texture(r.frame["irradiance-far"])  # the VPLs' sum, before the near field
     np.testing.assert_allclose(got, expected, rtol=1e-3, atol=1e-5 * expected.max())
 
 

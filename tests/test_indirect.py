@@ -14,6 +14,7 @@ from helpers import (
     render,
     rerun_after,
 )
+from rsmgi.passes.stage import CLAMP_CAP
 from rsmgi.passes.vpl import VplBuffer
 from rsmgi.pipeline import read_texture
 from rsmgi.scene import Camera, load
@@ -83,9 +84,9 @@ def test02_splat_equals_brute_force_sum_with_the_same_cut(ctx, mode, case):
     # "inside": the camera sits inside most volumes, and outside the rest.
     assert frac == 0 if case == "outside" else 0.5 < frac < 1
     gb = gbuffer_arrays(r)
-    clamp = 0.02 * scene.bounding_sphere()[1]
-    expected = brute_force_irradiance(gb, vpls, clamp)
-    got = read_texture(r.frame.irradiance)
+    cap = CLAMP_CAP * scene.bounding_sphere()[1]
+    expected = brute_force_irradiance(gb, vpls, cap=cap)  # each VPL's disc clamp
+    got = read_texture(r.frame["irradiance-far"])  # the VPLs' sum, before the near field
     assert expected.max() > 0.05
     np.testing.assert_allclose(got, expected, rtol=1e-3, atol=1e-4 * expected.max())
 

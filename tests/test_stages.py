@@ -74,7 +74,7 @@ def test03_views_and_graph_commands_need_no_gpu(capsys, tmp_path):
     assert main(["graph", "--indirect", "interleaved"]) == 0
     graph = capsys.readouterr().out
     assert graph.startswith("flowchart TD")
-    for stage in ("rsm", "gbuffer", "direct", "vpls", "indirect", "filter", "compose"):
+    for stage in ("rsm", "gbuffer", "direct", "vpls", "indirect", "nearfield", "filter", "compose"):
         assert f'"{stage}<br/>' in graph, stage
     assert "-->|irradiance-raw|" in graph
     out = tmp_path / "g.md"

@@ -6,9 +6,13 @@ from ..lights import MAX_VIEWS
 VPL_BINDING = 0  # storage buffer: the VPLs
 ISM_OBJECT_POINTS_BINDING = 1  # storage buffer: ISM points in object space
 ISM_WORLD_POINTS_BINDING = 2  # storage buffer: ISM points in world space
+VPL_STATS_BINDING = 3  # storage buffer: one vec4 of statistics over the VPLs (vpl.glsl)
 PAD_BINDING = 7  # storage buffer: the benchmark's GPU pad
 VPL_STRIDE_VEC4 = 3  # vec4s per VPL in the buffer; vpl.glsl checks its struct against it
 VPL_LOCAL_SIZE = 64
+# A VPL's clamp radius², per A/π of the surface area A it stands for (vpl.glsl): twice
+# the disc's radius, so that the clamped kernel is smooth over the VPLs' spacing.
+VPL_DISC_SCALE = 4.0
 IMAGE_GROUP = 16  # work groups of IMAGE_GROUP² threads for per-pixel passes
 PYRAMID_GROUP = 8  # work groups of 8² for the luminance pyramid and the ISM pull-push
 POINT_GROUP = 256  # work groups for per-point passes (ISM points, GPU pad)
@@ -26,9 +30,11 @@ DEFINES: dict[str, int] = {
     "VPL_BINDING": VPL_BINDING,
     "ISM_OBJECT_POINTS_BINDING": ISM_OBJECT_POINTS_BINDING,
     "ISM_WORLD_POINTS_BINDING": ISM_WORLD_POINTS_BINDING,
+    "VPL_STATS_BINDING": VPL_STATS_BINDING,
     "PAD_BINDING": PAD_BINDING,
     "VPL_STRIDE_VEC4": VPL_STRIDE_VEC4,
     "VPL_LOCAL_SIZE": VPL_LOCAL_SIZE,
+    "VPL_DISC_SCALE": VPL_DISC_SCALE,
     "IMAGE_GROUP": IMAGE_GROUP,
     "PYRAMID_GROUP": PYRAMID_GROUP,
     "POINT_GROUP": POINT_GROUP,
@@ -43,4 +49,5 @@ DEFINES: dict[str, int] = {
     "PRESENT_NORMAL": PRESENT_NORMAL,
     "PRESENT_GRAY": PRESENT_GRAY,
     "ISM": 0,  # 1 in the indirect programs that read the imperfect shadow maps
+    "ADD": 0,  # 1: the interleave filter adds a second image after filtering
 }

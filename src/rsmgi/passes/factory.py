@@ -19,6 +19,7 @@ from .direct import DirectStage
 from .gather import InterleavedGather, InterleaveFilter, TiledGather
 from .gbuffer import GBufferStage
 from .ism import IsmStage, RasterIsmStage
+from .nearfield import PATTERN, NearField
 from .resample import Downsample, Upsample
 from .rsm import RsmStage
 from .splat import QuadSplat, SphereSplat
@@ -87,6 +88,10 @@ CATALOGUE: dict[str, Output] = {
             _per_diameter,
         ),
         data("gbuffer-half", "the G-buffer at half resolution"),
+        color(
+            "irradiance-far",
+            "the VPLs' irradiance, each clamped at its disc, before the near field (W/m²)",
+        ),
         color("irradiance-raw", "interleaved irradiance before the filter (W/m²)"),
         color("irradiance-half", "indirect irradiance at half resolution (W/m²)"),
         color("irradiance", "indirect irradiance (W/m²)"),
@@ -231,7 +236,6 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
         )
         target, iw, ih = "gbuffer-half", (w + 1) // 2, (h + 1) // 2
     out = "irradiance-half" if half else "irradiance"
-    raw = "irradiance-raw" if interleaved else out
     inputs = {"gbuffer": target, "vpls": "vpls", **visibility}
     cls = INDIRECT[mode]
     options = {"width": iw, "height": ih}
@@ -239,19 +243,36 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
         options["k"] = k
     if cls in (SphereSplat, QuadSplat):
         inputs["camera"] = "camera"
-    stages.append(_spec(cls, "indirect", inputs, {"irradiance": raw}, **options))
+    stages.append(_spec(cls, "indirect", inputs, {"irradiance": "irradiance-far"}, **options))
+    # The near field's taps are interleaved and filtered: with the VPLs' subsets when they
+    # are interleaved, else alone, the filter adding the smooth VPL sum afterwards.
+    near_inputs = {"gbuffer": target, "direct": "direct", **_same("vpls", "camera", "params")}
+    filter_inputs = {"raw": "irradiance-raw", "gbuffer": target, "camera": "camera"}
     if interleaved:
-        stages.append(
-            _spec(
-                InterleaveFilter,
-                "filter",
-                {"raw": raw, "gbuffer": target, "camera": "camera"},
-                {"irradiance": out},
-                width=iw,
-                height=ih,
-                k=k,
-            )
-        )
+        near_inputs["far"] = "irradiance-far"
+    else:
+        filter_inputs["add"] = "irradiance-far"
+    pattern = k if interleaved else PATTERN
+    stages += [
+        _spec(
+            NearField,
+            "nearfield",
+            near_inputs,
+            {"irradiance": "irradiance-raw"},
+            width=iw,
+            height=ih,
+            k=pattern,
+        ),
+        _spec(
+            InterleaveFilter,
+            "filter",
+            filter_inputs,
+            {"irradiance": out},
+            width=iw,
+            height=ih,
+            k=pattern,
+        ),
+    ]
     if half:
         stages.append(
             _spec(

@@ -74,7 +74,8 @@ class TiledGather(Stage):
                 "u_origin": f.sphere[0],
                 "u_k": k,
                 "u_count": vpls.count,
-                "u_inv_clamp2": 1.0 / f.clamp_distance**2,
+                "u_clamp2": f.clamp2,
+                "u_clamp_cap2": f.clamp_cap2,
             },
         )
         vpls.bind()
@@ -93,6 +94,7 @@ class InterleaveFilter(Stage):
     """needs: the interleaved irradiance, gbuffer, camera  ->  makes: smooth irradiance"""
 
     needs = ("raw", "gbuffer", "camera")
+    may_need = ("add",)  # added after filtering: the smooth VPL sum under the near field
     makes = ("irradiance",)
 
     def __init__(
@@ -104,9 +106,11 @@ class InterleaveFilter(Stage):
         # The horizontal pass writes half floats for the vertical one, which writes floats.
         self.progs = [
             compute(
-                ctx, "gather_filter.glsl", {**DEFINES, "K": k, "HORIZONTAL": h, "OUT_FORMAT": fmt}
+                ctx,
+                "gather_filter.glsl",
+                {**DEFINES, "K": k, "HORIZONTAL": h, "OUT_FORMAT": fmt, "ADD": add},
             )
-            for h, fmt in ((1, "rgba16f"), (0, "rgba32f"))
+            for h, fmt, add in ((1, "rgba16f", 0), (0, "rgba32f", int("add" in spec.inputs)))
         ]
         self.half = ctx.texture(self.size, 4, dtype="f2")
         self.irradiance = ctx.texture(self.size, 4, dtype="f4")
@@ -128,9 +132,10 @@ class InterleaveFilter(Stage):
                     "u_normal_cos": FILTER_NORMAL_COS,
                 },
             )
-            bind_textures(
-                prog, {"u_irradiance": src, "u_position": gbuf.position, "u_normal": gbuf.normal}
-            )
+            textures = {"u_irradiance": src, "u_position": gbuf.position, "u_normal": gbuf.normal}
+            if dst is self.irradiance and self.has("add"):
+                textures["u_add"] = self.get(f, "add")
+            bind_textures(prog, textures)
             dst.bind_to_image(OUT_IMAGE, read=False, write=True)
             prog.run(*grid)
             self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)

@@ -131,7 +131,8 @@ class SphereSplat(Stage):
                 "u_view": camera.view,
                 "u_proj": camera.proj,
                 "u_near": camera.near,
-                "u_clamp_distance": f.clamp_distance,
+                "u_clamp2": f.clamp2,
+                "u_clamp_cap2": f.clamp_cap2,
             },
             optional=("u_view", "u_proj", "u_near", "u_view_proj"),  # spheres vs quads
         )

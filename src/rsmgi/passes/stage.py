@@ -28,6 +28,10 @@ def _one(f: FrameState) -> float:
     return 1.0
 
 
+# The largest VPL disc radius, per scene radius: the near-field pass searches this far.
+CLAMP_CAP = 0.1
+
+
 @dataclass(frozen=True)
 class Output:
     """A named output and how to show it as a view: the present shader's mode and a scale
@@ -93,8 +97,15 @@ class FrameState:
         raise AttributeError(f"this frame has no resource {name!r}")
 
     @property
-    def clamp_distance(self) -> float:
-        return self.params.clamp_distance or 0.02 * self.sphere[1]
+    def clamp2(self) -> float:
+        """The global VPL distance clamp², or 0: each VPL's own disc (vpl.glsl)."""
+        d = self.params.clamp_distance
+        return 0.0 if d is None else d * d
+
+    @property
+    def clamp_cap2(self) -> float:
+        """The largest VPL disc radius², (CLAMP_CAP · scene radius)²."""
+        return (CLAMP_CAP * self.sphere[1]) ** 2
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ from .defines import (
     PYRAMID_GROUP,
     VPL_BINDING,
     VPL_LOCAL_SIZE,
+    VPL_STATS_BINDING,
     VPL_STRIDE_VEC4,
 )
 from .fullscreen import bind_textures
@@ -40,9 +41,20 @@ class VplBuffer:
     buffer: moderngl.Buffer
     count: int
     k: int  # interleaving pattern: subset s holds VPLs [s·N/k², (s+1)·N/k²)
+    stats: moderngl.Buffer | None = None  # one vec4 (vpl_stats.glsl); made when None
+
+    def __post_init__(self) -> None:
+        if self.stats is None:
+            self.stats = self.buffer.ctx.buffer(reserve=16)
 
     def bind(self) -> None:
         self.buffer.bind_to_storage_buffer(VPL_BINDING)
+        self.stats.bind_to_storage_buffer(VPL_STATS_BINDING)
+
+    def mean_flux(self) -> float:
+        """Φ̄, the mean flux luminance of the lit VPLs (for tests and tools)."""
+        self.buffer.ctx.memory_barrier(moderngl.BUFFER_UPDATE_BARRIER_BIT)
+        return float(np.frombuffer(self.stats.read(), np.float32)[0])
 
     def read(self) -> dict[str, np.ndarray]:
         """For tests and tools only; the frame itself never reads VPLs back."""
@@ -50,6 +62,8 @@ class VplBuffer:
         a = np.frombuffer(self.buffer.read(), np.float32).reshape(self.count, VPL_STRIDE_VEC4, 4)
         return {
             "position": a[:, 0, :3].copy(),
+            "exitance": a[:, 0, 3].copy(),
+            "mean_flux": self.mean_flux(),
             "normal": a[:, 1, :3].copy(),
             "flux": a[:, 2, :3].copy(),
             "radius": a[:, 2, 3].copy(),
@@ -131,6 +145,7 @@ class VplStage(Stage):
         self.count, self.k, self.grid = count, k, math.isqrt(count)
         self.samplers = [cls(ctx) for cls in self.SAMPLERS]
         self.out = VplBuffer(ctx.buffer(reserve=count * VPL_BYTES), count, k)
+        self.stats_prog = compute(ctx, "vpl_stats.glsl", DEFINES)
 
     def sampler(self, lights: LightsSetup) -> _Sampler:
         return self.samplers[0]
@@ -161,6 +176,9 @@ class VplStage(Stage):
         set_uniforms(sampler.prog, uniforms, optional=("u_seed", "u_grid"))
         self.out.bind()
         sampler.prog.run(group_x=(self.count + VPL_LOCAL_SIZE - 1) // VPL_LOCAL_SIZE)
+        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+        set_uniforms(self.stats_prog, {"u_count": self.count})
+        self.stats_prog.run(1)
         self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
         self.put(f, "vpls", self.out)
 

@@ -24,13 +24,14 @@ uniform sampler2D u_normal;
 uniform vec3 u_origin;
 uniform int u_k;
 uniform int u_count;           // all VPLs; subset s is [s·M, (s+1)·M), M = count / k²
-uniform float u_inv_clamp2;    // 1 / d_min²
+uniform float u_clamp2;        // global d_min², or 0: each VPL's disc (vpl.glsl)
+uniform float u_clamp_cap2;    // the largest disc radius²
 #if ISM
 #include "ism_lookup.glsl"
 #endif
 
 const int THREADS = TILE_X * TILE_Y;
-// Staged VPL: (p, unused), (n, n·p), (Φ, index), with p relative to u_origin.
+// Staged VPL: (p, 1/d_min²), (n, n·p), (Φ, index), with p relative to u_origin.
 shared vec4 s_a[THREADS];
 shared vec4 s_b[THREADS];
 shared vec4 s_c[THREADS];
@@ -99,7 +100,7 @@ void main() {
             float reach = dot(v.normal.xyz, centre) + dot(abs(v.normal.xyz), half_extent) - k_np;
             if (reach > 0.0 && any(greaterThan(v.flux.rgb, vec3(0.0)))) {
                 uint slot = atomicAdd(s_count, 1u);
-                s_a[slot] = vec4(p, dot(p, p));
+                s_a[slot] = vec4(p, vpl_inv_clamp2(v, u_clamp2, u_clamp_cap2));
                 s_b[slot] = vec4(v.normal.xyz, k_np);
                 s_c[slot] = vec4(v.flux.rgb, float(first + idx));  // w: index, for its ISM
             }
@@ -111,7 +112,7 @@ void main() {
             vec3 flux = s_c[j].rgb;
             for (int q = 0; q < PIXELS; ++q) {
                 vec3 d = a.xyz - pos[q];
-                float w = vpl_geometry_pi(d, n[q], b.xyz, u_inv_clamp2);  // 1/π at the end
+                float w = vpl_geometry_pi(d, n[q], b.xyz, a.w);  // 1/π at the end
 #if ISM
                 if (w > 0.0) {  // only pairs that carry light pay for the lookup
                     w *= ism_visibility(int(s_c[j].w), -d, length(d), b.xyz);

@@ -26,6 +26,9 @@ uniform sampler2D u_normal;
 uniform vec3 u_eye;
 uniform float u_plane_tolerance;  // allowed plane distance / camera distance
 uniform float u_normal_cos;       // smallest accepted n_i · n_j
+#if ADD
+uniform sampler2D u_add;          // added after filtering (the vertical pass)
+#endif
 
 shared vec4 s_pos[ACROSS * ROW];
 shared vec4 s_nrm[ACROSS * ROW];
@@ -51,7 +54,7 @@ void main() {
     if (any(greaterThanEqual(p, size))) return;
     int centre = b * ROW + a + APRON;
     vec4 x = s_pos[centre];
-    if (x.w == 0.0) { imageStore(u_out, p, vec4(0.0)); return; }
+    if (x.w == 0.0) { imageStore(u_out, p, vec4(0.0)); return; }  // no light, nothing to add
     vec3 n = s_nrm[centre].xyz;
     float tol = u_plane_tolerance * distance(x.xyz, u_eye);
     vec3 sum = vec3(0.0);
@@ -65,6 +68,10 @@ void main() {
             weight += w;
         }
     }
-    imageStore(u_out, p, vec4(sum / max(weight, 1.0), 0.0));
+    vec3 filtered = sum / max(weight, 1.0);
+#if ADD
+    filtered += texelFetch(u_add, p, 0).rgb;
+#endif
+    imageStore(u_out, p, vec4(filtered, 0.0));
 }
 #endif

@@ -12,8 +12,18 @@ uniform vec2 u_tile;            // the view's tile origin in the atlas (texels)
 uniform float u_tile_size;      // RSM size of one view
 
 layout(location = 0) out vec4 out_position;  // xyz world, w = the light's distance
-layout(location = 1) out vec4 out_normal;    // xyz, w = 1 where a surface was seen
+layout(location = 1) out vec4 out_normal;    // xyz, w = the texel's surface area (m², > 0: seen)
 layout(location = 2) out vec4 out_flux;      // rgb watts reflected, a = facet normal (pack_unit)
+
+// The surface area this texel covers: the power through it over the irradiance it makes
+// (any light kind). Grazing surfaces are capped at 20× the area seen face-on.
+float texel_area(vec3 p, vec3 n, vec2 ndc) {
+    vec3 toward = light_toward(p);
+    float face_on = luminance(light_irradiance(p, toward));
+    float power = luminance(light_texel_power(p, ndc));
+    float cos_theta = max(abs(dot(n, toward)), 0.05);
+    return face_on > 0.0 ? max(power / (face_on * cos_theta), 1e-30) : 1e-30;
+}
 
 void main() {
     vec3 n = normalize(v_normal);
@@ -32,7 +42,7 @@ void main() {
         if (u_two_sided) n = -n; else incident = vec3(0.0);
     }
     out_position = vec4(v_position, light_distance(v_position));
-    out_normal = vec4(n, 1.0);
+    out_normal = vec4(n, texel_area(v_position, n, ndc));
     out_flux = vec4(incident * material_albedo(v_uv), pack_unit(facet));
 }
 #endif

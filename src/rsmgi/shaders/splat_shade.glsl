@@ -10,7 +10,8 @@
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
-uniform float u_clamp_distance;
+uniform float u_clamp2;      // global d_min², or 0: each VPL's disc (vpl.glsl)
+uniform float u_clamp_cap2;  // the largest disc radius²
 flat in int v_vpl;
 out vec4 out_irradiance;
 
@@ -21,7 +22,7 @@ void main() {
     vec3 d = p.xyz - v.position.xyz;
     if (p.w == 0.0 || dot(d, d) >= v.flux.a * v.flux.a) discard;
     vec3 n = texelFetch(u_normal, px, 0).xyz;
-    vec3 e = vpl_irradiance(v, p.xyz, n, u_clamp_distance);
+    vec3 e = vpl_irradiance(v, p.xyz, n, u_clamp2, u_clamp_cap2);
 #if ISM
     if (any(greaterThan(e, vec3(0.0))))
         e *= ism_visibility(v_vpl, d, sqrt(dot(d, d)), v.normal.xyz);

@@ -1,7 +1,7 @@
 // The VPL buffer: one diffuse point emitter per entry, flux in watts per channel.
 // Python allocates VPL_STRIDE_VEC4 vec4s per VPL; the check below keeps both in step.
 struct Vpl {
-    vec4 position;  // xyz world position, w unused
+    vec4 position;  // xyz world position, w = exitance luminance of its surface (W/m²)
     vec4 normal;    // xyz unit normal of the emitting surface
     vec4 flux;      // rgb flux (W), a = radius of the light volume (m)
 };
@@ -25,8 +25,31 @@ float vpl_geometry_pi(vec3 d, vec3 n_x, vec3 n_y, float inv_clamp2) {
     return max(dot(n_x, d), 0.0) * max(-dot(n_y, d), 0.0) * inv * min(inv, inv_clamp2);
 }
 
-// Irradiance (W/m²) at x with normal n from one VPL, singularity clamped at clamp_d.
-vec3 vpl_irradiance(Vpl v, vec3 x, vec3 n, float clamp_d) {
-    float w = vpl_geometry_pi(v.position.xyz - x, n, v.normal.xyz, 1.0 / (clamp_d * clamp_d));
-    return v.flux.rgb * (w / PI);
+// The distance clamp, split with the near field (docs/technique.md): a VPL stands for a
+// patch of lit surface of area A = Φ/M (flux over exitance), and no point receives more
+// from it than from a disc of that area, so its 1/d² is clamped at a multiple of the
+// disc's radius, d_min² = VPL_DISC_SCALE · A/π (twice the radius: the clamped kernel is
+// then smooth over the VPLs' spacing, and their sum of it is accurate even in corners).
+// Every VPL takes A = Φ̄/M with Φ̄ the mean flux luminance of the lit VPLs,
+// a function of the emitting surface alone, so that the near-field pass (nearfield.glsl),
+// which adds back the clamped part Σ L cosθ cosθ' (1/d² − 1/d_min²) dA from what the
+// camera sees, removes exactly what the clamp took; capped at u_clamp_cap2. A global
+// clamp (--clamp-distance, clamp2 > 0) replaces it, with no near field.
+layout(std430, binding = VPL_STATS_BINDING) readonly buffer VplStats {
+    vec4 vpl_stats;  // x = Φ̄ (W, luminance), y = lit VPLs
+};
+
+float emitter_clamp2(float exitance, float clamp2, float cap2) {
+    if (clamp2 > 0.0) return clamp2;
+    return min(VPL_DISC_SCALE * vpl_stats.x / (PI * max(exitance, 1e-30)), cap2);
+}
+
+float vpl_inv_clamp2(Vpl v, float clamp2, float cap2) {
+    return 1.0 / max(emitter_clamp2(v.position.w, clamp2, cap2), 1e-12);
+}
+
+// Irradiance (W/m²) at x with normal n from one VPL, its singularity clamped.
+vec3 vpl_irradiance(Vpl v, vec3 x, vec3 n, float clamp2, float cap2) {
+    float inv = vpl_inv_clamp2(v, clamp2, cap2);
+    return v.flux.rgb * (vpl_geometry_pi(v.position.xyz - x, n, v.normal.xyz, inv) / PI);
 }

@@ -99,7 +99,9 @@ void main() {
     vec3 flux = texelFetch(u_rsm_flux, texel, 0).rgb * weight;
     if (n.w == 0.0) flux = vec3(0.0);  // the light saw nothing there
     float radius = volume_radius(flux, u_e_cut, u_radius_scale);
-    vpls[slot] = Vpl(vec4(texelFetch(u_rsm_position, texel, 0).xyz, 1.0), vec4(n.xyz, 0.0),
-                     vec4(flux, radius));
+    // Exitance: the texel's reflected flux over the surface area it covers (rsm.glsl).
+    float exitance = luminance(texelFetch(u_rsm_flux, texel, 0).rgb) / max(n.w, 1e-30);
+    vpls[slot] = Vpl(vec4(texelFetch(u_rsm_position, texel, 0).xyz, exitance),
+                     vec4(n.xyz, 0.0), vec4(flux, radius));
 }
 #endif

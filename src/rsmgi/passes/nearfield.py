@@ -1,0 +1,62 @@
+"""Stage: the near field of the one bounce (compute, shaders/nearfield.glsl): what the
+VPLs' distance clamp leaves out, gathered in screen space from the direct image, added to
+their irradiance.
+
+needs: gbuffer (at the indirect's resolution), direct, vpls, camera, params, and far (the
+VPLs' clamped irradiance, added) when the VPLs are interleaved too  ->  makes: irradiance
+(W/m²), for the interleave filter
+"""
+
+from __future__ import annotations
+
+import moderngl
+
+from ..gpu import compute, set_uniforms
+from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
+from .fullscreen import bind_textures, groups
+from .stage import Stage, StageSpec
+
+TAPS = 12  # per pixel; docs/validation.md measures the choice
+PATTERN = 4  # K of the filter after the near field when the VPLs are not interleaved
+
+
+class NearField(Stage):
+    needs = ("gbuffer", "direct", "vpls", "camera", "params")
+    may_need = ("far",)  # added to the near field; without it the filter adds it later
+    makes = ("irradiance",)
+
+    def __init__(
+        self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, k: int
+    ) -> None:
+        super().__init__(ctx, spec)
+        self.size, self.k = (width, height), k
+        self.prog = compute(ctx, "nearfield.glsl", DEFINES)
+        self.irradiance = ctx.texture(self.size, 4, dtype="f4")
+
+    def execute(self, f) -> None:
+        gbuf, camera, direct = self.get(f, "gbuffer"), self.get(f, "camera"), self.get(f, "direct")
+        scale = 2 if direct.size[0] > self.size[0] else 1  # half-resolution indirect
+        textures = {"u_position": gbuf.position, "u_normal": gbuf.normal, "u_direct": direct}
+        if self.has("far"):
+            textures["u_far"] = self.get(f, "far")
+        bind_textures(self.prog, textures)
+        set_uniforms(
+            self.prog,
+            {
+                "u_direct_scale": scale,
+                "u_add_far": self.has("far"),
+                "u_k": self.k,
+                "u_eye": camera.eye,
+                "u_forward": -camera.view[2, :3],
+                "u_pixel_angle": 2.0 / (camera.proj[1, 1] * self.size[1]),
+                "u_clamp2": f.clamp2,
+                "u_clamp_cap2": f.clamp_cap2,
+                "u_taps": TAPS,
+                "u_seed": self.get(f, "params").seed,
+            },
+        )
+        self.get(f, "vpls").bind()
+        self.irradiance.bind_to_image(OUT_IMAGE, read=False, write=True)
+        self.prog.run(*groups(self.size, IMAGE_GROUP))
+        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+        self.put(f, "irradiance", self.irradiance)

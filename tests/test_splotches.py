@@ -1,0 +1,85 @@
+"""VPL splotches against a numerically integrated one-bounce reference: a lit wall meets
+a floor, and the floor's indirect light near the corner comes from wall points a few
+centimetres away, where a point VPL's 1/d² makes bright dots. bench/splotches.py measures
+the same on the built-in scenes against Mitsuba."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from helpers import gbuffer_arrays, render
+from rsmgi.scene import Camera, Material, Scene, SpotLight, quad
+
+WALL_H, HALF_Z = 2.0, 1.5
+RHO_WALL, RHO_FLOOR = 0.8, 0.6
+
+
+def corner() -> Scene:
+    floor = quad((0, 0, HALF_Z), (3, 0, 0), (0, 0, -2 * HALF_Z), Material((RHO_FLOOR,) * 3))
+    wall = quad((0, 0, HALF_Z), (0, 0, -2 * HALF_Z), (0, WALL_H, 0), Material((RHO_WALL,) * 3))
+    return Scene(
+        [floor, wall],
+        Camera(eye=(1.6, 0.9, 0.0), target=(0.0, 0.15, 0.0), fov_y=60.0),
+        SpotLight(
+            position=(1.4, 1.6, 0.0),
+            direction=(-1.0, -0.35, 0.0),
+            intensity=(5.0, 5.0, 5.0),
+            beam_width=40,
+            cutoff=55,
+        ),
+    )
+
+
+def exact_floor_irradiance(scene: Scene, points: np.ndarray) -> np.ndarray:
+    """E(x) = ∫_wall ρ/π E_spot(y) cosθ_x cosθ_y / d² dA at floor points, in polar
+    coordinates (r, φ) about each point's foot on the wall, geometric in r: fine where
+    the integrand peaks (wall points about as far from the foot as x is from the wall)."""
+    r = np.geomspace(1e-4, 4.0, 96)
+    phi = (np.arange(64) + 0.5) / 64 * np.pi
+    rr, pp = (a.ravel() for a in np.meshgrid(r, phi, indexing="ij"))
+    dA = rr * np.repeat(np.gradient(r), len(phi)) * (np.pi / len(phi))
+    out = np.zeros(len(points))
+    for s in range(0, len(points), 64):
+        x = points[s : s + 64, None, :]  # (P, 1, 3) against (1, S, ·)
+        y = np.stack(np.broadcast_arrays(0.0, rr * np.sin(pp), x[..., 2] + rr * np.cos(pp)), -1)
+        inside = (y[..., 1] <= WALL_H) & (np.abs(y[..., 2]) <= HALF_Z)
+        e_wall = scene.light.irradiance_at(y.reshape(-1, 3), [[1.0, 0.0, 0.0]])[:, 0]
+        d2 = ((y - x) ** 2).sum(-1)
+        cos_x, cos_y = y[..., 1] / np.sqrt(d2), x[..., 0] / np.sqrt(d2)  # normals +y, +x
+        term = e_wall.reshape(d2.shape) * cos_x * cos_y / d2 * dA * inside
+        out[s : s + 64] = RHO_WALL / np.pi * term.sum(-1)
+    return out
+
+
+W, H = 128, 96
+
+
+@pytest.fixture(scope="module")
+def exact(gl_context):
+    """The floor pixels (≥ 1 cm from the wall) and their exact indirect radiance, once:
+    every sampler sees the same G-buffer."""
+    r = render(gl_context, corner(), width=W, height=H, vpls=64, gi=False)
+    gb = gbuffer_arrays(r)
+    r.release()
+    p = gb["position"]
+    floor = gb["covered"] & (p[..., 1] < 1e-4) & (p[..., 0] > 0.01)
+    return floor, p[floor], RHO_FLOOR / np.pi * exact_floor_irradiance(corner(), p[floor])
+
+
+# Before the near field (global clamp at 2% of the scene radius): importance sampling
+# put 0.5% of the floor above 2× (dots), the grid's 15 cm beside the wall got 0.52×.
+@pytest.mark.parametrize("sampler", ["grid", "importance"])
+def test01_no_splotches_and_no_dark_corner_where_a_floor_meets_a_lit_wall(ctx, exact, sampler):
+    floor, points, expected = exact
+    r = render(ctx, corner(), width=W, height=H, vpls=256, vpl_sampling=sampler)
+    ours = r.read("indirect")[..., 1][floor]
+    r.release()
+    hot = (ours > 2 * expected).mean()
+    ratio = ours.sum() / expected.sum()
+    near = points[:, 0] < 0.15  # the 15 cm beside the wall
+    near_ratio = ours[near].sum() / expected[near].sum()
+    assert floor.sum() > 3000 and near.sum() > 200
+    assert hot <= 0.002, f"{hot:.2%} of the floor above 2× the exact indirect light"
+    assert abs(ratio - 1) <= 0.05, f"floor's indirect light {ratio:.3f}× the exact"
+    assert near_ratio >= 0.85, f"the corner's indirect light is {near_ratio:.3f}× the exact"
