@@ -79,7 +79,7 @@ def one_vpl_irradiance(r: Renderer, scene: Scene) -> np.ndarray:
     data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = (0.0, 1.0, 0.0), (0, -1, 0), 1.0
     f.vpls.buffer.write(data.tobytes())
     rerun_after(r, "vpls")  # the ISM (if any) and the gather on the injected VPL
-    return read_texture(f.irradiance).mean(-1)
+    return read_texture(f["irradiance-far"]).mean(-1)  # the VPL alone, no near field
 
 
 def test02_a_vpl_behind_an_opaque_card_lights_nothing_behind_it_and_all_beside(ctx):

@@ -43,7 +43,16 @@ def test03_spot_profile_is_mitsubas_linear_ramp_in_angle():
 
 
 def test04_builtin_scenes_validate_and_are_listed():
-    assert set(SCENES) == {"spheres", "cornell", "wall", "room", "skylight", "atrium"}
+    assert set(SCENES) == {
+        "spheres",
+        "cornell",
+        "wall",
+        "room",
+        "skylight",
+        "corridor",
+        "shelf",
+        "atrium",
+    }
     for name in SCENES:
         scene = load(name)
         scene.validate()

@@ -79,3 +79,29 @@ def leak_metrics(ours: np.ndarray, exact: np.ndarray, edge_px: int = 3) -> dict:
         "junctions": float(excess[far].sum() / total),
         "missing": float(np.maximum(exact - ours, 0).sum() / total),
     }
+
+
+def vpl_irradiance(position, normal, vpls: dict, d_min2, tris: np.ndarray | None = None):
+    """Σ over VPLs of Φ cosθ_x cosθ_y / (π max(d², d_min²)) at points (P, 3) with normals,
+    with exact visibility against `tris` (one ray per pair), or none if `tris` is None.
+    `d_min2`: one clamp² per VPL."""
+    E = np.zeros(position.shape, np.float64)
+    for y, n_y, flux, clamp2 in zip(
+        vpls["position"], vpls["normal"], vpls["flux"], d_min2, strict=True
+    ):
+        if not flux.any():
+            continue
+        d = y - position
+        d2 = (d * d).sum(-1)
+        dist = np.sqrt(np.maximum(d2, 1e-20))
+        w = d / dist[:, None]
+        cos_x = np.maximum((normal * w).sum(-1), 0)
+        cos_y = np.maximum(-(w @ n_y), 0)
+        term = cos_x * cos_y / (np.pi * np.maximum(d2, clamp2))
+        live = term > 0
+        if tris is not None and live.any():
+            origin = position[live] + normal[live] * 1e-4
+            hit = blocked(origin, w[live], dist[live] - 2e-4, tris)
+            term[np.flatnonzero(live)[hit]] = 0.0
+        E += flux * term[:, None]
+    return E

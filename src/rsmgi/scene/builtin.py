@@ -193,12 +193,77 @@ def skylight() -> Scene:
     )
 
 
+def corridor() -> Scene:
+    """An L-shaped corridor of one-sided walls facing in, 1.6 m wide and 2.6 m high: a spot
+    lights the floor of one leg, and the other leg, round the corner, gets only indirect
+    light (which imperfect shadow maps must not over-darken)."""
+    w, h, a, b = 1.6, 2.6, 6.0, 6.0  # leg A runs along -z from the corner, leg B along +x
+    plaster, floor_mat = (
+        Material((0.75, 0.73, 0.7), name="plaster"),
+        Material((0.6, 0.5, 0.4), name="floor"),
+    )
+    # The corner square is [0, w] × [-w, 0] in x, z; leg A is z ∈ [-w - a, -w], leg B
+    # x ∈ [w, w + b]. Floors face up, ceilings down, walls inward.
+    zf = -w - a
+    parts = [
+        quad((0, 0, 0), (w, 0, 0), (0, 0, zf), floor_mat, "floor_a"),  # corner + leg A
+        quad((w, 0, 0), (b, 0, 0), (0, 0, -w), floor_mat, "floor_b"),
+        quad((0, h, zf), (w, 0, 0), (0, 0, -zf), plaster, "ceiling_a"),
+        quad((w, h, -w), (b, 0, 0), (0, 0, w), plaster, "ceiling_b"),
+        quad((0, 0, zf), (0, h, 0), (0, 0, -zf), plaster, "wall_a_left"),  # x = 0, faces +x
+        quad((w, 0, -w), (0, h, 0), (0, 0, zf + w), plaster, "wall_a_right"),  # x = w, faces -x
+        quad((w, 0, zf), (0, h, 0), (-w, 0, 0), plaster, "end_a"),  # z = zf, faces +z
+        quad((0, 0, 0), (0, h, 0), (w + b, 0, 0), plaster, "wall_outer"),  # z = 0, faces -z
+        quad((w + b, 0, -w), (0, h, 0), (-b, 0, 0), plaster, "wall_b_inner"),  # z = -w, faces +z
+        quad((w + b, 0, 0), (0, h, 0), (0, 0, -w), plaster, "end_b"),  # x = w + b, faces -x
+    ]
+    return Scene(
+        parts,
+        Camera(eye=(0.3, 1.5, -1.3), target=(5.0, 0.9, -0.6), fov_y=70.0),
+        SpotLight(
+            position=(0.8, 2.5, -3.2),
+            direction=(0.0, -1.0, 0.25),
+            intensity=(12.0, 11.0, 10.0),
+            beam_width=35,
+            cutoff=55,
+        ),
+        name="corridor",
+        description="an L-shaped corridor lit in one leg; the other gets indirect light only",
+    )
+
+
+def shelf() -> Scene:
+    """A wall with a 3 cm shelf board at 1.2 m over a floor that a spot under the board
+    lights: the board shades the wall just above it from the floor's light."""
+    white = Material((0.8, 0.8, 0.8), name="white")
+    wood = Material((0.55, 0.4, 0.25), name="wood")
+    floor = quad((-2.5, 0, 3), (5, 0, 0), (0, 0, -3), white, "floor")
+    back = quad((-2.5, 0, 0), (5, 0, 0), (0, 3, 0), white, "wall")  # z = 0, faces +z
+    board = box((2.4, 0.03, 0.4), wood, "board")
+    board.transform = translate((0.0, 1.2, 0.2))
+    return Scene(
+        [floor, back, board],
+        Camera(eye=(0.0, 1.4, 3.2), target=(0.0, 1.1, 0.0), fov_y=55.0),
+        SpotLight(
+            position=(0.0, 1.0, 0.9),
+            direction=(0.0, -1.0, 0.1),
+            intensity=(6.0, 6.0, 6.0),
+            beam_width=40,
+            cutoff=60,
+        ),
+        name="shelf",
+        description="a shelf board over a lit floor: it must shade the wall just above it",
+    )
+
+
 SCENES: dict[str, Callable[[], Scene]] = {
     "spheres": spheres,
     "cornell": cornell,
     "wall": wall,
     "room": room,
     "skylight": skylight,
+    "corridor": corridor,
+    "shelf": shelf,
     "atrium": _atrium,
 }
 

@@ -1,0 +1,100 @@
+"""Imperfect shadow maps against exact visibility for the same VPLs (docs/validation.md,
+"Imperfect shadow maps").
+
+    python3 bench/ism_quality.py [--size 96] [--vpls 256] [SCENE ...]
+
+rsmgi's VPL sum with --visibility ism (its `irradiance-far`, before the near field) is
+compared with the same VPLs' sum where every pixel–VPL pair is ray cast against the
+scene's triangles (rsmgi.reference.raycast). Both have the same clamps, so every
+difference is the maps': the mean ratio; `band`, the ratio over the 10 cm of `shelf`'s
+wall just above its board; and blotchiness, the mean |e − ē| of the per-pixel error e
+(per the mean lit indirect light) about its 9×9 local mean ē: 0 for an error that is
+smooth over the image, however large.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+sys.path.insert(0, "tests")
+from helpers import gbuffer_arrays
+from rsmgi import Renderer, RenderSettings
+from rsmgi.gpu import create_context
+from rsmgi.passes.defines import VPL_DISC_SCALE
+from rsmgi.passes.stage import CLAMP_CAP
+from rsmgi.pipeline import read_texture
+from rsmgi.reference.raycast import scene_triangles, vpl_irradiance
+from rsmgi.scene import load
+
+LUM = np.array([0.2126, 0.7152, 0.0722])
+
+
+def box_mean(a: np.ndarray, r: int) -> np.ndarray:
+    pad = np.pad(a, r, mode="edge")
+    c = pad.cumsum(0).cumsum(1)
+    c = np.pad(c, ((1, 0), (1, 0)))
+    k = 2 * r + 1
+    return (c[k:, k:] - c[:-k, k:] - c[k:, :-k] + c[:-k, :-k]) / (k * k)
+
+
+def exact_far(renderer: Renderer, scene) -> tuple[np.ndarray, dict]:
+    gb = gbuffer_arrays(renderer)
+    vpls = renderer.frame.vpls.read()
+    cap2 = (CLAMP_CAP * scene.bounding_sphere()[1]) ** 2
+    d_min2 = np.minimum(
+        VPL_DISC_SCALE * vpls["mean_flux"] / (np.pi * np.maximum(vpls["exitance"], 1e-30)), cap2
+    )
+    c = gb["covered"]
+    E = np.zeros(gb["position"].shape)
+    E[c] = vpl_irradiance(gb["position"][c], gb["normal"][c], vpls, d_min2, scene_triangles(scene))
+    return E, gb
+
+
+def measure(ctx, name: str, size: int, n: int, **ism) -> dict:
+    scene = load(name)
+    r = Renderer(ctx, RenderSettings(width=size, height=size, vpls=n, visibility="ism", **ism))
+    r.render_frame(scene)
+    ours = read_texture(r.frame["irradiance-far"]) @ LUM
+    exact, gb = exact_far(r, scene)
+    r.release()
+    exact = exact @ LUM
+    lit = gb["covered"] & (exact > 0.02 * exact[gb["covered"]].mean())
+    # The error per mean lit indirect light, less its local mean: what is left is blotches.
+    err = np.where(lit, ours - exact, 0.0) / exact[lit].mean()
+    out = {
+        "ratio": float(ours[lit].sum() / exact[lit].sum()),
+        "blotch": float(np.abs(err - box_mean(err, 4))[lit].mean()),
+    }
+    if name == "shelf":
+        p = gb["position"]
+        band = lit & (np.abs(p[..., 2]) < 1e-4) & (p[..., 1] > 1.215) & (p[..., 1] < 1.315)
+        out["band"] = float(ours[band].sum() / exact[band].sum())
+    return out
+
+
+def main() -> None:
+    args = sys.argv[1:]
+    size = int(args[args.index("--size") + 1]) if "--size" in args else 96
+    n = int(args[args.index("--vpls") + 1]) if "--vpls" in args else 256
+    names = [a for a in args if not a.startswith("--") and not a.isdigit()] or [
+        "corridor", "shelf", "cornell", "wall",
+    ]  # fmt: skip
+    ctx = create_context()
+    print("| scene | ISM | mean ratio | band | blotchiness |\n|---|---|---|---|---|")
+    for name in names:
+        for label, ism in (
+            ("defaults", {}),
+            ("1M points", {"ism_points": 1 << 20}),
+            ("64² maps", {"ism_size": 64}),
+        ):
+            m = measure(ctx, name, size, n, **ism)
+            band = f"{m['band']:.3f}" if "band" in m else "–"
+            print(
+                f"| {name} | {label} | {m['ratio']:.3f} | {band} | {m['blotch']:.3f} |", flush=True
+            )
+
+
+if __name__ == "__main__":
+    main()
