@@ -155,8 +155,8 @@ def test03_tiled_equals_uncut_splatting(ctx):
 def test04_interleaved_is_within_3_percent_of_tiled(ctx, name):
     images = {}
     for mode in ("tiled", "interleaved"):
-        images[mode] = render(
-            ctx, load(name), width=640, height=480, vpls=1024, indirect=mode
+        images[mode] = render(  # the same grid VPLs: only the interleaving differs
+            ctx, load(name), width=640, height=480, vpls=1024, indirect=mode, vpl_sampling="grid"
         ).read("indirect")
     ref, got = images["tiled"].mean(-1), images["interleaved"].mean(-1)
     lit = ref > 0.01 * ref.max()
@@ -248,16 +248,16 @@ def test07_importance_sampling_never_picks_a_texel_without_flux(ctx):
             width=16, height=16, vpls=256, rsm_size=64, vpl_sampling="importance", indirect="tiled"
         ),
     )
-    grid = render(ctx, scene, width=16, height=16, vpls=256, rsm_size=64)
+    grid = render(ctx, scene, width=16, height=16, vpls=256, rsm_size=64, vpl_sampling="grid")
     assert (grid.frame.vpls.read()["flux"].max(1) == 0).any()  # the grid does hit them
-    total = read_texture(grid.frame.rsm.flux).reshape(-1, 3).sum(0)
-    y = np.array([0.2126, 0.7152, 0.0722])
+    total = read_texture(grid.frame.rsm.flux).reshape(-1, 3).max(1).sum()
     for seed in range(20):
         r.render_frame(scene, seed=seed)
         v = r.frame.vpls.read()
         assert (v["flux"].max(1) > 0).all()
-        # Every VPL carries the same luminance, total / N.
-        np.testing.assert_allclose(v["flux"] @ y, (total @ y) / 256, rtol=1e-3)
+        # Every VPL carries the same share of the sampled measure (each texel's largest
+        # channel): total / N.
+        np.testing.assert_allclose(v["flux"].max(1), total / 256, rtol=1e-3)
 
 
 @pytest.mark.parametrize("sampler", ["grid", "importance"])

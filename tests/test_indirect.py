@@ -76,7 +76,10 @@ def _camera_case(scene, case: str) -> dict:
 def test02_splat_equals_brute_force_sum_with_the_same_cut(ctx, mode, case):
     scene = load("spheres")
     settings = _camera_case(scene, case)
-    r = render(ctx, scene, width=96, height=72, vpls=144, indirect=mode, **settings)
+    # Grid VPLs: their fluxes, and so their volumes' radii, differ (importance: all equal).
+    r = render(
+        ctx, scene, width=96, height=72, vpls=144, indirect=mode, vpl_sampling="grid", **settings
+    )
     vpls = r.frame.vpls.read()
     lit = vpls["radius"] > 0
     inside = np.linalg.norm(vpls["position"] - scene.camera.eye, axis=1) < vpls["radius"]

@@ -65,8 +65,9 @@ class BuildConfig:
         INDIRECT_SCALES,
     )  # fmt: skip
     vpl_sampling: str = setting(
-        "auto", "VPL placement: grid, ∝ flux luminance over all lights' RSMs, jittered grid; "
-        "auto = grid for one light view, importance for several", VPL_SAMPLERS,
+        "importance", "VPL placement: ∝ the flux's largest channel over all lights' RSMs (the "
+        "most accurate and steadiest: docs/validation.md), grid, jittered grid; auto = grid "
+        "for one light view, importance for several", VPL_SAMPLERS,
     )  # fmt: skip
     visibility: str = setting(
         "none", "ism: imperfect shadow maps for every VPL (no light through walls; "

@@ -1,7 +1,7 @@
 """Stages: VPLs from the RSM atlas, on the GPU (nothing is read back). One class per
 sampler: GridVpls (√N×√N cells over the atlas tiles in use), JitterVpls (a random texel
-per cell, per-frame seed), ImportanceVpls (∝ flux luminance over every light's views by
-hierarchical warping down a luminance pyramid, so lights share the budget by reflected
+per cell, per-frame seed), ImportanceVpls (∝ the flux's largest channel over every light's
+views by hierarchical warping down a pyramid, so lights share the budget by reflected
 power), AutoVpls (grid for one light view, importance for several).
 
 needs: rsm, lights, params  ->  makes: vpls (position, normal, flux, light-volume radius),
@@ -71,7 +71,7 @@ class VplBuffer:
 
 
 class LuminancePyramid:
-    """R32F mip chain of flux-luminance sums over the atlas: level l texel = sum over
+    """R32F mip chain of sums of the flux's largest channel over the atlas: level l = sum over
     2^l × 2^l texels. Sized to the atlas; regrown only when the atlas grows."""
 
     def __init__(self, ctx: moderngl.Context) -> None:

@@ -1,6 +1,6 @@
-// The luminance pyramid for importance sampling: level 0 holds each RSM texel's flux
-// luminance, every level above the sum of the 2x2 texels below it (sums, not means, so
-// the top texel is the total).
+// The pyramid for importance sampling: level 0 holds each RSM texel's largest flux
+// channel, every level above the sum of the 2x2 texels below it (sums, not means, so the
+// top texel is the total).
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
@@ -15,7 +15,10 @@ void main() {
     float v;
     if (u_src_level < 0) {
         bool seen = texelFetch(u_src_normal, p, 0).w != 0.0;
-        v = seen ? luminance(max(texelFetch(u_src, p, 0).rgb, vec3(0.0))) : 0.0;
+        // The largest channel, not the luminance: a saturated blue surface then gets as many
+        // VPLs as its blue flux needs (by luminance, spheres' blue indirect read +16% at 256).
+        vec3 flux = max(texelFetch(u_src, p, 0).rgb, vec3(0.0));
+        v = seen ? max(flux.r, max(flux.g, flux.b)) : 0.0;
     } else {
         ivec2 c = p * 2;
         v = texelFetch(u_src, c, u_src_level).r + texelFetch(u_src, c + ivec2(1, 0), u_src_level).r

@@ -3,11 +3,11 @@
 //  SAMPLER_GRID       the texel at the centre of each of the sqrt(N) x sqrt(N) cells over
 //                     the atlas tiles in use (u_region)
 //  SAMPLER_JITTER     a uniformly random texel in each cell (stratified, per-frame seed)
-//  SAMPLER_IMPORTANCE texels drawn with probability ∝ flux luminance by hierarchical
-//                     warping down the atlas's luminance pyramid, so the budget is shared
+//  SAMPLER_IMPORTANCE texels drawn with probability ∝ the flux's largest channel by
+//                     hierarchical warping down the atlas's pyramid, so the budget is shared
 //                     among lights by their reflected power; each VPL's flux is
 //                     Φ_texel / (N · pdf): the sum is unbiased and every VPL carries
-//                     total/N of the luminance.
+//                     total/N of the pyramid's measure.
 // The output is ordered by interleaving subset: VPLs of subset s occupy
 // [s·N/K², (s+1)·N/K²), each subset spread over the whole RSM.
 #include "common.glsl"
@@ -21,7 +21,7 @@ uniform sampler2D u_rsm_position;
 uniform sampler2D u_rsm_normal;
 uniform sampler2D u_rsm_flux;
 #if defined SAMPLER_IMPORTANCE
-uniform sampler2D u_lum_pyramid;  // level l: sums of 2^l x 2^l texels' flux luminance
+uniform sampler2D u_lum_pyramid;  // level l: sums of 2^l x 2^l texels' largest flux channel
 #else
 uniform ivec2 u_region;           // the atlas texels in use (whole rows of tiles)
 #endif
