@@ -13,6 +13,10 @@ VPL_LOCAL_SIZE = 64
 # A VPL's clamp radius², per A/π of the surface area A it stands for (vpl.glsl): twice
 # the disc's radius, so that the clamped kernel is smooth over the VPLs' spacing.
 VPL_DISC_SCALE = 4.0
+# ISM point discs, in point spacings: all of them, and the widened ones that far points
+# test texel centres with (ism_splat_common.glsl).
+ISM_POINT_RADIUS = 0.75
+ISM_COVER_RADIUS = 1.2
 IMAGE_GROUP = 16  # work groups of IMAGE_GROUP² threads for per-pixel passes
 PYRAMID_GROUP = 8  # work groups of 8² for the luminance pyramid and the ISM pull-push
 POINT_GROUP = 256  # work groups for per-point passes (ISM points, GPU pad)
@@ -35,6 +39,8 @@ DEFINES: dict[str, int] = {
     "VPL_STRIDE_VEC4": VPL_STRIDE_VEC4,
     "VPL_LOCAL_SIZE": VPL_LOCAL_SIZE,
     "VPL_DISC_SCALE": VPL_DISC_SCALE,
+    "ISM_POINT_RADIUS": ISM_POINT_RADIUS,
+    "ISM_COVER_RADIUS": ISM_COVER_RADIUS,
     "IMAGE_GROUP": IMAGE_GROUP,
     "PYRAMID_GROUP": PYRAMID_GROUP,
     "POINT_GROUP": POINT_GROUP,

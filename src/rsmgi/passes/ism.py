@@ -25,6 +25,7 @@ from ..scene.sampling import sample_surface, split_by_area, triangle_areas
 from .defines import (
     DEFINES,
     ISM_OBJECT_POINTS_BINDING,
+    ISM_POINT_RADIUS,
     ISM_WORLD_POINTS_BINDING,
     OUT_IMAGE,
     OUT_IMAGE_2,
@@ -118,7 +119,7 @@ class IsmStage(Stage):
         area = sum(float(triangle_areas(m).sum()) for m in scene.meshes)
         # A VPL's subset spaces its points about this far apart on every surface.
         spacing = math.sqrt(area / (self.points / SUBSET_FRACTION))
-        self.point_radius = 0.75 * spacing  # discs that overlap their neighbours
+        self.point_radius = ISM_POINT_RADIUS * spacing  # discs that overlap their neighbours
         self.bias_abs = 3.0 * spacing
         self._key = key
 

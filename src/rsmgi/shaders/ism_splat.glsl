@@ -23,14 +23,15 @@ void main() {
     if (j >= u_per_vpl) return;
     ivec2 centre;
     int f;
-    float dist;
-    if (!ism_splat_target(i, j, centre, f, dist)) return;
+    float dist, cos_reach;
+    vec3 local;
+    if (!ism_splat_target(i, j, centre, f, dist, local, cos_reach)) return;
     ivec2 tile = ivec2(i % u_tiles_x, i / u_tiles_x) * u_map_size;
     uint bits = floatBitsToUint(dist);
     for (int dy = -f; dy <= f; ++dy)
         for (int dx = -f; dx <= f; ++dx) {
             ivec2 q = clamp(centre + ivec2(dx, dy), tile, tile + u_map_size - 1);
-            imageAtomicMin(u_atlas, q, bits);
+            if (ism_covers(q, tile, local, cos_reach)) imageAtomicMin(u_atlas, q, bits);
         }
 }
 #endif

@@ -13,15 +13,19 @@ uint ism_hash(uint v) {
 }
 
 // False if the point lies behind the VPL (or the VPL is empty). Else the centre texel,
-// the footprint's half-size f in texels and the distance. A point stands for a disc of
+// the footprint's half-size f in texels, the distance, the point's direction in the VPL's
+// frame and the cosine that ism_covers tests (−1: every texel of the footprint). A point stands for a disc of
 // radius u_point_radius; its angular radius α = r/dist maps to α·size/(2(1 + cosθ))
 // texels of the paraboloid, shrunk by |cos| of the disc's tilt (a floor seen from the
 // floor is a sliver).
-bool ism_splat_target(int i, int j, out ivec2 centre, out int f, out float dist) {
+bool ism_splat_target(int i, int j, out ivec2 centre, out int f, out float dist,
+                      out vec3 local, out float cos_reach) {
     Vpl v = vpls[i];
     centre = ivec2(0);
     f = 0;
     dist = 0.0;
+    local = vec3(0.0, 0.0, 1.0);
+    cos_reach = -1.0;
     if (v.flux.r + v.flux.g + v.flux.b <= 0.0) return false;  // an empty VPL lights nothing
     int k = int((ism_hash(uint(i)) + uint(j) * uint(u_stride)) % uint(u_pool));
     vec3 d = world_points[2 * k].xyz - v.position.xyz;
@@ -31,10 +35,27 @@ bool ism_splat_target(int i, int j, out ivec2 centre, out int f, out float dist)
     float z = dot(d, n);
     if (z <= 0.0 || dist <= 0.0) return false;  // behind the VPL's hemisphere
     ism_basis(n, t, b);
-    vec3 local = vec3(dot(d, t), dot(d, b), z) / dist;
+    local = vec3(dot(d, t), dot(d, b), z) / dist;
     float facing = abs(dot(point_normal, d)) / dist;
     float texels = facing * u_point_radius / dist * float(u_map_size) * 0.5 / (1.0 + local.z);
     f = min(int(texels + 0.5), MAX_FOOTPRINT);
     centre = ism_texel(i, local, u_map_size, u_tiles_x);
+    // A point whose disc is smaller than a texel (a far one) marks its texel only if the
+    // disc, widened to ISM_COVER_RADIUS spacings, reaches the texel's centre, as a rasterizer
+    // samples pixel centres: marking the whole texel dilated every far silhouette by half
+    // a texel on average (6° at 32²), the main over-occlusion (cornell 0.958 -> 0.980,
+    // corridor 0.969 -> 0.989 against exact visibility, bench/ism_quality.py). At 1.2
+    // spacings the discs leave about 1% of a surface's texel centres uncovered, and near
+    // points (f ≥ 1) keep their square footprints: narrower discs let the farther surface
+    // show through (an opaque card then passed up to 14% of a VPL's light).
+    if (f == 0) cos_reach = cos(ISM_COVER_RADIUS / ISM_POINT_RADIUS * sqrt(facing) * u_point_radius / dist);
     return true;
+}
+
+// Whether splat (local, cos_reach) marks texel q of the map whose tile starts at `tile`:
+// always for near points (cos_reach = −1), else where its widened disc covers q's centre.
+bool ism_covers(ivec2 q, ivec2 tile, vec3 local, float cos_reach) {
+    if (cos_reach < -0.5) return true;
+    vec3 dir = paraboloid_decode((vec2(q - tile) + 0.5) / float(u_map_size));
+    return dot(dir, local) >= cos_reach;
 }

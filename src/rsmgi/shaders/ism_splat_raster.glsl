@@ -13,6 +13,7 @@ uniform vec2 u_atlas_size;
 #include "ism_splat_common.glsl"
 out float v_dist;
 flat out ivec4 v_tile;  // x0, y0, x1, y1 in pixels
+flat out vec4 v_disc;   // the point's direction in the VPL's frame, ism_covers' cosine
 
 void main() {
     int i = gl_InstanceID;
@@ -20,7 +21,11 @@ void main() {
     v_tile = ivec4(tile, tile + u_map_size);
     ivec2 centre;
     int f;
-    if (!ism_splat_target(i, gl_VertexID, centre, f, v_dist)) {
+    vec3 local;
+    float cos_reach;
+    bool hit = ism_splat_target(i, gl_VertexID, centre, f, v_dist, local, cos_reach);
+    v_disc = vec4(local, cos_reach);
+    if (!hit) {
         gl_PointSize = 1.0;
         gl_Position = vec4(2.0, 2.0, 2.0, 1.0);  // outside the clip volume: nothing drawn
         return;
@@ -33,10 +38,16 @@ void main() {
 #if defined FRAGMENT_SHADER
 in float v_dist;
 flat in ivec4 v_tile;
+flat in vec4 v_disc;
+uniform int u_map_size;
 out float out_dist;
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
     if (any(lessThan(p, v_tile.xy)) || any(greaterThanEqual(p, v_tile.zw))) discard;
+    if (v_disc.w >= -0.5) {  // as ism_covers (ism_splat_common.glsl)
+        vec3 dir = paraboloid_decode((vec2(p - v_tile.xy) + 0.5) / float(u_map_size));
+        if (dot(dir, v_disc.xyz) < v_disc.w) discard;
+    }
     out_dist = v_dist;
 }
 #endif
