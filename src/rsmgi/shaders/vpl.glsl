@@ -35,7 +35,10 @@ float vpl_geometry_pi(vec3 d, vec3 n_x, vec3 n_y, float inv_clamp2) {
 // which adds back the clamped part Σ L cosθ cosθ' (1/d² − 1/d_min²) dA from what the
 // camera sees, removes exactly what the clamp took; capped at u_clamp_cap2. A global
 // clamp (--clamp-distance, clamp2 > 0) replaces it, with no near field.
-layout(std430, binding = VPL_STATS_BINDING) readonly buffer VplStats {
+#ifndef VPL_STATS_ACCESS
+#define VPL_STATS_ACCESS readonly  // vpl_stats.glsl, which writes it, defines it empty
+#endif
+layout(std430, binding = VPL_STATS_BINDING) VPL_STATS_ACCESS buffer VplStats {
     vec4 vpl_stats;  // x = Φ̄ (W, luminance), y = lit VPLs
 };
 

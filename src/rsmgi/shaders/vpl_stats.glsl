@@ -1,12 +1,12 @@
 // Statistics over the VPL buffer for the distance clamp (vpl.glsl): the mean flux
 // luminance of the lit VPLs. One work group; runs right after the sampler.
 #include "common.glsl"
+#define VPL_STATS_ACCESS  // read and written here (vpl.glsl also reads it)
+#include "vpl.glsl"
 
 #if defined COMPUTE_SHADER
 layout(local_size_x = POINT_GROUP) in;
-struct Vpl { vec4 position; vec4 normal; vec4 flux; };
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
-layout(std430, binding = VPL_STATS_BINDING) writeonly buffer VplStats { vec4 vpl_stats; };
 uniform int u_count;
 shared float s_sum[POINT_GROUP];
 shared float s_lit[POINT_GROUP];
