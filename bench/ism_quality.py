@@ -19,16 +19,14 @@ import sys
 import numpy as np
 
 sys.path.insert(0, "tests")
-from helpers import gbuffer_arrays
+from helpers import gbuffer_arrays, vpl_clamp2
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
-from rsmgi.passes.defines import VPL_DISC_SCALE
+from rsmgi.lights.base import LUMINANCE as LUM
 from rsmgi.passes.stage import CLAMP_CAP
 from rsmgi.pipeline import read_texture
 from rsmgi.reference.raycast import scene_triangles, vpl_irradiance
 from rsmgi.scene import load
-
-LUM = np.array([0.2126, 0.7152, 0.0722])
 
 
 def box_mean(a: np.ndarray, r: int) -> np.ndarray:
@@ -42,10 +40,7 @@ def box_mean(a: np.ndarray, r: int) -> np.ndarray:
 def exact_far(renderer: Renderer, scene) -> tuple[np.ndarray, dict]:
     gb = gbuffer_arrays(renderer)
     vpls = renderer.frame.vpls.read()
-    cap2 = (CLAMP_CAP * scene.bounding_sphere()[1]) ** 2
-    d_min2 = np.minimum(
-        VPL_DISC_SCALE * vpls["mean_flux"] / (np.pi * np.maximum(vpls["exitance"], 1e-30)), cap2
-    )
+    d_min2 = vpl_clamp2(vpls, cap=CLAMP_CAP * scene.bounding_sphere()[1])
     c = gb["covered"]
     E = np.zeros(gb["position"].shape)
     E[c] = vpl_irradiance(gb["position"][c], gb["normal"][c], vpls, d_min2, scene_triangles(scene))

@@ -16,9 +16,8 @@ import numpy as np
 
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
+from rsmgi.lights.base import LUMINANCE as LUM
 from rsmgi.scene import SCENES, load
-
-LUM = np.array([0.2126, 0.7152, 0.0722])
 
 
 def indirect(ctx, scene, size: int, **settings) -> np.ndarray:

@@ -19,35 +19,23 @@ import sys
 import numpy as np
 
 sys.path.insert(0, "tests")
-from helpers import gbuffer_arrays, lone_sphere, tilted_plane
+from helpers import direct_and_exact, gbuffer_arrays, lone_sphere, tilted_plane
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
-from rsmgi.reference.raycast import leak_metrics, sun_direct
+from rsmgi.lights.base import LUMINANCE as LUM
+from rsmgi.reference.raycast import leak_metrics
 from rsmgi.scene import Scene, load
-
-LUM = np.array([0.2126, 0.7152, 0.0722])
 
 
 def leak(ctx, scene: Scene, size: int, rsm: int) -> dict:
-    r = Renderer(ctx, RenderSettings(width=size, height=size * 3 // 4, rsm_size=rsm, gi=False))
-    r.render_frame(scene)
-    gb = gbuffer_arrays(r)
-    exact = sun_direct(scene, gb["position"], gb["normal"], gb["albedo"], gb["covered"]) @ LUM
-    ours = r.read("direct").astype(np.float64) @ LUM
-    r.release()
-    return leak_metrics(ours, exact)
+    ours, exact, _ = direct_and_exact(ctx, scene, size, size * 3 // 4, rsm)
+    return leak_metrics(ours @ LUM, exact @ LUM)
 
 
 def acne(ctx, incidence: float, size: int, rsm: int = 512) -> float:
-    scene = tilted_plane(incidence)
-    r = Renderer(ctx, RenderSettings(width=size, height=size, rsm_size=rsm, gi=False))
-    r.render_frame(scene)
-    gb = gbuffer_arrays(r)
-    exact = sun_direct(scene, gb["position"], gb["normal"], gb["albedo"], gb["covered"])[..., 1]
-    ours = r.read("direct")[..., 1]
-    r.release()
-    lit = exact > 0
-    return float((ours[lit] < 0.9 * exact[lit]).mean())
+    ours, exact, _ = direct_and_exact(ctx, tilted_plane(incidence), size, size, rsm)
+    lit = exact[..., 1] > 0
+    return float((ours[..., 1][lit] < 0.9 * exact[..., 1][lit]).mean())
 
 
 def sphere_acne(ctx, size: int, rsm: int = 512) -> float:

@@ -22,9 +22,8 @@ import numpy as np
 
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
+from rsmgi.lights.base import LUMINANCE as LUM
 from rsmgi.scene import load
-
-LUM = np.array([0.2126, 0.7152, 0.0722])
 
 
 def turned(direction, degrees: float, axis=(0.0, 0.0, 1.0)) -> tuple:

@@ -86,16 +86,9 @@ def brute_force_irradiance(
     Φ̄ / (π M), at most `cap`²."""
     P, N = gb["position"], gb["normal"]
     E = np.zeros_like(P)
-    for pos, nrm, flux, radius, exitance in zip(
-        vpls["position"],
-        vpls["normal"],
-        vpls["flux"],
-        vpls["radius"],
-        vpls["exitance"],
-        strict=True,
-    ):
-        disc2 = VPL_DISC_SCALE * vpls["mean_flux"] / (np.pi * max(exitance, 1e-30))
-        d_min2 = clamp**2 if clamp is not None else min(disc2, cap**2)
+    names = ("position", "normal", "flux", "radius")
+    columns = (*(vpls[n] for n in names), vpl_clamp2(vpls, clamp, cap))
+    for pos, nrm, flux, radius, d_min2 in zip(*columns, strict=True):
         d = pos - P
         d2 = (d * d).sum(-1)
         w = d / np.sqrt(np.maximum(d2, 1e-20))[..., None]
@@ -105,6 +98,28 @@ def brute_force_irradiance(
         term = cos_x * cos_v / (np.pi * np.maximum(d2, max(d_min2, 1e-12)))
         E += np.where(inside[..., None], flux * term[..., None], 0.0)
     return E
+
+
+def vpl_clamp2(vpls: dict, clamp: float | None = None, cap: float = np.inf) -> np.ndarray:
+    """Each VPL's d_min² as vpl.glsl has it: `clamp`² if given, else its disc,
+    VPL_DISC_SCALE · Φ̄ / (π M), at most `cap`²."""
+    if clamp is not None:
+        return np.full(len(vpls["flux"]), clamp**2)
+    disc2 = VPL_DISC_SCALE * vpls["mean_flux"] / (np.pi * np.maximum(vpls["exitance"], 1e-30))
+    return np.minimum(disc2, cap**2)
+
+
+def direct_and_exact(ctx, scene: Scene, w: int, h: int, rsm: int = 512):
+    """rsmgi's direct radiance (no GI), the exact one of the scene's suns by ray casting
+    (rsmgi.reference.raycast), and the G-buffer."""
+    from rsmgi.reference.raycast import sun_direct
+
+    r = render(ctx, scene, width=w, height=h, rsm_size=rsm, gi=False)
+    gb = gbuffer_arrays(r)
+    exact = sun_direct(scene, gb["position"], gb["normal"], gb["albedo"], gb["covered"])
+    ours = r.read("direct").astype(np.float64)
+    r.release()
+    return ours, exact, gb
 
 
 def render(ctx, scene: Scene, **settings) -> Renderer:

@@ -14,6 +14,7 @@ from helpers import (
     render,
     rerun_after,
 )
+from rsmgi.lights.base import LUMINANCE
 from rsmgi.passes.stage import CLAMP_CAP
 from rsmgi.passes.vpl import VplBuffer
 from rsmgi.pipeline import read_texture
@@ -137,13 +138,13 @@ def test07_grid_vpls_carry_the_rsm_flux_and_radius_grows_with_its_sqrt(ctx):
     vpls = r.frame.vpls.read()
     np.testing.assert_allclose(vpls["flux"].sum(0), rsm_total, rtol=0.02)
     # r = s·sqrt(Y(Φ)/(π E_cut)), E_cut = T·Y(Φ_light)/(π R² N)
-    y = vpls["flux"] @ np.array([0.2126, 0.7152, 0.0722])
+    y = vpls["flux"] @ LUMINANCE
     cone = 2 * np.pi * (1 - np.cos(np.radians(30)))  # beam part of ∫f dω ...
     theta = np.linspace(np.radians(30), np.radians(40), 2001)
     cone += (
         2 * np.pi * np.trapezoid((np.radians(40) - theta) / np.radians(10) * np.sin(theta), theta)
     )
-    power = cone * float(np.array(scene.light.intensity) @ [0.2126, 0.7152, 0.0722])
+    power = cone * float(np.array(scene.light.intensity) @ LUMINANCE)
     e_cut = 0.03 * power / (np.pi * scene.bounding_sphere()[1] ** 2 * 1024)
     np.testing.assert_allclose(vpls["radius"], 1.5 * np.sqrt(y / (np.pi * e_cut)), rtol=1e-4)
 

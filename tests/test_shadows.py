@@ -7,20 +7,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from helpers import gbuffer_arrays, lone_sphere, render, tilted_plane
-from rsmgi.reference.raycast import leak_metrics, sun_direct
+from helpers import direct_and_exact, gbuffer_arrays, lone_sphere, render, tilted_plane
+from rsmgi.lights.base import LUMINANCE as LUM
+from rsmgi.reference.raycast import leak_metrics
 from rsmgi.scene import Camera, DirectionalLight, Material, Scene, load, quad
-
-LUM = np.array([0.2126, 0.7152, 0.0722])
-
-
-def direct_and_exact(ctx, scene, w: int, h: int, rsm: int = 512):
-    r = render(ctx, scene, width=w, height=h, rsm_size=rsm, gi=False)
-    gb = gbuffer_arrays(r)
-    exact = sun_direct(scene, gb["position"], gb["normal"], gb["albedo"], gb["covered"])
-    ours = r.read("direct").astype(np.float64)
-    r.release()
-    return ours, exact, gb
 
 
 def test01_no_sunlight_through_wall_ceiling_junctions(ctx):
