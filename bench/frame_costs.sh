@@ -6,7 +6,8 @@ set -u
 out=$1; before=$2
 mkdir -p "$out"
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader > "$out/gpu.txt" 2>/dev/null
-R="${RES:---width 1920 --height 1080} --vpls ${VPLS:-1024}"  # RES, VPLS: a dry run on a CPU
+RES=${RES:---width 1920 --height 1080}
+R="$RES --vpls ${VPLS:-1024}"  # RES, VPLS: a dry run on a CPU
 B="--scene cornell $R"
 bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
   local name=$1; shift
@@ -20,9 +21,14 @@ python3 bench/before_after.py "$out/ba" "$before" --frames 20 \
 python3 bench/viewer.py "$out/viewer.json" --size ${SIZE:-1920x1080} --frames 60 --panel on \
   --scene cornell --vpls ${VPLS:-1024} --indirect interleaved 2>&1 | tail -9
 bench cornell-ism-fine $B --indirect interleaved --visibility ism --ism-quality fine
-bench cornell-vis $B --indirect interleaved --gbuffer visibility
-bench cornell-vis-ism $B --indirect interleaved --gbuffer visibility --visibility ism
+python3 -m rsmgi info --measure > "$out/info.txt" 2>&1; tail -3 "$out/info.txt"
+python3 bench/raster_check.py "$out/raster_check.json" $RES 2>&1 | tail -4
+bench cornell-vis $B --indirect interleaved --gbuffer visibility --raster hw
+bench cornell-vis-ism $B --indirect interleaved --gbuffer visibility --raster hw --visibility ism
+bench cornell-compute $B --indirect interleaved --gbuffer visibility --raster compute
+bench cornell-compute-ism $B --indirect interleaved --raster compute --visibility ism
 bench atrium-ism $R --scene atrium --indirect interleaved --visibility ism
 bench atrium-ism-fine $R --scene atrium --indirect interleaved --visibility ism --ism-quality fine
-bench atrium-vis-ism $R --scene atrium --indirect interleaved --visibility ism --gbuffer visibility
+bench atrium-vis-ism $R --scene atrium --indirect interleaved --visibility ism --gbuffer visibility --raster hw
+bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
 timeout 90 python3 .device/gl_ceilings.py > "$out/ceilings.txt" 2>&1; tail -15 "$out/ceilings.txt"

@@ -1,6 +1,7 @@
-"""The visibility-buffer G-buffer (`--gbuffer visibility`) against the fully rasterized
-one: the same coverage, positions, normals, facet normals and albedo, on scenes with
-curved, textured, mirrored, one-sided and two-sided surfaces, and the same pictures."""
+"""The visibility-buffer G-buffers (`--gbuffer visibility`, rasterized by the hardware or
+by the compute rasterizer, `--raster hw|compute`) against the fully rasterized one: the
+same coverage, positions, normals, facet normals and albedo, on scenes with curved,
+textured, mirrored, one-sided and two-sided surfaces, and the same pictures."""
 
 from __future__ import annotations
 
@@ -24,10 +25,22 @@ def unpack_unit(f: np.ndarray) -> np.ndarray:
     return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
 
-def gbuffers(ctx, scene, **kw) -> dict:
+PATHS = {"full": {"gbuffer": "full"}, "visibility": {"gbuffer": "visibility", "raster": "hw"},
+         "compute": {"gbuffer": "visibility", "raster": "compute"}}  # fmt: skip
+
+
+def compute_ids(renderer) -> np.ndarray:
+    """The compute rasterizer's ids, top row first (raster_buffer.glsl)."""
+    stage = renderer.stage("gbuffer")
+    w, h = stage.size
+    target = np.frombuffer(stage.rasterizer.target.read(), np.uint32).reshape(h, w, 2)
+    return np.flipud(target[..., 0])
+
+
+def gbuffers(ctx, scene, paths=("full", "visibility", "compute"), **kw) -> dict:
     out = {}
-    for g in ("full", "visibility"):
-        r = render(ctx, scene, width=64, height=48, vpls=16, rsm_size=64, gbuffer=g, **kw)
+    for g in paths:
+        r = render(ctx, scene, width=64, height=48, vpls=16, rsm_size=64, **PATHS[g], **kw)
         gb = r.frame["gbuffer"]
         out[g] = {k: read_texture(getattr(gb, k)).astype(np.float64) for k in ("normal", "albedo")}
         pos = r.frame["gbuffer"].position
@@ -35,9 +48,41 @@ def gbuffers(ctx, scene, **kw) -> dict:
         out[g]["position"] = np.flipud(raw).astype(np.float64)
         out[g]["image"] = r.read_display().astype(np.float64)
         if g == "visibility":
-            out["ids"] = np.frombuffer(r.stage("gbuffer").ids.read(), np.uint32)
+            ids = np.frombuffer(r.stage("gbuffer").ids.read(), np.uint32)
+            out[g]["ids"] = np.flipud(ids.reshape(raw.shape[:2]))
+        elif g == "compute":
+            out[g]["ids"] = compute_ids(r)
         r.release()
     return out
+
+
+def assert_same_gbuffer(full: dict, vis: dict, radius: float, textured: bool, junctions=0.0):
+    """`junctions`: the fraction of covered pixels that may see another triangle (the
+    compute rasterizer's float depth and exact edges against the hardware's 24-bit depth
+    and snapped vertices, where two meshes meet: test01 checks how many)."""
+    covered = full["position"][..., 3] != 0
+    np.testing.assert_array_equal(covered, vis["position"][..., 3] != 0)
+    q = 100.0 * (1.0 - junctions)
+    dp = np.abs(full["position"][..., :3] - vis["position"][..., :3])[covered]
+    # The rasterizer interpolates from vertices snapped to its sub-pixel grid (1/256 px on
+    # Mesa), the rebuild intersects the exact triangle: millimetres apart on grazing ones.
+    assert np.percentile(dp, 50) < 1e-4 * radius
+    assert np.percentile(dp, min(99.9, q)) < 1e-3 * radius
+    dn = np.abs(full["normal"][..., :3] - vis["normal"][..., :3])[covered]
+    assert np.percentile(dn, min(99.9, q)) < 2e-3  # half floats
+    # Facet normals (packed in position.w): within 1° but where the rasterizer's
+    # derivatives straddle two triangles at an edge.
+    fa, fb = (unpack_unit(g["position"][..., 3][covered] - 1.0) for g in (full, vis))
+    assert (np.degrees(np.arccos(np.clip((fa * fb).sum(-1), -1, 1))) < 1.0).mean() > 0.98
+    da = np.abs(full["albedo"] - vis["albedo"])[covered]
+    # Untextured: the same float; textured: the filtered texel through 8-bit sRGB, whose
+    # half step near white is 0.0044 in linear terms. The compute path's texture array has
+    # its own mipmaps (in float, of a 211² texture here) and level of detail: up to 0.05
+    # at 64×48, where the box is seen at levels 2–3, and 0.02 at 640×480.
+    tolerance = 1e-3 if not textured else 6e-3 if junctions == 0 else 0.06
+    assert np.percentile(da, q) < tolerance
+    di = np.abs(full["image"] - vis["image"])
+    assert di.mean() <= 0.5 and np.percentile(di, 99.5) <= 6  # test_golden.py's tolerance
 
 
 def mirrored_and_sided() -> Scene:
@@ -56,45 +101,48 @@ def mirrored_and_sided() -> Scene:
     )
 
 
-@pytest.mark.parametrize("name", ["cornell", "spheres", "room", "textured", "sided"])
-def test01_the_visibility_buffer_rebuilds_the_full_gbuffer(ctx, name):
+def inside_cornell() -> Scene:
+    """The camera inside the box near its front, looking down at a corner with a wide
+    view: walls and floor reach behind the eye, so triangles cross the near plane and the
+    eye's plane."""
+    scene = load("cornell")
+    scene.camera = Camera(eye=(0.5, 1.5, 0.6), target=(-0.6, 0.3, -0.8), fov_y=100.0)
+    return scene
+
+
+SCENES = ["cornell", "spheres", "room", "textured", "sided", "inside"]
+
+
+def scene_named(name: str) -> Scene:
     if name == "textured":
-        scene = load(str(__import__("pathlib").Path(__file__).parent / "data/BoxTextured.gltf"))
-    elif name == "sided":
-        scene = mirrored_and_sided()
-    else:
-        scene = load(name)
+        return load(str(__import__("pathlib").Path(__file__).parent / "data/BoxTextured.gltf"))
+    return {"sided": mirrored_and_sided, "inside": inside_cornell}.get(name, lambda: load(name))()
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test01_the_visibility_buffers_rebuild_the_full_gbuffer(ctx, name):
+    scene = scene_named(name)
     g = gbuffers(ctx, scene)
-    full, vis = g["full"], g["visibility"]
-    covered = full["position"][..., 3] != 0
-    np.testing.assert_array_equal(covered, vis["position"][..., 3] != 0)
     radius = scene.bounding_sphere()[1]
-    dp = np.abs(full["position"][..., :3] - vis["position"][..., :3])[covered]
-    # The rasterizer interpolates from vertices snapped to its sub-pixel grid (1/256 px on
-    # Mesa), the rebuild intersects the exact triangle: millimetres apart on grazing ones.
-    assert np.percentile(dp, 50) < 1e-4 * radius
-    assert np.percentile(dp, 99.9) < 1e-3 * radius
-    dn = np.abs(full["normal"][..., :3] - vis["normal"][..., :3])[covered]
-    assert np.percentile(dn, 99.9) < 2e-3  # half floats
-    # Facet normals (packed in position.w): within 1° but where the rasterizer's
-    # derivatives straddle two triangles at an edge.
-    fa, fb = (unpack_unit(g[k]["position"][..., 3][covered] - 1.0) for k in ("full", "visibility"))
-    assert (np.degrees(np.arccos(np.clip((fa * fb).sum(-1), -1, 1))) < 1.0).mean() > 0.98
-    da = np.abs(full["albedo"] - vis["albedo"])[covered]
-    # Untextured: the same float; textured: the filtered texel through 8-bit sRGB, whose
-    # half step near white is 0.0044 in linear terms.
-    assert da.max() < (6e-3 if name == "textured" else 1e-3)
-    di = np.abs(full["image"] - vis["image"])
-    assert di.mean() <= 0.5 and np.percentile(di, 99.5) <= 6  # test_golden.py's tolerance
+    textured = name == "textured"
+    assert_same_gbuffer(g["full"], g["visibility"], radius, textured)
+    assert_same_gbuffer(g["full"], g["compute"], radius, textured, junctions=0.01)
+    # The two rasterizers find the same triangle but where two meet at one pixel centre
+    # or two meshes at one depth.
+    covered = g["full"]["position"][..., 3] != 0
+    same = g["visibility"]["ids"] == g["compute"]["ids"]
+    assert same[covered].mean() > 0.99
     if name == "sided":  # the back faces were seen: their ids say so
-        assert (g["ids"] & BACK_FACE_BIT).any()
+        assert (g["visibility"]["ids"] & BACK_FACE_BIT).any()
+        assert (g["compute"]["ids"][covered] & BACK_FACE_BIT).any()
     assert ctx.error == "GL_NO_ERROR"
 
 
-def test02_meshes_added_and_moved_between_frames_are_looked_up_anew(ctx):
+@pytest.mark.parametrize("path", ["visibility", "compute"])
+def test02_meshes_added_and_moved_between_frames_are_looked_up_anew(ctx, path):
     """The packed vertex and index buffers follow the scene's meshes."""
     scene = load("cornell")
-    r = render(ctx, scene, width=48, height=48, vpls=16, rsm_size=64, gbuffer="visibility")
+    r = render(ctx, scene, width=48, height=48, vpls=16, rsm_size=64, **PATHS[path])
     before = read_texture(r.frame["gbuffer"].position)
     extra = box((0.3, 0.3, 0.3), Material((0.5, 0.5, 0.9)), "extra")
     extra.transform = translate((0.0, 0.5, 0.8))
@@ -110,25 +158,38 @@ def test02_meshes_added_and_moved_between_frames_are_looked_up_anew(ctx):
     assert ctx.error == "GL_NO_ERROR"
 
 
-def test03_auto_measures_both_once_and_keeps_the_faster(ctx, tmp_path, monkeypatch):
+def test03_auto_measures_every_path_once_and_keeps_the_fastest(ctx, tmp_path, monkeypatch):
     import json
 
     from rsmgi import Renderer, RenderSettings
     from rsmgi.passes import autotune
 
     monkeypatch.setenv("RSMGI_CACHE_DIR", str(tmp_path))
-    monkeypatch.setattr(autotune, "_chosen", {})
+    monkeypatch.setattr(autotune, "_measured_here", {})
     monkeypatch.setattr(autotune, "SIZE", (160, 90))  # the choice, not its accuracy, here
     r = Renderer(ctx, RenderSettings(width=32, height=32, vpls=16, rsm_size=64))
     entry = json.loads((tmp_path / "autotune.json").read_text())[autotune.device_key(ctx)]
     ms = entry["ms"]
-    faster = ms["visibility"] < autotune.MARGIN * ms["full"]
-    assert entry["gbuffer"] == ("visibility" if faster else "full") == r.config.gbuffer
+    assert set(ms) == set(autotune.PATHS)
+    best = min(ms, key=ms.get)
+    if ms[best] >= autotune.MARGIN * ms["full"]:
+        best = "full"
+    assert entry["choice"] == best
+    assert (r.config.gbuffer, r.config.raster) == autotune.PATHS[best]
     r.release()
     monkeypatch.setattr(autotune, "measure", lambda ctx: pytest.fail("measured twice"))
-    monkeypatch.setattr(autotune, "_chosen", {})  # a new process: the file answers
+    monkeypatch.setattr(autotune, "_measured_here", {})  # a new process: the file answers
     with Renderer(ctx, RenderSettings(width=32, height=32, vpls=16, rsm_size=64)) as again:
-        assert again.config.gbuffer == entry["gbuffer"]
+        assert (again.config.gbuffer, again.config.raster) == autotune.PATHS[best]
+    # Settings that fix one choice pick among the paths left, from the same times.
+    for gbuffer, raster in (("visibility", "auto"), ("auto", "hw"), ("auto", "compute")):
+        left = autotune.allowed(gbuffer, raster)
+        pick = autotune.choose(ctx, gbuffer, raster)
+        fastest = min(left, key=ms.get)
+        if "full" in left and ms[fastest] >= autotune.MARGIN * ms["full"]:
+            fastest = "full"
+        assert pick == autotune.PATHS[fastest]
+    assert autotune.choose(ctx, "full", "auto") == ("full", "hw")
     assert ctx.error == "GL_NO_ERROR"
 
 
@@ -145,36 +206,39 @@ def test04_the_stages_that_read_the_depth_or_a_downsampled_gbuffer_agree(ctx, ex
     """Light volumes test the G-buffer's depth; half resolution downsamples it."""
     scene = load("cornell")
     images = [
-        render(ctx, scene, width=64, height=48, vpls=64, rsm_size=64, gbuffer=g, **extra)
-        for g in ("full", "visibility")
+        render(ctx, scene, width=64, height=48, vpls=64, rsm_size=64, **PATHS[g], **extra)
+        for g in PATHS
     ]
-    a, b = (r.read_display().astype(np.float64) for r in images)
+    full, *others = (r.read_display().astype(np.float64) for r in images)
     for r in images:
         r.release()
-    d = np.abs(a - b)
-    assert a.std() > 10
-    assert d.mean() <= 0.5 and np.percentile(d, 99.5) <= 6
+    assert full.std() > 10
+    for other in others:
+        d = np.abs(full - other)
+        assert d.mean() <= 0.5 and np.percentile(d, 99.5) <= 6
     assert ctx.error == "GL_NO_ERROR"
 
 
-@pytest.mark.parametrize("content", ["[]", '{"k": {"gbuffer": "visibility"}}', "{not json"])
-def test05_a_damaged_cache_is_measured_again_and_a_failed_measurement_means_full(
+@pytest.mark.parametrize("content", ["[]", '{"k": {"choice": "visibility"}}', "{not json"])
+def test05_a_damaged_cache_is_measured_again_and_a_failed_path_is_never_chosen(
     ctx, tmp_path, monkeypatch, capsys, content
 ):
     from rsmgi.passes import autotune
 
     monkeypatch.setenv("RSMGI_CACHE_DIR", str(tmp_path))
-    monkeypatch.setattr(autotune, "_chosen", {})
+    monkeypatch.setattr(autotune, "_measured_here", {})
     (tmp_path / "autotune.json").write_text(content.replace("k", autotune.device_key(ctx)))
     assert autotune.cached() == {}
 
-    def broken(ctx):
-        raise RuntimeError("no compute here")
+    def compute_broken(ctx):
+        return {"full": 2.0, "visibility": 3.0}, {"compute": "no int64 here"}
 
-    monkeypatch.setattr(autotune, "measure", broken)
-    assert autotune.choose_gbuffer(ctx) == "full"
-    assert "no compute here" in capsys.readouterr().err
-    assert autotune.cached()[autotune.device_key(ctx)]["gbuffer"] == "full"
+    monkeypatch.setattr(autotune, "measure", compute_broken)
+    assert autotune.choose(ctx, "auto", "auto") == ("full", "hw")
+    assert autotune.choose(ctx, "auto", "compute") == ("visibility", "compute")  # as asked
+    assert "no int64 here" in capsys.readouterr().err
+    entry = autotune.cached()[autotune.device_key(ctx)]
+    assert entry["choice"] == "full" and entry["failed"] == {"compute": "no int64 here"}
     assert ctx.error == "GL_NO_ERROR"
 
 

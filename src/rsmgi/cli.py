@@ -173,7 +173,7 @@ def build_parser() -> argparse.ArgumentParser:
     i.add_argument("--gpu", type=int, default=None, help="EGL device index (default: the first)")
     i.add_argument(
         "--measure", action="store_true",
-        help="measure the --gbuffer auto choice for this GPU again and cache it",
+        help="measure the --gbuffer/--raster auto choice for this GPU again and cache it",
     )  # fmt: skip
 
     ref = command("reference", "path-traced reference with Mitsuba 3 (.exr)")
@@ -355,16 +355,19 @@ def cmd_info(args: argparse.Namespace) -> int:
     for key, value in describe(ctx).items():
         print(f"{key:<40}{value}")
     if args.measure:
-        from .passes.autotune import choose_gbuffer
+        from .passes.autotune import entry_for
 
-        choose_gbuffer(ctx, again=True)
+        entry_for(ctx, again=True)
     entry = cached().get(device_key(ctx))
     ctx.release()
+    label = "--gbuffer/--raster auto"
     if entry:
         ms = ", ".join(f"{k} {v:.3f} ms" for k, v in entry["ms"].items()) or "not measured"
-        print(f"{'--gbuffer auto':<40}{entry['gbuffer']} ({ms}, {entry.get('date', '?')})")
+        print(f"{label:<40}{entry['choice']} ({ms}, {entry.get('date', '?')})")
+        for path, reason in entry.get("failed", {}).items():
+            print(f"{'':<40}{path} failed: {reason}")
     else:
-        print(f"{'--gbuffer auto':<40}not measured yet (the first renderer measures it; "
+        print(f"{label:<40}not measured yet (the first renderer measures it; "
               "or `rsmgi info --measure`)")  # fmt: skip
     return 0
 

@@ -51,6 +51,7 @@ ISM_PRESETS = {"fast": {"ism_size": 32, "ism_points": 65536},
 DERIVED = {"ism_size": "ism_quality", "ism_points": "ism_quality"}
 INDIRECT_SCALES = (1.0, 0.5)
 GBUFFERS = ("auto", "full", "visibility")
+RASTERS = ("auto", "hw", "compute")
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,13 @@ class BuildConfig:
         "visibility (triangle ids and texture colours rasterized, 8 bytes, the rest rebuilt "
         "in compute; the same textures within float rounding), or auto: the faster on this "
         "GPU, measured once and cached (`rsmgi info`)", GBUFFERS,
+    )  # fmt: skip
+    raster: str = setting(
+        "auto", "who rasterizes the camera's visibility buffer: hw (the GPU's rasterizer), "
+        "compute (a tile-binned rasterizer in compute shaders: for GPUs with little raster "
+        "hardware; the same image within the golden tolerance), or auto: with --gbuffer, "
+        "the fastest of full, visibility and compute on this GPU, measured once and cached",
+        RASTERS,
     )  # fmt: skip
     indirect: str = setting(
         "tiled", "how the VPLs light the image: compute gathers or light-volume splats",
@@ -128,6 +136,11 @@ class BuildConfig:
             )
         if grid > self.rsm_size:
             raise InputError(f"--vpls: a {grid}×{grid} grid needs --rsm-size of at least {grid}")
+        if self.raster == "compute" and self.gbuffer == "full":
+            raise InputError(
+                "--raster compute rasterizes a visibility buffer; use --gbuffer visibility "
+                "or auto with it, or --raster hw with --gbuffer full"
+            )
 
 
 @dataclass(frozen=True)

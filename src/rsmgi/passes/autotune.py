@@ -1,12 +1,16 @@
-"""`--gbuffer auto`: which G-buffer is faster on this GPU, measured once and cached.
+"""`--gbuffer auto` and `--raster auto`: which G-buffer path is fastest on this GPU,
+measured once and cached.
 
-The full G-buffer rasterizes 32 bytes a pixel, the visibility buffer 8 and rebuilds the
-rest in compute. Which wins depends on the card: data-centre GPUs, with little raster
-hardware, pay for raster output by the byte; a CPU rasterizer (llvmpipe) does not, and
-pays for the extra compute pass. So the first renderer of a process on a device it has
-not seen renders a few frames of `cornell` (big triangles: output-bound) with each, at
-1280×720, times the G-buffer pass alone (GL timer queries, or the wall clock on a
-software renderer), and keeps the faster in the cache (`rsmgi info` shows the entry).
+Three paths: the full G-buffer rasterizes 32 bytes a pixel; the hardware visibility
+buffer 8, and rebuilds the rest in compute; the compute rasterizer writes its ids with
+atomics and no raster hardware at all. Which wins depends on the card: data-centre GPUs,
+with little raster hardware, pay for raster output by the byte; a CPU rasterizer
+(llvmpipe) does not, and pays for the extra compute passes. So the first renderer of a
+process on a device it has not seen renders a few frames of `cornell` (big triangles:
+output-bound) with each, at 1280×720, times the G-buffer pass alone (GL timer queries, or
+the wall clock on a software renderer), and caches the times and the fastest
+(`rsmgi info` shows the entry). Settings that fix one of the two choices pick among the
+paths they leave.
 """
 
 from __future__ import annotations
@@ -27,8 +31,11 @@ from ..gpu.context import describe
 
 SIZE = (1280, 720)
 FRAMES = 6
-MARGIN = 0.9  # the visibility buffer must be 10% faster to be chosen
-_chosen: dict[str, str] = {}  # this process's decisions, by device
+MARGIN = 0.9  # another path must be 10% faster than the full G-buffer to be chosen
+# Each path as (gbuffer, raster).
+PATHS = {"full": ("full", "hw"), "visibility": ("visibility", "hw"),
+         "compute": ("visibility", "compute")}  # fmt: skip
+_measured_here: dict[str, dict] = {}  # this process's entries, by device
 
 
 def device_key(ctx: moderngl.Context) -> str:
@@ -55,37 +62,61 @@ def cached() -> dict:
 def _valid(entry) -> bool:
     return (
         isinstance(entry, dict)
-        and entry.get("gbuffer") in ("full", "visibility")
+        and entry.get("choice") in PATHS
         and isinstance(entry.get("ms"), dict)
-        and all(isinstance(v, int | float) for v in entry["ms"].values())
+        and all(k in PATHS and isinstance(v, int | float) for k, v in entry["ms"].items())
     )
 
 
-def choose_gbuffer(ctx: moderngl.Context, again: bool = False) -> str:
-    """The cached choice for this device, else (or with `again`) a new measurement."""
+def entry_for(ctx: moderngl.Context, again: bool = False) -> dict:
+    """The cached entry for this device, else (or with `again`) a new measurement."""
     key = device_key(ctx)
-    if key in _chosen and not again:
-        return _chosen[key]
+    if key in _measured_here and not again:
+        return _measured_here[key]
     with _locked():  # processes starting together measure one at a time
         entry = None if again else cached().get(key)
         if entry is None:
             entry = _measured(ctx)
             _store(key, entry)
-    _chosen[key] = entry["gbuffer"]
-    return entry["gbuffer"]
+    _measured_here[key] = entry
+    return entry
+
+
+def allowed(gbuffer: str, raster: str) -> list[str]:
+    """The paths that the settings leave open ("auto" leaves every value open)."""
+    return [
+        name for name, (g, r) in PATHS.items() if gbuffer in ("auto", g) and raster in ("auto", r)
+    ]
+
+
+def choose(ctx: moderngl.Context, gbuffer: str, raster: str) -> tuple[str, str]:
+    """(gbuffer, raster) for settings that may say "auto": the only path they leave, or
+    the fastest of those measured on this device (full unless another is 10% faster)."""
+    paths = allowed(gbuffer, raster)
+    if len(paths) == 1:
+        return PATHS[paths[0]]
+    ms = entry_for(ctx)["ms"]
+    timed = [p for p in paths if p in ms]
+    if not timed:
+        return PATHS[paths[0]]
+    best = min(timed, key=lambda p: ms[p])
+    if "full" in timed and best != "full" and ms[best] >= MARGIN * ms["full"]:
+        best = "full"
+    return PATHS[best]
 
 
 def _measured(ctx: moderngl.Context) -> dict:
-    try:
-        times = measure(ctx)
-    except Exception as exc:  # e.g. a driver that cannot build the rebuild shader
-        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        print(f"rsmgi: note: --gbuffer auto: the visibility buffer failed here ({reason}); "
-              "using the full G-buffer", file=sys.stderr)  # fmt: skip
-        return {"gbuffer": "full", "ms": {}, "size": list(SIZE), "date": _now(), "failed": reason}
-    faster = times["visibility"] < MARGIN * times["full"]
-    return {"gbuffer": "visibility" if faster else "full", "ms": times, "size": list(SIZE),
-            "date": _now()}  # fmt: skip
+    times, failed = measure(ctx)
+    for path, reason in failed.items():
+        print(f"rsmgi: note: --gbuffer/--raster auto: the {path} path failed here "
+              f"({reason}); it is not chosen", file=sys.stderr)  # fmt: skip
+    choice = min(times, key=times.get) if times else "full"
+    if "full" in times and choice != "full" and times[choice] >= MARGIN * times["full"]:
+        choice = "full"
+    entry = {"choice": choice, "ms": times, "size": list(SIZE), "date": _now()}
+    if failed:
+        entry["failed"] = failed
+    return entry
 
 
 def _now() -> str:
@@ -110,26 +141,31 @@ def _locked():
         lock.close()
 
 
-def measure(ctx: moderngl.Context) -> dict[str, float]:
-    """Median G-buffer pass time (ms) of each kind, on `cornell` at SIZE."""
+def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
+    """Median G-buffer pass time (ms) of each path on `cornell` at SIZE, and why the
+    paths that failed (e.g. a driver that cannot build a shader) failed."""
     from ..pipeline import Renderer
     from ..scene import load
     from ..settings import BuildConfig
 
     scene = load("cornell")
-    times = {}
-    for kind in ("full", "visibility"):
-        config = BuildConfig(
-            width=SIZE[0], height=SIZE[1], vpls=16, rsm_size=64, gi=False, gbuffer=kind
-        )
-        with Renderer(ctx, config) as r:
-            r.render_frame(scene)  # first-use costs out of the way
-            r.timer.enabled = True
-            for _ in range(FRAMES):
-                r.render_frame(scene)
-                r.timer.collect()
-            times[kind] = statistics.median(r.timer.samples["gbuffer"])
-    return times
+    times, failed = {}, {}
+    for path, (gbuffer, raster) in PATHS.items():
+        config = BuildConfig(width=SIZE[0], height=SIZE[1], vpls=16, rsm_size=64, gi=False,
+                             gbuffer=gbuffer, raster=raster)  # fmt: skip
+        try:
+            with Renderer(ctx, config) as r:
+                r.render_frame(scene)  # first-use costs out of the way
+                r.timer.enabled = True
+                for _ in range(FRAMES):
+                    r.render_frame(scene)
+                    r.timer.collect()
+                times[path] = statistics.median(r.timer.samples["gbuffer"])
+        except Exception as exc:
+            text = str(exc).strip()
+            failed[path] = text.splitlines()[0] if text else type(exc).__name__
+            ctx.error  # noqa: B018 (reading it clears the error the failure left)
+    return times, failed
 
 
 _warned = False
@@ -150,4 +186,5 @@ def _store(key: str, entry: dict) -> None:
         if not _warned:
             _warned = True
             print(f"rsmgi: note: cannot write {path} ({exc.strerror}): every process will "
-                  "measure --gbuffer auto again; set RSMGI_CACHE_DIR", file=sys.stderr)  # fmt: skip
+                  "measure --gbuffer/--raster auto again; set RSMGI_CACHE_DIR",
+                  file=sys.stderr)  # fmt: skip

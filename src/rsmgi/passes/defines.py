@@ -11,6 +11,13 @@ REBUILD_MESHES_BINDING = 4  # storage buffers of the visibility buffer's rebuild
 REBUILD_VERTICES_BINDING = 5  # every mesh's vertices and
 REBUILD_INDICES_BINDING = 6  # indices, packed (passes/visibility.py)
 PAD_BINDING = 7  # storage buffer: the benchmark's GPU pad
+# The compute rasterizer's storage buffers (raster.glsl). They share binding points with
+# the VPL and ISM buffers above: every pass binds its buffers right before it runs.
+RASTER_TARGET_BINDING = 0  # per pixel: id, depth bits
+RASTER_TRIS_BINDING = 1  # large triangles' edge functions
+RASTER_LARGE_BINDING = 2  # large triangles' boxes
+RASTER_PAIRS_BINDING = 3  # (large triangle, tile) pairs
+RASTER_COUNTERS_BINDING = 7  # counts and indirect dispatch sizes
 BACK_FACE_BIT = 1 << 31  # visibility buffer ids: the pixel sees the triangle's back
 VERTEX_FLOATS = 8  # a mesh vertex on the GPU: position 3, normal 3, uv 2 (geometry.py)
 VPL_STRIDE_VEC4 = 3  # vec4s per VPL in the buffer; vpl.glsl checks its struct against it
@@ -29,6 +36,17 @@ ISM_BUILD_GROUP = 256  # threads of the work group that builds one VPL's map (is
 # Largest ISM map built in shared memory: its level 0 and pyramid, (4/3)·64²·4 bytes,
 # fit the 32 KiB that every GL 4.3 gives a work group.
 ISM_BUILD_MAX_SIZE = 64
+# The compute rasterizer (raster.glsl): its kernels and atomic schemes, tiles of
+# RASTER_TILE² pixels (a work group each), and the bounding-box area in pixels up to which
+# one thread rasterizes a triangle alone.
+RASTER_KERNELS = {"RASTER_CLEAR": 0, "RASTER_SETUP": 1, "RASTER_ARGS": 2, "RASTER_EXPAND": 3,
+                  "RASTER_TILES": 4}  # fmt: skip
+RASTER_MODES = {"RASTER_MODE_64": 0, "RASTER_MODE_DEPTH": 1, "RASTER_MODE_ID": 2}
+RASTER_TILE = 16
+RASTER_SMALL_AREA = 64
+RASTER_SETUP_GROUP = 64
+RASTER_EXPAND_GROUP = 256
+MAX_GROUPS_X = 65535  # work groups along x that every GL 4.3 dispatches
 FILTER_LONG, FILTER_SHORT = 64, 4  # the interleave filter's strips: 64×4, then 4×64
 OUT_IMAGE = 0  # image units: a pass's first, second and third output
 OUT_IMAGE_2 = 1
@@ -48,6 +66,19 @@ DEFINES: dict[str, int | float | str] = {
     "REBUILD_MESHES_BINDING": REBUILD_MESHES_BINDING,
     "REBUILD_VERTICES_BINDING": REBUILD_VERTICES_BINDING,
     "REBUILD_INDICES_BINDING": REBUILD_INDICES_BINDING,
+    "RASTER_TARGET_BINDING": RASTER_TARGET_BINDING,
+    "RASTER_TRIS_BINDING": RASTER_TRIS_BINDING,
+    "RASTER_LARGE_BINDING": RASTER_LARGE_BINDING,
+    "RASTER_PAIRS_BINDING": RASTER_PAIRS_BINDING,
+    "RASTER_COUNTERS_BINDING": RASTER_COUNTERS_BINDING,
+    **RASTER_KERNELS,
+    **RASTER_MODES,
+    "RASTER_TILE": RASTER_TILE,
+    "RASTER_SMALL_AREA": RASTER_SMALL_AREA,
+    "RASTER_SETUP_GROUP": RASTER_SETUP_GROUP,
+    "RASTER_EXPAND_GROUP": RASTER_EXPAND_GROUP,
+    "MAX_GROUPS_X": f"{MAX_GROUPS_X}u",
+    "COMPUTE_RASTER": 0,  # 1: the G-buffer rebuild reads the compute rasterizer's target
     "BACK_FACE_BIT": f"{BACK_FACE_BIT:#x}u",
     "VERTEX_FLOATS": VERTEX_FLOATS,
     "VPL_STRIDE_VEC4": VPL_STRIDE_VEC4,

@@ -25,7 +25,7 @@ from .resample import Downsample, Upsample
 from .rsm import RsmStage
 from .splat import QuadSplat, SphereSplat
 from .stage import FRAME_INPUTS, Output, Stage, StageSpec, color, data, gray, normal, radiance
-from .visibility import VisibilityGBufferStage
+from .visibility import ComputeVisibility, HardwareVisibility
 from .vpl import AutoVpls, GridVpls, ImportanceVpls, JitterVpls
 from .vpl_view import VplOverlay
 
@@ -42,18 +42,33 @@ INDIRECT = {
     "splat-gs": QuadSplat,
 }
 ISM_SPLATS = {"compute": IsmStage, "raster": RasterIsmStage}
-# "auto" is resolved by the Renderer (passes/autotune.py) before it plans; a plan without a
-# GPU (`rsmgi graph`) shows the full G-buffer for it.
-GBUFFERS = {"auto": GBufferStage, "full": GBufferStage, "visibility": VisibilityGBufferStage}
+# By (gbuffer, raster). "auto" is resolved by the Renderer (passes/autotune.py) before it
+# plans; a plan without a GPU (`rsmgi graph`) shows the full G-buffer for it.
+GBUFFERS = {
+    ("full", "hw"): GBufferStage,
+    ("visibility", "hw"): HardwareVisibility,
+    ("visibility", "compute"): ComputeVisibility,
+}
+
+
+def _gbuffer_stage(config: BuildConfig) -> type[Stage]:
+    gbuffer = "full" if config.gbuffer == "auto" else config.gbuffer
+    raster = {"auto": "hw"}.get(config.raster, config.raster)
+    if config.raster == "compute" and config.gbuffer == "auto":
+        gbuffer = "visibility"
+    return GBUFFERS[(gbuffer, raster)]
+
+
 POINT_RSMS = {"cube": {}, "paraboloid": {PointLight: ParaboloidPoint()}}
 
 
 def resolve(ctx: moderngl.Context, config: BuildConfig) -> BuildConfig:
     """The config with its `auto` choices made for this GPU (passes/autotune.py)."""
-    if config.gbuffer == "auto":
-        from .autotune import choose_gbuffer
+    if "auto" in (config.gbuffer, config.raster):
+        from .autotune import choose
 
-        config = dataclasses.replace(config, gbuffer=choose_gbuffer(ctx))
+        gbuffer, raster = choose(ctx, config.gbuffer, config.raster)
+        config = dataclasses.replace(config, gbuffer=gbuffer, raster=raster)
     return config
 
 
@@ -174,7 +189,7 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
             kinds=_programs(config),
         ),
         _spec(
-            GBUFFERS[config.gbuffer], "gbuffer", _same("scene", "geometry", "camera"), gbuf, **size
+            _gbuffer_stage(config), "gbuffer", _same("scene", "geometry", "camera"), gbuf, **size
         ),
         _spec(
             DirectStage,

@@ -5,6 +5,7 @@ needs: scene, geometry, camera  ->  makes: gbuffer (position, normal, albedo, de
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import moderngl
@@ -20,7 +21,19 @@ class GBuffer:
     position: moderngl.Texture  # RGBA32F: world position, w = 1 where a surface is
     normal: moderngl.Texture  # RGBA16F: world normal facing the camera's side
     albedo: moderngl.Texture  # RGBA16F: linear albedo, 0 on one-sided back faces
-    depth: moderngl.Texture
+    depth_texture: moderngl.Texture
+    # Set by a G-buffer that makes its depth texture only when a stage reads it (the
+    # compute rasterizer's): called once, by the first read of `depth` in the frame.
+    fill_depth: Callable[[], None] | None = None
+
+    @property
+    def depth(self) -> moderngl.Texture:
+        """The depth texture. Read it before setting GL state for a draw: filling it
+        draws (and restores the bound framebuffer)."""
+        if self.fill_depth is not None:
+            fill, self.fill_depth = self.fill_depth, None
+            fill()
+        return self.depth_texture
 
     @classmethod
     def allocate(cls, ctx: moderngl.Context, size: tuple[int, int]) -> GBuffer:

@@ -22,6 +22,21 @@ from .defines import ALBEDO_UNIT, VERTEX_FLOATS
 SRGB8_ALPHA8 = 0x8C43  # GL internal format: the texture unit decodes sRGB to linear
 
 
+ARRAY_MAX_SIDE = 2048  # texture_array(): larger textures are scaled down to this
+
+
+def _linear_rgba(image: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """An 8-bit sRGB texture as linear RGBA float16 of `size` (w, h), alpha 1."""
+    from PIL import Image
+
+    rgb = np.ascontiguousarray(image[..., :3])
+    if (rgb.shape[1], rgb.shape[0]) != size:
+        rgb = np.asarray(Image.fromarray(rgb).resize(size, Image.Resampling.LANCZOS))
+    c = rgb.astype(np.float64) / 255.0
+    linear = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    return np.concatenate([linear, np.ones(linear.shape[:2] + (1,))], -1).astype(np.float16)
+
+
 @dataclass
 class _Upload:
     mesh: weakref.ref
@@ -44,6 +59,7 @@ class SceneGeometry:
         self._textures: dict[int, _Texture] = {}  # by id() of the material's texture array
         self.white = self._make_texture(np.full((1, 1, 4), 255, np.uint8))
         self._packed: tuple | None = None  # (key, vertices, indices, vertex and index bases)
+        self._array: tuple | None = None  # (key, texture array, layer of each mesh)
 
     def _make_texture(self, image: np.ndarray) -> moderngl.Texture:
         rgba = (
@@ -157,7 +173,39 @@ class SceneGeometry:
         self._packed = (key, vertices, indices, vbases, ibases)
         return self._packed[1:]
 
+    def texture_array(self, scene: Scene) -> tuple[moderngl.TextureArray, list[int]]:
+        """Every mesh's base colour texture as a layer of one array, for passes that cannot
+        bind a texture per mesh (the compute rasterizer's rebuild), and each mesh's layer.
+        Layer 0 is white (untextured meshes). Linear RGBA16F: filtering it is filtering
+        after the sRGB decode, as the texture unit does for the meshes' own SRGB8 textures.
+        Textures of other sizes are resized to the largest (at most ARRAY_MAX_SIDE)."""
+        images = [m.material.texture for m in scene.meshes]
+        key = tuple(id(i) for i in images)
+        if (
+            self._array is not None
+            and self._array[0] == key
+            and all(a is b for a, b in zip(self._array[3], images, strict=True))
+        ):
+            return self._array[1], self._array[2]
+        if self._array is not None:
+            self._array[1].release()
+        distinct = list({id(i): i for i in images if i is not None}.values())
+        w = min(max([i.shape[1] for i in distinct] or [1]), ARRAY_MAX_SIDE)
+        h = min(max([i.shape[0] for i in distinct] or [1]), ARRAY_MAX_SIDE)
+        layers = [np.ones((h, w, 4), np.float16)] + [_linear_rgba(i, (w, h)) for i in distinct]
+        array = self.ctx.texture_array((w, h, len(layers)), 4, np.stack(layers).tobytes(),
+                                       dtype="f2")  # fmt: skip
+        array.build_mipmaps()
+        array.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        layer_of = {id(i): k + 1 for k, i in enumerate(distinct)}
+        mesh_layers = [layer_of.get(id(i), 0) if i is not None else 0 for i in images]
+        self._array = (key, array, mesh_layers, images)
+        return array, mesh_layers
+
     def release(self) -> None:
+        if self._array is not None:
+            self._array[1].release()
+            self._array = None
         if self._packed is not None:
             release_all(self._packed[1:3])
             self._packed = None

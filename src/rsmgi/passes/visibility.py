@@ -1,11 +1,15 @@
-"""Stage: the G-buffer through a visibility buffer (`--gbuffer visibility`, the default).
+"""Stages: the G-buffer through a visibility buffer (`--gbuffer visibility`).
 
-The rasterizer writes only each pixel's triangle id and albedo (8 bytes a pixel, against
-the full G-buffer's 32: on data-centre GPUs a render target costs in proportion to the
-bytes its fragments write, bench/raster_probe.py), and one compute pass rebuilds
-position, normal and facet normal from the triangle (visibility.glsl,
-gbuffer_rebuild.glsl). Its outputs are the full G-buffer's textures with the same
-conventions, so every later stage is unchanged.
+A rasterizer finds only each pixel's triangle, and one compute pass rebuilds position,
+normal, facet normal and albedo from the triangle (gbuffer_rebuild.glsl). Its outputs are
+the full G-buffer's textures with the same conventions, so every later stage is unchanged.
+
+- HardwareVisibility (`--raster hw`): the GPU's rasterizer writes triangle ids and texture
+  colours, 8 bytes a pixel against the full G-buffer's 32 (on data-centre GPUs a render
+  target costs in proportion to the bytes its fragments write, bench/raster_probe.py).
+- ComputeVisibility (`--raster compute`): the compute rasterizer (passes/raster.py) writes
+  ids and depths to a storage buffer, and the rebuild samples textures from the scene's
+  texture array. The G-buffer's depth texture is drawn only when a later stage reads it.
 
 needs: scene, geometry, camera  ->  makes: gbuffer (position, normal, albedo, depth)
 """
@@ -23,62 +27,41 @@ from .defines import (
     OUT_IMAGE,
     OUT_IMAGE_2,
     OUT_IMAGE_3,
-    REBUILD_INDICES_BINDING,
-    REBUILD_MESHES_BINDING,
-    REBUILD_VERTICES_BINDING,
+    RASTER_TARGET_BINDING,
 )
-from .fullscreen import BackgroundClear, bind_textures, groups
+from .fullscreen import BackgroundClear, bind_textures, draw_fullscreen, fullscreen_vao, groups
 from .gbuffer import GBuffer
-from .geometry import SRGB8_ALPHA8
+from .geometry import SRGB8_ALPHA8, SceneGeometry
+from .mesh_table import MeshTable
+from .raster import ComputeRasterizer
 from .stage import Stage, StageSpec
 
-RECORD_BYTES = 16 + 16 + 64 + 64  # gbuffer_rebuild.glsl's MeshRecord (std430)
 
+class _Visibility(Stage):
+    """The rebuild, shared by both rasterizers; a subclass rasterizes (`_raster`) and names
+    the rebuild's inputs (`_inputs`)."""
 
-class VisibilityGBufferStage(Stage):
     needs = ("scene", "geometry", "camera")
     makes = ("gbuffer", "position", "normal", "albedo")
+    compute_raster = 0
 
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
         super().__init__(ctx, spec)
-        size = (width, height)
-        self.size = size
-        self.raster = program(ctx, "visibility.glsl", defines=DEFINES)
-        self.rebuild = compute(ctx, "gbuffer_rebuild.glsl", DEFINES)
-        self.ids = ctx.texture(size, 1, dtype="u4")
-        self.ids.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self.texel = ctx.texture(size, 4, internal_format=SRGB8_ALPHA8)
-        self.texel.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self.out = GBuffer.allocate(ctx, size)
-        self.fbo = ctx.framebuffer([self.ids, self.texel], self.out.depth)
-        self.background = BackgroundClear(ctx)
-        self.records = ctx.buffer(reserve=RECORD_BYTES)
+        self.size = (width, height)
+        self.rebuild = compute(
+            ctx, "gbuffer_rebuild.glsl", {**DEFINES, "COMPUTE_RASTER": self.compute_raster}
+        )
+        self.out = GBuffer.allocate(ctx, self.size)
+        self.table = MeshTable(ctx)
 
     def execute(self, f) -> None:
         scene: Scene = self.get(f, "scene")
-        geometry = self.get(f, "geometry")
+        geometry: SceneGeometry = self.get(f, "geometry")
         camera = self.get(f, "camera")
-        # 1. raster: ids and texture colours
-        self.fbo.use()
-        self.background.draw()  # depth 1, targets 0 (id 0 = nothing)
-        self.ctx.enable_only(moderngl.DEPTH_TEST)
-        self.ctx.depth_func = "<"
-        bases = np.cumsum([0] + [len(m.indices) for m in scene.meshes])
-        geometry.draw(
-            self.raster,
-            scene,
-            camera.view_proj,
-            per_mesh=lambda i: {"u_triangle_base": int(bases[i])},
-            optional=("u_normal_matrix", "u_albedo", "u_two_sided"),  # the rebuild's
-        )
-        self.ctx.enable_only(moderngl.NOTHING)
-        # 2. rebuild in compute, from the meshes packed into one vertex and index buffer
-        vertices, indices, vertex_bases, index_bases = geometry.packed(scene)
-        self._write_records(scene, bases, vertex_bases, index_bases)
-        self.records.bind_to_storage_buffer(REBUILD_MESHES_BINDING)
-        vertices.bind_to_storage_buffer(REBUILD_VERTICES_BINDING)
-        indices.bind_to_storage_buffer(REBUILD_INDICES_BINDING)
-        bind_textures(self.rebuild, {"u_ids": self.ids, "u_texel": self.texel})
+        layers = self._layers(scene, geometry)
+        self.table.bind(scene, geometry, layers)
+        self._raster(scene, geometry, camera)
+        bind_textures(self.rebuild, self._inputs(scene, geometry))
         set_uniforms(
             self.rebuild,
             {
@@ -87,8 +70,8 @@ class VisibilityGBufferStage(Stage):
                 "u_meshes": len(scene.meshes),
             },
         )
-        for unit, tex in enumerate((self.out.position, self.out.normal, self.out.albedo)):
-            tex.bind_to_image((OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3)[unit], read=False, write=True)
+        for unit, tex in zip((OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3), self._targets(), strict=True):
+            tex.bind_to_image(unit, read=False, write=True)
         self.rebuild.run(*groups(self.size, IMAGE_GROUP))
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
@@ -97,26 +80,75 @@ class VisibilityGBufferStage(Stage):
         for role in ("position", "normal", "albedo"):
             self.put(f, role, getattr(self.out, role))
 
-    def _write_records(self, scene: Scene, tri_bases, vertex_bases, index_bases) -> None:
-        n = len(scene.meshes)
-        if self.records.size < n * RECORD_BYTES:
-            self.records.orphan(n * RECORD_BYTES)
-        data = np.zeros(
-            n,
-            [("bases", "<u4", 4), ("albedo", "<f4", 4), ("model", "<f4", 16),
-             ("normal", "<f4", 16)],
-        )  # fmt: skip
-        for i, mesh in enumerate(scene.meshes):
-            model = mesh.transform.astype(np.float64)
-            normal = np.eye(4)
-            normal[:3, :3] = np.linalg.inv(model[:3, :3]).T
-            data[i]["bases"] = (
-                tri_bases[i],
-                vertex_bases[i],
-                index_bases[i],
-                int(bool(mesh.material.two_sided)),
-            )
-            data[i]["albedo"][:3] = mesh.material.shading_albedo()
-            data[i]["model"] = model.T.ravel()  # GLSL matrices are column-major
-            data[i]["normal"] = normal.T.ravel()
-        self.records.write(data.tobytes())
+    def _targets(self) -> tuple[moderngl.Texture, ...]:
+        return self.out.position, self.out.normal, self.out.albedo
+
+    def _layers(self, scene: Scene, geometry: SceneGeometry) -> list[int] | None:
+        return None
+
+
+class HardwareVisibility(_Visibility):
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec, width, height)
+        self.raster = program(ctx, "visibility.glsl", defines=DEFINES)
+        self.ids = ctx.texture(self.size, 1, dtype="u4")
+        self.ids.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.texel = ctx.texture(self.size, 4, internal_format=SRGB8_ALPHA8)
+        self.texel.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.fbo = ctx.framebuffer([self.ids, self.texel], self.out.depth)
+        self.background = BackgroundClear(ctx)
+
+    def _raster(self, scene: Scene, geometry: SceneGeometry, camera) -> None:
+        self.fbo.use()
+        self.background.draw()  # depth 1, targets 0 (id 0 = nothing)
+        self.ctx.enable_only(moderngl.DEPTH_TEST)
+        self.ctx.depth_func = "<"
+        bases = MeshTable.triangle_bases(scene)
+        geometry.draw(
+            self.raster,
+            scene,
+            camera.view_proj,
+            per_mesh=lambda i: {"u_triangle_base": int(bases[i])},
+            optional=("u_normal_matrix", "u_albedo", "u_two_sided"),  # the rebuild's
+        )
+        self.ctx.enable_only(moderngl.NOTHING)
+
+    def _inputs(self, scene: Scene, geometry: SceneGeometry) -> dict:
+        return {"u_ids": self.ids, "u_depth": self.out.depth, "u_texel": self.texel}
+
+
+class ComputeVisibility(_Visibility):
+    compute_raster = 1
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec, width, height)
+        self.rasterizer = ComputeRasterizer(ctx, self.size)
+        self.depth_prog = program(ctx, "raster_depth.glsl", defines=DEFINES)
+        self.depth_vao = fullscreen_vao(ctx, self.depth_prog)
+        self.depth_fbo = ctx.framebuffer(depth_attachment=self.out.depth)
+
+    def _layers(self, scene: Scene, geometry: SceneGeometry) -> list[int]:
+        self.array, layers = geometry.texture_array(scene)
+        return layers
+
+    def _raster(self, scene: Scene, geometry: SceneGeometry, camera) -> None:
+        self.rasterizer.run(self.table, camera.view_proj, len(scene.meshes))
+        self.out.fill_depth = self._fill_depth  # the depth texture, when a stage reads it
+
+    def _inputs(self, scene: Scene, geometry: SceneGeometry) -> dict:
+        self.rasterizer.target.bind_to_storage_buffer(RASTER_TARGET_BINDING)
+        return {"u_albedo_array": self.array}
+
+    def _fill_depth(self) -> None:
+        """Draw the rasterizer's depths into the G-buffer's depth texture (restoring the
+        framebuffer that was bound; the depth test is left off)."""
+        before = self.ctx.fbo
+        self.rasterizer.target.bind_to_storage_buffer(RASTER_TARGET_BINDING)
+        set_uniforms(self.depth_prog, {"u_size": self.size})
+        self.depth_fbo.use()
+        self.ctx.enable_only(moderngl.DEPTH_TEST)
+        self.ctx.depth_func = "1"  # always: write every pixel's depth
+        draw_fullscreen(self.depth_vao)
+        self.ctx.depth_func = "<"
+        self.ctx.enable_only(moderngl.NOTHING)
+        before.use()

@@ -3,7 +3,12 @@
 // point the rasterizer interpolated to; its barycentrics interpolate the vertex normals;
 // the facet normal is the triangle's own. The same textures and conventions as the full
 // G-buffer: position.w = 1 + packed facet normal (0 = nothing), normals facing the
-// camera's side on two-sided surfaces, albedo = factor × the raster pass's texel.
+// camera's side on two-sided surfaces, albedo = factor × the material texture's colour.
+//
+// COMPUTE_RASTER 0: ids, depth and texture colours come from the hardware rasterizer
+// (visibility.glsl). 1: ids and depth from the compute rasterizer's buffer (raster.glsl),
+// and the texture is sampled here, from the scene's texture array, with the derivatives
+// of the triangle's uvs across one pixel (what the rasterizer's quads take).
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
@@ -11,82 +16,80 @@ layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
 layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_position;
 layout(rgba16f, binding = OUT_IMAGE_2) writeonly uniform image2D u_normal;
 layout(rgba16f, binding = OUT_IMAGE_3) writeonly uniform image2D u_albedo_out;
+#include "mesh_table.glsl"
+#if COMPUTE_RASTER
+#include "raster_buffer.glsl"
+uniform sampler2DArray u_albedo_array;  // linear colours, layer 0 white (geometry.py)
+#else
 uniform usampler2D u_ids;
 uniform sampler2D u_depth;  // the raster's depth: 1 where nothing was drawn (ids stale)
 uniform sampler2D u_texel;  // the raster pass's sRGB8 texture colour (decoded on fetch)
+#endif
 uniform mat4 u_inv_view_proj;
 uniform vec3 u_eye;
-uniform int u_meshes;
 
-// Per mesh: its first triangle, first vertex and first index in the packed buffers, the
-// sign of its transform's determinant, two-sidedness; then model and normal matrices.
-struct MeshRecord {
-    uvec4 bases;        // triangle base, vertex base (in vertices), index base, two_sided
-    vec4 albedo;        // base colour factor (linear)
-    mat4 model;
-    mat4 normal_matrix; // mat3 in the upper left
-};
-layout(std430, binding = REBUILD_MESHES_BINDING) readonly buffer Meshes { MeshRecord meshes[]; };
-layout(std430, binding = REBUILD_VERTICES_BINDING) readonly buffer Vertices { float vertices[]; };
-layout(std430, binding = REBUILD_INDICES_BINDING) readonly buffer Indices { uint indices[]; };
-
-vec3 vertex_vec3(uint v, int offset) {
-    int i = int(v) * VERTEX_FLOATS + offset;
-    return vec3(vertices[i], vertices[i + 1], vertices[i + 2]);
+// The camera ray through `pixel` (a position in pixels) meets the plane of p0 p1 p2 at
+// eye + t·dir = p0 + u e1 + v e2: (u, v, t), by Cramer's rule.
+vec3 ray_barycentrics(vec2 pixel, vec2 size, vec3 p0, vec3 p1, vec3 p2, out vec3 dir) {
+    vec2 ndc = pixel / size * 2.0 - 1.0;
+    vec4 far_point = u_inv_view_proj * vec4(ndc, 1.0, 1.0);
+    dir = far_point.xyz / far_point.w - u_eye;
+    vec3 e1 = p1 - p0, e2 = p2 - p0, s = u_eye - p0;
+    vec3 q = cross(dir, e2);
+    float inv = 1.0 / dot(q, e1);
+    vec3 r = cross(s, e1);
+    return vec3(dot(s, q), dot(dir, r), dot(e2, r)) * inv;
 }
 
-// The mesh whose triangle range holds `tri` (meshes are sorted by triangle base).
-int mesh_of(uint tri) {
-    int lo = 0, hi = u_meshes - 1;
-    while (lo < hi) {
-        int mid = (lo + hi + 1) / 2;
-        if (meshes[mid].bases.x <= tri) lo = mid; else hi = mid - 1;
-    }
-    return lo;
+void store_empty(ivec2 px) {
+    imageStore(u_position, px, vec4(0.0));
+    imageStore(u_normal, px, vec4(0.0));
+    imageStore(u_albedo_out, px, vec4(0.0));
 }
 
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = imageSize(u_position);
     if (any(greaterThanEqual(px, size))) return;
+#if COMPUTE_RASTER
+    uvec2 hit = raster_hit(px, size);
+    if (hit.y == RASTER_EMPTY) { store_empty(px); return; }
+    uint id = hit.x;
+#else
     uint id = texelFetch(u_ids, px, 0).r;
-    if (texelFetch(u_depth, px, 0).r >= 1.0 || id == 0u) {
-        imageStore(u_position, px, vec4(0.0));
-        imageStore(u_normal, px, vec4(0.0));
-        imageStore(u_albedo_out, px, vec4(0.0));
-        return;
-    }
+    if (texelFetch(u_depth, px, 0).r >= 1.0 || id == 0u) { store_empty(px); return; }
+#endif
     bool back = (id & BACK_FACE_BIT) != 0u;
     uint tri = (id & ~BACK_FACE_BIT) - 1u;
     MeshRecord m = meshes[mesh_of(tri)];
-    uint local = tri - m.bases.x;
-    uint i0 = indices[m.bases.z + 3u * local], i1 = indices[m.bases.z + 3u * local + 1u];
-    uint i2 = indices[m.bases.z + 3u * local + 2u];
-    uint vb = m.bases.y;
-    vec3 p0 = (m.model * vec4(vertex_vec3(vb + i0, 0), 1.0)).xyz;
-    vec3 p1 = (m.model * vec4(vertex_vec3(vb + i1, 0), 1.0)).xyz;
-    vec3 p2 = (m.model * vec4(vertex_vec3(vb + i2, 0), 1.0)).xyz;
-    // The camera ray through the pixel's centre.
-    vec2 ndc = (vec2(px) + 0.5) / vec2(size) * 2.0 - 1.0;
-    vec4 far_point = u_inv_view_proj * vec4(ndc, 1.0, 1.0);
-    vec3 dir = far_point.xyz / far_point.w - u_eye;
-    // Its barycentrics on the triangle's plane (Cramer's rule on eye + t·dir = p0 + u e1 + v e2).
-    vec3 e1 = p1 - p0, e2 = p2 - p0, s = u_eye - p0;
-    vec3 q = cross(dir, e2);
-    float inv = 1.0 / dot(q, e1);
-    float u = dot(s, q) * inv;
-    vec3 r = cross(s, e1);
-    float v = dot(dir, r) * inv;
-    float t = dot(e2, r) * inv;
-    vec3 position = u_eye + t * dir;
+    uvec3 vi = triangle_vertices(m, tri);
+    vec3 p0 = (m.model * vec4(vertex_vec3(vi.x, 0), 1.0)).xyz;
+    vec3 p1 = (m.model * vec4(vertex_vec3(vi.y, 0), 1.0)).xyz;
+    vec3 p2 = (m.model * vec4(vertex_vec3(vi.z, 0), 1.0)).xyz;
+    vec3 dir;
+    vec3 uvt = ray_barycentrics(vec2(px) + 0.5, vec2(size), p0, p1, p2, dir);
+    float u = uvt.x, v = uvt.y;
+    vec3 position = u_eye + uvt.z * dir;
     mat3 nm = mat3(m.normal_matrix);
-    vec3 n = normalize(nm * ((1.0 - u - v) * vertex_vec3(vb + i0, 3) + u * vertex_vec3(vb + i1, 3)
-                             + v * vertex_vec3(vb + i2, 3)));
+    vec3 n = normalize(nm * ((1.0 - u - v) * vertex_vec3(vi.x, 3) + u * vertex_vec3(vi.y, 3)
+                             + v * vertex_vec3(vi.z, 3)));
+    vec3 e1 = p1 - p0, e2 = p2 - p0;
     vec3 facet = normalize(cross(e1, e2));
     if (dot(facet, n) < 0.0) facet = -facet;  // as facet_normal(): on the normal's side
-    vec3 albedo = m.albedo.rgb * texelFetch(u_texel, px, 0).rgb;
+#if COMPUTE_RASTER
+    vec2 t0 = vertex_uv(vi.x), t1 = vertex_uv(vi.y), t2 = vertex_uv(vi.z);
+    vec2 uv = t0 + u * (t1 - t0) + v * (t2 - t0);
+    vec3 dx = ray_barycentrics(vec2(px) + vec2(1.5, 0.5), vec2(size), p0, p1, p2, dir);
+    vec3 dy = ray_barycentrics(vec2(px) + vec2(0.5, 1.5), vec2(size), p0, p1, p2, dir);
+    vec2 uv_dx = (dx.x - u) * (t1 - t0) + (dx.y - v) * (t2 - t0);
+    vec2 uv_dy = (dy.x - u) * (t1 - t0) + (dy.y - v) * (t2 - t0);
+    vec3 texel = textureGrad(u_albedo_array, vec3(uv, m.albedo.w), uv_dx, uv_dy).rgb;
+#else
+    vec3 texel = texelFetch(u_texel, px, 0).rgb;
+#endif
+    vec3 albedo = m.albedo.rgb * texel;
     if (back) {  // as gbuffer.glsl: two-sided surfaces turn round, one-sided ones are black
-        if (m.bases.w != 0u) n = -n; else albedo = vec3(0.0);
+        if ((m.bases.w & MESH_TWO_SIDED) != 0u) n = -n; else albedo = vec3(0.0);
         facet = -facet;
     }
     imageStore(u_position, px, vec4(position, 1.0 + pack_unit(facet)));

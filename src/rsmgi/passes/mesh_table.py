@@ -1,0 +1,59 @@
+"""The frame's meshes as storage buffers (shaders/mesh_table.glsl), for passes that look
+triangles up by number: the visibility buffer's rebuild and the compute rasterizer.
+Records are written every frame (transforms and materials may change); the vertices and
+indices are SceneGeometry.packed()'s, copied on the GPU once per set of meshes.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from ..scene import Scene
+from .defines import REBUILD_INDICES_BINDING, REBUILD_MESHES_BINDING, REBUILD_VERTICES_BINDING
+from .geometry import SceneGeometry
+
+RECORD = np.dtype(
+    [("bases", "<u4", 4), ("albedo", "<f4", 4), ("model", "<f4", 16), ("normal", "<f4", 16)]
+)  # mesh_table.glsl's MeshRecord (std430)
+TWO_SIDED, MIRRORED = 1, 2  # MeshRecord.bases.w's flags
+
+
+class MeshTable:
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.records = ctx.buffer(reserve=RECORD.itemsize)
+        self.triangles = 0  # in the frame last bound
+
+    def bind(self, scene: Scene, geometry: SceneGeometry, layers: list[int] | None = None) -> None:
+        """Write this frame's records (`layers`: each mesh's texture array layer) and bind
+        them with the packed vertices and indices."""
+        vertices, indices, vertex_bases, index_bases = geometry.packed(scene)
+        counts = [len(m.indices) for m in scene.meshes]
+        tri_bases = np.cumsum([0, *counts])
+        self.triangles = int(tri_bases[-1])
+        n = len(scene.meshes)
+        data = np.zeros(n, RECORD)
+        models = np.stack([m.transform for m in scene.meshes]).astype(np.float64)
+        dets = np.linalg.det(models[:, :3, :3])
+        normals = np.tile(np.eye(4), (n, 1, 1))
+        normals[:, :3, :3] = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
+        two_sided = np.array([bool(m.material.two_sided) for m in scene.meshes])
+        data["bases"] = np.stack(
+            [tri_bases[:-1], vertex_bases, index_bases,
+             two_sided * TWO_SIDED + (dets < 0) * MIRRORED], -1,
+        )  # fmt: skip
+        data["albedo"][:, :3] = [m.material.shading_albedo() for m in scene.meshes]
+        data["albedo"][:, 3] = layers if layers is not None else 0
+        data["model"] = models.transpose(0, 2, 1).reshape(n, 16)  # GLSL is column-major
+        data["normal"] = normals.transpose(0, 2, 1).reshape(n, 16)
+        if self.records.size < data.nbytes:
+            self.records.orphan(data.nbytes)
+        self.records.write(data.tobytes())
+        self.records.bind_to_storage_buffer(REBUILD_MESHES_BINDING)
+        vertices.bind_to_storage_buffer(REBUILD_VERTICES_BINDING)
+        indices.bind_to_storage_buffer(REBUILD_INDICES_BINDING)
+
+    @staticmethod
+    def triangle_bases(scene: Scene) -> np.ndarray:
+        """Each mesh's first triangle in the frame's numbering."""
+        return np.cumsum([0] + [len(m.indices) for m in scene.meshes])[:-1]

@@ -1,0 +1,131 @@
+"""The compute rasterizer (shaders/raster.glsl): the scene's triangles into each pixel's
+nearest (depth, triangle id), without the GPU's raster hardware, which data-centre GPUs
+keep little of (bench/raster_probe.py). The G-buffer's compute path uses it
+(`--raster compute`, passes/visibility.py).
+
+Per frame: clear, set up every triangle (small ones rasterized by their own thread),
+expand the large ones into (triangle, tile) pairs, rasterize the pairs a tile per work
+group. With 64-bit atomics (GL_NV_shader_atomic_int64) one atomicMin resolves depth and
+id together; without them (llvmpipe) a depth pass and an id pass do. The dispatch sizes
+of the expand and tile kernels are computed on the GPU: nothing is read back.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from ..gpu import compute, set_uniforms
+from ..gpu.resources import release_all
+from .defines import (
+    DEFINES,
+    IMAGE_GROUP,
+    MAX_GROUPS_X,
+    RASTER_COUNTERS_BINDING,
+    RASTER_KERNELS,
+    RASTER_LARGE_BINDING,
+    RASTER_MODES,
+    RASTER_PAIRS_BINDING,
+    RASTER_SETUP_GROUP,
+    RASTER_TARGET_BINDING,
+    RASTER_TILE,
+    RASTER_TRIS_BINDING,
+)
+from .fullscreen import groups
+from .mesh_table import MeshTable
+
+TRI_BYTES, LARGE_BYTES, PAIR_BYTES = 64, 16, 8  # raster.glsl's Tri, large entry, pair
+PAIRS_PER_TILE = 32  # pair capacity per tile, and at least MIN_PAIRS: overflowing
+MIN_PAIRS = 65536  # triangles are rasterized by their expand work group (slower)
+ATOMICS_64 = ("GL_ARB_gpu_shader_int64", "GL_NV_shader_atomic_int64")
+
+
+def has_atomics_64(ctx: moderngl.Context) -> bool:
+    return all(e in ctx.extensions for e in ATOMICS_64)
+
+
+class ComputeRasterizer:
+    """Rasterizes the triangles of the MeshTable bound at the time of `run` into `target`
+    (raster_buffer.glsl: an id and a depth word per pixel). `wide`: use 64-bit atomics
+    (default: where the driver has them)."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], wide: bool | None = None):
+        self.ctx = ctx
+        self.size = size
+        self.wide = has_atomics_64(ctx) if wide is None else wide
+        self.modes = ("RASTER_MODE_64",) if self.wide else ("RASTER_MODE_DEPTH", "RASTER_MODE_ID")
+        self.progs = {
+            (kernel, mode): compute(
+                ctx,
+                "raster.glsl",
+                {
+                    **DEFINES,
+                    "RASTER_KERNEL": RASTER_KERNELS[kernel],
+                    "RASTER_MODE": RASTER_MODES[mode],
+                },
+            )
+            for mode in self.modes
+            for kernel in RASTER_KERNELS
+            if mode != "RASTER_MODE_ID"
+            or kernel in ("RASTER_SETUP", "RASTER_EXPAND", "RASTER_TILES")
+        }
+        tiles = groups(size, RASTER_TILE)
+        self.pair_capacity = max(PAIRS_PER_TILE * tiles[0] * tiles[1], MIN_PAIRS)
+        self.target = ctx.buffer(reserve=8 * size[0] * size[1])
+        self.counters = ctx.buffer(reserve=32)
+        self.pairs = ctx.buffer(reserve=PAIR_BYTES * self.pair_capacity)
+        self.large_capacity = 0
+        self.tris: moderngl.Buffer | None = None
+        self.large: moderngl.Buffer | None = None
+
+    def _fit(self, triangles: int) -> None:
+        """Room for every triangle to be large (grown, never shrunk)."""
+        if triangles <= self.large_capacity:
+            return
+        release_all(self.tris, self.large)
+        self.large_capacity = max(triangles, 1024)
+        self.tris = self.ctx.buffer(reserve=TRI_BYTES * self.large_capacity)
+        self.large = self.ctx.buffer(reserve=LARGE_BYTES * self.large_capacity)
+
+    def run(self, table: MeshTable, view_proj: np.ndarray, meshes: int) -> None:
+        triangles = table.triangles
+        self._fit(triangles)
+        for buf, binding in (
+            (self.target, RASTER_TARGET_BINDING),
+            (self.tris, RASTER_TRIS_BINDING),
+            (self.large, RASTER_LARGE_BINDING),
+            (self.pairs, RASTER_PAIRS_BINDING),
+            (self.counters, RASTER_COUNTERS_BINDING),
+        ):
+            buf.bind_to_storage_buffer(binding)
+        common = {"u_size": self.size, "u_pair_capacity": self.pair_capacity}
+        setup_groups = -(-triangles // RASTER_SETUP_GROUP)
+        setup_grid = (min(setup_groups, MAX_GROUPS_X), -(-setup_groups // MAX_GROUPS_X))
+        first = self.modes[0]
+        self._run("RASTER_CLEAR", first, common, *groups(self.size, IMAGE_GROUP))
+        for mode in self.modes:
+            again = mode == "RASTER_MODE_ID"  # reuses the depth pass's large list and pairs
+            setup = {**common, "u_view_proj": view_proj, "u_triangles": triangles,
+                     "u_meshes": meshes}  # fmt: skip
+            self._run("RASTER_SETUP", mode, setup, *setup_grid)
+            if not again:
+                self._run("RASTER_ARGS", mode, {**common, "u_which": 0}, 1)
+            self._indirect("RASTER_EXPAND", mode, common, 0)
+            if not again:
+                self._run("RASTER_ARGS", mode, {**common, "u_which": 1}, 1)
+            self._indirect("RASTER_TILES", mode, common, 16)
+
+    def _run(self, kernel: str, mode: str, uniforms: dict, x: int, y: int = 1) -> None:
+        prog = self.progs[(kernel, mode)]
+        set_uniforms(prog, uniforms, optional=True)  # not every kernel reads each
+        prog.run(x, y)
+        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT | moderngl.COMMAND_BARRIER_BIT)
+
+    def _indirect(self, kernel: str, mode: str, uniforms: dict, offset: int) -> None:
+        prog = self.progs[(kernel, mode)]
+        set_uniforms(prog, uniforms, optional=True)
+        prog.run_indirect(self.counters, offset)
+        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+
+    def release(self) -> None:
+        release_all(self.progs, self.target, self.counters, self.pairs, self.tris, self.large)

@@ -1,0 +1,166 @@
+"""The compute rasterizer (`--raster compute`, passes/raster.py): no cracks between
+triangles that share edges, the same pixels through each of its paths (a thread per small
+triangle, tiles for large ones, the fallback when the tile pairs overflow, 32- and 64-bit
+atomics), and every pixel that has a depth has its triangle. test_gbuffer.py checks its
+G-buffer and images against the hardware's."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from helpers import render
+from rsmgi.passes import defines, raster
+from rsmgi.scene import Camera, Material, Mesh, Scene, SpotLight, quad
+
+SIZE = {"width": 160, "height": 120, "vpls": 16, "rsm_size": 64}
+COMPUTE = {"gbuffer": "visibility", "raster": "compute"}
+HW = {"gbuffer": "visibility", "raster": "hw"}
+
+
+def jittered_grid(cells: int, seed: int) -> Mesh:
+    """A 2 m square in the plane z = 0 of cells² jittered quads, split along alternating
+    diagonals: long thin triangles, every inner edge shared by two of them."""
+    rng = np.random.default_rng(seed)
+    t = np.linspace(-1.0, 1.0, cells + 1)
+    x, y = np.meshgrid(t, t)
+    jitter = rng.uniform(-0.35, 0.35, (2, cells + 1, cells + 1)) * (2.0 / cells)
+    inner = np.zeros_like(x, bool)
+    inner[1:-1, 1:-1] = True
+    x, y = x + jitter[0] * inner, y + jitter[1] * inner
+    positions = np.stack([x, y, np.zeros_like(x)], -1).reshape(-1, 3)
+    tris = []
+    for j in range(cells):
+        for i in range(cells):
+            a, b = j * (cells + 1) + i, j * (cells + 1) + i + 1
+            c, d = a + cells + 1, b + cells + 1
+            tris += [[a, b, d], [a, d, c]] if (i + j) % 2 else [[a, b, c], [b, d, c]]
+    normals = np.tile([0.0, 0.0, 1.0], (len(positions), 1))
+    return Mesh(positions, normals, np.array(tris), Material((0.8, 0.2, 0.2)), name="grid")
+
+
+def grid_scene(seed: int = 1) -> Scene:
+    backdrop = quad((-4, -4, -1), (8, 0, 0), (0, 8, 0), Material((0.2, 0.8, 0.2)), "backdrop")
+    return Scene(
+        [backdrop, jittered_grid(24, seed)],
+        Camera(eye=(0.9, 0.6, 2.4), target=(0.0, 0.0, 0.0), fov_y=60.0),
+        SpotLight(position=(0.0, 0.0, 3.0), direction=(0.0, 0.0, -1.0), cutoff=70, beam_width=60),
+    )
+
+
+def target_of(renderer) -> tuple[np.ndarray, np.ndarray]:
+    """(ids, depth bits) of the compute rasterizer's target, top row first."""
+    stage = renderer.stage("gbuffer")
+    w, h = stage.size
+    t = np.frombuffer(stage.rasterizer.target.read(), np.uint32).reshape(h, w, 2)
+    return np.flipud(t[..., 0]), np.flipud(t[..., 1])
+
+
+def hw_ids(renderer) -> np.ndarray:
+    stage = renderer.stage("gbuffer")
+    w, h = stage.size
+    return np.flipud(np.frombuffer(stage.ids.read(), np.uint32).reshape(h, w))
+
+
+def grid_pixels(ids: np.ndarray, scene: Scene) -> np.ndarray:
+    """Where the ids are the grid's triangles (numbered after the backdrop's)."""
+    first = len(scene.meshes[0].indices)
+    tri = (ids & ~np.uint32(defines.BACK_FACE_BIT)).astype(np.int64) - 1
+    return (tri >= first) & (ids != 0) & (ids != 0xFFFFFFFF)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test01_no_cracks_between_triangles_that_share_edges(ctx, seed):
+    """Inside the grid (where the hardware sees it, and at all 8 neighbours) the compute
+    rasterizer never sees the backdrop through the grid's edges."""
+    scene = grid_scene(seed)
+    hw, cp = render(ctx, scene, **SIZE, **HW), render(ctx, scene, **SIZE, **COMPUTE)
+    ref = grid_pixels(hw_ids(hw), scene)
+    ids, depth = target_of(cp)
+    got = grid_pixels(ids, scene)
+    interior = ref.copy()
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            interior[1:-1, 1:-1] &= ref[
+                1 + dy : ref.shape[0] - 1 + dy, 1 + dx : ref.shape[1] - 1 + dx
+            ]
+    interior[[0, -1], :] = interior[:, [0, -1]] = False
+    assert interior.sum() > 3000  # the grid fills much of the view
+    assert got[interior].all(), f"{(~got[interior]).sum()} cracks"
+    assert (got != ref).mean() < 0.01  # and the same outline
+    # Every pixel with a depth has its triangle (the 32-bit scheme's id pass found it).
+    assert not ((depth != 0xFFFFFFFF) & (ids == 0xFFFFFFFF)).any()
+    hw.release()
+    cp.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def _ids_with(ctx, scene, monkeypatch, **patches) -> np.ndarray:
+    with monkeypatch.context() as m:
+        for name, value in patches.items():
+            if name in defines.DEFINES:
+                m.setitem(defines.DEFINES, name, value)
+            else:
+                m.setattr(raster, name, value)
+        r = render(ctx, scene, **SIZE, **COMPUTE)
+        ids = target_of(r)
+        r.release()
+    return np.stack(ids)
+
+
+def test02_every_path_of_the_rasterizer_finds_the_same_pixels(ctx, monkeypatch):
+    """All triangles through one thread each, all through tiles, and all tiles overflowing
+    into the expand kernel's fallback: bit for bit the same ids and depths."""
+    from rsmgi.scene import load
+
+    scene = load("cornell")
+    scene.meshes += grid_scene().meshes[1:]
+    base = _ids_with(ctx, scene, monkeypatch)
+    assert (base[1] != 0xFFFFFFFF).mean() > 0.5
+    variants = {
+        "all small": {"RASTER_SMALL_AREA": 1 << 20},
+        "all large": {"RASTER_SMALL_AREA": 0},
+        "overflow": {"RASTER_SMALL_AREA": 0, "PAIRS_PER_TILE": 0, "MIN_PAIRS": 7},
+    }
+    for name, patches in variants.items():
+        got = _ids_with(ctx, scene, monkeypatch, **patches)
+        assert (got == base).all(), f"{name}: {(got != base).any(0).sum()} pixels differ"
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test03_64_bit_and_32_bit_atomics_agree(ctx, monkeypatch):
+    if not raster.has_atomics_64(ctx):
+        pytest.skip("this GL has no GL_NV_shader_atomic_int64: only the 32-bit scheme runs")
+    from rsmgi.scene import load
+
+    scene = load("cornell")
+    wide = _ids_with(ctx, scene, monkeypatch)
+    narrow = _ids_with(ctx, scene, monkeypatch, has_atomics_64=lambda ctx: False)
+    assert (wide == narrow).all()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test04_each_mesh_samples_its_own_layer_of_the_texture_array(ctx):
+    """Textures of different sizes share one array (resized to the largest)."""
+    colours = [(255, 40, 40), (40, 255, 40), (40, 40, 255)]
+    shapes = [(16, 16), (8, 32), (4, 4)]
+    meshes = [
+        quad((-1.5 + 1.05 * k, -0.5, 0), (1, 0, 0), (0, 1, 0),
+             Material((1.0, 1.0, 1.0), texture=np.full((*s, 3), c, np.uint8)), f"q{k}")
+        for k, (c, s) in enumerate(zip(colours, shapes, strict=True))
+    ]  # fmt: skip
+    meshes.append(quad((-1.5, -1.2, 0), (3, 0, 0), (0, 0.6, 0), Material((0.5, 0.5, 0.5)), "plain"))
+    scene = Scene(
+        meshes, Camera(eye=(0, -0.2, 3), target=(0, -0.2, 0)), SpotLight(position=(0, 0, 3))
+    )
+    from rsmgi.pipeline import read_texture
+
+    albedos = []
+    for path in (HW, COMPUTE):
+        r = render(ctx, scene, **SIZE, **path)
+        albedos.append(read_texture(r.frame["gbuffer"].albedo)[..., :3].astype(np.float64))
+        r.release()
+    covered = albedos[0].max(-1) > 0
+    assert covered.mean() > 0.3
+    assert np.percentile(np.abs(albedos[0] - albedos[1])[covered], 99) < 6e-3
+    assert ctx.error == "GL_NO_ERROR"
