@@ -275,3 +275,42 @@ def test08_interleaved_vpl_subsets_each_cover_the_whole_rsm(ctx, sampler):
     subsets = v["position"].reshape(16, 64, 3)
     spread = subsets.max(1) - subsets.min(1)
     assert (spread > 0.75 * spread.max(0)).all()  # no subset is a narrow strip
+
+
+@pytest.mark.parametrize("k", [2, 4])
+def test09_the_compact_gbuffer_gives_back_positions_and_normals(ctx, k):
+    """The interleaved gather's compact G-buffer (passes/compact.py): distance along the
+    pixel's ray and a packed normal, de-interleaved by K, give back the G-buffer's
+    positions to float rounding and its normals to the packing's 0.05°."""
+    from rsmgi.pipeline import read_texture
+
+    scene = load("cornell")
+    r = render(ctx, scene, width=75, height=50, vpls=64, indirect="interleaved", interleave=k)
+    packed = r.frame["gbuffer-compact"]
+    w, h = packed.size
+    sw, sh = packed.sub_size
+    raw = np.frombuffer(packed.texture.read(), np.float32).reshape(sh * k, sw * k, 2)
+    y, x = np.mgrid[0:h, 0:w]
+    g = raw[(y % k) * sh + y // k, (x % k) * sw + x // k].astype(np.float64)  # GL rows
+    pos = np.frombuffer(r.frame["gbuffer"].position.read(), np.float32).reshape(h, w, 4)
+    normal = np.flipud(read_texture(r.frame["gbuffer"].normal))[..., :3].astype(np.float64)
+    covered = pos[..., 3] != 0
+    np.testing.assert_array_equal(covered, g[..., 0] > 0)
+    camera = r.frame["camera"]
+    ndc = np.stack([(x + 0.5) / w * 2 - 1, (y + 0.5) / h * 2 - 1, np.ones_like(x)], -1)
+    rays = ndc @ camera.ray_matrix().T
+    rays /= np.linalg.norm(rays, axis=-1, keepdims=True)
+    back = camera.eye + g[..., :1] * rays
+    radius = scene.bounding_sphere()[1]
+    assert np.abs(back - pos[..., :3])[covered].max() < 1e-5 * radius
+    qx = np.floor(g[..., 1] / 4096.0)
+    o = np.stack([qx, g[..., 1] - qx * 4096.0], -1) / 4095.0 * 2.0 - 1.0
+    n = np.concatenate([o, 1.0 - np.abs(o).sum(-1, keepdims=True)], -1)
+    neg = n[..., 2] < 0
+    n[neg, :2] = ((1.0 - np.abs(o[..., ::-1])) * np.where(o >= 0, 1.0, -1.0))[neg]
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    m = normal[covered] / np.linalg.norm(normal[covered], axis=-1, keepdims=True)
+    cos = (n[covered] * m).sum(-1)
+    assert np.degrees(np.arccos(np.clip(cos, -1, 1))).max() < 0.1  # half floats + packing
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"

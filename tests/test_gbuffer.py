@@ -162,7 +162,7 @@ def test03_auto_measures_every_path_once_and_keeps_the_fastest(ctx, tmp_path, mo
     import json
 
     from rsmgi import Renderer, RenderSettings
-    from rsmgi.passes import autotune
+    from rsmgi.passes import autotune, factory
 
     monkeypatch.setenv("RSMGI_CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(autotune, "_measured_here", {})
@@ -182,14 +182,19 @@ def test03_auto_measures_every_path_once_and_keeps_the_fastest(ctx, tmp_path, mo
     with Renderer(ctx, RenderSettings(width=32, height=32, vpls=16, rsm_size=64)) as again:
         assert (again.config.gbuffer, again.config.raster) == autotune.PATHS[best]
     # Settings that fix one choice pick among the paths left, from the same times.
-    for gbuffer, raster in (("visibility", "auto"), ("auto", "hw"), ("auto", "compute")):
-        left = autotune.allowed(gbuffer, raster)
-        pick = autotune.choose(ctx, gbuffer, raster)
+    for gbuffer, raster, left in (
+        ("visibility", "auto", ["visibility", "compute"]),
+        ("auto", "hw", ["full", "visibility"]),
+        ("auto", "compute", ["compute"]),
+        ("full", "auto", ["full"]),
+    ):
+        config = RenderSettings(gbuffer=gbuffer, raster=raster).config
+        assert factory.gbuffer_paths(config) == left
         fastest = min(left, key=ms.get)
         if "full" in left and ms[fastest] >= autotune.MARGIN * ms["full"]:
             fastest = "full"
-        assert pick == autotune.PATHS[fastest]
-    assert autotune.choose(ctx, "full", "auto") == ("full", "hw")
+        resolved = factory.resolve(ctx, config)
+        assert (resolved.gbuffer, resolved.raster) == autotune.PATHS[fastest]
     assert ctx.error == "GL_NO_ERROR"
 
 
@@ -234,8 +239,9 @@ def test05_a_damaged_cache_is_measured_again_and_a_failed_path_is_never_chosen(
         return {"full": 2.0, "visibility": 3.0}, {"compute": "no int64 here"}
 
     monkeypatch.setattr(autotune, "measure", compute_broken)
-    assert autotune.choose(ctx, "auto", "auto") == ("full", "hw")
-    assert autotune.choose(ctx, "auto", "compute") == ("visibility", "compute")  # as asked
+    assert autotune.choose(ctx, ["full", "visibility", "compute"]) == "full"
+    assert autotune.choose(ctx, ["visibility", "compute"]) == "visibility"
+    assert autotune.choose(ctx, ["compute"]) == "compute"  # unmeasured, but the only one
     assert "no int64 here" in capsys.readouterr().err
     entry = autotune.cached()[autotune.device_key(ctx)]
     assert entry["choice"] == "full" and entry["failed"] == {"compute": "no int64 here"}

@@ -164,3 +164,54 @@ def test04_each_mesh_samples_its_own_layer_of_the_texture_array(ctx):
     assert covered.mean() > 0.3
     assert np.percentile(np.abs(albedos[0] - albedos[1])[covered], 99) < 6e-3
     assert ctx.error == "GL_NO_ERROR"
+
+
+def rsm_arrays(renderer) -> dict:
+    a = renderer.frame["rsm"]
+    return {
+        k: np.frombuffer(getattr(a, k).read(), np.float32).reshape(a.size, a.size, 4).astype(float)
+        for k in ("position", "normal", "flux")
+    }
+
+
+@pytest.mark.parametrize("name", ["cornell", "room", "skylight"])
+def test05_the_compute_rsm_is_the_raster_rsm(ctx, name):
+    """Spot, point (six cube views in six tiles) and directional lights: the same texels
+    seen, positions, normals, texel areas and flux; the same pictures."""
+    from rsmgi.passes.rsm import ComputeRsmStage, RsmStage
+    from rsmgi.scene import load
+
+    scene = load(name)
+    out = []
+    for path, cls in ((HW, RsmStage), (COMPUTE, ComputeRsmStage)):
+        r = render(ctx, scene, **{**SIZE, "vpls": 256, "rsm_size": 128}, **path,
+                   vpl_sampling="grid")  # fmt: skip
+        assert type(r.stage("rsm")) is cls
+        out.append({**rsm_arrays(r), "image": r.read_display().astype(float)})
+        r.release()
+    hw, cp = out
+    seen = hw["normal"][..., 3] > 0
+    assert seen.sum() > 5000
+    assert (seen != (cp["normal"][..., 3] > 0)).mean() < 1e-3
+    both = seen & (cp["normal"][..., 3] > 0)
+    radius = scene.bounding_sphere()[1]
+    dp = np.abs(hw["position"] - cp["position"])[both].max(-1)
+    assert np.percentile(dp, 99) < 1e-4 * radius
+    dn = np.abs(hw["normal"][..., :3] - cp["normal"][..., :3])[both].max(-1)
+    assert np.percentile(dn, 99) < 1e-4
+    area = [x["normal"][..., 3][both].sum() for x in out]
+    flux = [x["flux"][..., :3][both].sum() for x in out]
+    assert abs(area[1] / area[0] - 1) < 1e-3 and abs(flux[1] / flux[0] - 1) < 1e-3
+    d = np.abs(hw["image"] - cp["image"])
+    assert d.mean() <= 0.5 and np.percentile(d, 99.5) <= 6  # test_golden.py's tolerance
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test06_the_paraboloid_point_light_keeps_the_raster_rsm(ctx):
+    from rsmgi.passes.rsm import RsmStage
+    from rsmgi.scene import load
+
+    r = render(ctx, load("room"), **SIZE, **COMPUTE, point_rsm="paraboloid")
+    assert type(r.stage("rsm")) is RsmStage
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"

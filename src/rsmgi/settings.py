@@ -136,11 +136,6 @@ class BuildConfig:
             )
         if grid > self.rsm_size:
             raise InputError(f"--vpls: a {grid}×{grid} grid needs --rsm-size of at least {grid}")
-        if self.raster == "compute" and self.gbuffer == "full":
-            raise InputError(
-                "--raster compute rasterizes a visibility buffer; use --gbuffer visibility "
-                "or auto with it, or --raster hw with --gbuffer full"
-            )
 
 
 @dataclass(frozen=True)

@@ -28,13 +28,12 @@ import moderngl
 from .. import __version__
 from ..cache import cache_dir
 from ..gpu.context import describe
+from .factory import GBUFFER_PATHS
 
 SIZE = (1280, 720)
 FRAMES = 6
 MARGIN = 0.9  # another path must be 10% faster than the full G-buffer to be chosen
-# Each path as (gbuffer, raster).
-PATHS = {"full": ("full", "hw"), "visibility": ("visibility", "hw"),
-         "compute": ("visibility", "compute")}  # fmt: skip
+PATHS = {name: settings for name, (settings, _) in GBUFFER_PATHS.items()}  # (gbuffer, raster)
 _measured_here: dict[str, dict] = {}  # this process's entries, by device
 
 
@@ -82,27 +81,20 @@ def entry_for(ctx: moderngl.Context, again: bool = False) -> dict:
     return entry
 
 
-def allowed(gbuffer: str, raster: str) -> list[str]:
-    """The paths that the settings leave open ("auto" leaves every value open)."""
-    return [
-        name for name, (g, r) in PATHS.items() if gbuffer in ("auto", g) and raster in ("auto", r)
-    ]
-
-
-def choose(ctx: moderngl.Context, gbuffer: str, raster: str) -> tuple[str, str]:
-    """(gbuffer, raster) for settings that may say "auto": the only path they leave, or
-    the fastest of those measured on this device (full unless another is 10% faster)."""
-    paths = allowed(gbuffer, raster)
-    if len(paths) == 1:
-        return PATHS[paths[0]]
+def choose(ctx: moderngl.Context, paths: list[str]) -> str:
+    """The fastest of `paths` measured on this device (the full G-buffer unless another
+    is 10% faster; the first path where none was measured)."""
     ms = entry_for(ctx)["ms"]
-    timed = [p for p in paths if p in ms]
-    if not timed:
-        return PATHS[paths[0]]
-    best = min(timed, key=lambda p: ms[p])
-    if "full" in timed and best != "full" and ms[best] >= MARGIN * ms["full"]:
-        best = "full"
-    return PATHS[best]
+    return _fastest([p for p in paths if p in ms], ms) or paths[0]
+
+
+def _fastest(paths: list[str], ms: dict) -> str | None:
+    if not paths:
+        return None
+    best = min(paths, key=ms.get)
+    if "full" in paths and ms[best] >= MARGIN * ms["full"]:
+        best = "full"  # no compute pass: kept unless clearly beaten
+    return best
 
 
 def _measured(ctx: moderngl.Context) -> dict:
@@ -110,9 +102,7 @@ def _measured(ctx: moderngl.Context) -> dict:
     for path, reason in failed.items():
         print(f"rsmgi: note: --gbuffer/--raster auto: the {path} path failed here "
               f"({reason}); it is not chosen", file=sys.stderr)  # fmt: skip
-    choice = min(times, key=times.get) if times else "full"
-    if "full" in times and choice != "full" and times[choice] >= MARGIN * times["full"]:
-        choice = "full"
+    choice = _fastest(list(times), times) or "full"
     entry = {"choice": choice, "ms": times, "size": list(SIZE), "date": _now()}
     if failed:
         entry["failed"] = failed

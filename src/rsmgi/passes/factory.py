@@ -15,6 +15,7 @@ from ..lights import KINDS
 from ..lights.point import ParaboloidPoint
 from ..scene import PointLight
 from ..settings import BuildConfig
+from .compact import Compact
 from .compose import Compose, NoIndirect
 from .direct import DirectStage
 from .gather import InterleavedGather, InterleaveFilter, TiledGather
@@ -22,7 +23,7 @@ from .gbuffer import GBufferStage
 from .ism import IsmStage, RasterIsmStage
 from .nearfield import PATTERN, NearField
 from .resample import Downsample, Upsample
-from .rsm import RsmStage
+from .rsm import ComputeRsmStage, RsmStage
 from .splat import QuadSplat, SphereSplat
 from .stage import FRAME_INPUTS, Output, Stage, StageSpec, color, data, gray, normal, radiance
 from .visibility import ComputeVisibility, HardwareVisibility
@@ -42,34 +43,54 @@ INDIRECT = {
     "splat-gs": QuadSplat,
 }
 ISM_SPLATS = {"compute": IsmStage, "raster": RasterIsmStage}
-# By (gbuffer, raster). "auto" is resolved by the Renderer (passes/autotune.py) before it
-# plans; a plan without a GPU (`rsmgi graph`) shows the full G-buffer for it.
-GBUFFERS = {
-    ("full", "hw"): GBufferStage,
-    ("visibility", "hw"): HardwareVisibility,
-    ("visibility", "compute"): ComputeVisibility,
+# The camera's G-buffer paths: name → (gbuffer, raster) settings and stage. "auto" is
+# resolved by the Renderer (passes/autotune.py) before it plans; a plan without a GPU
+# (`rsmgi graph`) shows the first path that the settings leave.
+GBUFFER_PATHS = {
+    "full": (("full", "hw"), GBufferStage),
+    "visibility": (("visibility", "hw"), HardwareVisibility),
+    "compute": (("visibility", "compute"), ComputeVisibility),
 }
-
-
-def _gbuffer_stage(config: BuildConfig) -> type[Stage]:
-    gbuffer = "full" if config.gbuffer == "auto" else config.gbuffer
-    raster = {"auto": "hw"}.get(config.raster, config.raster)
-    if config.raster == "compute" and config.gbuffer == "auto":
-        gbuffer = "visibility"
-    return GBUFFERS[(gbuffer, raster)]
-
 
 POINT_RSMS = {"cube": {}, "paraboloid": {PointLight: ParaboloidPoint()}}
 
 
+def gbuffer_paths(config: BuildConfig) -> list[str]:
+    """The G-buffer paths that the settings leave open ("auto" leaves every value open)."""
+    paths = [
+        name
+        for name, ((g, r), _) in GBUFFER_PATHS.items()
+        if config.gbuffer in ("auto", g) and config.raster in ("auto", r)
+    ]
+    if not paths:
+        raise InputError(
+            f"--raster {config.raster} cannot make --gbuffer {config.gbuffer}: the compute "
+            "rasterizer makes a visibility buffer; use --gbuffer visibility or auto with it"
+        )
+    return paths
+
+
+def _gbuffer_stage(config: BuildConfig) -> type[Stage]:
+    return GBUFFER_PATHS[gbuffer_paths(config)[0]][1]
+
+
+def _rsm_stage(config: BuildConfig) -> type[Stage]:
+    """The RSM follows the camera's rasterizer: where compute rasterizes the G-buffer
+    faster, it rasterizes the RSM too; the paraboloid point light's own projection is
+    the hardware's alone."""
+    compute = GBUFFER_PATHS[gbuffer_paths(config)[0]][0][1] == "compute"
+    return ComputeRsmStage if compute and config.point_rsm == "cube" else RsmStage
+
+
 def resolve(ctx: moderngl.Context, config: BuildConfig) -> BuildConfig:
     """The config with its `auto` choices made for this GPU (passes/autotune.py)."""
-    if "auto" in (config.gbuffer, config.raster):
+    paths = gbuffer_paths(config)
+    if len(paths) > 1:
         from .autotune import choose
 
-        gbuffer, raster = choose(ctx, config.gbuffer, config.raster)
-        config = dataclasses.replace(config, gbuffer=gbuffer, raster=raster)
-    return config
+        paths = [choose(ctx, paths)]
+    gbuffer, raster = GBUFFER_PATHS[paths[0]][0]
+    return dataclasses.replace(config, gbuffer=gbuffer, raster=raster)
 
 
 def unused_settings(config: BuildConfig) -> set[str]:
@@ -129,6 +150,7 @@ CATALOGUE: dict[str, Output] = {
             _per_diameter,
         ),
         data("gbuffer-half", "the G-buffer at half resolution"),
+        data("gbuffer-compact", "ray distance and packed normal, de-interleaved (compact.glsl)"),
         color(
             "irradiance-far",
             "the VPLs' irradiance, each clamped at its disc, before the near field (W/m²)",
@@ -181,7 +203,7 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
     gbuf = _same("gbuffer", "position", "normal", "albedo")
     frame = [
         _spec(
-            RsmStage,
+            _rsm_stage(config),
             "rsm",
             _same("scene", "geometry", "lights"),
             rsm,
@@ -281,6 +303,15 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
         target, iw, ih = "gbuffer-half", (w + 1) // 2, (h + 1) // 2
     out = "irradiance-half" if half else "irradiance"
     inputs = {"gbuffer": target, "vpls": "vpls", **visibility}
+    # The interleaved gather and its filter read 8 bytes a pixel, each subset's contiguous.
+    packed = {}
+    if interleaved and not half:
+        stages.append(
+            _spec(Compact, "compact", _same("gbuffer", "camera"),
+                  _same("gbuffer-compact"), width=w, height=h, k=k)
+        )  # fmt: skip
+        packed = {"compact": "gbuffer-compact"}
+        inputs.update(packed)
     cls = INDIRECT[mode]
     options = {"width": iw, "height": ih}
     if cls in (TiledGather, InterleavedGather):
@@ -291,7 +322,7 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     # The near field's taps are interleaved and filtered: with the VPLs' subsets when they
     # are interleaved, else alone, the filter adding the smooth VPL sum afterwards.
     near_inputs = {"gbuffer": target, "direct": "direct", **_same("vpls", "camera", "params")}
-    filter_inputs = {"raw": "irradiance-raw", "gbuffer": target, "camera": "camera"}
+    filter_inputs = {"raw": "irradiance-raw", "gbuffer": target, "camera": "camera", **packed}
     if interleaved:
         near_inputs["far"] = "irradiance-far"
     else:

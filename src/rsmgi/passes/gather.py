@@ -15,6 +15,7 @@ import os
 import moderngl
 
 from ..gpu import compute, set_uniforms
+from . import compact
 from .defines import DEFINES, FILTER_LONG, FILTER_SHORT, OUT_IMAGE
 from .fullscreen import bind_textures
 from .stage import Stage, StageSpec
@@ -32,9 +33,20 @@ def _groups(n: int, size: int) -> int:
     return (n + size - 1) // size
 
 
+def _gbuffer_textures(stage: Stage, f, prog) -> dict:
+    """The G-buffer textures a gather or filter reads: the compact G-buffer where the
+    stage has one (its uniforms set here), else position and normal."""
+    if stage.has("compact"):
+        packed = stage.get(f, "compact")
+        set_uniforms(prog, packed.uniforms())
+        return {"u_compact": packed.texture}
+    gbuf = stage.get(f, "gbuffer")
+    return {"u_position": gbuf.position, "u_normal": gbuf.normal}
+
+
 class TiledGather(Stage):
     needs = ("gbuffer", "vpls")
-    may_need = ("ism",)
+    may_need = ("ism", "compact")
     makes = ("irradiance",)
     TILE = (16, 8, 2)
 
@@ -52,17 +64,18 @@ class TiledGather(Stage):
             "PIXELS": px,
             "OUT_FORMAT": "rgba16f" if k > 1 else "rgba32f",
             "ISM": int(self.has("ism")),  # visibility: one fact, the stage's `ism` input
+            **(compact.defines(k) if self.has("compact") else {}),
         }
         self.prog = compute(ctx, "gather.glsl", defines)
         # Interleaved output only feeds the filter: half floats halve its traffic.
         self.irradiance = ctx.texture(self.size, 4, dtype="f2" if k > 1 else "f4")
 
     def execute(self, f) -> None:
-        gbuf, vpls = self.get(f, "gbuffer"), self.get(f, "vpls")
+        vpls = self.get(f, "vpls")
         w, h = self.size
         k = self.k
         tx, ty, px = self.tile
-        textures = {"u_position": gbuf.position, "u_normal": gbuf.normal}
+        textures = _gbuffer_textures(self, f, self.prog)
         if self.has("ism"):
             ism = self.get(f, "ism")
             textures["u_ism"] = ism.texture
@@ -72,6 +85,7 @@ class TiledGather(Stage):
             self.prog,
             {
                 "u_origin": f.sphere[0],
+                "u_image_size": self.size,
                 "u_k": k,
                 "u_count": vpls.count,
                 "u_clamp2": f.clamp2,
@@ -94,7 +108,9 @@ class InterleaveFilter(Stage):
     """needs: the interleaved irradiance, gbuffer, camera  ->  makes: smooth irradiance"""
 
     needs = ("raw", "gbuffer", "camera")
-    may_need = ("add",)  # added after filtering: the smooth VPL sum under the near field
+    # add: added after filtering (the smooth VPL sum under the near field); compact: the
+    # compact G-buffer, read instead of position and normal
+    may_need = ("add", "compact")
     makes = ("irradiance",)
 
     def __init__(
@@ -103,12 +119,13 @@ class InterleaveFilter(Stage):
         super().__init__(ctx, spec)
         self.size = (width, height)
         self.k = k
+        packed = compact.defines(k) if "compact" in spec.inputs else {}
         # The horizontal pass writes half floats for the vertical one, which writes floats.
         self.progs = [
             compute(
                 ctx,
                 "gather_filter.glsl",
-                {**DEFINES, "K": k, "HORIZONTAL": h, "OUT_FORMAT": fmt, "ADD": add},
+                {**DEFINES, "K": k, "HORIZONTAL": h, "OUT_FORMAT": fmt, "ADD": add, **packed},
             )
             for h, fmt, add in ((1, "rgba16f", 0), (0, "rgba32f", int("add" in spec.inputs)))
         ]
@@ -116,7 +133,7 @@ class InterleaveFilter(Stage):
         self.irradiance = ctx.texture(self.size, 4, dtype="f4")
 
     def execute(self, f) -> None:
-        raw, gbuf, camera = self.get(f, "raw"), self.get(f, "gbuffer"), self.get(f, "camera")
+        raw, camera = self.get(f, "raw"), self.get(f, "camera")
         w, h = self.size
         # Horizontal strips of 64×4 pixels, then vertical strips of 4×64.
         passes = (
@@ -132,7 +149,7 @@ class InterleaveFilter(Stage):
                     "u_normal_cos": FILTER_NORMAL_COS,
                 },
             )
-            textures = {"u_irradiance": src, "u_position": gbuf.position, "u_normal": gbuf.normal}
+            textures = {"u_irradiance": src, **_gbuffer_textures(self, f, prog)}
             if dst is self.irradiance and self.has("add"):
                 textures["u_add"] = self.get(f, "add")
             bind_textures(prog, textures)

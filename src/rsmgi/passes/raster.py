@@ -88,8 +88,17 @@ class ComputeRasterizer:
         self.large = self.ctx.buffer(reserve=LARGE_BYTES * self.large_capacity)
 
     def run(self, table: MeshTable, view_proj: np.ndarray, meshes: int) -> None:
-        triangles = table.triangles
-        self._fit(triangles)
+        """Clear the target and draw the whole of it."""
+        self.clear()
+        self.draw(table, view_proj, meshes)
+
+    def clear(self) -> None:
+        self._bind()
+        self._run(
+            "RASTER_CLEAR", self.modes[0], self._viewport(None), *groups(self.size, IMAGE_GROUP)
+        )
+
+    def _bind(self) -> None:
         for buf, binding in (
             (self.target, RASTER_TARGET_BINDING),
             (self.tris, RASTER_TRIS_BINDING),
@@ -97,12 +106,30 @@ class ComputeRasterizer:
             (self.pairs, RASTER_PAIRS_BINDING),
             (self.counters, RASTER_COUNTERS_BINDING),
         ):
-            buf.bind_to_storage_buffer(binding)
-        common = {"u_size": self.size, "u_pair_capacity": self.pair_capacity}
+            if buf is not None:
+                buf.bind_to_storage_buffer(binding)
+
+    def _viewport(self, viewport: tuple[int, int, int, int] | None) -> dict:
+        x, y, w, h = viewport or (0, 0, *self.size)
+        return {"u_size": (w, h), "u_offset": (x, y), "u_stride": self.size[0],
+                "u_pair_capacity": self.pair_capacity}  # fmt: skip
+
+    def draw(
+        self,
+        table: MeshTable,
+        view_proj: np.ndarray,
+        meshes: int,
+        viewport: tuple[int, int, int, int] | None = None,
+    ) -> None:
+        """Rasterize the bound table's triangles into `viewport` (x, y, w, h) of the
+        target (default: all of it), nearer than what is there already."""
+        triangles = table.triangles
+        self._fit(triangles)
+        self._bind()
+        common = self._viewport(viewport)
         setup_groups = -(-triangles // RASTER_SETUP_GROUP)
         setup_grid = (min(setup_groups, MAX_GROUPS_X), -(-setup_groups // MAX_GROUPS_X))
-        first = self.modes[0]
-        self._run("RASTER_CLEAR", first, common, *groups(self.size, IMAGE_GROUP))
+        self._run("RASTER_ARGS", self.modes[0], {**common, "u_which": 2}, 1)
         for mode in self.modes:
             again = mode == "RASTER_MODE_ID"  # reuses the depth pass's large list and pairs
             setup = {**common, "u_view_proj": view_proj, "u_triangles": triangles,

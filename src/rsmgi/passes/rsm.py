@@ -13,12 +13,21 @@ from dataclasses import dataclass
 import moderngl
 
 from ..errors import InputError
-from ..gpu import max_image_size, program, set_uniforms
+from ..gpu import compute, max_image_size, program, set_uniforms
 from ..gpu.allocation import guard
 from ..gpu.resources import release_all
 from ..lights import LightKind, LightsSetup
-from .defines import DEFINES
-from .fullscreen import BackgroundClear
+from .defines import (
+    DEFINES,
+    IMAGE_GROUP,
+    OUT_IMAGE,
+    OUT_IMAGE_2,
+    OUT_IMAGE_3,
+    RASTER_TARGET_BINDING,
+)
+from .fullscreen import BackgroundClear, groups
+from .mesh_table import MeshTable
+from .raster import ComputeRasterizer
 from .stage import Stage, StageSpec
 
 
@@ -107,6 +116,9 @@ class RsmStage(Stage):
                 set_uniforms(prog, {"u_tile": (float(x), float(y))}, optional=tile_uniforms)
                 geometry.draw(prog, scene, view_proj)
         self.fbo.scissor = None
+        self._put(f)
+
+    def _put(self, f) -> None:
         a = self.atlas
         self.put(f, "rsm", a)
         for role, tex in (
@@ -115,3 +127,65 @@ class RsmStage(Stage):
             ("rsm-flux", a.flux),
         ):
             self.put(f, role, tex)
+
+
+class ComputeRsmStage(RsmStage):
+    """The RSM through the compute rasterizer (`--raster compute`): each view into its
+    atlas tile of one target, then each light's texels rebuilt in compute by its module
+    (rsm_rebuild.glsl). Same outputs as RsmStage; light kinds with their own projection
+    (LIGHT_CLIP: the paraboloid point light) are not supported (the factory keeps
+    RsmStage for them)."""
+
+    def __init__(
+        self, ctx: moderngl.Context, spec: StageSpec, rsm_size: int, kinds: tuple[LightKind, ...]
+    ) -> None:
+        Stage.__init__(self, ctx, spec)
+        self.rsm_size = rsm_size
+        self.progs = {
+            kind: compute(ctx, (kind.module, "rsm_rebuild.glsl"), DEFINES) for kind in kinds
+        }
+        self.atlas: RsmAtlas | None = None
+        self.fbo = None
+        self.table = MeshTable(ctx)
+        self.rasterizer: ComputeRasterizer | None = None
+        self._allocate(rsm_size)
+
+    def _allocate(self, size: int) -> None:
+        super()._allocate(size)
+        release_all(self.rasterizer)
+        self.rasterizer = ComputeRasterizer(self.ctx, (size, size))
+
+    def execute(self, f) -> None:
+        lights: LightsSetup = self.get(f, "lights")
+        scene, geometry = self.get(f, "scene"), self.get(f, "geometry")
+        self._fit(lights)
+        array, layers = geometry.texture_array(scene)
+        self.table.bind(scene, geometry, layers)
+        s, meshes = self.rsm_size, len(scene.meshes)
+        self.rasterizer.clear()
+        views = [
+            (light, v, view_proj, lights.tile_origin(light.first_tile + v))
+            for light in lights.lights
+            for v, view_proj in enumerate(light.views)
+        ]
+        for _, _, view_proj, (x, y) in views:
+            self.rasterizer.draw(self.table, view_proj, meshes, viewport=(x, y, s, s))
+        a = self.atlas
+        self.rasterizer.target.bind_to_storage_buffer(RASTER_TARGET_BINDING)
+        targets = (a.position, a.normal, a.flux)
+        for unit, tex in zip((OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3), targets, strict=True):
+            tex.bind_to_image(unit, read=False, write=True)
+        array.use(0)
+        for light, _, view_proj, (x, y) in views:
+            prog = self.progs[light.kind]
+            set_uniforms(prog, light.uniforms, optional=True)  # not every kind reads each
+            set_uniforms(
+                prog,
+                {"u_view_proj": view_proj, "u_tile": (float(x), float(y)),
+                 "u_tile_size": float(s), "u_meshes": meshes, "u_albedo_array": 0},
+            )  # fmt: skip
+            prog.run(*groups((s, s), IMAGE_GROUP))
+        self.ctx.memory_barrier(
+            moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
+        )
+        self._put(f)

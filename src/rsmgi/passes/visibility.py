@@ -17,7 +17,6 @@ needs: scene, geometry, camera  ->  makes: gbuffer (position, normal, albedo, de
 from __future__ import annotations
 
 import moderngl
-import numpy as np
 
 from ..gpu import compute, program, set_uniforms
 from ..scene import Scene
@@ -65,7 +64,7 @@ class _Visibility(Stage):
         set_uniforms(
             self.rebuild,
             {
-                "u_inv_view_proj": np.linalg.inv(camera.view_proj),
+                "u_ray_matrix": camera.ray_matrix(),
                 "u_eye": camera.eye,
                 "u_meshes": len(scene.meshes),
             },

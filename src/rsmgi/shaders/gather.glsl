@@ -19,8 +19,13 @@
 layout(local_size_x = TILE_X, local_size_y = TILE_Y) in;
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
 layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
+#if COMPACT
+#include "compact.glsl"
+#else
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
+#endif
+uniform ivec2 u_image_size;
 uniform vec3 u_origin;
 uniform int u_k;
 uniform int u_count;           // all VPLs; subset s is [s·M, (s+1)·M), M = count / k²
@@ -39,7 +44,7 @@ shared uint s_count;
 
 void main() {
     int sx = int(gl_WorkGroupID.z) % u_k, sy = int(gl_WorkGroupID.z) / u_k;
-    ivec2 size = textureSize(u_position, 0);
+    ivec2 size = u_image_size;
     uint tid = gl_LocalInvocationIndex;
     if (tid == 0u) s_count = 0u;
 
@@ -53,11 +58,15 @@ void main() {
         ivec2 sub = ivec2(gl_WorkGroupID.x * TILE_X + gl_LocalInvocationID.x,
                           (gl_WorkGroupID.y * TILE_Y + gl_LocalInvocationID.y) * PIXELS + q);
         px[q] = sub * u_k + ivec2(sx, sy);
+#if COMPACT
+        vec4 p4 = compact_position(min(px[q], size - 1), n[q]);
+#else
         vec4 p4 = texelFetch(u_position, min(px[q], size - 1), 0);
+        n[q] = texelFetch(u_normal, min(px[q], size - 1), 0).xyz;
+#endif
         inside[q] = all(lessThan(px[q], size));
         live[q] = inside[q] && p4.w != 0.0;
         vec3 p = p4.xyz - u_origin;
-        n[q] = texelFetch(u_normal, min(px[q], size - 1), 0).xyz;
         pos[q] = p;
         acc[q] = vec3(0.0);
         if (live[q]) {

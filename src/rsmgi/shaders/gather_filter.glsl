@@ -21,9 +21,13 @@ const ivec2 STEP = ivec2(0, 1);
 const int APRON = K - 1, ROW = ALONG + 2 * APRON;
 layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform sampler2D u_irradiance;
+#if COMPACT
+#include "compact.glsl"
+#else
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
 uniform vec3 u_eye;
+#endif
 uniform float u_plane_tolerance;  // allowed plane distance / camera distance
 uniform float u_normal_cos;       // smallest accepted n_i · n_j
 #if ADD
@@ -35,7 +39,7 @@ shared vec4 s_nrm[ACROSS * ROW];
 shared vec4 s_irr[ACROSS * ROW];
 
 void main() {
-    ivec2 size = textureSize(u_position, 0);
+    ivec2 size = textureSize(u_irradiance, 0);
     ivec2 lid = ivec2(gl_LocalInvocationID.xy);
     int a = HORIZONTAL != 0 ? lid.x : lid.y, b = HORIZONTAL != 0 ? lid.y : lid.x;
     ivec2 group = ivec2(gl_WorkGroupID.xy) * ivec2(gl_WorkGroupSize.xy);
@@ -44,9 +48,15 @@ void main() {
         ivec2 q = group + across + STEP * (t - APRON);
         bool ok = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
         ivec2 c = clamp(q, ivec2(0), size - 1);
+#if COMPACT
+        vec3 nrm;
+        vec4 pos = compact_position(c, nrm);
+        s_nrm[b * ROW + t] = vec4(nrm, 0.0);
+#else
         vec4 pos = texelFetch(u_position, c, 0);
-        s_pos[b * ROW + t] = ok ? pos : vec4(0.0);
         s_nrm[b * ROW + t] = texelFetch(u_normal, c, 0);
+#endif
+        s_pos[b * ROW + t] = ok ? pos : vec4(0.0);
         s_irr[b * ROW + t] = texelFetch(u_irradiance, c, 0);
     }
     barrier();

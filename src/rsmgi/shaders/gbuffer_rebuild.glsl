@@ -25,15 +25,13 @@ uniform usampler2D u_ids;
 uniform sampler2D u_depth;  // the raster's depth: 1 where nothing was drawn (ids stale)
 uniform sampler2D u_texel;  // the raster pass's sRGB8 texture colour (decoded on fetch)
 #endif
-uniform mat4 u_inv_view_proj;
+uniform mat3 u_ray_matrix;  // (ndc, 1) → the world ray's direction (CameraSetup.ray_matrix)
 uniform vec3 u_eye;
 
 // The camera ray through `pixel` (a position in pixels) meets the plane of p0 p1 p2 at
 // eye + t·dir = p0 + u e1 + v e2: (u, v, t), by Cramer's rule.
 vec3 ray_barycentrics(vec2 pixel, vec2 size, vec3 p0, vec3 p1, vec3 p2, out vec3 dir) {
-    vec2 ndc = pixel / size * 2.0 - 1.0;
-    vec4 far_point = u_inv_view_proj * vec4(ndc, 1.0, 1.0);
-    dir = far_point.xyz / far_point.w - u_eye;
+    dir = u_ray_matrix * vec3(pixel / size * 2.0 - 1.0, 1.0);
     vec3 e1 = p1 - p0, e2 = p2 - p0, s = u_eye - p0;
     vec3 q = cross(dir, e2);
     float inv = 1.0 / dot(q, e1);

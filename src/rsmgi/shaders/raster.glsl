@@ -6,7 +6,9 @@
 //   SETUP   per triangle: transform, clip to the near plane for the bounding box, edge
 //           functions. A triangle of at most RASTER_SMALL_AREA pixels of bounding box is
 //           rasterized by its own thread; a larger one is appended to the large list.
-//   ARGS    one thread: the indirect dispatch sizes from a count (expand, then tiles).
+//   ARGS    one thread: the indirect dispatch sizes from a count (expand, then tiles), or
+//           the counts reset for the next view.
+// A draw fills one viewport of the target (the RSM atlas holds a view per tile).
 //   EXPAND  per large triangle: one pair (triangle, tile) per RASTER_TILE² tile it
 //           touches. A triangle whose pairs do not fit is rasterized by its work group.
 //   TILES   per pair: one thread per pixel of the tile.
@@ -31,7 +33,7 @@ layout(local_size_x = RASTER_SETUP_GROUP) in;
 #elif RASTER_KERNEL == RASTER_EXPAND
 layout(local_size_x = RASTER_EXPAND_GROUP) in;
 #elif RASTER_KERNEL == RASTER_ARGS
-layout(local_size_x = 1) in;
+layout(local_size_x = RASTER_SETUP_GROUP) in;  // thread 0 alone works
 #else
 layout(local_size_x = RASTER_TILE, local_size_y = RASTER_TILE) in;
 #endif
@@ -52,7 +54,9 @@ layout(std430, binding = RASTER_PAIRS_BINDING) buffer Pairs { uvec2 pairs[]; };
 // [0..2] EXPAND's dispatch, [3] large triangles, [4..6] TILES' dispatch, [7] pairs.
 layout(std430, binding = RASTER_COUNTERS_BINDING) buffer Counters { uint counters[8]; };
 
-uniform ivec2 u_size;           // the target's size in pixels
+uniform ivec2 u_size;           // the viewport's size in pixels (CLEAR: the target's)
+uniform ivec2 u_offset;         // the viewport's origin in the target
+uniform int u_stride;           // the target's width in pixels
 uniform uint u_pair_capacity;   // pairs that the pair buffer holds
 
 // The top-left rule on an exact zero: of two triangles sharing the edge, whose normalised
@@ -75,7 +79,7 @@ void raster_pixel(Tri t, ivec2 px) {
     precise float d = z * 0.5 + 0.5;
     uint depth = floatBitsToUint(d);
     uint id = floatBitsToUint(t.w.w);
-    int i = px.y * u_size.x + px.x;
+    int i = (px.y + u_offset.y) * u_stride + px.x + u_offset.x;
 #if RASTER_MODE == RASTER_MODE_64
     atomicMin(target64[i], (uint64_t(depth) << 32) | uint64_t(id));
 #elif RASTER_MODE == RASTER_MODE_DEPTH
@@ -181,9 +185,17 @@ void main() {
 }
 
 #elif RASTER_KERNEL == RASTER_ARGS
-uniform int u_which;  // 0: EXPAND's dispatch from the large count, 1: TILES' from the pairs
+// 0: EXPAND's dispatch from the large count, 1: TILES' from the pairs, 2: both counts to 0
+// (before each view after the first: CLEAR zeroes them for the first).
+uniform int u_which;
 
 void main() {
+    if (gl_LocalInvocationIndex != 0u) return;
+    if (u_which == 2) {
+        counters[3] = 0u;
+        counters[7] = 0u;
+        return;
+    }
     uint n = u_which == 0 ? counters[3] : min(counters[7], u_pair_capacity);
     uint x = min(n, MAX_GROUPS_X), y = n == 0u ? 1u : (n + x - 1u) / x;
     int at = u_which == 0 ? 0 : 4;

@@ -8,7 +8,7 @@ const uint RASTER_EMPTY = 0xffffffffu;
 #if !defined RASTER_WRITES
 layout(std430, binding = RASTER_TARGET_BINDING) readonly buffer RasterTarget { uint target[]; };
 
-// (id, depth bits) of pixel px of an image of `size`.
+// (id, depth bits) of pixel px of a target `size` wide.
 uvec2 raster_hit(ivec2 px, ivec2 size) {
     int i = 2 * (px.y * size.x + px.x);
     return uvec2(target[i], target[i + 1]);

@@ -15,15 +15,7 @@ layout(location = 0) out vec4 out_position;  // xyz world, w = the light's dista
 layout(location = 1) out vec4 out_normal;    // xyz, w = the texel's surface area (m², > 0: seen)
 layout(location = 2) out vec4 out_flux;      // rgb watts reflected, a = facet normal (pack_unit)
 
-// The surface area this texel covers: the power through it over the irradiance it makes
-// (any light kind). Grazing surfaces are capped at 20× the area seen face-on.
-float texel_area(vec3 p, vec3 n, vec2 ndc) {
-    vec3 toward = light_toward(p);
-    float face_on = luminance(light_irradiance(p, toward));
-    float power = luminance(light_texel_power(p, ndc));
-    float cos_theta = max(abs(dot(n, toward)), 0.05);
-    return face_on > 0.0 ? max(power / (face_on * cos_theta), 1e-30) : 1e-30;
-}
+#include "rsm_texel.glsl"
 
 void main() {
     vec3 n = normalize(v_normal);
