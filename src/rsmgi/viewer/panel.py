@@ -15,6 +15,7 @@ from ..settings import (
     ISM_SIZES,
     ISM_SPLATS,
     POINT_RSMS,
+    RASTERS,
     VISIBILITIES,
     VPL_SAMPLERS,
 )
@@ -291,6 +292,7 @@ class Panel:
         v = self.viewer
         c = v.config
         self._combo("gbuffer", c.gbuffer, GBUFFERS)
+        self._combo("raster", c.raster, RASTERS)
         self._combo("indirect", c.indirect, INDIRECT_MODES)
         unused = unused_settings(c)
         if "interleave" not in unused:
