@@ -12,7 +12,7 @@ B="--scene cornell $R"
 bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
   local name=$1; shift
   python3 -m rsmgi bench "$@" --frames 20 --json "$out/$name.json" > "$out/$name.txt" 2>&1
-  echo "== $name"; grep -E "^(ism|gbuffer|nearfield|vpls|indirect|filter|frame)" "$out/$name.txt"
+  echo "== $name"; grep -E "^(ism|gbuffer|rsm|compact|bounce|nearfield|vpls|indirect|filter|frame)" "$out/$name.txt"
 }
 python3 bench/before_after.py "$out/ba" "$before" --frames 20 \
   -- $B --indirect interleaved --visibility ism \
@@ -31,4 +31,7 @@ bench atrium-ism $R --scene atrium --indirect interleaved --visibility ism
 bench atrium-ism-fine $R --scene atrium --indirect interleaved --visibility ism --ism-quality fine
 bench atrium-vis-ism $R --scene atrium --indirect interleaved --visibility ism --gbuffer visibility --raster hw
 bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
+bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
+bench cornell-ism-b3 $B --indirect interleaved --visibility ism --bounces 3
+bench whiteroom-b2 $R --scene whiteroom --indirect interleaved --bounces 2
 timeout 90 python3 .device/gl_ceilings.py > "$out/ceilings.txt" 2>&1; tail -15 "$out/ceilings.txt"

@@ -52,6 +52,7 @@ def test04_builtin_scenes_validate_and_are_listed():
         "corridor",
         "shelf",
         "atrium",
+        "whiteroom",
     }
     for name in SCENES:
         scene = load(name)

@@ -23,6 +23,7 @@ from .gpu import create_context, describe
 from .image_io import check_text_output, check_writable, write_exr, write_png, write_text
 from .passes.factory import VIEWS
 from .pipeline import Renderer
+from .reference.export import BOUNCE_NAMES
 from .scene import SCENES, load
 from .settings import BuildConfig, FrameParams, RenderSettings, base_type, flag
 
@@ -184,8 +185,8 @@ def build_parser() -> argparse.ArgumentParser:
     ref.add_argument(
         "--bounces",
         default="one",
-        choices=("direct", "one"),
-        help="direct only (path depth 2) or direct + one bounce (depth 3)",
+        choices=BOUNCE_NAMES,
+        help="direct only (path depth 2), or direct + one bounce (depth 3), two, three, four",
     )
     ref.add_argument("--seed", type=int, default=0, help="the path tracer's seed")
     ref.add_argument("--out", required=True, help="output .exr (linear radiance)")
@@ -450,7 +451,9 @@ def cmd_compare(args: argparse.Namespace) -> int:
         raise InputError("--no-gi: compare measures the indirect term too; drop it")
     require_mitsuba()
     scene = _scene(args)
-    reference = render_references(scene, settings.width, settings.height, args.spp)
+    reference = render_references(
+        scene, settings.width, settings.height, args.spp, settings.bounces
+    )
     ctx = create_context(args.gpu)
     try:
         result = compare(Renderer(ctx, settings), scene, reference)

@@ -115,6 +115,10 @@ class BuildConfig:
         "work, but wrong where large triangles cross their rim: docs/technique.md)",
         POINT_RSMS,
     )  # fmt: skip
+    bounces: int = setting(
+        1, "diffuse bounces of indirect light: each after the first is a generation of VPLs "
+        "on the surfaces the previous one lights (docs/technique.md)", lo=1, hi=4,
+    )  # fmt: skip
     gi: bool = setting(True, "indirect light (--no-gi: direct only, indirect exactly 0)")
 
     def __post_init__(self) -> None:

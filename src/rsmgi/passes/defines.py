@@ -11,6 +11,11 @@ REBUILD_MESHES_BINDING = 4  # storage buffers of the visibility buffer's rebuild
 REBUILD_VERTICES_BINDING = 5  # every mesh's vertices and
 REBUILD_INDICES_BINDING = 6  # indices, packed (passes/visibility.py)
 PAD_BINDING = 7  # storage buffer: the benchmark's GPU pad
+BOUNCE_NEXT_BINDING = 4  # further bounces (bounce.glsl): the new VPL buffer,
+BOUNCE_CANDIDATES_BINDING = 5  # the candidates' flux and running sum,
+BOUNCE_ALBEDO_BINDING = 6  # each mesh's albedo (sharing the rebuild's binding points)
+BOUNCE_KERNELS = {"BOUNCE_POINTS": 0, "BOUNCE_CANDIDATES": 1, "BOUNCE_SCAN": 2, "BOUNCE_EMIT": 3}
+BOUNCE_SCAN_GROUP = 1024  # the running sum's one work group
 # The compute rasterizer's storage buffers (raster.glsl). They share binding points with
 # the VPL and ISM buffers above: every pass binds its buffers right before it runs.
 RASTER_TARGET_BINDING = 0  # per pixel: id, depth bits
@@ -66,6 +71,11 @@ DEFINES: dict[str, int | float | str] = {
     "REBUILD_MESHES_BINDING": REBUILD_MESHES_BINDING,
     "REBUILD_VERTICES_BINDING": REBUILD_VERTICES_BINDING,
     "REBUILD_INDICES_BINDING": REBUILD_INDICES_BINDING,
+    "BOUNCE_NEXT_BINDING": BOUNCE_NEXT_BINDING,
+    "BOUNCE_CANDIDATES_BINDING": BOUNCE_CANDIDATES_BINDING,
+    "BOUNCE_ALBEDO_BINDING": BOUNCE_ALBEDO_BINDING,
+    **BOUNCE_KERNELS,
+    "BOUNCE_SCAN_GROUP": BOUNCE_SCAN_GROUP,
     "RASTER_TARGET_BINDING": RASTER_TARGET_BINDING,
     "RASTER_TRIS_BINDING": RASTER_TRIS_BINDING,
     "RASTER_LARGE_BINDING": RASTER_LARGE_BINDING,

@@ -15,6 +15,7 @@ from ..lights import KINDS
 from ..lights.point import ParaboloidPoint
 from ..scene import PointLight
 from ..settings import BuildConfig
+from .bounce import Bounce
 from .compact import Compact
 from .compose import Compose, NoIndirect
 from .direct import DirectStage
@@ -143,6 +144,9 @@ CATALOGUE: dict[str, Output] = {
         color("albedo", "G-buffer albedo"),
         radiance("direct", "direct radiance of every light, shadowed"),
         data("vpls", "the VPL buffer"),
+        *(data(f"vpls-{g}", f"the VPLs of the first {g} generations") for g in (1, 2, 3)),
+        *(data(f"ism-{g}", f"the shadow maps of vpls-{g}") for g in (1, 2, 3)),
+        *(gray(f"ism-maps-{g}", f"the shadow maps of vpls-{g}", _per_diameter) for g in (1, 2, 3)),
         data("ism", "the imperfect shadow maps and their lookup parameters"),
         gray(
             "ism-maps",
@@ -266,26 +270,12 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
             VPL_SAMPLERS[config.vpl_sampling],
             "vpls",
             _same("rsm", "lights", "params"),
-            {"vpls": "vpls"},
+            {"vpls": "vpls" if config.bounces == 1 else "vpls-1"},
             count=config.vpls,
             k=k,
         )
     ]
-    visibility = {}
-    if config.visibility == "ism":
-        stages.append(
-            _spec(
-                ISM_SPLATS[config.ism_splat],
-                "ism",
-                {"scene": "scene", "vpls": "vpls"},
-                _same("ism", "ism-maps"),
-                vpl_count=config.vpls,
-                points=config.ism_points,
-                map_size=config.ism_size,
-                quality=config.ism_quality,
-            )
-        )
-        visibility = {"ism": "ism"}
+    visibility = _generations(config, stages, k)
     w, h = config.width, config.height
     half = config.indirect_scale < 1
     target, iw, ih = "gbuffer", w, h
@@ -365,6 +355,41 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
             )
         )
     return stages
+
+
+def _ism(config: BuildConfig, vpls: str, suffix: str, count: int) -> StageSpec:
+    return _spec(
+        ISM_SPLATS[config.ism_splat],
+        "ism" + suffix,
+        {"scene": "scene", "vpls": vpls},
+        {"ism": "ism" + suffix, "ism-maps": "ism-maps" + suffix},
+        vpl_count=count,
+        points=config.ism_points,
+        map_size=config.ism_size,
+        quality=config.ism_quality,
+    )
+
+
+def _generations(config: BuildConfig, stages: list[StageSpec], k: int) -> dict[str, str]:
+    """After the sampler (which made vpls, or vpls-1 with further bounces): each further
+    bounce's stage, each generation's shadow maps before the next is made from its light,
+    and the visibility input of the indirect stage."""
+    ism = config.visibility == "ism"
+    for g in range(1, config.bounces):
+        if ism:
+            stages.append(_ism(config, f"vpls-{g}", f"-{g}", g * config.vpls))
+        last = g == config.bounces - 1
+        inputs = {"scene": "scene", "vpls": f"vpls-{g}", "params": "params"}
+        if ism:
+            inputs["ism"] = f"ism-{g}"
+        out = "vpls" if last else f"vpls-{g + 1}"
+        stages.append(
+            _spec(Bounce, f"bounce-{g + 1}", inputs, {"vpls": out}, first=config.vpls, k=k)
+        )
+    if not ism:
+        return {}
+    stages.append(_ism(config, "vpls", "", config.bounces * config.vpls))
+    return {"ism": "ism"}
 
 
 def check(frame: list[StageSpec], views: list[StageSpec]) -> None:

@@ -11,7 +11,7 @@ ordered by interleaving subset
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import moderngl
 import numpy as np
@@ -42,10 +42,15 @@ class VplBuffer:
     count: int
     k: int  # interleaving pattern: subset s holds VPLs [s·N/k², (s+1)·N/k²)
     stats: moderngl.Buffer | None = None  # one vec4 (vpl_stats.glsl); made when None
+    # VPLs per interleaving subset of each generation (light → surface, then each further
+    # bounce): subset s holds them in that order (passes/bounce.py).
+    generations: list[int] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         if self.stats is None:
             self.stats = self.buffer.ctx.buffer(reserve=16)
+        if not self.generations:
+            self.generations = [self.count // (self.k * self.k)]
 
     def bind(self) -> None:
         self.buffer.bind_to_storage_buffer(VPL_BINDING)
@@ -59,7 +64,8 @@ class VplBuffer:
     def read(self) -> dict[str, np.ndarray]:
         """For tests and tools only; the frame itself never reads VPLs back."""
         self.buffer.ctx.memory_barrier(moderngl.BUFFER_UPDATE_BARRIER_BIT)
-        a = np.frombuffer(self.buffer.read(), np.float32).reshape(self.count, VPL_STRIDE_VEC4, 4)
+        raw = self.buffer.read(self.count * VPL_BYTES)  # the buffer may hold room for more
+        a = np.frombuffer(raw, np.float32).reshape(self.count, VPL_STRIDE_VEC4, 4)
         return {
             "position": a[:, 0, :3].copy(),
             "exitance": a[:, 0, 3].copy(),

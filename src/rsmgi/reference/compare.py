@@ -10,6 +10,7 @@ import numpy as np
 from ..pipeline import Renderer
 from ..progress import progress
 from ..scene import Scene
+from .export import BOUNCE_NAMES
 from .mitsuba_backend import choose_variant, render_reference
 
 COMPONENTS = ("direct", "indirect", "combined")
@@ -17,8 +18,9 @@ COMPONENTS = ("direct", "indirect", "combined")
 
 @dataclass
 class Reference:
-    """Two independent half-spp renders per path depth; their mean is the reference and
-    their difference measures its noise."""
+    """Two independent half-spp renders per path depth (direct, and direct + the bounces
+    rsmgi renders); their mean is the reference and their difference measures its noise.
+    `one_bounce` holds the latter whatever the number of bounces."""
 
     direct: tuple[np.ndarray, np.ndarray]
     one_bounce: tuple[np.ndarray, np.ndarray]
@@ -33,7 +35,10 @@ class Reference:
         return tuple(o - d for o, d in zip(self.one_bounce, self.direct, strict=True))
 
 
-def render_references(scene: Scene, width: int, height: int, spp: int) -> Reference:
+def render_references(
+    scene: Scene, width: int, height: int, spp: int, bounces: int = 1
+) -> Reference:
+    """`bounces`: of the combined image (rsmgi's --bounces), path depth 2 + bounces."""
     half = max(spp // 2, 1)
     variant = choose_variant()
     with progress(4 * half, f"Mitsuba {variant}") as update:
@@ -42,9 +47,9 @@ def render_references(scene: Scene, width: int, height: int, spp: int) -> Refere
                 render_reference(scene, width, height, half, b, seed=s, progress=update)
                 for s in (1, 2)
             )
-            for b in ("direct", "one")
+            for b in ("direct", BOUNCE_NAMES[bounces])
         }
-    return Reference(images["direct"], images["one"], 2 * half, variant)
+    return Reference(images["direct"], images[BOUNCE_NAMES[bounces]], 2 * half, variant)
 
 
 def metrics(

@@ -16,7 +16,9 @@ from ..lights import kind_of
 from ..scene import Mesh, Scene
 from ..scene.camera import mitsuba_to_world as camera_to_world
 
-BOUNCES = {"direct": 2, "one": 3}  # Mitsuba path depth: 2 = direct only, 3 = + one bounce
+# Mitsuba path depth: 2 = direct only, 3 = + one bounce, ... (rsmgi's --bounces).
+BOUNCES = {"direct": 2, "one": 3, "two": 4, "three": 5, "four": 6}
+BOUNCE_NAMES = ("direct", "one", "two", "three", "four")  # by number of bounces
 
 
 def write_ply(path: Path, mesh: Mesh) -> None:

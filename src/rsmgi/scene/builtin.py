@@ -256,6 +256,36 @@ def shelf() -> Scene:
     )
 
 
+def whiteroom() -> Scene:
+    """A closed 4 × 2.8 × 4 m room, every wall white (albedo 0.8) and facing in, lit by a
+    spot under the ceiling aimed at the floor: the second bounce adds tens of percent to
+    the first (`--bounces`, docs/validation.md). Convex and empty, so every surface sees
+    every other: visibility is exactly 1 between them."""
+    w, h, d = 4.0, 2.8, 4.0
+    white = Material((0.8, 0.8, 0.8), name="white")
+    walls = [
+        quad((-w / 2, 0, d / 2), (w, 0, 0), (0, 0, -d), white, "floor"),
+        quad((-w / 2, h, -d / 2), (w, 0, 0), (0, 0, d), white, "ceiling"),
+        quad((-w / 2, 0, -d / 2), (w, 0, 0), (0, h, 0), white, "back"),
+        quad((w / 2, 0, d / 2), (-w, 0, 0), (0, h, 0), white, "front"),
+        quad((-w / 2, 0, d / 2), (0, 0, -d), (0, h, 0), white, "left"),
+        quad((w / 2, 0, -d / 2), (0, 0, d), (0, h, 0), white, "right"),
+    ]
+    return Scene(
+        walls,
+        Camera(eye=(0.0, 1.6, 1.9), target=(0.0, 0.9, -1.0), fov_y=70.0),
+        SpotLight(
+            position=(0.0, 2.7, 0.0),
+            direction=(0.0, -1.0, 0.0),
+            intensity=(8.0,) * 3,
+            beam_width=40.0,
+            cutoff=55.0,
+        ),
+        name="whiteroom",
+        description="a closed white room lit by one spot: where further bounces matter",
+    )
+
+
 SCENES: dict[str, Callable[[], Scene]] = {
     "spheres": spheres,
     "cornell": cornell,
@@ -265,6 +295,7 @@ SCENES: dict[str, Callable[[], Scene]] = {
     "corridor": corridor,
     "shelf": shelf,
     "atrium": _atrium,
+    "whiteroom": whiteroom,
 }
 
 

@@ -300,6 +300,7 @@ class Panel:
         self._combo("vpls", c.vpls, sorted({*VPL_COUNTS, c.vpls}))
         self._combo("vpl_sampling", c.vpl_sampling, VPL_SAMPLERS)
         self._combo("visibility", c.visibility, VISIBILITIES)
+        self._combo("bounces", c.bounces, range(1, 5))
         self._combo("rsm_size", c.rsm_size, sorted({*RSM_SIZES, c.rsm_size}))
         if "ism_size" not in unused:
             self._combo("ism_quality", c.ism_quality, ISM_QUALITIES)

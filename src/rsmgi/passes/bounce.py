@@ -1,0 +1,180 @@
+"""Stage: one further bounce (`--bounces` 2–4): a new generation of VPLs on the surfaces
+that the previous generation lights (bounce.glsl).
+
+Candidates are points drawn once per set of meshes, uniformly by area (as the ISM's
+points), moved with their meshes every frame. Each gathers its irradiance from every VPL
+of the previous generation, with that generation's imperfect shadow maps where the frame
+has them, and the same distance clamp as the gather; the flux its patch reflects is
+Φ_c = ρ_c E_c A/C. The new VPLs are importance-sampled from the candidates by Φ_c's
+largest channel, each carrying Φ_c / (N_g p_c): an unbiased estimate of the bounce given
+the clamp.
+
+The budget: the new generation has ρ̄ times the previous one's VPLs per interleaving
+subset (at least one), where ρ̄ is the scene's area-weighted albedo luminance, computed
+on the CPU from the scene each frame. In a closed scene each generation carries about ρ̄
+times the power of the one before, so every VPL carries about the same power.
+
+needs: scene, vpls (the generations so far), params, [ism: their shadow maps]
+  ->  makes: vpls (one generation more)
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from ..gpu import compute, set_uniforms
+from ..gpu.resources import release_all
+from ..scene import Scene
+from ..scene.sampling import sample_surface, split_by_area, triangle_areas
+from .defines import (
+    BOUNCE_ALBEDO_BINDING,
+    BOUNCE_CANDIDATES_BINDING,
+    BOUNCE_KERNELS,
+    BOUNCE_NEXT_BINDING,
+    DEFINES,
+    ISM_OBJECT_POINTS_BINDING,
+    ISM_WORLD_POINTS_BINDING,
+    VPL_LOCAL_SIZE,
+)
+from .fullscreen import bind_textures
+from .stage import Stage, StageSpec
+from .vpl import VPL_BYTES, VplBuffer, cut_irradiance
+
+CANDIDATES_PER_VPL = 4  # candidates per VPL of the new generation's largest count
+MAX_CANDIDATES = 1 << 16
+POOL_SEED = 7
+
+
+def mean_albedo(scene: Scene) -> float:
+    """ρ̄: the area-weighted luminance of the meshes' albedo (texture means included)."""
+    areas = np.array([triangle_areas(m).sum() for m in scene.meshes])
+    return float(np.dot(areas, [luminance(mesh_albedo(m)) for m in scene.meshes]) / areas.sum())
+
+
+def mesh_albedo(mesh) -> np.ndarray:
+    """The mesh's mean linear albedo: the factor times its texture's mean colour."""
+    a = np.asarray(mesh.material.shading_albedo(), np.float64)
+    t = mesh.material.texture
+    if t is not None:
+        c = t[..., :3].astype(np.float64) / 255.0
+        a = a * np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4).mean((0, 1))
+    return a
+
+
+def luminance(rgb) -> float:
+    return float(np.dot(rgb, [0.2126, 0.7152, 0.0722]))
+
+
+class Bounce(Stage):
+    needs = ("scene", "vpls", "params")
+    may_need = ("ism",)
+    makes = ("vpls",)
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, first: int, k: int) -> None:
+        """`first`: the first generation's VPL count (the largest a later one gets)."""
+        super().__init__(ctx, spec)
+        self.k = k
+        self.candidates = min(CANDIDATES_PER_VPL * first, MAX_CANDIDATES)
+        ism = {"ISM": int(self.has("ism"))}
+        self.progs = {
+            name: compute(ctx, "bounce.glsl", {**DEFINES, **ism, "BOUNCE_KERNEL": value})
+            for name, value in BOUNCE_KERNELS.items()
+        }
+        self.points = ctx.buffer(reserve=32 * self.candidates)
+        self.flux = ctx.buffer(reserve=16 * self.candidates)
+        self.albedo = ctx.buffer(reserve=16)
+        self.next: VplBuffer | None = None
+        self._meshes: list[tuple[int, moderngl.Buffer, int]] = []
+        self._key: tuple | None = None
+        self.patch_area = 0.0
+
+    def _sample(self, scene: Scene) -> None:
+        key = tuple(m.uid for m in scene.meshes)
+        if key == self._key:
+            return
+        rng = np.random.default_rng(POOL_SEED)
+        release_all(self._meshes)
+        self._meshes = []
+        for index, (mesh, n) in enumerate(
+            zip(scene.meshes, split_by_area(scene.meshes, self.candidates), strict=True)
+        ):
+            if n:
+                pts, nrm = sample_surface(mesh, n, rng)
+                data = np.zeros((n, 2, 4), np.float32)
+                data[:, 0, :3], data[:, 1, :3] = pts, nrm
+                self._meshes.append((index, self.ctx.buffer(data.tobytes()), n))
+        self._key = key
+
+    def execute(self, f) -> None:
+        scene: Scene = self.get(f, "scene")
+        prev: VplBuffer = self.get(f, "vpls")
+        params = self.get(f, "params")
+        self._sample(scene)
+        subsets = self.k * self.k
+        prev_per = prev.count // subsets
+        gen_per = prev.generations[-1]
+        new_per = max(1, round(gen_per * min(mean_albedo(scene), 1.0)))
+        per = prev_per + new_per
+        if self.next is None or self.next.buffer.size < subsets * per * VPL_BYTES:
+            release_all(self.next.buffer if self.next else None)
+            # Room for this generation at its largest (ρ̄ = 1): no reallocation per frame.
+            most = subsets * (prev_per + gen_per) * VPL_BYTES
+            self.next = VplBuffer(self.ctx.buffer(reserve=most), 0, self.k, prev.stats)
+        out = self.next
+        out.count, out.stats = subsets * per, prev.stats
+        out.generations = [*prev.generations, new_per]
+        self._points(scene)
+        area = sum(float(triangle_areas(m).sum()) for m in scene.meshes)
+        uniforms = {
+            "u_candidates": self.candidates,
+            "u_k": self.k,
+            "u_prev_per": prev_per,
+            "u_gen_per": gen_per,
+            "u_new_per": new_per,
+            "u_patch_area": area / self.candidates,
+            "u_clamp2": f.clamp2,
+            "u_clamp_cap2": f.clamp_cap2,
+            "u_e_cut": cut_irradiance(f["lights"], f.sphere[1], params.splat_threshold, out.count),
+            "u_radius_scale": params.radius_scale,
+            "u_seed": params.seed,
+        }
+        prev.bind()
+        out.buffer.bind_to_storage_buffer(BOUNCE_NEXT_BINDING)
+        self.points.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
+        self.flux.bind_to_storage_buffer(BOUNCE_CANDIDATES_BINDING)
+        albedo = np.zeros((len(scene.meshes), 4), np.float32)
+        albedo[:, :3] = [mesh_albedo(m) for m in scene.meshes]
+        if self.albedo.size < albedo.nbytes:
+            self.albedo.orphan(albedo.nbytes)
+        self.albedo.write(albedo.tobytes())
+        self.albedo.bind_to_storage_buffer(BOUNCE_ALBEDO_BINDING)
+        if self.has("ism"):
+            ism = self.get(f, "ism")
+            prog = self.progs["BOUNCE_CANDIDATES"]
+            bind_textures(prog, {"u_ism": ism.texture})
+            set_uniforms(prog, ism.uniforms())
+        groups = -(-self.candidates // VPL_LOCAL_SIZE)
+        self._run("BOUNCE_CANDIDATES", uniforms, groups)
+        self._run("BOUNCE_SCAN", uniforms, 1)
+        self._run("BOUNCE_EMIT", uniforms, -(-out.count // VPL_LOCAL_SIZE))
+        self.put(f, "vpls", out)
+
+    def _points(self, scene: Scene) -> None:
+        prog = self.progs["BOUNCE_POINTS"]
+        self.points.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
+        offset = 0
+        for index, buffer, n in self._meshes:
+            buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
+            model = scene.meshes[index].transform.astype(np.float64)
+            set_uniforms(prog, {"u_model": model, "u_normal_matrix": np.linalg.inv(model[:3, :3]).T,
+                                "u_count": n, "u_offset": offset, "u_mesh": index})  # fmt: skip
+            prog.run(-(-n // VPL_LOCAL_SIZE))
+            offset += n
+        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+
+    def _run(self, kernel: str, uniforms: dict, groups: int) -> None:
+        prog = self.progs[kernel]
+        set_uniforms(prog, uniforms, optional=True)  # each kernel reads a few
+        prog.run(groups)
+        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
