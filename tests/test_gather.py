@@ -285,7 +285,8 @@ def test09_the_compact_gbuffer_gives_back_positions_and_normals(ctx, k):
     from rsmgi.pipeline import read_texture
 
     scene = load("cornell")
-    r = render(ctx, scene, width=75, height=50, vpls=64, indirect="interleaved", interleave=k)
+    r = render(ctx, scene, width=75, height=50, vpls=64, indirect="interleaved", interleave=k,
+               compact="on")  # fmt: skip
     packed = r.frame["gbuffer-compact"]
     w, h = packed.size
     sw, sh = packed.sub_size
@@ -313,4 +314,21 @@ def test09_the_compact_gbuffer_gives_back_positions_and_normals(ctx, k):
     cos = (n[covered] * m).sum(-1)
     assert np.degrees(np.arccos(np.clip(cos, -1, 1))).max() < 0.1  # half floats + packing
     r.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize("visibility", ["none", "ism"])
+def test10_the_compact_gbuffer_gives_the_same_picture(ctx, visibility):
+    """`--compact on` against `off`: the interleaved gather and filter see the same
+    surfaces, to float rounding and the normal's packing."""
+    images = []
+    for compact in ("on", "off"):
+        r = render(ctx, load("cornell"), width=96, height=72, vpls=256, indirect="interleaved",
+                   visibility=visibility, compact=compact)  # fmt: skip
+        assert ("compact" in [s.spec.name for s in r.stages]) == (compact == "on")
+        images.append(r.read_display().astype(np.float64))
+        r.release()
+    d = np.abs(images[0] - images[1])
+    assert images[0].std() > 10
+    assert d.mean() <= 0.5 and np.percentile(d, 99.5) <= 6  # test_golden.py's tolerance
     assert ctx.error == "GL_NO_ERROR"

@@ -177,6 +177,8 @@ def test03_auto_measures_every_path_once_and_keeps_the_fastest(ctx, tmp_path, mo
     assert entry["choice"] == best
     assert (r.config.gbuffer, r.config.raster) == autotune.PATHS[best]
     r.release()
+    assert autotune.choose_compact(ctx) == ("on" if autotune.compact_wins(entry) else "off")
+    assert set(entry["compact_ms"]) == {"on", "off"}
     monkeypatch.setattr(autotune, "measure", lambda ctx: pytest.fail("measured twice"))
     monkeypatch.setattr(autotune, "_measured_here", {})  # a new process: the file answers
     with Renderer(ctx, RenderSettings(width=32, height=32, vpls=16, rsm_size=64)) as again:
@@ -239,6 +241,7 @@ def test05_a_damaged_cache_is_measured_again_and_a_failed_path_is_never_chosen(
         return {"full": 2.0, "visibility": 3.0}, {"compute": "no int64 here"}
 
     monkeypatch.setattr(autotune, "measure", compute_broken)
+    monkeypatch.setattr(autotune, "measure_compact", lambda ctx: ({"on": 1.0, "off": 2.0}, {}))
     assert autotune.choose(ctx, ["full", "visibility", "compute"]) == "full"
     assert autotune.choose(ctx, ["visibility", "compute"]) == "visibility"
     assert autotune.choose(ctx, ["compute"]) == "compute"  # unmeasured, but the only one

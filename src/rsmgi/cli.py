@@ -350,7 +350,7 @@ def cmd_graph(args: argparse.Namespace) -> int:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    from .passes.autotune import cached, device_key
+    from .passes.autotune import cached, compact_wins, device_key
 
     ctx = create_context(args.gpu)
     for key, value in describe(ctx).items():
@@ -365,6 +365,9 @@ def cmd_info(args: argparse.Namespace) -> int:
     if entry:
         ms = ", ".join(f"{k} {v:.3f} ms" for k, v in entry["ms"].items()) or "not measured"
         print(f"{label:<40}{entry['choice']} ({ms}, {entry.get('date', '?')})")
+        compact = ", ".join(f"{k} {v:.3f} ms" for k, v in entry["compact_ms"].items())
+        choice = "on" if compact_wins(entry) else "off"
+        print(f"{'--compact auto':<40}{choice} ({compact or 'not measured'})")
         for path, reason in entry.get("failed", {}).items():
             print(f"{'':<40}{path} failed: {reason}")
     else:

@@ -52,6 +52,7 @@ DERIVED = {"ism_size": "ism_quality", "ism_points": "ism_quality"}
 INDIRECT_SCALES = (1.0, 0.5)
 GBUFFERS = ("auto", "full", "visibility")
 RASTERS = ("auto", "hw", "compute")
+COMPACTS = ("auto", "on", "off")
 
 
 @dataclass(frozen=True)
@@ -74,6 +75,12 @@ class BuildConfig:
         "hardware; the same image within the golden tolerance), or auto: with --gbuffer, "
         "the fastest of full, visibility and compute on this GPU, measured once and cached",
         RASTERS,
+    )  # fmt: skip
+    compact: str = setting(
+        "auto", "the G-buffer that the interleaved gather and its filter read: on (ray "
+        "distance and packed normal, 8 bytes a pixel, de-interleaved by K so each work "
+        "group reads one block), off (position and normal, 24 bytes), or auto: the faster "
+        "on this GPU, measured with --gbuffer auto", COMPACTS,
     )  # fmt: skip
     indirect: str = setting(
         "tiled", "how the VPLs light the image: compute gathers or light-volume splats",

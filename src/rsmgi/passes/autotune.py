@@ -64,6 +64,8 @@ def _valid(entry) -> bool:
         and entry.get("choice") in PATHS
         and isinstance(entry.get("ms"), dict)
         and all(k in PATHS and isinstance(v, int | float) for k, v in entry["ms"].items())
+        and isinstance(entry.get("compact_ms"), dict)
+        and all(isinstance(v, int | float) for v in entry["compact_ms"].values())
     )
 
 
@@ -88,6 +90,17 @@ def choose(ctx: moderngl.Context, paths: list[str]) -> str:
     return _fastest([p for p in paths if p in ms], ms) or paths[0]
 
 
+def choose_compact(ctx: moderngl.Context) -> str:
+    """on where the compact G-buffer made the interleaved gather and filter at least 10%
+    faster on this device, else off."""
+    return "on" if compact_wins(entry_for(ctx)) else "off"
+
+
+def compact_wins(entry: dict) -> bool:
+    ms = entry.get("compact_ms", {})
+    return "on" in ms and "off" in ms and ms["on"] < MARGIN * ms["off"]
+
+
 def _fastest(paths: list[str], ms: dict) -> str | None:
     if not paths:
         return None
@@ -99,11 +112,14 @@ def _fastest(paths: list[str], ms: dict) -> str | None:
 
 def _measured(ctx: moderngl.Context) -> dict:
     times, failed = measure(ctx)
+    compact_ms, compact_failed = measure_compact(ctx)
+    failed.update(compact_failed)
     for path, reason in failed.items():
         print(f"rsmgi: note: --gbuffer/--raster auto: the {path} path failed here "
               f"({reason}); it is not chosen", file=sys.stderr)  # fmt: skip
     choice = _fastest(list(times), times) or "full"
-    entry = {"choice": choice, "ms": times, "size": list(SIZE), "date": _now()}
+    entry = {"choice": choice, "ms": times, "compact_ms": compact_ms, "size": list(SIZE),
+             "date": _now()}  # fmt: skip
     if failed:
         entry["failed"] = failed
     return entry
@@ -154,6 +170,37 @@ def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
         except Exception as exc:
             text = str(exc).strip()
             failed[path] = text.splitlines()[0] if text else type(exc).__name__
+            ctx.error  # noqa: B018 (reading it clears the error the failure left)
+    return times, failed
+
+
+def measure_compact(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
+    """Median time (ms) of the interleaved gather, its filter and the compact pass with
+    the compact G-buffer on and off: `cornell` at SIZE, 64 VPLs, the full G-buffer."""
+    from ..pipeline import Renderer
+    from ..scene import load
+    from ..settings import BuildConfig
+
+    scene = load("cornell")
+    times, failed = {}, {}
+    for compact in ("on", "off"):
+        config = BuildConfig(width=SIZE[0], height=SIZE[1], vpls=64, rsm_size=64,
+                             gbuffer="full", indirect="interleaved", compact=compact)  # fmt: skip
+        try:
+            with Renderer(ctx, config) as r:
+                r.render_frame(scene)
+                r.timer.enabled = True
+                for _ in range(FRAMES):
+                    r.render_frame(scene)
+                    r.timer.collect()
+                s = r.timer.samples
+                times[compact] = sum(
+                    statistics.median(s[name]) for name in ("compact", "indirect", "filter")
+                    if name in s
+                )  # fmt: skip
+        except Exception as exc:
+            text = str(exc).strip()
+            failed[f"compact {compact}"] = text.splitlines()[0] if text else type(exc).__name__
             ctx.error  # noqa: B018 (reading it clears the error the failure left)
     return times, failed
 

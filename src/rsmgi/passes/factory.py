@@ -91,14 +91,29 @@ def resolve(ctx: moderngl.Context, config: BuildConfig) -> BuildConfig:
 
         paths = [choose(ctx, paths)]
     gbuffer, raster = GBUFFER_PATHS[paths[0]][0]
-    return dataclasses.replace(config, gbuffer=gbuffer, raster=raster)
+    compact = config.compact
+    if compact == "auto":
+        from .autotune import choose_compact
+
+        compact = choose_compact(ctx) if _compact_applies(config) else "off"
+    return dataclasses.replace(config, gbuffer=gbuffer, raster=raster, compact=compact)
+
+
+def _compact_applies(config: BuildConfig) -> bool:
+    """Only the interleaved gather at full resolution reads the compact G-buffer (the
+    half-resolution one is point-sampled off the pixels' centres, whose rays it lacks)."""
+    return _interleaved(config) and config.indirect_scale == 1
+
+
+def _interleaved(config: BuildConfig) -> bool:
+    return config.indirect == "interleaved" and config.interleave > 1
 
 
 def unused_settings(config: BuildConfig) -> set[str]:
     """The settings that this config's stages never read (a UI hides their widgets)."""
     unused = set()
     if config.indirect != "interleaved":
-        unused.add("interleave")
+        unused |= {"interleave", "compact"}
     if not config.indirect.startswith("splat"):
         unused |= {"splat_threshold", "radius_scale"}
     if config.visibility != "ism":
@@ -255,7 +270,7 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
 
 def _indirect(config: BuildConfig) -> list[StageSpec]:
     mode = config.indirect
-    interleaved = mode == "interleaved" and config.interleave > 1
+    interleaved = _interleaved(config)
     k = config.interleave if mode == "interleaved" else 1
     grid = math.isqrt(config.vpls)
     if mode == "interleaved" and grid % k:
@@ -295,7 +310,7 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     inputs = {"gbuffer": target, "vpls": "vpls", **visibility}
     # The interleaved gather and its filter read 8 bytes a pixel, each subset's contiguous.
     packed = {}
-    if interleaved and not half:
+    if config.compact == "on" and _compact_applies(config):
         stages.append(
             _spec(Compact, "compact", _same("gbuffer", "camera"),
                   _same("gbuffer-compact"), width=w, height=h, k=k)

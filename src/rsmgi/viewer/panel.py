@@ -8,6 +8,7 @@ import numpy as np
 
 from ..passes.factory import unused_settings
 from ..settings import (
+    COMPACTS,
     GBUFFERS,
     INDIRECT_MODES,
     INDIRECT_SCALES,
@@ -297,6 +298,7 @@ class Panel:
         unused = unused_settings(c)
         if "interleave" not in unused:
             self._combo("interleave", c.interleave, range(1, 9))
+            self._combo("compact", c.compact, COMPACTS)
         self._combo("vpls", c.vpls, sorted({*VPL_COUNTS, c.vpls}))
         self._combo("vpl_sampling", c.vpl_sampling, VPL_SAMPLERS)
         self._combo("visibility", c.visibility, VISIBILITIES)
