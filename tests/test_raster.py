@@ -215,3 +215,71 @@ def test06_the_paraboloid_point_light_keeps_the_raster_rsm(ctx):
     assert type(r.stage("rsm")) is RsmStage
     r.release()
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test07_a_fresh_context_draws_the_depth_texture_when_a_stage_first_reads_it(tmp_path):
+    """`rsmgi render` makes its own context, on which no framebuffer was bound yet: the
+    light volumes read the compute path's depth texture first (a bug found in review)."""
+    from rsmgi.cli import main
+
+    out = tmp_path / "splat.png"
+    args = ["render", "--scene", "cornell", "--width", "48", "--height", "36", "--vpls", "64",
+            "--raster", "compute", "--indirect", "splat", "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    assert out.exists()
+
+
+def _depth(tex) -> np.ndarray:
+    return np.frombuffer(tex.read(), np.float32).reshape(tex.size[1], tex.size[0])
+
+
+def test08_every_frame_draws_the_depth_for_the_stages_that_read_it(ctx):
+    """The half-resolution G-buffer's depth and the VPL overlay's, frame after frame, as
+    with the hardware's depth (the camera moves between frames)."""
+    from rsmgi.scene import load
+
+    scene = load("cornell")
+    moved = load("cornell")
+    moved.camera.eye = (0.4, 1.2, 3.0)
+    out = {}
+    for name, path in (("hw", HW), ("compute", COMPUTE)):
+        r = render(ctx, scene, **SIZE, **path, indirect_scale=0.5)
+        r.render_frame(moved)
+        half = r.frame["gbuffer-half"].depth
+        half.compare_func = ""
+        out[name] = {"half": _depth(half)}
+        r.release()
+        r = render(ctx, scene, **SIZE, **path)  # the overlay alone reads the depth here
+        r.read("vpls")
+        r.render_frame(moved)
+        out[name]["overlay"] = r.read("vpls").astype(float)
+        r.release()
+    hw, cp = out["hw"], out["compute"]
+    assert (hw["half"] < 1).mean() > 0.5
+    assert np.percentile(np.abs(hw["half"] - cp["half"]), 99) < 1e-4
+    d = np.abs(hw["overlay"] - cp["overlay"])
+    assert np.percentile(d, 99) < 0.05 * hw["overlay"].max()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test09_tiles_that_no_view_draws_hold_nothing(ctx):
+    """From four lights to three, the compute RSM's fourth tile is empty, as the raster
+    RSM's clear leaves it: no VPL from a light that is gone (a bug found in review)."""
+    from rsmgi.scene import SpotLight, load
+
+    four = load("cornell")
+    four.lights = [SpotLight(position=(x, 1.9, z), direction=(0, -1, 0), intensity=(3, 3, 3))
+                   for x, z in ((-0.5, -0.5), (0.5, -0.5), (-0.5, 0.5), (0.5, 0.5))]  # fmt: skip
+    three = load("cornell")
+    three.lights = four.lights[:3]
+    power = {}
+    for name, path in (("hw", HW), ("compute", COMPUTE)):
+        r = render(ctx, four, **{**SIZE, "vpls": 256, "rsm_size": 64}, **path)
+        r.render_frame(three)
+        normal = rsm_arrays(r)["normal"]
+        power[name] = r.frame["vpls"].read()["flux"].sum()
+        s = 64
+        assert (normal[s:, s:, 3] == 0).all(), f"{name}: the fourth tile still holds texels"
+        r.release()
+    assert power["compute"] == pytest.approx(power["hw"], rel=1e-3)
+    assert ctx.error == "GL_NO_ERROR"

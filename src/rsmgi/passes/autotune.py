@@ -7,8 +7,9 @@ atomics and no raster hardware at all. Which wins depends on the card: data-cent
 with little raster hardware, pay for raster output by the byte; a CPU rasterizer
 (llvmpipe) does not, and pays for the extra compute passes. So the first renderer of a
 process on a device it has not seen renders a few frames of `cornell` (big triangles:
-output-bound) with each, at 1280×720, times the G-buffer pass alone (GL timer queries, or
-the wall clock on a software renderer), and caches the times and the fastest
+output-bound) with each, at 1280×720, times the G-buffer and RSM passes (the RSM is
+rasterized as the G-buffer is; GL timer queries, or the wall clock on a software
+renderer), and caches the times and the fastest
 (`rsmgi info` shows the entry). Settings that fix one of the two choices pick among the
 paths they leave.
 """
@@ -148,8 +149,9 @@ def _locked():
 
 
 def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
-    """Median G-buffer pass time (ms) of each path on `cornell` at SIZE, and why the
-    paths that failed (e.g. a driver that cannot build a shader) failed."""
+    """Median time (ms) of the G-buffer and RSM passes of each path on `cornell` at SIZE
+    (the RSM at 512²: it follows the G-buffer's rasterizer), and why the paths that
+    failed (e.g. a driver that cannot build a shader) failed."""
     from ..pipeline import Renderer
     from ..scene import load
     from ..settings import BuildConfig
@@ -157,7 +159,8 @@ def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
     scene = load("cornell")
     times, failed = {}, {}
     for path, (gbuffer, raster) in PATHS.items():
-        config = BuildConfig(width=SIZE[0], height=SIZE[1], vpls=16, rsm_size=64, gi=False,
+        # The default RSM size: the RSM follows the G-buffer's rasterizer (factory.py).
+        config = BuildConfig(width=SIZE[0], height=SIZE[1], vpls=16, rsm_size=512, gi=False,
                              gbuffer=gbuffer, raster=raster)  # fmt: skip
         try:
             with Renderer(ctx, config) as r:
@@ -166,7 +169,8 @@ def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
                 for _ in range(FRAMES):
                     r.render_frame(scene)
                     r.timer.collect()
-                times[path] = statistics.median(r.timer.samples["gbuffer"])
+                samples = r.timer.samples
+                times[path] = sum(statistics.median(samples[n]) for n in ("gbuffer", "rsm"))
         except Exception as exc:
             text = str(exc).strip()
             failed[path] = text.splitlines()[0] if text else type(exc).__name__

@@ -20,6 +20,8 @@ needs: scene, vpls (the generations so far), params, [ism: their shadow maps]
 
 from __future__ import annotations
 
+import weakref
+
 import moderngl
 import numpy as np
 
@@ -49,21 +51,31 @@ POOL_SEED = 7
 def mean_albedo(scene: Scene) -> float:
     """ρ̄: the area-weighted luminance of the meshes' albedo (texture means included)."""
     areas = np.array([triangle_areas(m).sum() for m in scene.meshes])
-    return float(np.dot(areas, [luminance(mesh_albedo(m)) for m in scene.meshes]) / areas.sum())
+    albedo = np.array([mesh_albedo(m) for m in scene.meshes])
+    return float(np.dot(areas, albedo @ LUMINANCE) / areas.sum())
+
+
+_texture_means: dict[int, tuple[weakref.ref, np.ndarray]] = {}  # by id() of the texture
 
 
 def mesh_albedo(mesh) -> np.ndarray:
-    """The mesh's mean linear albedo: the factor times its texture's mean colour."""
+    """The mesh's mean linear albedo: the factor times its texture's mean colour (each
+    texture's mean computed once)."""
     a = np.asarray(mesh.material.shading_albedo(), np.float64)
     t = mesh.material.texture
-    if t is not None:
-        c = t[..., :3].astype(np.float64) / 255.0
-        a = a * np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4).mean((0, 1))
-    return a
+    if t is None:
+        return a
+    entry = _texture_means.get(id(t))
+    if entry is None or entry[0]() is not t:
+        c = t[..., :3].reshape(-1, 3)
+        lut = np.arange(256) / 255.0  # the sRGB decode of every 8-bit value, once
+        lut = np.where(lut <= 0.04045, lut / 12.92, ((lut + 0.055) / 1.055) ** 2.4)
+        mean = np.array([np.bincount(c[:, i], minlength=256) @ lut for i in range(3)]) / len(c)
+        entry = _texture_means[id(t)] = (weakref.ref(t), mean)
+    return a * entry[1]
 
 
-def luminance(rgb) -> float:
-    return float(np.dot(rgb, [0.2126, 0.7152, 0.0722]))
+LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
 
 
 class Bounce(Stage):
@@ -87,7 +99,6 @@ class Bounce(Stage):
         self.next: VplBuffer | None = None
         self._meshes: list[tuple[int, moderngl.Buffer, int]] = []
         self._key: tuple | None = None
-        self.patch_area = 0.0
 
     def _sample(self, scene: Scene) -> None:
         key = tuple(m.uid for m in scene.meshes)
@@ -114,7 +125,18 @@ class Bounce(Stage):
         subsets = self.k * self.k
         prev_per = prev.count // subsets
         gen_per = prev.generations[-1]
-        new_per = max(1, round(gen_per * min(mean_albedo(scene), 1.0)))
+        # Per mesh, this frame: linear albedo, world area, and the area each of its
+        # candidates stands for (its area over its count: a mesh's points are uniform
+        # over it, and the split between meshes is rounded).
+        areas = np.array([triangle_areas(m).sum() for m in scene.meshes])
+        albedo = np.zeros((len(scene.meshes), 4), np.float32)
+        albedo[:, :3] = [mesh_albedo(m) for m in scene.meshes]
+        counts = np.zeros(len(scene.meshes))
+        for index, _, n in self._meshes:
+            counts[index] = n
+        albedo[:, 3] = np.where(counts > 0, areas / np.maximum(counts, 1), 0.0)
+        rho = float(np.dot(areas, albedo[:, :3] @ LUMINANCE) / areas.sum())
+        new_per = max(1, round(gen_per * min(rho, 1.0)))
         per = prev_per + new_per
         if self.next is None or self.next.buffer.size < subsets * per * VPL_BYTES:
             release_all(self.next.buffer if self.next else None)
@@ -125,14 +147,12 @@ class Bounce(Stage):
         out.count, out.stats = subsets * per, prev.stats
         out.generations = [*prev.generations, new_per]
         self._points(scene)
-        area = sum(float(triangle_areas(m).sum()) for m in scene.meshes)
         uniforms = {
             "u_candidates": self.candidates,
             "u_k": self.k,
             "u_prev_per": prev_per,
             "u_gen_per": gen_per,
             "u_new_per": new_per,
-            "u_patch_area": area / self.candidates,
             "u_clamp2": f.clamp2,
             "u_clamp_cap2": f.clamp_cap2,
             "u_e_cut": cut_irradiance(f["lights"], f.sphere[1], params.splat_threshold, out.count),
@@ -143,8 +163,6 @@ class Bounce(Stage):
         out.buffer.bind_to_storage_buffer(BOUNCE_NEXT_BINDING)
         self.points.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
         self.flux.bind_to_storage_buffer(BOUNCE_CANDIDATES_BINDING)
-        albedo = np.zeros((len(scene.meshes), 4), np.float32)
-        albedo[:, :3] = [mesh_albedo(m) for m in scene.meshes]
         if self.albedo.size < albedo.nbytes:
             self.albedo.orphan(albedo.nbytes)
         self.albedo.write(albedo.tobytes())

@@ -19,7 +19,6 @@ from ..gpu import compute, set_uniforms
 from ..gpu.resources import release_all
 from .defines import (
     DEFINES,
-    IMAGE_GROUP,
     MAX_GROUPS_X,
     RASTER_COUNTERS_BINDING,
     RASTER_KERNELS,
@@ -95,7 +94,10 @@ class ComputeRasterizer:
     def clear(self) -> None:
         self._bind()
         self._run(
-            "RASTER_CLEAR", self.modes[0], self._viewport(None), *groups(self.size, IMAGE_GROUP)
+            "RASTER_CLEAR",
+            self.modes[0],
+            self._viewport(None),
+            *groups(self.size, RASTER_TILE),  # CLEAR: RASTER_TILE² groups
         )
 
     def _bind(self) -> None:

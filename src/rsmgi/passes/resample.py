@@ -44,11 +44,12 @@ class Downsample(Stage):
 
     def execute(self, f) -> None:
         gbuf = self.get(f, "gbuffer")
+        depth = gbuf.depth  # first: reading it may draw it (GBuffer.depth)
         self.fbo.use()
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "1"  # always: write every texel's depth
         bind_textures(
-            self.prog, {"u_position": gbuf.position, "u_normal": gbuf.normal, "u_depth": gbuf.depth}
+            self.prog, {"u_position": gbuf.position, "u_normal": gbuf.normal, "u_depth": depth}
         )
         draw_fullscreen(self.vao)
         self.ctx.depth_func = "<"

@@ -176,6 +176,14 @@ class ComputeRsmStage(RsmStage):
         for unit, tex in zip((OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3), targets, strict=True):
             tex.bind_to_image(unit, read=False, write=True)
         array.use(0)
+        # Tiles that no view draws this frame (fewer lights than the atlas has room for):
+        # rebuilt from the cleared target, they hold nothing, as after the raster RSM's
+        # clear of the whole atlas.
+        used = {origin for *_, origin in views}
+        side = self.atlas.size // s
+        idle = [(tx * s, ty * s) for ty in range(side) for tx in range(side)]
+        first = lights.lights[0]
+        views += [(first, 0, first.views[0], o) for o in idle if o not in used]
         for light, _, view_proj, (x, y) in views:
             prog = self.progs[light.kind]
             set_uniforms(prog, light.uniforms, optional=True)  # not every kind reads each

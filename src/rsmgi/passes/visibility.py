@@ -140,8 +140,9 @@ class ComputeVisibility(_Visibility):
 
     def _fill_depth(self) -> None:
         """Draw the rasterizer's depths into the G-buffer's depth texture (restoring the
-        framebuffer that was bound; the depth test is left off)."""
-        before = self.ctx.fbo
+        framebuffer that was bound, if any; the depth test is left off: GBuffer.depth
+        says to read it before setting state)."""
+        before = self.ctx.fbo  # None on a fresh standalone context
         self.rasterizer.target.bind_to_storage_buffer(RASTER_TARGET_BINDING)
         set_uniforms(self.depth_prog, {"u_size": self.size})
         self.depth_fbo.use()
@@ -150,4 +151,5 @@ class ComputeVisibility(_Visibility):
         draw_fullscreen(self.depth_vao)
         self.ctx.depth_func = "<"
         self.ctx.enable_only(moderngl.NOTHING)
-        before.use()
+        if before is not None:
+            before.use()

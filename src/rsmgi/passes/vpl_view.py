@@ -33,10 +33,11 @@ class VplOverlay(Stage):
     def execute(self, f) -> None:
         combined, vpls = self.get(f, "combined"), self.get(f, "vpls")
         camera, exposure = self.get(f, "camera"), self.get(f, "params").exposure
+        depth = self.get(f, "gbuffer").depth  # every frame: reading it may draw it
         if self.fbo is None:  # made on first use, from the frame's textures
             # The scene's depth hides VPLs behind surfaces; it is only read (no depth
             # writes), so overlapping VPL spheres draw in buffer order.
-            self.fbo = self.ctx.framebuffer([self.radiance], self.get(f, "gbuffer").depth)
+            self.fbo = self.ctx.framebuffer([self.radiance], depth)
             self.fbo.depth_mask = False
             self.source_fbo = self.ctx.framebuffer([combined])
         self.ctx.copy_framebuffer(self.radiance, self.source_fbo)

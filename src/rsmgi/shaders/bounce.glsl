@@ -4,7 +4,8 @@
 //   CANDIDATES  per candidate point (uniform by area over the scene, as the ISM points):
 //               its irradiance from every VPL of the previous generation (clamped as in
 //               the gather; with its imperfect shadow map where ISM is 1), and the flux
-//               its patch (area A/C) reflects, Φ_c = ρ_c E_c A/C.
+//               its patch reflects, Φ_c = ρ_c E_c a_c (a_c: its mesh's area over its
+//               mesh's candidates).
 //   SCAN        one work group: the running sum of the candidates' weights (the largest
 //               channel of Φ_c, as the RSM sampler's).
 //   EMIT        per slot of the new VPL buffer: the previous buffer's VPLs copied, then
@@ -26,18 +27,18 @@ layout(local_size_x = VPL_LOCAL_SIZE) in;
 #endif
 layout(std430, binding = VPL_BINDING) readonly buffer Previous { Vpl previous[]; };
 layout(std430, binding = BOUNCE_NEXT_BINDING) buffer Next { Vpl next[]; };
-// Per candidate: world position (w = its mesh's index, int bits) and normal (POINTS), then
+// Per candidate: world position (w = its mesh's index, as a float) and normal (POINTS), then
 // (Φ_c rgb, weight) in `candidates` (CANDIDATES); the running sum of weights after SCAN.
 layout(std430, binding = ISM_OBJECT_POINTS_BINDING) readonly buffer Object { vec4 object_points[]; };
 layout(std430, binding = ISM_WORLD_POINTS_BINDING) buffer Points { vec4 points[]; };
 layout(std430, binding = BOUNCE_CANDIDATES_BINDING) buffer Candidates { vec4 candidates[]; };
+// Per mesh: linear albedo, w = the area each of its candidates stands for (m²).
 layout(std430, binding = BOUNCE_ALBEDO_BINDING) readonly buffer Albedo { vec4 albedo[]; };
 uniform int u_candidates;
 uniform int u_k;              // interleaving: K² subsets
 uniform int u_prev_per;       // VPLs per subset in the previous buffer
 uniform int u_gen_per;        // of them, the previous generation's (the last ones)
 uniform int u_new_per;        // the new generation's per subset
-uniform float u_patch_area;   // A / C: the scene's area per candidate (m²)
 uniform float u_clamp2;
 uniform float u_clamp_cap2;
 uniform float u_e_cut;
@@ -58,7 +59,7 @@ void main() {
     int i = int(gl_GlobalInvocationID.x);
     if (i >= u_count) return;
     int o = 2 * (u_offset + i);
-    points[o] = vec4((u_model * vec4(object_points[2 * i].xyz, 1.0)).xyz, intBitsToFloat(u_mesh));
+    points[o] = vec4((u_model * vec4(object_points[2 * i].xyz, 1.0)).xyz, float(u_mesh));
     points[o + 1] = vec4(normalize(u_normal_matrix * object_points[2 * i + 1].xyz), 0.0);
 }
 
@@ -67,7 +68,7 @@ void main() {
     int c = int(gl_GlobalInvocationID.x);
     if (c >= u_candidates) return;
     vec3 x = points[2 * c].xyz, n = points[2 * c + 1].xyz;
-    vec3 rho = albedo[floatBitsToInt(points[2 * c].w)].rgb;
+    vec4 mesh = albedo[int(points[2 * c].w)];
     int subsets = u_k * u_k;
     vec3 e = vec3(0.0);
     for (int s = 0; s < subsets; ++s) {
@@ -82,7 +83,7 @@ void main() {
             e += v.flux.rgb * w;
         }
     }
-    vec3 flux = rho * (e / PI) * u_patch_area;
+    vec3 flux = mesh.rgb * (e / PI) * mesh.w;
     candidates[c] = vec4(flux, max(flux.r, max(flux.g, flux.b)));
 }
 
@@ -149,7 +150,7 @@ void main() {
     // The clamp takes each VPL's disc from Φ̄ / exitance (vpl.glsl): give it the
     // exitance for which that is the area this VPL stands for, luminance(flux) / M_c
     // with M_c = luminance(Φ_c) / (A/C).
-    float m_c = luminance(cand.rgb) / u_patch_area;
+    float m_c = luminance(cand.rgb) / albedo[int(points[2 * c].w)].w;
     float area = luminance(flux) / max(m_c, 1e-30);
     float exitance = vpl_stats.x / max(area, 1e-30);
     next[slot] = Vpl(vec4(x, exitance), vec4(n, 0.0),

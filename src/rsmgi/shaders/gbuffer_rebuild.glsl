@@ -51,7 +51,7 @@ void main() {
     if (any(greaterThanEqual(px, size))) return;
 #if COMPUTE_RASTER
     uvec2 hit = raster_hit(px, size);
-    if (hit.y == RASTER_EMPTY) { store_empty(px); return; }
+    if (hit.y == RASTER_EMPTY || hit.x == RASTER_EMPTY) { store_empty(px); return; }
     uint id = hit.x;
 #else
     uint id = texelFetch(u_ids, px, 0).r;

@@ -44,8 +44,9 @@ layout(std430, binding = RASTER_TARGET_BINDING) buffer RasterTarget { uint64_t t
 layout(std430, binding = RASTER_TARGET_BINDING) buffer RasterTarget { uint target[]; };
 #endif
 // A triangle ready to rasterize: edge functions E_i = e_i.xy · ndc + e_i.z, positive inside,
-// e_i.w = vertex i's clip z; w.xyz = the vertices' clip w, w.w = the id's bits.
-struct Tri { vec4 e0, e1, e2, w; };
+// e_i.w = vertex i's clip z; w = the vertices' clip w; its id (an integer field: small
+// integers as float bits are denormals, which a GPU may flush).
+struct Tri { vec4 e0, e1, e2; vec3 w; uint id; };
 layout(std430, binding = RASTER_TRIS_BINDING) buffer Tris { Tri tris[]; };
 // Per large triangle: its pixel bounding box (x | y << 16, min then max), whether its
 // pairs overflowed (then its work group rasterized it in EXPAND), and its first pair.
@@ -78,7 +79,7 @@ void raster_pixel(Tri t, ivec2 px) {
     if (!(z >= -1.0 && z <= 1.0)) return;  // the near and far planes (and NaN)
     precise float d = z * 0.5 + 0.5;
     uint depth = floatBitsToUint(d);
-    uint id = floatBitsToUint(t.w.w);
+    uint id = t.id;
     int i = (px.y + u_offset.y) * u_stride + px.x + u_offset.x;
 #if RASTER_MODE == RASTER_MODE_64
     atomicMin(target64[i], (uint64_t(depth) << 32) | uint64_t(id));
@@ -121,13 +122,13 @@ uniform uint u_triangles;
 // The pixel bounding box of the triangle's part in front of the near plane (z ≥ -w):
 // the vertices there and the edges' crossings of it. Empty (x > z) when none is.
 ivec4 pixel_box(vec4 c[3]) {
-    vec2 lo = vec2(1e30), hi = vec2(-1e30);
+    precise vec2 lo = vec2(1e30), hi = vec2(-1e30);
     for (int k = 0; k < 3; ++k) {
         vec4 a = c[k], b = c[(k + 1) % 3];
-        float da = a.z + a.w, db = b.z + b.w;
+        precise float da = a.z + a.w, db = b.z + b.w;
         if (da >= 0.0) { lo = min(lo, a.xy / a.w); hi = max(hi, a.xy / a.w); }
         if ((da < 0.0) != (db < 0.0)) {
-            vec4 x = mix(a, b, da / (da - db));
+            precise vec4 x = mix(a, b, da / (da - db));
             lo = min(lo, x.xy / x.w);
             hi = max(hi, x.xy / x.w);
         }
@@ -135,8 +136,8 @@ ivec4 pixel_box(vec4 c[3]) {
     if (lo.x > hi.x) return ivec4(1, 1, 0, 0);
     // Pixel centres (px + 0.5) in [lo, hi], widened by one pixel against rounding.
     vec2 s = vec2(u_size);
-    vec2 a = clamp(floor((lo * 0.5 + 0.5) * s - 0.5), vec2(0.0), s - 1.0);
-    vec2 b = clamp(ceil((hi * 0.5 + 0.5) * s - 0.5), vec2(-1.0), s - 1.0);
+    precise vec2 a = clamp(floor((lo * 0.5 + 0.5) * s - 0.5), vec2(0.0), s - 1.0);
+    precise vec2 b = clamp(ceil((hi * 0.5 + 0.5) * s - 0.5), vec2(-1.0), s - 1.0);
     return ivec4(a, b);
 }
 
@@ -152,7 +153,9 @@ void main() {
     if (tri >= u_triangles) return;
     MeshRecord m = meshes[mesh_of(tri)];
     uvec3 vi = triangle_vertices(m, tri);
-    vec4 c[3];
+    // precise: the id pass must classify and set up every triangle exactly as the depth
+    // pass did (two programs, compiled apart).
+    precise vec4 c[3];
     for (int k = 0; k < 3; ++k)
         c[k] = u_view_proj * (m.model * vec4(vertex_vec3(vi[k], 0), 1.0));
     if (c[0].z > c[0].w && c[1].z > c[1].w && c[2].z > c[2].w) return;  // beyond far
@@ -168,7 +171,7 @@ void main() {
     float s = det > 0.0 ? 1.0 : -1.0;
     uint id = (tri + 1u) | (front ? 0u : BACK_FACE_BIT);
     Tri t = Tri(vec4(s * a0, c[0].z), vec4(s * a1, c[1].z), vec4(s * a2, c[2].z),
-                vec4(c[0].w, c[1].w, c[2].w, uintBitsToFloat(id)));
+                vec3(c[0].w, c[1].w, c[2].w), id);
     ivec2 extent = box.zw - box.xy + 1;
     if (extent.x * extent.y <= RASTER_SMALL_AREA) {
         for (int y = box.y; y <= box.w; ++y)
@@ -207,19 +210,13 @@ void main() {
 #elif RASTER_KERNEL == RASTER_EXPAND
 shared uint s_first;
 
-void main() {
-    uint slot = group_index();
-    if (slot >= counters[3]) return;  // the same for the whole work group
+// The group's large triangle into its pairs, or (overflow, or the id pass of such a
+// triangle) rasterized by the group itself.
+void expand(uint slot, uint lane) {
     ivec4 box = unpack_box(large[slot]);
     ivec2 t0 = box.xy / RASTER_TILE, t1 = box.zw / RASTER_TILE;
     uint tiles_x = uint(t1.x - t0.x + 1), n = tiles_x * uint(t1.y - t0.y + 1);
-    uint lane = gl_LocalInvocationID.x;
 #if RASTER_MODE != RASTER_MODE_ID
-    if (lane == 0u) {
-        s_first = atomicAdd(counters[7], n);
-        large[slot].z = s_first + n > u_pair_capacity ? 1u : 0u;
-    }
-    barrier();
     uint first = s_first;
     if (first + n <= u_pair_capacity) {
         uint row = uint((u_size.x + RASTER_TILE - 1) / RASTER_TILE);
@@ -240,6 +237,23 @@ void main() {
     uint pixels = uint(extent.x * extent.y);
     for (uint k = lane; k < pixels; k += RASTER_EXPAND_GROUP)
         raster_pixel(t, box.xy + ivec2(k % uint(extent.x), k / uint(extent.x)));
+}
+
+void main() {
+    uint slot = group_index();
+    bool live = slot < counters[3];  // the same for the whole work group
+    uint lane = gl_LocalInvocationID.x;
+#if RASTER_MODE != RASTER_MODE_ID
+    if (live && lane == 0u) {
+        ivec4 box = unpack_box(large[slot]);
+        ivec2 t0 = box.xy / RASTER_TILE, t1 = box.zw / RASTER_TILE;
+        uint n = uint(t1.x - t0.x + 1) * uint(t1.y - t0.y + 1);
+        s_first = atomicAdd(counters[7], n);
+        large[slot].z = s_first + n > u_pair_capacity ? 1u : 0u;
+    }
+    barrier();  // in uniform control flow: no return before it (GLSL 4.30)
+#endif
+    if (live) expand(slot, lane);
 }
 
 #elif RASTER_KERNEL == RASTER_TILES

@@ -2,7 +2,8 @@
 // triangle id (as visibility.glsl writes it) then the depth's float bits. With 64-bit
 // atomics the pair is one uint64 (depth in the high word), resolved by one atomicMin;
 // without them a depth pass takes the min depth and an id pass the min id at that depth.
-// Cleared to all ones: a depth word of all ones is an empty pixel.
+// Cleared to all ones: a depth word of all ones is an empty pixel (and an id of all ones,
+// which no pixel can have once the id pass has run, is treated as one too).
 const uint RASTER_EMPTY = 0xffffffffu;
 
 #if !defined RASTER_WRITES

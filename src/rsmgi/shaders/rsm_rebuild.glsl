@@ -36,7 +36,7 @@ void main() {
     if (any(greaterThanEqual(texel, ivec2(s)))) return;
     ivec2 at = ivec2(u_tile) + texel;
     uvec2 hit = raster_hit(at, imageSize(u_position));
-    if (hit.y == RASTER_EMPTY) {  // as the raster RSM's clear: empty tiles reflect nothing
+    if (hit.y == RASTER_EMPTY || hit.x == RASTER_EMPTY) {  // as the raster RSM's clear: empty tiles reflect nothing
         imageStore(u_position, at, vec4(0.0));
         imageStore(u_normal, at, vec4(0.0));
         imageStore(u_flux, at, vec4(0.0));
