@@ -11,10 +11,10 @@ R="$RES --vpls ${VPLS:-1024}"  # RES, VPLS: a dry run on a CPU
 B="--scene cornell $R"
 bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
   local name=$1; shift
-  python3 -m rsmgi bench "$@" --frames 20 --json "$out/$name.json" > "$out/$name.txt" 2>&1
+  python3 -m rsmgi bench "$@" --frames ${FRAMES:-10} --json "$out/$name.json" > "$out/$name.txt" 2>&1
   echo "== $name"; grep -E "^(ism|gbuffer|rsm|compact|bounce|nearfield|vpls|indirect|filter|frame)" "$out/$name.txt"
 }
-python3 bench/before_after.py "$out/ba" "$before" --frames 20 \
+python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
   -- $B --indirect interleaved --visibility ism \
   -- $B --indirect interleaved \
   -- $B --indirect tiled 2>&1 | tail -6
@@ -34,4 +34,4 @@ bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility i
 bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
 bench cornell-ism-b3 $B --indirect interleaved --visibility ism --bounces 3
 bench whiteroom-b2 $R --scene whiteroom --indirect interleaved --bounces 2
-timeout 90 python3 .device/gl_ceilings.py > "$out/ceilings.txt" 2>&1; tail -15 "$out/ceilings.txt"
+timeout 60 python3 .device/gl_ceilings.py > "$out/ceilings.txt" 2>&1; tail -15 "$out/ceilings.txt"
