@@ -105,6 +105,8 @@ def run_bench(
         "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
         "scene": scene.name,
         "settings": settings.as_dict(),
+        # What the `auto` settings chose on this device (passes/autotune.py).
+        "resolved": {k: getattr(renderer.config, k) for k in ("gbuffer", "raster", "compact")},
         "frames": frames,
         "warmup": warmup,
         "timing": "wall clock + glFinish" if software else "GL_TIME_ELAPSED after a GPU pad",
@@ -132,6 +134,7 @@ def format_table(result: dict) -> str:
         f"scene {result['scene']} {s['width']}x{s['height']} vpls {s['vpls']} "
         f"({s['vpl_sampling']}) indirect {s['indirect']} scale {s['indirect_scale']} "
         f"rsm {s['rsm_size']} frames {result['frames']}",
+        "resolved " + " ".join(f"{k} {v}" for k, v in result["resolved"].items()),
         f"{'pass':<12}{'median ms':>12}{'min':>10}{'max':>10}",
     ]
     for name, p in result["passes_ms"].items():
