@@ -14,6 +14,7 @@ bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
   python3 -m rsmgi bench "$@" --frames ${FRAMES:-10} --json "$out/$name.json" > "$out/$name.txt" 2>&1
   echo "== $name"; grep -E "^(ism|gbuffer|rsm|compact|bounce|nearfield|vpls|indirect|filter|frame)" "$out/$name.txt"
 }
+if [ -z "${ESSENTIAL:-}" ]; then  # ESSENTIAL=1: the compute paths' figures alone (less device time)
 python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
   -- $B --indirect interleaved --visibility ism \
   -- $B --indirect interleaved \
@@ -21,14 +22,18 @@ python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
 python3 bench/viewer.py "$out/viewer.json" --size ${SIZE:-1920x1080} --frames 60 --panel on \
   --scene cornell --vpls ${VPLS:-1024} --indirect interleaved 2>&1 | tail -9
 bench cornell-ism-fine $B --indirect interleaved --visibility ism --ism-quality fine
+fi
+bench cornell-full $B --indirect interleaved --gbuffer full
+bench cornell-compact-on $B --indirect interleaved --compact on
+bench cornell-compact-off $B --indirect interleaved --compact off
 python3 -m rsmgi info --measure > "$out/info.txt" 2>&1; tail -3 "$out/info.txt"
 python3 bench/raster_check.py "$out/raster_check.json" $RES 2>&1 | tail -4
 bench cornell-vis $B --indirect interleaved --gbuffer visibility --raster hw
 bench cornell-vis-ism $B --indirect interleaved --gbuffer visibility --raster hw --visibility ism
 bench cornell-compute $B --indirect interleaved --gbuffer visibility --raster compute
 bench cornell-compute-ism $B --indirect interleaved --raster compute --visibility ism
-bench atrium-ism $R --scene atrium --indirect interleaved --visibility ism
-bench atrium-ism-fine $R --scene atrium --indirect interleaved --visibility ism --ism-quality fine
+[ -z "${ESSENTIAL:-}" ] && bench atrium-ism $R --scene atrium --indirect interleaved --visibility ism
+[ -z "${ESSENTIAL:-}" ] && bench atrium-ism-fine $R --scene atrium --indirect interleaved --visibility ism --ism-quality fine
 bench atrium-vis-ism $R --scene atrium --indirect interleaved --visibility ism --gbuffer visibility --raster hw
 bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
 bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
