@@ -235,3 +235,24 @@ def test14_the_benchmarks_gpu_pad_compiles_with_the_shared_defines(ctx):
 
     assert 'compute(ctx, "gpu_pad.glsl", DEFINES)' in inspect.getsource(bench.GpuPad)
     compute(ctx, "gpu_pad.glsl", DEFINES).release()
+
+
+def test15_gpu_timers_keep_one_sample_per_frame(ctx):
+    """With GL timer queries (a GPU's path, forced here), frames rendered before one
+    collect() are separate samples, not their sum (`rsmgi bench` collects after its
+    frames: until the fourth session of 2026-12-15 it read 10 frames as one sample)."""
+    from helpers import render
+    from rsmgi.scene import load
+
+    r = render(ctx, load("cornell"), width=32, height=24, vpls=16, rsm_size=64)
+    r.timer.wall = False
+    r.timer.enabled = True
+    r.timer.reset()
+    for _ in range(3):
+        r.render_frame(load("cornell"))
+    r.timer.collect()
+    assert {len(v) for v in r.timer.samples.values()} == {3}
+    assert "gbuffer" in r.timer.samples
+    r.timer.enabled = False
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"

@@ -78,12 +78,18 @@ class PassTimer:
             for name, ms in frame.items():
                 self.samples[name].append(ms)
 
-    def collect_late(self, lag: int) -> list[dict[str, float]]:
-        """End this frame; read and return (oldest first) the frames that are more than
-        `lag` frames old, as {section: ms} (not kept in `samples`)."""
+    def end_frame(self) -> None:
+        """Close this frame's sections (read later): one sample per section and frame.
+        Until 2026-12-15 (fourth session) only collect() closed a frame, so a benchmark
+        that collected after its frames read their sum as one sample."""
         if self._pending:
             self._frames.append(self._pending)
             self._pending = []
+
+    def collect_late(self, lag: int) -> list[dict[str, float]]:
+        """End this frame; read and return (oldest first) the frames that are more than
+        `lag` frames old, as {section: ms} (not kept in `samples`)."""
+        self.end_frame()
         done = []
         while len(self._frames) > lag:
             done.append(self._read(self._frames.popleft()))
