@@ -36,6 +36,9 @@ class Mesh:
     # The arrays last checked, and their object-space bounds: a frame that only moves the
     # mesh re-checks its transform, not its 200k vertices.
     _checked: tuple | None = field(default=None, init=False, repr=False, compare=False)
+    # World-space bounds of the last (positions, transform) asked for: every frame asks
+    # (the scene's bounding sphere), and most frames move nothing.
+    _bounds: tuple | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self.positions = np.ascontiguousarray(self.positions, dtype=np.float32)
@@ -102,6 +105,15 @@ class Mesh:
                 f"{where}: transform is singular (it flattens the mesh, so its normals are "
                 "undefined); give every axis a non-zero scale"
             )
+
+    def world_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(min, max) of the world positions, recomputed only when the positions array or
+        the transform changes."""
+        key = (self.positions, self.transform.tobytes())
+        if self._bounds is None or self._bounds[0] is not key[0] or self._bounds[1] != key[1]:
+            p = self.world_positions()
+            self._bounds = (*key, p.min(0), p.max(0))
+        return self._bounds[2], self._bounds[3]
 
     def world_positions(self) -> np.ndarray:
         p = np.c_[self.positions, np.ones(len(self.positions), np.float32)]

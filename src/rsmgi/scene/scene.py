@@ -71,8 +71,8 @@ class Scene:
         return sphere
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        pts = np.concatenate([m.world_positions() for m in self.meshes])
-        return pts.min(0).astype(np.float64), pts.max(0).astype(np.float64)
+        lo, hi = zip(*(m.world_bounds() for m in self.meshes), strict=True)
+        return np.min(lo, 0).astype(np.float64), np.max(hi, 0).astype(np.float64)
 
     def bounding_sphere(self) -> tuple[np.ndarray, float]:
         lo, hi = self.bounds()
