@@ -258,3 +258,15 @@ def test06_replacing_the_ism_quality_re_derives_its_sizes():
     assert (s.ism_size, s.ism_points) == (64, 262144)
     s = RenderSettings(ism_size=16).replace(ism_quality="fine", ism_size=32)
     assert (s.ism_size, s.ism_points) == (32, 262144)
+
+
+def test07_the_compute_rasterizer_with_a_full_gbuffer_is_refused_in_one_line(tmp_path, capsys):
+    from rsmgi.cli import main
+
+    out = tmp_path / "x.png"
+    args = ["render", "--scene", "cornell", "--raster", "compute", "--gbuffer", "full",
+            "--out", str(out)]  # fmt: skip
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--raster compute" in err[0] and "--gbuffer" in err[0]
+    assert not out.exists()
