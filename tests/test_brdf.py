@@ -28,7 +28,25 @@ def test01_the_ggx_distribution_projects_to_unit_area(roughness):
     assert integral * (np.pi / 2 / 4000) * 2 * np.pi == pytest.approx(1.0, abs=2e-3)
 
 
-def test02_the_brdf_is_reciprocal_and_conserves_energy():
+@pytest.mark.parametrize("metallic", [0.0, 1.0])
+def test02_the_brdf_has_the_specifications_values(metallic):
+    """By hand from glTF 2.0 appendix B, α = roughness²: at normal incidence D = 1/(πα²)
+    and V = 1/4; in the mirror direction at 30°, h is the normal and V, F follow."""
+    rough, a = 0.5, 0.25
+    base = np.array(BASE)
+    f0 = 0.04 * (1 - metallic) + base * metallic
+    z = np.array([0.0, 0.0, 1.0])
+    expect = (1 - f0) * (1 - metallic) * base / np.pi + f0 / (4 * np.pi * a * a)
+    np.testing.assert_allclose(gltf_brdf(BASE, metallic, rough, z, z), expect, rtol=1e-9)
+    c, s_ = np.cos(np.radians(30)), np.sin(np.radians(30))
+    wi, wo = np.array([s_, 0, c]), np.array([-s_, 0, c])
+    f = f0 + (1 - f0) * (1 - c) ** 5
+    v = 0.5 / (2 * c * np.sqrt(c * c * (1 - a * a) + a * a))
+    expect = (1 - f) * (1 - metallic) * base / np.pi + f * v / (np.pi * a * a)
+    np.testing.assert_allclose(gltf_brdf(BASE, metallic, rough, wi, wo), expect, rtol=1e-9)
+
+
+def test03_the_brdf_is_reciprocal_and_conserves_energy():
     rng = np.random.default_rng(3)
     dirs = rng.normal(size=(2, 500, 3))
     dirs[..., 2] = np.abs(dirs[..., 2])
@@ -49,7 +67,7 @@ def test02_the_brdf_is_reciprocal_and_conserves_energy():
 
 
 @pytest.mark.mitsuba
-def test03_principled_stands_for_the_gltf_brdf_in_mitsuba():
+def test04_principled_stands_for_the_gltf_brdf_in_mitsuba():
     pytest.importorskip(
         "mitsuba", reason="needs the reference extra: pip install 'rsmgi[reference]'"
     )

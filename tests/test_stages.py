@@ -250,9 +250,19 @@ def test15_gpu_timers_keep_one_sample_per_frame(ctx):
     r.timer.reset()
     for _ in range(3):
         r.render_frame(load("cornell"))
+        r.timer.end_frame()  # as run_bench does
     r.timer.collect()
     assert {len(v) for v in r.timer.samples.values()} == {3}
     assert "gbuffer" in r.timer.samples
+    # The viewer's pattern: its own sections after the stages, then one late read per
+    # frame: every frame read holds both (a fix of this test's first version broke it).
+    frames = []
+    for _ in range(4):
+        r.render_frame(load("cornell"))
+        with r.timer.section("window"):
+            pass
+        frames += r.timer.collect_late(2)
+    assert len(frames) == 2 and all({"gbuffer", "window"} <= set(f) for f in frames)
     r.timer.enabled = False
     r.release()
     assert ctx.error == "GL_NO_ERROR"

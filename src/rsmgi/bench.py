@@ -71,6 +71,7 @@ def run_bench(
         t0 = time.perf_counter()
         renderer.render_frame(scene)
         submit_ms.append((time.perf_counter() - t0) * 1e3)
+        timer.end_frame()  # one sample per frame (the queries are read after the loop)
         if software:
             timer.collect()
     ctx.finish()

@@ -164,7 +164,6 @@ class Renderer:
         for stage in self.stages:
             with self.timer.section(stage.name):
                 stage.execute(f)
-        self.timer.end_frame()  # each frame's sections are one sample
         self.frame = f
         if not self._checked_frame:  # once: glGetError may stall the pipeline
             self._checked_frame = True

@@ -80,8 +80,9 @@ class PassTimer:
 
     def end_frame(self) -> None:
         """Close this frame's sections (read later): one sample per section and frame.
-        Until 2026-12-15 (fourth session) only collect() closed a frame, so a benchmark
-        that collected after its frames read their sum as one sample."""
+        The caller ends its frames, after any sections of its own (the viewer's window
+        and panel follow the renderer's stages). Until 2026-12-15 (fourth session)
+        `rsmgi bench` never did, so on a GPU it read all its frames as one sample."""
         if self._pending:
             self._frames.append(self._pending)
             self._pending = []
