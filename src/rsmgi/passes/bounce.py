@@ -1,11 +1,12 @@
 """Stage: one further bounce (`--bounces` 2–4): a new generation of VPLs on the surfaces
 that the previous generation lights (bounce.glsl).
 
-Candidates are points drawn once per set of meshes, uniformly by area (as the ISM's
-points), moved with their meshes every frame. Each gathers its irradiance from every VPL
-of the previous generation, with that generation's imperfect shadow maps where the frame
-has them, and the same distance clamp as the gather; the flux its patch reflects is
-Φ_c = ρ_c E_c A/C. The new VPLs are importance-sampled from the candidates by Φ_c's
+Candidates are points drawn once per set of meshes, uniformly by area, and moved with
+their meshes every frame (passes/points.py, as the ISM's points). Each gathers its
+irradiance from every VPL of the previous generation, with that generation's imperfect
+shadow maps where the frame has them, and the same distance clamp as the gather; the
+flux its patch reflects is Φ_c = ρ_c E_c a_c, a_c its mesh's area over its mesh's
+candidates. The new VPLs are importance-sampled from the candidates by Φ_c's
 largest channel, each carrying Φ_c / (N_g p_c): an unbiased estimate of the bounce given
 the clamp.
 
@@ -27,19 +28,19 @@ import numpy as np
 
 from ..gpu import compute, set_uniforms
 from ..gpu.resources import release_all
+from ..lights.base import LUMINANCE
 from ..scene import Scene
-from ..scene.sampling import sample_surface, split_by_area, triangle_areas
 from .defines import (
     BOUNCE_ALBEDO_BINDING,
     BOUNCE_CANDIDATES_BINDING,
     BOUNCE_KERNELS,
     BOUNCE_NEXT_BINDING,
     DEFINES,
-    ISM_OBJECT_POINTS_BINDING,
     ISM_WORLD_POINTS_BINDING,
     VPL_LOCAL_SIZE,
 )
 from .fullscreen import bind_textures
+from .points import SurfacePoints
 from .stage import Stage, StageSpec
 from .vpl import VPL_BYTES, VplBuffer, cut_irradiance
 
@@ -50,7 +51,7 @@ POOL_SEED = 7
 
 def mean_albedo(scene: Scene) -> float:
     """ρ̄: the area-weighted luminance of the meshes' albedo (texture means included)."""
-    areas = np.array([triangle_areas(m).sum() for m in scene.meshes])
+    areas = np.array([m.world_area() for m in scene.meshes])
     albedo = np.array([mesh_albedo(m) for m in scene.meshes])
     return float(np.dot(areas, albedo @ LUMINANCE) / areas.sum())
 
@@ -75,9 +76,6 @@ def mesh_albedo(mesh) -> np.ndarray:
     return a * entry[1]
 
 
-LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
-
-
 class Bounce(Stage):
     needs = ("scene", "vpls", "params")
     may_need = ("ism",)
@@ -93,50 +91,28 @@ class Bounce(Stage):
             name: compute(ctx, "bounce.glsl", {**DEFINES, **ism, "BOUNCE_KERNEL": value})
             for name, value in BOUNCE_KERNELS.items()
         }
-        self.points = ctx.buffer(reserve=32 * self.candidates)
+        self.pool = SurfacePoints(ctx, self.candidates, POOL_SEED)
         self.flux = ctx.buffer(reserve=16 * self.candidates)
         self.albedo = ctx.buffer(reserve=16)
         self.next: VplBuffer | None = None
-        self._meshes: list[tuple[int, moderngl.Buffer, int]] = []
-        self._key: tuple | None = None
-
-    def _sample(self, scene: Scene) -> None:
-        key = tuple(m.uid for m in scene.meshes)
-        if key == self._key:
-            return
-        rng = np.random.default_rng(POOL_SEED)
-        release_all(self._meshes)
-        self._meshes = []
-        for index, (mesh, n) in enumerate(
-            zip(scene.meshes, split_by_area(scene.meshes, self.candidates), strict=True)
-        ):
-            if n:
-                pts, nrm = sample_surface(mesh, n, rng)
-                data = np.zeros((n, 2, 4), np.float32)
-                data[:, 0, :3], data[:, 1, :3] = pts, nrm
-                self._meshes.append((index, self.ctx.buffer(data.tobytes()), n))
-        self._key = key
 
     def execute(self, f) -> None:
         scene: Scene = self.get(f, "scene")
         prev: VplBuffer = self.get(f, "vpls")
         params = self.get(f, "params")
-        self._sample(scene)
+        self.pool.sample(scene)
         subsets = self.k * self.k
         prev_per = prev.count // subsets
         gen_per = prev.generations[-1]
         # Per mesh, this frame: linear albedo, world area, and the area each of its
         # candidates stands for (its area over its count: a mesh's points are uniform
         # over it, and the split between meshes is rounded).
-        areas = np.array([triangle_areas(m).sum() for m in scene.meshes])
+        areas = np.array([m.world_area() for m in scene.meshes])
         albedo = np.zeros((len(scene.meshes), 4), np.float32)
         albedo[:, :3] = [mesh_albedo(m) for m in scene.meshes]
-        counts = np.zeros(len(scene.meshes))
-        for index, _, n in self._meshes:
-            counts[index] = n
+        counts = self.pool.counts(len(scene.meshes))
         albedo[:, 3] = np.where(counts > 0, areas / np.maximum(counts, 1), 0.0)
-        rho = float(np.dot(areas, albedo[:, :3] @ LUMINANCE) / areas.sum())
-        new_per = max(1, round(gen_per * min(rho, 1.0)))
+        new_per = max(1, round(gen_per * min(mean_albedo(scene), 1.0)))
         per = prev_per + new_per
         if self.next is None or self.next.buffer.size < subsets * per * VPL_BYTES:
             release_all(self.next.buffer if self.next else None)
@@ -146,7 +122,7 @@ class Bounce(Stage):
         out = self.next
         out.count, out.stats = subsets * per, prev.stats
         out.generations = [*prev.generations, new_per]
-        self._points(scene)
+        self.pool.move(scene)
         uniforms = {
             "u_candidates": self.candidates,
             "u_k": self.k,
@@ -161,7 +137,7 @@ class Bounce(Stage):
         }
         prev.bind()
         out.buffer.bind_to_storage_buffer(BOUNCE_NEXT_BINDING)
-        self.points.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
+        self.pool.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
         self.flux.bind_to_storage_buffer(BOUNCE_CANDIDATES_BINDING)
         if self.albedo.size < albedo.nbytes:
             self.albedo.orphan(albedo.nbytes)
@@ -177,19 +153,6 @@ class Bounce(Stage):
         self._run("BOUNCE_SCAN", uniforms, 1)
         self._run("BOUNCE_EMIT", uniforms, -(-out.count // VPL_LOCAL_SIZE))
         self.put(f, "vpls", out)
-
-    def _points(self, scene: Scene) -> None:
-        prog = self.progs["BOUNCE_POINTS"]
-        self.points.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
-        offset = 0
-        for index, buffer, n in self._meshes:
-            buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
-            model = scene.meshes[index].transform.astype(np.float64)
-            set_uniforms(prog, {"u_model": model, "u_normal_matrix": np.linalg.inv(model[:3, :3]).T,
-                                "u_count": n, "u_offset": offset, "u_mesh": index})  # fmt: skip
-            prog.run(-(-n // VPL_LOCAL_SIZE))
-            offset += n
-        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
 
     def _run(self, kernel: str, uniforms: dict, groups: int) -> None:
         prog = self.progs[kernel]

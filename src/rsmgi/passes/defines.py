@@ -14,7 +14,7 @@ PAD_BINDING = 7  # storage buffer: the benchmark's GPU pad
 BOUNCE_NEXT_BINDING = 4  # further bounces (bounce.glsl): the new VPL buffer,
 BOUNCE_CANDIDATES_BINDING = 5  # the candidates' flux and running sum,
 BOUNCE_ALBEDO_BINDING = 6  # each mesh's albedo (sharing the rebuild's binding points)
-BOUNCE_KERNELS = {"BOUNCE_POINTS": 0, "BOUNCE_CANDIDATES": 1, "BOUNCE_SCAN": 2, "BOUNCE_EMIT": 3}
+BOUNCE_KERNELS = {"BOUNCE_CANDIDATES": 1, "BOUNCE_SCAN": 2, "BOUNCE_EMIT": 3}
 BOUNCE_SCAN_GROUP = 1024  # the running sum's one work group
 # The compute rasterizer's storage buffers (raster.glsl). They share binding points with
 # the VPL and ISM buffers above: every pass binds its buffers right before it runs.

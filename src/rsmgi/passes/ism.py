@@ -15,17 +15,13 @@ import math
 from dataclasses import dataclass
 
 import moderngl
-import numpy as np
 
 from ..errors import InputError
 from ..gpu import compute, max_image_size, program, set_uniforms
-from ..gpu.resources import release_all
 from ..scene import Scene
-from ..scene.sampling import sample_surface, split_by_area, triangle_areas
 from .defines import (
     DEFINES,
     ISM_BUILD_MAX_SIZE,
-    ISM_OBJECT_POINTS_BINDING,
     ISM_POINT_RADIUS,
     ISM_WORLD_POINTS_BINDING,
     OUT_IMAGE,
@@ -34,6 +30,7 @@ from .defines import (
     PYRAMID_GROUP,
 )
 from .fullscreen import bind_textures
+from .points import SurfacePoints
 from .stage import Stage, StageSpec
 from .vpl import VplBuffer
 
@@ -90,7 +87,7 @@ class IsmStage(Stage):
         quality: str = "fast",
     ) -> None:
         super().__init__(ctx, spec)
-        self.points, self.map_size, self.seed = points, map_size, POOL_SEED
+        self.points, self.map_size = points, map_size
         self.bias_rel, self.bias_spacings = BIASES[quality]
         self.tiles_x = math.ceil(math.sqrt(vpl_count))
         tiles_y = math.ceil(vpl_count / self.tiles_x)
@@ -105,8 +102,7 @@ class IsmStage(Stage):
         self.depth = ctx.texture(size, 1, dtype="f4")
         self.depth.build_mipmaps(0, self.levels - 1)
         self.depth.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
-        self.world = ctx.buffer(reserve=points * 32)  # position and normal per point
-        self.prog_points = compute(ctx, "ism_points.glsl", DEFINES)
+        self.pool = SurfacePoints(ctx, points, POOL_SEED)
         self.prog_splat = compute(ctx, "ism_splat.glsl", DEFINES)
         self.prog_pull = compute(ctx, "ism_pullpush.glsl", DEFINES)
         # Maps up to ISM_BUILD_MAX_SIZE are built in shared memory by one work group per
@@ -118,54 +114,23 @@ class IsmStage(Stage):
             )
         else:  # the multi-pass build splats into this, then pull-pushes into `depth`
             self.atlas = ctx.texture(size, 1, dtype="u4")
-        self._meshes: list[tuple[int, moderngl.Buffer, int]] = []
-        self._key: tuple | None = None
         self.bias_abs = self.point_radius = 0.0
 
     def _sample(self, scene: Scene) -> None:
-        """Draw the point pool once for this set of meshes."""
-        key = tuple(m.uid for m in scene.meshes)
-        if key == self._key:
+        """Draw the point pool once for this set of meshes, and size the splats for it."""
+        if not self.pool.sample(scene):
             return
-        rng = np.random.default_rng(self.seed)
-        counts = split_by_area(scene.meshes, self.points)
-        release_all(self._meshes)  # the previous scene's points
-        self._meshes = []
-        for index, (mesh, n) in enumerate(zip(scene.meshes, counts, strict=True)):
-            if n == 0:
-                continue
-            pts, nrm = sample_surface(mesh, n, rng)
-            data = np.zeros((n, 2, 4), np.float32)
-            data[:, 0, :3], data[:, 0, 3], data[:, 1, :3] = pts, 1.0, nrm
-            self._meshes.append((index, self.ctx.buffer(data.tobytes()), n))
-        area = sum(float(triangle_areas(m).sum()) for m in scene.meshes)
+        area = sum(m.world_area() for m in scene.meshes)
         # A VPL's subset spaces its points about this far apart on every surface.
         spacing = math.sqrt(area / (self.points / SUBSET_FRACTION))
         self.point_radius = ISM_POINT_RADIUS * spacing  # discs that overlap their neighbours
         self.bias_abs = self.bias_spacings * spacing
-        self._key = key
 
     def execute(self, f) -> None:
         scene: Scene = self.get(f, "scene")
         vpls: VplBuffer = self.get(f, "vpls")
         self._sample(scene)
-        # 1. points to world space, with this frame's transforms
-        self.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
-        offset = 0
-        for index, buffer, n in self._meshes:
-            buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
-            set_uniforms(
-                self.prog_points,
-                {
-                    "u_model": (model := scene.meshes[index].transform.astype(np.float64)),
-                    "u_normal_matrix": np.linalg.inv(model[:3, :3]).T,
-                    "u_count": n,
-                    "u_offset": offset,
-                },
-            )
-            self.prog_points.run((n + POINT_GROUP - 1) // POINT_GROUP)
-            offset += n
-        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+        self.pool.move(scene)  # 1. points to world space, with this frame's transforms
         # 2. splat: each VPL its own subset of the pool
         per_vpl = max(self.points // SUBSET_FRACTION, 1)
         uniforms = {
@@ -178,7 +143,7 @@ class IsmStage(Stage):
             "u_atlas_size": tuple(float(v) for v in self.depth.size),
         }
         vpls.bind()
-        self.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
+        self.pool.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
         if self.fused:
             self._build(uniforms, vpls.count)
         else:

@@ -36,9 +36,9 @@ class Mesh:
     # The arrays last checked, and their object-space bounds: a frame that only moves the
     # mesh re-checks its transform, not its 200k vertices.
     _checked: tuple | None = field(default=None, init=False, repr=False, compare=False)
-    # World-space bounds of the last (positions, transform) asked for: every frame asks
-    # (the scene's bounding sphere), and most frames move nothing.
-    _bounds: tuple | None = field(default=None, init=False, repr=False, compare=False)
+    # World-space bounds and area of the last (positions, transform) asked for: every
+    # frame asks (the scene's bounding sphere, further bounces), and most move nothing.
+    _world: tuple | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self.positions = np.ascontiguousarray(self.positions, dtype=np.float32)
@@ -106,14 +106,25 @@ class Mesh:
                 "undefined); give every axis a non-zero scale"
             )
 
-    def world_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """(min, max) of the world positions, recomputed only when the positions array or
-        the transform changes."""
+    def _world_summary(self) -> tuple:
+        """(positions, transform bytes, min, max, area) in world space, recomputed only
+        when the positions array or the transform changes."""
         key = (self.positions, self.transform.tobytes())
-        if self._bounds is None or self._bounds[0] is not key[0] or self._bounds[1] != key[1]:
+        w = self._world
+        if w is None or w[0] is not key[0] or w[1] != key[1]:
             p = self.world_positions()
-            self._bounds = (*key, p.min(0), p.max(0))
-        return self._bounds[2], self._bounds[3]
+            t = p[self.indices]
+            area = 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
+            self._world = w = (*key, p.min(0), p.max(0), float(area.sum()))
+        return w
+
+    def world_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(min, max) of the world positions."""
+        return self._world_summary()[2:4]
+
+    def world_area(self) -> float:
+        """The surface's world-space area (m²)."""
+        return self._world_summary()[4]
 
     def world_positions(self) -> np.ndarray:
         p = np.c_[self.positions, np.ones(len(self.positions), np.float32)]

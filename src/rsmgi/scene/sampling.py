@@ -36,7 +36,7 @@ def sample_surface(
 
 def split_by_area(meshes: list[Mesh], total: int) -> list[int]:
     """How many of `total` points each mesh gets: proportional to its world-space area."""
-    areas = np.array([triangle_areas(m).sum() for m in meshes])
+    areas = np.array([m.world_area() for m in meshes])
     counts = np.floor(total * areas / areas.sum()).astype(int)
     counts[np.argmax(areas)] += total - counts.sum()
     return counts.tolist()

@@ -1,6 +1,5 @@
 // A further bounce (`--bounces` 2–4, passes/bounce.py): the next generation of VPLs from
 // the light the previous generation sends to the scene's surfaces.
-//   POINTS      per candidate: to world space (drawn once per set of meshes, by area).
 //   CANDIDATES  per candidate point (uniform by area over the scene, as the ISM points):
 //               its irradiance from every VPL of the previous generation (clamped as in
 //               the gather; with its imperfect shadow map where ISM is 1), and the flux
@@ -27,10 +26,10 @@ layout(local_size_x = VPL_LOCAL_SIZE) in;
 #endif
 layout(std430, binding = VPL_BINDING) readonly buffer Previous { Vpl previous[]; };
 layout(std430, binding = BOUNCE_NEXT_BINDING) buffer Next { Vpl next[]; };
-// Per candidate: world position (w = its mesh's index, as a float) and normal (POINTS), then
-// (Φ_c rgb, weight) in `candidates` (CANDIDATES); the running sum of weights after SCAN.
-layout(std430, binding = ISM_OBJECT_POINTS_BINDING) readonly buffer Object { vec4 object_points[]; };
-layout(std430, binding = ISM_WORLD_POINTS_BINDING) buffer Points { vec4 points[]; };
+// Per candidate: world position (w = its mesh's index, as a float) and normal
+// (passes/points.py), then (Φ_c rgb, weight) in `candidates` (CANDIDATES); the running
+// sum of weights after SCAN.
+layout(std430, binding = ISM_WORLD_POINTS_BINDING) readonly buffer Points { vec4 points[]; };
 layout(std430, binding = BOUNCE_CANDIDATES_BINDING) buffer Candidates { vec4 candidates[]; };
 // Per mesh: linear albedo, w = the area each of its candidates stands for (m²).
 layout(std430, binding = BOUNCE_ALBEDO_BINDING) readonly buffer Albedo { vec4 albedo[]; };
@@ -48,22 +47,7 @@ uniform uint u_seed;
 #include "ism_lookup.glsl"
 #endif
 
-#if BOUNCE_KERNEL == BOUNCE_POINTS
-// One mesh's candidates to world space with its transform of this frame.
-uniform mat4 u_model;
-uniform mat3 u_normal_matrix;
-uniform int u_count;
-uniform int u_offset;
-uniform int u_mesh;
-void main() {
-    int i = int(gl_GlobalInvocationID.x);
-    if (i >= u_count) return;
-    int o = 2 * (u_offset + i);
-    points[o] = vec4((u_model * vec4(object_points[2 * i].xyz, 1.0)).xyz, float(u_mesh));
-    points[o + 1] = vec4(normalize(u_normal_matrix * object_points[2 * i + 1].xyz), 0.0);
-}
-
-#elif BOUNCE_KERNEL == BOUNCE_CANDIDATES
+#if BOUNCE_KERNEL == BOUNCE_CANDIDATES
 void main() {
     int c = int(gl_GlobalInvocationID.x);
     if (c >= u_candidates) return;

@@ -1,5 +1,6 @@
-// Imperfect shadow maps, step 1: move one mesh's surface points (sampled once, uniformly
-// by area, in object space) to world space with the mesh's current transform.
+// Move one mesh's surface points (sampled once, uniformly by area, in object space) to
+// world space with the mesh's current transform (passes/points.py): for the imperfect
+// shadow maps and the candidates of further bounces.
 #if defined COMPUTE_SHADER
 layout(local_size_x = POINT_GROUP) in;
 // Each point is two vec4s: position and its surface's normal.
@@ -9,11 +10,12 @@ uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 uniform int u_count;
 uniform int u_offset;
+uniform int u_mesh;  // the mesh's index, kept in position.w (exact as a float)
 void main() {
     int i = int(gl_GlobalInvocationID.x);
     if (i >= u_count) return;
     int o = 2 * (u_offset + i);
-    world_points[o] = vec4((u_model * vec4(object_points[2 * i].xyz, 1.0)).xyz, 1.0);
+    world_points[o] = vec4((u_model * vec4(object_points[2 * i].xyz, 1.0)).xyz, float(u_mesh));
     world_points[o + 1] = vec4(normalize(u_normal_matrix * object_points[2 * i + 1].xyz), 0.0);
 }
 #endif

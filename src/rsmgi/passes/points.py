@@ -1,0 +1,76 @@
+"""Points spread uniformly by area over the scene's surfaces, on the GPU: drawn once per
+set of meshes (in object space, with a fixed seed), moved with their meshes every frame
+(ism_points.glsl). The imperfect shadow maps splat them; further bounces gather light at
+them (passes/ism.py, passes/bounce.py).
+
+`world` holds two vec4s per point, mesh by mesh: world position (w = the mesh's index)
+and normal.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from ..gpu import compute, set_uniforms
+from ..gpu.resources import release_all
+from ..scene import Scene
+from ..scene.sampling import sample_surface, split_by_area
+from .defines import DEFINES, ISM_OBJECT_POINTS_BINDING, ISM_WORLD_POINTS_BINDING, POINT_GROUP
+
+
+class SurfacePoints:
+    def __init__(self, ctx: moderngl.Context, count: int, seed: int) -> None:
+        self.ctx, self.count, self.seed = ctx, count, seed
+        self.world = ctx.buffer(reserve=count * 32)
+        self.prog = compute(ctx, "ism_points.glsl", DEFINES)
+        self.meshes: list[tuple[int, moderngl.Buffer, int]] = []  # (index, object points, n)
+        self._key: tuple | None = None
+
+    def sample(self, scene: Scene) -> bool:
+        """Draw the points for this set of meshes, if they are new; True if drawn."""
+        key = tuple(m.uid for m in scene.meshes)
+        if key == self._key:
+            return False
+        rng = np.random.default_rng(self.seed)
+        release_all(self.meshes)  # the previous scene's points
+        self.meshes = []
+        for index, (mesh, n) in enumerate(
+            zip(scene.meshes, split_by_area(scene.meshes, self.count), strict=True)
+        ):
+            if n == 0:
+                continue
+            pts, nrm = sample_surface(mesh, n, rng)
+            data = np.zeros((n, 2, 4), np.float32)
+            data[:, 0, :3], data[:, 1, :3] = pts, nrm
+            self.meshes.append((index, self.ctx.buffer(data.tobytes()), n))
+        self._key = key
+        return True
+
+    def counts(self, meshes: int) -> np.ndarray:
+        """How many points each of the scene's meshes has."""
+        counts = np.zeros(meshes)
+        for index, _, n in self.meshes:
+            counts[index] = n
+        return counts
+
+    def move(self, scene: Scene) -> None:
+        """The points to world space with this frame's transforms."""
+        self.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
+        offset = 0
+        for index, buffer, n in self.meshes:
+            buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
+            model = scene.meshes[index].transform.astype(np.float64)
+            normal_matrix = np.linalg.inv(model[:3, :3]).T
+            set_uniforms(
+                self.prog,
+                {"u_model": model, "u_normal_matrix": normal_matrix, "u_count": n,
+                 "u_offset": offset, "u_mesh": index},
+            )  # fmt: skip
+            self.prog.run((n + POINT_GROUP - 1) // POINT_GROUP)
+            offset += n
+        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+
+    def release(self) -> None:
+        release_all(self.meshes, self.world, self.prog)
+        self.meshes = []
