@@ -12,7 +12,7 @@ B="--scene cornell $R"
 bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
   local name=$1; shift
   python3 -m rsmgi bench "$@" --frames ${FRAMES:-10} --json "$out/$name.json" > "$out/$name.txt" 2>&1
-  echo "== $name"; grep -E "^(ism|gbuffer|rsm|compact|bounce|nearfield|vpls|indirect|filter|frame)" "$out/$name.txt"
+  echo "== $name"; grep -E "^(ism|gbuffer|rsm|compact|bounce|nearfield|vpls|indirect|filter|glossy|direct|frame)" "$out/$name.txt"
 }
 if [ -z "${ESSENTIAL:-}" ]; then  # ESSENTIAL=1: the compute paths' figures alone (less device time)
 python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
@@ -39,4 +39,8 @@ bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility i
 bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
 bench cornell-ism-b3 $B --indirect interleaved --visibility ism --bounces 3
 bench whiteroom-b2 $R --scene whiteroom --indirect interleaved --bounces 2
+bench glossyroom-on $R --scene glossyroom --indirect interleaved --glossy on
+bench glossyroom-off $R --scene glossyroom --indirect interleaved --glossy off
+bench glossyroom-ism-on $R --scene glossyroom --indirect interleaved --visibility ism --glossy on
+bench glossyroom-ism-off $R --scene glossyroom --indirect interleaved --visibility ism --glossy off
 timeout 60 python3 .device/gl_ceilings.py > "$out/ceilings.txt" 2>&1; tail -15 "$out/ceilings.txt"

@@ -5,9 +5,35 @@ from __future__ import annotations
 import numpy as np
 
 from rsmgi import Renderer, RenderSettings
-from rsmgi.passes.defines import VPL_DISC_SCALE
+from rsmgi.passes.defines import LAMBERT_ROUGHNESS, VPL_DISC_SCALE, VPL_STRIDE_VEC4
 from rsmgi.pipeline import read_texture
 from rsmgi.scene import Camera, DirectionalLight, Material, Scene, SpotLight, quad, uv_sphere
+
+
+def unpack_unit(f: np.ndarray) -> np.ndarray:
+    """common.glsl's unpack_unit: 24-bit octahedral unit vectors."""
+    qx = np.floor(f / 4096.0)
+    o = np.stack([qx, f - qx * 4096.0], -1) / 4095.0 * 2.0 - 1.0
+    n = np.concatenate([o, 1.0 - np.abs(o).sum(-1, keepdims=True)], -1)
+    back = n[..., 2] < 0
+    sign = np.where(o >= 0, 1.0, -1.0)
+    n[back, :2] = ((1.0 - np.abs(o[..., ::-1])) * sign)[back]
+    return n / np.linalg.norm(n, axis=-1, keepdims=True)
+
+
+def vpl_data(n: int) -> np.ndarray:
+    """Zeroed VPLs as the buffer holds them (vpl.glsl's struct), each diffuse."""
+    data = np.zeros((n, VPL_STRIDE_VEC4, 4), np.float32)
+    data[:, 1, 3] = LAMBERT_ROUGHNESS
+    return data
+
+
+def raw_texture(tex) -> np.ndarray:
+    """All four channels of an RGBA texture as float64, top row first."""
+    dtype = {"f4": np.float32, "f2": np.float16}[tex.dtype]
+    w, h = tex.size
+    a = np.frombuffer(tex.read(), dtype).reshape(h, w, tex.components)
+    return np.flipud(a).astype(np.float64)
 
 
 def pixel_rays(camera: Camera, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:

@@ -233,7 +233,7 @@ def test11_help_shows_every_default_and_the_choices(capsys):
         "{tiled,interleaved,splat,splat-gs}",
         "{auto,grid,importance,jitter}",
         "--view {combined,",
-        "(spheres, cornell, wall, room, skylight, corridor, shelf, atrium, whiteroom)",
+        "(spheres, cornell, wall, room, skylight, corridor, shelf, atrium, whiteroom, glossyroom)",
         ".exr stays linear",
     ):
         assert needle in text, needle

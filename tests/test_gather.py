@@ -6,7 +6,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from helpers import brute_force_irradiance, gbuffer_arrays, render, rerun_after, run_stage
+from helpers import (
+    brute_force_irradiance,
+    gbuffer_arrays,
+    render,
+    rerun_after,
+    run_stage,
+    vpl_data,
+)
 from rsmgi import Renderer, RenderSettings
 from rsmgi.passes.gather import TiledGather
 from rsmgi.passes.stage import CLAMP_CAP
@@ -42,7 +49,7 @@ def random_vpls(ctx, n, rng) -> tuple[VplBuffer, dict]:
     flux = rng.uniform(0, 1, (n, 3)) / n
     flux[::7] = 0.0
     exitance = rng.uniform(0.5, 5.0, n).astype(np.float32)  # discs of up to 8 cm, cap 10 cm
-    data = np.zeros((n, 3, 4), np.float32)
+    data = vpl_data(n)
     data[:, 0, :3], data[:, 1, :3], data[:, 2, :3], data[:, 2, 3] = p, nr, flux, 1e9
     data[:, 0, 3] = exitance
     mean_flux = 0.002
@@ -103,7 +110,7 @@ def test01b_tiled_stays_exact_where_a_vpl_nearly_touches_the_pixels(ctx):
         "normal": nrm[..., :3].astype(np.float16).astype(float),
         "covered": pos[..., 3] > 0,
     }
-    data = np.zeros((1, 3, 4), np.float32)
+    data = vpl_data(1)
     data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = y, (0.0, 0.0, 1.0), 1.0
     vpls = {
         "position": y[None],
@@ -196,7 +203,7 @@ def test05_half_resolution_upsampling_does_not_bleed_across_depth_edges(ctx):
         r.render_frame(scene)
         f = r.frame
         # One VPL between the planes that faces the far plane: the near plane gets nothing.
-        data = np.zeros((1, 3, 4), np.float32)
+        data = vpl_data(1)
         data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = (-1.0, 0.0, -1.0), (0, 0, -1), 1.0
         f.vpls.buffer.write(data.tobytes())
         rerun_after(r, "vpls")  # the indirect stages on the injected VPL

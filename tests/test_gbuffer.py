@@ -8,22 +8,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from helpers import render
+from helpers import render, unpack_unit
 from rsmgi.passes.defines import BACK_FACE_BIT
 from rsmgi.pipeline import read_texture
 from rsmgi.scene import Camera, Material, Scene, SpotLight, box, load, quad, translate
-
-
-def unpack_unit(f: np.ndarray) -> np.ndarray:
-    """common.glsl's unpack_unit: 24-bit octahedral unit vectors."""
-    qx = np.floor(f / 4096.0)
-    o = np.stack([qx, f - qx * 4096.0], -1) / 4095.0 * 2.0 - 1.0
-    n = np.concatenate([o, 1.0 - np.abs(o).sum(-1, keepdims=True)], -1)
-    back = n[..., 2] < 0
-    sign = np.where(o >= 0, 1.0, -1.0)
-    n[back, :2] = ((1.0 - np.abs(o[..., ::-1])) * sign)[back]
-    return n / np.linalg.norm(n, axis=-1, keepdims=True)
-
 
 PATHS = {"full": {"gbuffer": "full"}, "visibility": {"gbuffer": "visibility", "raster": "hw"},
          "compute": {"gbuffer": "visibility", "raster": "compute"}}  # fmt: skip

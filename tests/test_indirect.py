@@ -13,6 +13,7 @@ from helpers import (
     project,
     render,
     rerun_after,
+    vpl_data,
 )
 from rsmgi.lights.base import LUMINANCE
 from rsmgi.passes.stage import CLAMP_CAP
@@ -22,7 +23,7 @@ from rsmgi.scene import Camera, load
 
 
 def inject_vpls(r, position, normal, flux, radius) -> VplBuffer:
-    data = np.zeros((len(position), 3, 4), np.float32)
+    data = vpl_data(len(position))
     data[:, 0, :3], data[:, 1, :3], data[:, 2, :3], data[:, 2, 3] = position, normal, flux, radius
     r.frame.vpls.buffer.write(data.tobytes())
     return r.frame.vpls

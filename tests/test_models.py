@@ -345,6 +345,10 @@ def test10_loaded_scenes_against_the_path_tracer_direct_within_2_percent(ctx, na
     from rsmgi.reference.compare import compare, render_references
 
     scene = load(str(DATA / name))
+    # Lambertian: this checks what the loaders read (geometry, textures, lights); the glTF
+    # BRDF's Mitsuba stand-in differs from it by up to 10% by itself (docs/validation.md).
+    for mesh in scene.meshes:
+        mesh.material.brdf = "lambert"
     ref = render_references(scene, 64, 64, 256)
     with Renderer(ctx, RenderSettings(width=64, height=64, vpls=256)) as r:
         m = compare(r, scene, ref)["components"]["direct"]

@@ -53,6 +53,7 @@ def test04_builtin_scenes_validate_and_are_listed():
         "shelf",
         "atrium",
         "whiteroom",
+        "glossyroom",
     }
     for name in SCENES:
         scene = load(name)

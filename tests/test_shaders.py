@@ -17,4 +17,4 @@ def test01_includes_are_resolved_and_defines_come_first():
 
 def test02_vpl_layout_mismatch_fails_to_compile(ctx):
     with pytest.raises(Exception, match="VPL_STRIDE_VEC4"):
-        compute(ctx, "vpl_sample.glsl", {**DEFINES, "VPL_STRIDE_VEC4": 4})
+        compute(ctx, "vpl_sample.glsl", {**DEFINES, "VPL_STRIDE_VEC4": 5})

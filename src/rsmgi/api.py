@@ -36,7 +36,7 @@ def render(
     own = ctx is None
     ctx = ctx or create_context(gpu)
     try:
-        with Renderer(ctx, s) as renderer:
+        with Renderer(ctx, s, scene=scene) as renderer:
             renderer.render_frame(scene)
             image = renderer.read(view)
             png = path is not None and path.suffix.lower() == ".png"

@@ -53,7 +53,7 @@ class GpuPad:
 def run_bench(
     ctx: moderngl.Context, scene: Scene, settings: RenderSettings, frames: int, warmup: int
 ) -> dict:
-    renderer = Renderer(ctx, settings)
+    renderer = Renderer(ctx, settings, scene=scene)
     timer = renderer.timer
     for _ in range(warmup):
         renderer.render_frame(scene)

@@ -262,7 +262,7 @@ def cmd_render(args: argparse.Namespace) -> int:
         )
     ctx = create_context(args.gpu)
     try:
-        with Renderer(ctx, settings) as renderer:
+        with Renderer(ctx, settings, scene=scene) as renderer:
             t0 = time.perf_counter()
             renderer.render_frame(scene)
             ctx.finish()
@@ -459,7 +459,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     )
     ctx = create_context(args.gpu)
     try:
-        result = compare(Renderer(ctx, settings), scene, reference)
+        result = compare(Renderer(ctx, settings, scene=scene), scene, reference)
     finally:
         ctx.release()
     report = {

@@ -45,13 +45,16 @@ class Renderer:
     """The stages for one BuildConfig (frozen: build a new renderer to change it) and the
     current FrameParams (`renderer.params = ...`, or per call of render_frame). Release
     the GPU objects with `release()` or by using the renderer as a context manager; the
-    context itself belongs to the caller."""
+    context itself belongs to the caller. `scene`, where given, settles `--glossy auto`
+    (off for a scene without glTF materials: no glossy stage; any scene renders either way).
+    """
 
     def __init__(
         self,
         ctx: moderngl.Context,
         config: BuildConfig | RenderSettings,
         params: FrameParams | None = None,
+        scene: Scene | None = None,
     ) -> None:
         if isinstance(config, RenderSettings):
             params = params or config.params
@@ -71,7 +74,7 @@ class Renderer:
         self.ctx = ctx
         plan(config)  # bad input is refused before any GL work (auto plans as full)
         make_current(ctx)
-        config = resolve(ctx, config)  # "auto" choices, by measurement on this GPU
+        config = resolve(ctx, config, scene)  # "auto" choices, by measurement on this GPU
         self.config = config
         self.params = params or FrameParams()
         self.frame: FrameState | None = None

@@ -50,7 +50,10 @@ def render_sequence(
     ctx = create_context(gpu)
     t0 = time.perf_counter()
     try:
-        with Renderer(ctx, settings) as renderer, progress(len(todo), "frames", "frame") as update:
+        with (
+            Renderer(ctx, settings, scene=sf.scene_at(0.0)) as renderer,
+            progress(len(todo), "frames", "frame") as update,
+        ):
             for k in todo:
                 renderer.render_frame(sf.scene_at(sf.time_of(k)))
                 check_finite(renderer.read("combined"))

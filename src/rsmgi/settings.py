@@ -53,6 +53,7 @@ INDIRECT_SCALES = (1.0, 0.5)
 GBUFFERS = ("auto", "full", "visibility")
 RASTERS = ("auto", "hw", "compute")
 COMPACTS = ("auto", "on", "off")
+GLOSSIES = ("auto", "on", "off")
 
 
 @dataclass(frozen=True)
@@ -125,6 +126,12 @@ class BuildConfig:
     bounces: int = setting(
         1, "diffuse bounces of indirect light: each after the first is a generation of VPLs "
         "on the surfaces the previous one lights (docs/technique.md)", lo=1, hi=4,
+    )  # fmt: skip
+    glossy: str = setting(
+        "auto", "glTF materials (metallic-roughness: GGX) shaded glossy, for direct light and "
+        "for VPLs at both ends of their light (on), or every surface Lambertian with its base "
+        "colour (off); auto: on where the scene has a glTF material (docs/technique.md)",
+        GLOSSIES,
     )  # fmt: skip
     gi: bool = setting(True, "indirect light (--no-gi: direct only, indirect exactly 0)")
 

@@ -2,7 +2,7 @@
 tone-mapped for display in the same pass. NoIndirect stands in for the indirect stages
 with `--no-gi`: an irradiance image that is exactly zero.
 
-needs: direct, irradiance, gbuffer, params  ->  makes: combined, indirect (radiance,
+needs: direct, irradiance, gbuffer, params, [glossy]  ->  makes: combined, indirect (radiance,
 RGBA32F), display (RGBA8 sRGB of combined)
 """
 
@@ -18,12 +18,13 @@ from .stage import Stage, StageSpec
 
 class Compose(Stage):
     needs = ("direct", "irradiance", "gbuffer", "params")
+    may_need = ("glossy",)  # the glossy part of the indirect radiance (passes/glossy.py)
     makes = ("combined", "indirect", "display")
 
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
-        self.prog = compute(ctx, "compose.glsl", DEFINES)
+        self.prog = compute(ctx, "compose.glsl", {**DEFINES, "GLOSSY": int(self.has("glossy"))})
         self.combined, self.indirect = (ctx.texture(self.size, 4, dtype="f4") for _ in range(2))
         self.display = ctx.texture(self.size, 4)
 
@@ -38,6 +39,7 @@ class Compose(Stage):
                 "u_direct": self.get(f, "direct"),
                 "u_indirect": self.get(f, "irradiance"),
                 "u_albedo": self.get(f, "gbuffer").albedo,
+                **({"u_glossy": self.get(f, "glossy")} if self.has("glossy") else {}),
             },
         )
         self.combined.bind_to_image(OUT_IMAGE, read=False, write=True)

@@ -2,6 +2,7 @@
 (tests/test_shaders.py checks that no shader types a work-group size or binding itself)."""
 
 from ..lights import MAX_VIEWS
+from ..scene.material import DIELECTRIC_F0, LAMBERT_ROUGHNESS, ROUGHNESS_MIN, VPL_ROUGHNESS_MIN
 
 VPL_BINDING = 0  # storage buffer: the VPLs
 ISM_OBJECT_POINTS_BINDING = 1  # storage buffer: ISM points in object space
@@ -25,7 +26,7 @@ RASTER_PAIRS_BINDING = 3  # (large triangle, tile) pairs
 RASTER_COUNTERS_BINDING = 7  # counts and indirect dispatch sizes
 BACK_FACE_BIT = 1 << 31  # visibility buffer ids: the pixel sees the triangle's back
 VERTEX_FLOATS = 8  # a mesh vertex on the GPU: position 3, normal 3, uv 2 (geometry.py)
-VPL_STRIDE_VEC4 = 3  # vec4s per VPL in the buffer; vpl.glsl checks its struct against it
+VPL_STRIDE_VEC4 = 4  # vec4s per VPL in the buffer; vpl.glsl checks its struct against it
 VPL_LOCAL_SIZE = 64
 # A VPL's clamp radius², per A/π of the surface area A it stands for (vpl.glsl): twice
 # the disc's radius, so that the clamped kernel is smooth over the VPLs' spacing.
@@ -56,6 +57,8 @@ FILTER_LONG, FILTER_SHORT = 64, 4  # the interleave filter's strips: 64×4, then
 OUT_IMAGE = 0  # image units: a pass's first, second and third output
 OUT_IMAGE_2 = 1
 OUT_IMAGE_3 = 2
+OUT_IMAGE_4 = 3
+OUT_IMAGE_5 = 4
 ALBEDO_UNIT = 0  # texture unit of a mesh's base colour texture (G-buffer and RSM draws)
 PRESENT_RADIANCE = 0
 PRESENT_COLOR = 1
@@ -105,6 +108,13 @@ DEFINES: dict[str, int | float | str] = {
     "OUT_IMAGE": OUT_IMAGE,
     "OUT_IMAGE_2": OUT_IMAGE_2,
     "OUT_IMAGE_3": OUT_IMAGE_3,
+    "OUT_IMAGE_4": OUT_IMAGE_4,
+    "OUT_IMAGE_5": OUT_IMAGE_5,
+    "DIELECTRIC_F0": DIELECTRIC_F0,
+    "ROUGHNESS_MIN": ROUGHNESS_MIN,
+    "VPL_ROUGHNESS_MIN": VPL_ROUGHNESS_MIN,
+    "LAMBERT_ROUGHNESS": LAMBERT_ROUGHNESS,
+    "GLOSSY": 0,  # 1: glTF materials are shaded glossy (--glossy; passes/glossy.py)
     "LIGHT_VIEWS": MAX_VIEWS,
     "PRESENT_RADIANCE": PRESENT_RADIANCE,
     "PRESENT_COLOR": PRESENT_COLOR,

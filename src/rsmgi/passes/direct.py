@@ -1,7 +1,8 @@
 """Stage: direct light, deferred (compute), one dispatch per light into one image: the
-light kind's module (shaders/lights/) + direct.glsl, shadows from its RSM views.
+light kind's module (shaders/lights/) + direct.glsl, shadows from its RSM views; with
+`glossy`, glTF materials shaded with their BRDF toward the camera.
 
-needs: gbuffer, rsm, lights  ->  makes: direct (radiance, RGBA32F)
+needs: gbuffer, rsm, lights, [camera: glossy]  ->  makes: direct (radiance, RGBA32F)
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from .stage import Stage, StageSpec
 
 class DirectStage(Stage):
     needs = ("gbuffer", "rsm", "lights")
+    may_need = ("camera",)  # glossy surfaces' view direction
     makes = ("direct",)
 
     def __init__(
@@ -26,10 +28,13 @@ class DirectStage(Stage):
         width: int,
         height: int,
         kinds: tuple[LightKind, ...],
+        glossy: bool = False,
     ) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
-        self.progs = {kind: compute(ctx, (kind.module, "direct.glsl"), DEFINES) for kind in kinds}
+        self.glossy = glossy
+        defines = {**DEFINES, "GLOSSY": int(glossy)}
+        self.progs = {kind: compute(ctx, (kind.module, "direct.glsl"), defines) for kind in kinds}
         self.radiance = ctx.texture(self.size, 4, dtype="f4")
 
     def execute(self, f) -> None:
@@ -40,6 +45,8 @@ class DirectStage(Stage):
             prog = self.progs[light.kind]
             set_uniforms(prog, light.uniforms, optional=True)
             set_uniforms(prog, {**lights.shadow_uniforms(light), "u_accumulate": i > 0})
+            if self.glossy:
+                set_uniforms(prog, {"u_eye": self.get(f, "camera").eye})
             bind_textures(
                 prog,
                 {

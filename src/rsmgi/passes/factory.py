@@ -21,6 +21,7 @@ from .compose import Compose, NoIndirect
 from .direct import DirectStage
 from .gather import InterleavedGather, InterleaveFilter, TiledGather
 from .gbuffer import GBufferStage
+from .glossy import GlossyGather
 from .ism import IsmStage, RasterIsmStage
 from .nearfield import PATTERN, NearField
 from .resample import Downsample, Upsample
@@ -83,8 +84,18 @@ def _rsm_stage(config: BuildConfig) -> type[Stage]:
     return ComputeRsmStage if compute and config.point_rsm == "cube" else RsmStage
 
 
-def resolve(ctx: moderngl.Context, config: BuildConfig) -> BuildConfig:
-    """The config with its `auto` choices made for this GPU (passes/autotune.py)."""
+def glossy(config: BuildConfig) -> bool:
+    """Whether glTF materials are shaded glossy ("auto" plans as on: correct for any scene;
+    `resolve` turns it off for a scene without glTF materials)."""
+    return config.glossy != "off"
+
+
+def resolve(ctx: moderngl.Context, config: BuildConfig, scene=None) -> BuildConfig:
+    """The config with its `auto` choices made for this GPU (passes/autotune.py) and, for
+    --glossy, for `scene` where it is given."""
+    if config.glossy == "auto" and scene is not None:
+        on = any(m.material.glossy for m in scene.meshes)
+        config = dataclasses.replace(config, glossy="on" if on else "off")
     paths = gbuffer_paths(config)
     if len(paths) > 1:
         from .autotune import choose
@@ -177,6 +188,12 @@ CATALOGUE: dict[str, Output] = {
         color("irradiance-raw", "interleaved irradiance before the filter (W/m²)"),
         color("irradiance-half", "indirect irradiance at half resolution (W/m²)"),
         color("irradiance", "indirect irradiance (W/m²)"),
+        radiance("glossy-raw", "the glossy part of the indirect radiance, before the filter"),
+        radiance(
+            "glossy",
+            "the glossy part of the indirect radiance: what glossy receivers and VPLs add to "
+            "albedo/π · irradiance (signed)",
+        ),
         radiance("combined", "direct + indirect radiance"),
         radiance("indirect", "indirect radiance: gi-intensity · albedo/π · irradiance"),
         Output("display", -1, about="the tone-mapped sRGB image of combined"),
@@ -228,6 +245,7 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
             rsm,
             rsm_size=config.rsm_size,
             kinds=_programs(config),
+            glossy=glossy(config),
         ),
         _spec(
             _gbuffer_stage(config), "gbuffer", _same("scene", "geometry", "camera"), gbuf, **size
@@ -235,9 +253,10 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
         _spec(
             DirectStage,
             "direct",
-            _same("gbuffer", "rsm", "lights"),
+            _same("gbuffer", "rsm", "lights", *(("camera",) if glossy(config) else ())),
             {"direct": "direct"},
             kinds=_programs(config),
+            glossy=glossy(config),
             **size,
         ),
     ]
@@ -255,14 +274,11 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
         )
     else:
         frame.append(_spec(NoIndirect, "indirect", {}, {"irradiance": "irradiance"}, **size))
+    compose = _same("direct", "irradiance", "gbuffer", "params")
+    if config.gi and glossy(config):
+        compose["glossy"] = "glossy"
     frame.append(
-        _spec(
-            Compose,
-            "compose",
-            _same("direct", "irradiance", "gbuffer", "params"),
-            _same("combined", "indirect", "display"),
-            **size,
-        )
+        _spec(Compose, "compose", compose, _same("combined", "indirect", "display"), **size)
     )
     check(frame, views)
     return frame, views
@@ -288,6 +304,7 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
             {"vpls": "vpls" if config.bounces == 1 else "vpls-1"},
             count=config.vpls,
             k=k,
+            glossy=glossy(config),
         )
     ]
     visibility = _generations(config, stages, k)
@@ -353,6 +370,8 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
             k=pattern,
         ),
     ]
+    if glossy(config):
+        stages += _glossy_stages(config, k, visibility)
     if half:
         stages.append(
             _spec(
@@ -367,6 +386,28 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
                 {"irradiance": "irradiance"},
                 width=w,
                 height=h,
+            )
+        )
+    return stages
+
+
+def _glossy_stages(config: BuildConfig, k: int, visibility: dict) -> list[StageSpec]:
+    """The glossy part at full resolution, interleaved with the VPLs' subsets and filtered
+    where they are (K > 1)."""
+    size = {"width": config.width, "height": config.height}
+    k = k if _interleaved(config) else 1
+    inputs = {**_same("gbuffer", "vpls", "camera"), **visibility}
+    out = "glossy-raw" if k > 1 else "glossy"
+    stages = [_spec(GlossyGather, "glossy", inputs, {"radiance": out}, k=k, **size)]
+    if k > 1:
+        stages.append(
+            _spec(
+                InterleaveFilter,
+                "glossy-filter",
+                {"raw": "glossy-raw", **_same("gbuffer", "camera")},
+                {"irradiance": "glossy"},
+                k=k,
+                **size,
             )
         )
     return stages

@@ -242,9 +242,10 @@ class SceneGeometry:
                     "u_albedo": material.shading_albedo(),
                     "u_albedo_tex": ALBEDO_UNIT,
                     "u_two_sided": bool(material.two_sided),
+                    "u_lobe": material.shading_lobe(),
                     **(per_mesh(index) if per_mesh else {}),
                 },
-                optional=optional,
+                optional=(*optional, "u_lobe"),  # programs that shade no glossy light lack it
             )
             self._vao(prog, mesh).render(moderngl.TRIANGLES)
         self.ctx.front_face = "ccw"

@@ -14,7 +14,13 @@ from .defines import REBUILD_INDICES_BINDING, REBUILD_MESHES_BINDING, REBUILD_VE
 from .geometry import SceneGeometry
 
 RECORD = np.dtype(
-    [("bases", "<u4", 4), ("albedo", "<f4", 4), ("model", "<f4", 16), ("normal", "<f4", 16)]
+    [
+        ("bases", "<u4", 4),
+        ("albedo", "<f4", 4),
+        ("lobe", "<f4", 4),
+        ("model", "<f4", 16),
+        ("normal", "<f4", 16),
+    ]
 )  # mesh_table.glsl's MeshRecord (std430)
 TWO_SIDED, MIRRORED = 1, 2  # MeshRecord.bases.w's flags
 
@@ -44,6 +50,7 @@ class MeshTable:
         )  # fmt: skip
         data["albedo"][:, :3] = [m.material.shading_albedo() for m in scene.meshes]
         data["albedo"][:, 3] = layers if layers is not None else 0
+        data["lobe"][:, :2] = [m.material.shading_lobe() for m in scene.meshes]
         data["model"] = models.transpose(0, 2, 1).reshape(n, 16)  # GLSL is column-major
         data["normal"] = normals.transpose(0, 2, 1).reshape(n, 16)
         if self.records.size < data.nbytes:

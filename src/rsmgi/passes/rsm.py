@@ -3,7 +3,8 @@ has one view, a point light six). Each light kind's program is its GLSL module
 (shaders/lights/) followed by rsm.glsl.
 
 needs: scene, geometry, lights  ->  makes: rsm (the atlas: position + distance, normal,
-flux, depth), rsm-position, rsm-normal, rsm-flux
+flux, depth; with `glossy`, incident power and direction, and the lobe), rsm-position,
+rsm-normal, rsm-flux
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ from .defines import (
     OUT_IMAGE,
     OUT_IMAGE_2,
     OUT_IMAGE_3,
+    OUT_IMAGE_4,
+    OUT_IMAGE_5,
     RASTER_TARGET_BINDING,
 )
 from .fullscreen import BackgroundClear, groups
@@ -38,6 +41,18 @@ class RsmAtlas:
     flux: moderngl.Texture  # rgb watts reflected by each texel
     depth: moderngl.Texture
     size: int  # side of the atlas in texels
+    # With glossy materials (rsm.glsl): rgb watts arriving, a = toward the light; and
+    # x = the packed lobe (brdf.glsl pack_lobe). None without.
+    incident: moderngl.Texture | None = None
+    lobe: moderngl.Texture | None = None
+
+    @property
+    def targets(self) -> list[moderngl.Texture]:
+        return [self.position, self.normal, self.flux, *self.glossy_targets]
+
+    @property
+    def glossy_targets(self) -> list[moderngl.Texture]:
+        return [t for t in (self.incident, self.lobe) if t is not None]
 
 
 class RsmStage(Stage):
@@ -45,12 +60,18 @@ class RsmStage(Stage):
     makes = ("rsm", "rsm-position", "rsm-normal", "rsm-flux")
 
     def __init__(
-        self, ctx: moderngl.Context, spec: StageSpec, rsm_size: int, kinds: tuple[LightKind, ...]
+        self,
+        ctx: moderngl.Context,
+        spec: StageSpec,
+        rsm_size: int,
+        kinds: tuple[LightKind, ...],
+        glossy: bool = False,
     ) -> None:
         super().__init__(ctx, spec)
-        self.rsm_size = rsm_size
+        self.rsm_size, self.glossy = rsm_size, glossy
+        defines = {**DEFINES, "GLOSSY": int(glossy)}
         self.progs = {
-            kind: program(ctx, (kind.module, "rsm.glsl"), defines=DEFINES) for kind in kinds
+            kind: program(ctx, (kind.module, "rsm.glsl"), defines=defines) for kind in kinds
         }
         self.background = BackgroundClear(ctx)
         self.atlas: RsmAtlas | None = None
@@ -67,15 +88,19 @@ class RsmStage(Stage):
             try:
                 made = [self.ctx.texture((size, size), 4, dtype="f4") for _ in range(3)]
                 made.append(self.ctx.depth_texture((size, size)))
-                fbo = self.ctx.framebuffer(made[:3], made[3])
+                if self.glossy:
+                    made.append(self.ctx.texture((size, size), 4, dtype="f4"))
+                    made.append(self.ctx.texture((size, size), 1, dtype="f4"))
+                atlas = RsmAtlas(*made[:4], size, *made[4:])
+                fbo = self.ctx.framebuffer(atlas.targets, atlas.depth)
             except BaseException:
                 release_all(made)
                 raise
-        for t in made[:3]:
+        for t in atlas.targets:
             t.filter = (moderngl.NEAREST, moderngl.NEAREST)
             t.repeat_x = t.repeat_y = False
         release_all(self.atlas, self.fbo)
-        self.atlas = RsmAtlas(*made, size)
+        self.atlas = atlas
         self.fbo = fbo
 
     def _fit(self, lights: LightsSetup) -> None:
@@ -137,12 +162,18 @@ class ComputeRsmStage(RsmStage):
     RsmStage for them)."""
 
     def __init__(
-        self, ctx: moderngl.Context, spec: StageSpec, rsm_size: int, kinds: tuple[LightKind, ...]
+        self,
+        ctx: moderngl.Context,
+        spec: StageSpec,
+        rsm_size: int,
+        kinds: tuple[LightKind, ...],
+        glossy: bool = False,
     ) -> None:
         Stage.__init__(self, ctx, spec)
-        self.rsm_size = rsm_size
+        self.rsm_size, self.glossy = rsm_size, glossy
+        defines = {**DEFINES, "GLOSSY": int(glossy)}
         self.progs = {
-            kind: compute(ctx, (kind.module, "rsm_rebuild.glsl"), DEFINES) for kind in kinds
+            kind: compute(ctx, (kind.module, "rsm_rebuild.glsl"), defines) for kind in kinds
         }
         self.atlas: RsmAtlas | None = None
         self.fbo = None
@@ -172,8 +203,8 @@ class ComputeRsmStage(RsmStage):
             self.rasterizer.draw(self.table, view_proj, meshes, viewport=(x, y, s, s))
         a = self.atlas
         self.rasterizer.target.bind_to_storage_buffer(RASTER_TARGET_BINDING)
-        targets = (a.position, a.normal, a.flux)
-        for unit, tex in zip((OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3), targets, strict=True):
+        units = (OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3, OUT_IMAGE_4, OUT_IMAGE_5)
+        for unit, tex in zip(units, a.targets, strict=False):
             tex.bind_to_image(unit, read=False, write=True)
         array.use(0)
         # Tiles that no view draws this frame (fewer lights than the atlas has room for):

@@ -71,8 +71,11 @@ class VplBuffer:
             "exitance": a[:, 0, 3].copy(),
             "mean_flux": self.mean_flux(),
             "normal": a[:, 1, :3].copy(),
+            "lobe": a[:, 1, 3].copy(),
             "flux": a[:, 2, :3].copy(),
             "radius": a[:, 2, 3].copy(),
+            "incident": a[:, 3, :3].copy(),
+            "toward_light": a[:, 3, 3].copy(),
         }
 
 
@@ -114,8 +117,9 @@ class _Sampler:
 
     define = ""
 
-    def __init__(self, ctx: moderngl.Context) -> None:
-        self.prog = compute(ctx, "vpl_sample.glsl", {**DEFINES, self.define: 1})
+    def __init__(self, ctx: moderngl.Context, glossy: bool = False) -> None:
+        defines = {**DEFINES, self.define: 1, "GLOSSY": int(glossy)}
+        self.prog = compute(ctx, "vpl_sample.glsl", defines)
 
     def inputs(self, rsm: RsmAtlas, lights: LightsSetup) -> tuple[dict, dict]:
         """(textures, uniforms) beyond the RSM and the common uniforms."""
@@ -133,8 +137,8 @@ class _Jitter(_Sampler):
 class _Importance(_Sampler):
     define = "SAMPLER_IMPORTANCE"
 
-    def __init__(self, ctx: moderngl.Context) -> None:
-        super().__init__(ctx)
+    def __init__(self, ctx: moderngl.Context, glossy: bool = False) -> None:
+        super().__init__(ctx, glossy)
         self.pyramid = LuminancePyramid(ctx)
 
     def inputs(self, rsm: RsmAtlas, lights: LightsSetup) -> tuple[dict, dict]:
@@ -146,10 +150,12 @@ class VplStage(Stage):
     makes = ("vpls",)
     SAMPLERS: tuple[type[_Sampler], ...] = ()
 
-    def __init__(self, ctx: moderngl.Context, spec: StageSpec, count: int, k: int) -> None:
+    def __init__(
+        self, ctx: moderngl.Context, spec: StageSpec, count: int, k: int, glossy: bool = False
+    ) -> None:
         super().__init__(ctx, spec)
         self.count, self.k, self.grid = count, k, math.isqrt(count)
-        self.samplers = [cls(ctx) for cls in self.SAMPLERS]
+        self.samplers = [cls(ctx, glossy) for cls in self.SAMPLERS]
         self.out = VplBuffer(ctx.buffer(reserve=count * VPL_BYTES), count, k)
         self.stats_prog = compute(ctx, "vpl_stats.glsl", DEFINES)
 
@@ -168,6 +174,8 @@ class VplStage(Stage):
             "u_rsm_flux": rsm.flux,
             **textures,
         }
+        if rsm.incident is not None:
+            textures.update(u_rsm_incident=rsm.incident, u_rsm_lobe=rsm.lobe)
         uniforms = {
             "u_count": self.count,
             "u_grid": self.grid,
@@ -177,7 +185,7 @@ class VplStage(Stage):
             "u_radius_scale": params.radius_scale,
             **uniforms,
         }
-        bind_textures(sampler.prog, textures)
+        bind_textures(sampler.prog, textures, optional=("u_rsm_incident", "u_rsm_lobe"))
         # The grid has no seed, importance sampling no grid.
         set_uniforms(sampler.prog, uniforms, optional=("u_seed", "u_grid"))
         self.out.bind()

@@ -1,43 +1,45 @@
 """The glTF 2.0 metallic-roughness BRDF in numpy (the specification's appendix B: GGX,
 height-correlated Smith, Schlick Fresnel), and the Mitsuba 3 BSDFs that stand for it in
 validation, with the numerical check of that mapping (`bench/bsdf_mapping.py`,
-docs/validation.md). The renderer's glossy shading is still to come (issue 14); this
-fixes what it will be validated against.
+docs/validation.md). The renderer's GLSL twin is shaders/brdf.glsl; the tests hold the
+two to each other.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-DIELECTRIC_F0 = 0.04  # glTF: the Fresnel reflectance at normal incidence of non-metals
-ROUGHNESS_MIN = 0.05  # below this the GGX lobe is too sharp for VPLs (α = 0.0025)
+from ..scene.material import DIELECTRIC_F0, ROUGHNESS_MIN
 
 
-def ggx_d(n_h, roughness: float) -> np.ndarray:
-    """The GGX (Trowbridge–Reitz) normal distribution, α = roughness²."""
-    a2 = max(roughness, ROUGHNESS_MIN) ** 4
+def ggx_d(n_h, roughness: float, floor: float = ROUGHNESS_MIN) -> np.ndarray:
+    """The GGX (Trowbridge–Reitz) normal distribution, α = max(roughness, floor)²."""
+    a2 = max(roughness, floor) ** 4
     return a2 / (np.pi * (np.asarray(n_h) ** 2 * (a2 - 1.0) + 1.0) ** 2)
 
 
-def smith_v(n_l, n_v, roughness: float) -> np.ndarray:
+def smith_v(n_l, n_v, roughness: float, floor: float = ROUGHNESS_MIN) -> np.ndarray:
     """The height-correlated Smith visibility V = G / (4 n·l n·v)."""
-    a2 = max(roughness, ROUGHNESS_MIN) ** 4
+    a2 = max(roughness, floor) ** 4
     n_l, n_v = np.asarray(n_l), np.asarray(n_v)
     return 0.5 / (
         n_l * np.sqrt(n_v**2 * (1 - a2) + a2) + n_v * np.sqrt(n_l**2 * (1 - a2) + a2) + 1e-30
     )
 
 
-def gltf_brdf(base, metallic: float, roughness: float, wi, wo) -> np.ndarray:
+def gltf_brdf(
+    base, metallic: float, roughness: float, wi, wo, floor: float = ROUGHNESS_MIN
+) -> np.ndarray:
     """f(wi, wo) (1/sr, RGB) for unit vectors in the local frame (normal +z), shaped
-    (..., 3): the glTF specification's f_diffuse + f_specular with α = roughness²."""
+    (..., 3): the glTF specification's f_diffuse + f_specular with α = roughness²
+    (roughness at least `floor`)."""
     base = np.asarray(base, np.float64)
     wi, wo = np.asarray(wi, np.float64), np.asarray(wo, np.float64)
     n_l, n_v = wi[..., 2], wo[..., 2]
     h = wi + wo
     h = h / np.maximum(np.linalg.norm(h, axis=-1, keepdims=True), 1e-30)
     n_h, v_h = h[..., 2], np.sum(wo * h, axis=-1)
-    d, vis = ggx_d(n_h, roughness), smith_v(n_l, n_v, roughness)
+    d, vis = ggx_d(n_h, roughness, floor), smith_v(n_l, n_v, roughness, floor)
     f0 = DIELECTRIC_F0 * (1 - metallic) + base * metallic
     fresnel = f0 + (1 - f0) * (1 - np.abs(v_h[..., None])) ** 5
     diffuse = (1 - fresnel) * (base * (1 - metallic)) / np.pi
@@ -50,8 +52,9 @@ def mitsuba_bsdf(base, metallic: float, roughness: float, kind: str = "principle
     """The Mitsuba 3 BSDF dict for a glTF material. `principled` (the mapping used for
     validation, chosen by `bench/bsdf_mapping.py`): Mitsuba's principled BSDF with the
     same base colour, metallic and roughness and specular 0.5 (F0 = 0.04); `split`:
-    `roughconductor` for metals and `roughplastic` for dielectrics, GGX, α = roughness²."""
-    rgb = {"type": "rgb", "value": [float(c) for c in base]}
+    `roughconductor` for metals and `roughplastic` for dielectrics, GGX, α = roughness².
+    `base`: RGB, or a Mitsuba texture dict."""
+    rgb = base if isinstance(base, dict) else {"type": "rgb", "value": [float(c) for c in base]}
     alpha = max(roughness, ROUGHNESS_MIN) ** 2
     if kind == "principled":
         return {"type": "principled", "base_color": rgb, "metallic": float(metallic),

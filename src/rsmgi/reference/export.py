@@ -54,9 +54,14 @@ def _bsdf(mesh: Mesh, mesh_dir: Path, key: str) -> dict:
     reflectance = _rgb(material.shading_albedo())
     if material.texture is not None:
         reflectance = _bitmap(material, mesh_dir / f"{key}_albedo.exr")
-    diffuse = {"type": "diffuse", "reflectance": reflectance}
-    # Mitsuba's diffuse is one-sided (black from behind), as rsmgi's default.
-    return {"type": "twosided", "material": diffuse} if mesh.material.two_sided else diffuse
+    if material.glossy:  # the mapping that bench/bsdf_mapping.py chose (reference/brdf.py)
+        from .brdf import mitsuba_bsdf
+
+        bsdf = mitsuba_bsdf(reflectance, material.metallic, material.roughness)
+    else:
+        bsdf = {"type": "diffuse", "reflectance": reflectance}
+    # Mitsuba's BSDFs are one-sided (black from behind), as rsmgi's default.
+    return {"type": "twosided", "material": bsdf} if mesh.material.two_sided else bsdf
 
 
 def _bitmap(material, path: Path) -> dict:

@@ -286,6 +286,45 @@ def whiteroom() -> Scene:
     )
 
 
+def glossyroom() -> Scene:
+    """A closed 4 × 2.8 × 4 m room with a glossy floor (a glTF dielectric, roughness 0.3),
+    a rough gold sphere and a brushed aluminium box (glTF metals), coloured Lambertian
+    walls, lit by a spot at the back aimed at the floor in front of the camera: the floor
+    mirrors it (a direct highlight), and reflects the lit walls in its glossy indirect."""
+    w, h, d = 4.0, 2.8, 4.0
+    plaster = Material((0.75, 0.73, 0.7), name="plaster")
+    red, green = Material((0.7, 0.15, 0.1), name="red"), Material((0.15, 0.5, 0.15), name="green")
+    floor = Material((0.45, 0.3, 0.2), name="varnished_wood", roughness=0.3, brdf="gltf")
+    gold = Material((1.0, 0.77, 0.34), name="gold", metallic=1.0, roughness=0.35, brdf="gltf")
+    alu = Material((0.91, 0.92, 0.92), name="aluminium", metallic=1.0, roughness=0.5,
+                   brdf="gltf")  # fmt: skip
+    walls = [
+        quad((-w / 2, 0, d / 2), (w, 0, 0), (0, 0, -d), floor, "floor"),
+        quad((-w / 2, h, -d / 2), (w, 0, 0), (0, 0, d), plaster, "ceiling"),
+        quad((-w / 2, 0, -d / 2), (w, 0, 0), (0, h, 0), plaster, "back"),
+        quad((w / 2, 0, d / 2), (-w, 0, 0), (0, h, 0), plaster, "front"),
+        quad((-w / 2, 0, d / 2), (0, 0, -d), (0, h, 0), red, "left"),
+        quad((w / 2, 0, -d / 2), (0, 0, d), (0, h, 0), green, "right"),
+    ]
+    sphere = uv_sphere(0.45, gold, name="gold_sphere")
+    sphere.transform = translate((0.7, 0.45, -0.7))
+    objects = [sphere, _placed(box((0.7, 1.0, 0.7), alu, "aluminium_box"), (-0.9, 0.5, -1.0), 25)]
+    return Scene(
+        [*walls, *objects],
+        Camera(eye=(0.0, 1.5, 1.9), target=(0.0, 0.6, -1.0), fov_y=60.0),
+        SpotLight(
+            position=(0.0, 2.6, -1.8),
+            direction=(0.0, -1.0, 0.9),
+            intensity=(12.0, 11.5, 10.5),
+            beam_width=35.0,
+            cutoff=50.0,
+        ),
+        name="glossyroom",
+        description="a room with a glossy floor, a gold sphere and an aluminium box (glTF "
+        "metallic-roughness), lit by a spot",
+    )
+
+
 SCENES: dict[str, Callable[[], Scene]] = {
     "spheres": spheres,
     "cornell": cornell,
@@ -296,6 +335,7 @@ SCENES: dict[str, Callable[[], Scene]] = {
     "shelf": shelf,
     "atrium": _atrium,
     "whiteroom": whiteroom,
+    "glossyroom": glossyroom,
 }
 
 

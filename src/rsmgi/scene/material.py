@@ -1,10 +1,12 @@
-"""Materials in linear RGB: a Lambertian (diffuse) BRDF albedo/π for now, with the glTF
-metallic-roughness parameters kept for the glossy BRDF to come.
+"""Materials in linear RGB, with one of two BRDFs:
 
-Until then a metal is shaded as a Lambertian surface of its base colour, not as
-base × (1 − metallic): glTF's default metallicFactor is 1, so that rule would render most
-files black (Khronos' BoxTextured among them), while the directional albedo of a rough
-conductor with F0 = base colour is close to its base colour.
+* `lambert`: albedo/π, the default of built-in scenes, OBJ/MTL files and scene files
+  that give no metallic or roughness;
+* `gltf`: glTF 2.0 metallic-roughness (the specification's appendix B: GGX, height-
+  correlated Smith, Schlick Fresnel with F0 = mix(0.04, base, metallic), diffuse
+  (1 − F)·base·(1 − metallic)/π), the BRDF of glTF files and of scene-file materials
+  that set metallic or roughness. Roughness is clamped below ROUGHNESS_MIN for direct
+  light and below VPL_ROUGHNESS_MIN for light from VPLs (docs/technique.md says why).
 """
 
 from __future__ import annotations
@@ -15,13 +17,23 @@ import numpy as np
 
 from ..errors import InputError
 
+BRDFS = ("lambert", "gltf")
+DIELECTRIC_F0 = 0.04  # glTF: the Fresnel reflectance at normal incidence of non-metals
+# Roughness limits: below ROUGHNESS_MIN (α = 0.0025) the GGX peak of a point light is
+# narrower than a pixel's footprint at 1080p; a VPL stands for a patch of surface, and a
+# lobe narrower than the angle between neighbouring VPLs shows each one as a separate
+# highlight, so light from VPLs is shaded with roughness at least VPL_ROUGHNESS_MIN (at
+# the sender and the receiver; docs/technique.md gives the measurement).
+ROUGHNESS_MIN = 0.05
+VPL_ROUGHNESS_MIN = 0.25
+LAMBERT_ROUGHNESS = -1.0  # the G-buffer's and VPLs' roughness of a Lambertian surface
+
 
 @dataclass
 class Material:
     """Base colour `albedo` (a linear factor) × `texture` (8-bit sRGB, (H, W, 3|4), top row
-    first, sampled at the mesh's uvs with v pointing down the image as in glTF). Shading
-    is Lambertian with that albedo; `metallic` and `roughness` are kept for glossy shading
-    (see the module's note).
+    first, sampled at the mesh's uvs with v pointing down the image as in glTF). `brdf`
+    picks the BRDF (see the module); `metallic` and `roughness` are read by `gltf` alone.
 
     One-sided materials reflect only on the side their normal faces and are black on the
     other; every surface still blocks light from both sides.
@@ -33,6 +45,11 @@ class Material:
     texture: np.ndarray | None = None
     metallic: float = 0.0
     roughness: float = 1.0
+    brdf: str = "lambert"
+
+    @property
+    def glossy(self) -> bool:
+        return self.brdf == "gltf"
 
     def validate(self, where: str) -> None:
         a = np.asarray(self.albedo, dtype=np.float64)
@@ -42,6 +59,10 @@ class Material:
             v = getattr(self, name)
             if not (isinstance(v, int | float) and 0.0 <= v <= 1.0):
                 raise InputError(f"{where}: {name} {v!r} must be a number in [0, 1]")
+        if self.brdf not in BRDFS:
+            raise InputError(
+                f"{where}: brdf {self.brdf!r} unknown; choose one of {', '.join(BRDFS)}"
+            )
         t = self.texture
         if t is not None:
             ok = isinstance(t, np.ndarray) and t.dtype == np.uint8 and t.ndim == 3
@@ -49,6 +70,12 @@ class Material:
                 raise InputError(f"{where}: texture must be an (H, W, 3 or 4) uint8 sRGB array")
 
     def shading_albedo(self) -> np.ndarray:
-        """The linear factor the shaders multiply the texture by (the module says why
-        metallic does not darken it yet)."""
+        """The linear factor the shaders multiply the texture by: the base colour."""
         return np.asarray(self.albedo, np.float64)
+
+    def shading_lobe(self) -> tuple[float, float]:
+        """(roughness, metallic) as the G-buffer and the VPLs carry them: roughness
+        LAMBERT_ROUGHNESS marks a Lambertian surface."""
+        if not self.glossy:
+            return LAMBERT_ROUGHNESS, 0.0
+        return float(self.roughness), float(self.metallic)

@@ -120,7 +120,7 @@ void main() {
     float total = candidates[u_candidates - 1].w;
     int count = subsets * u_new_per;
     if (total <= 0.0) {
-        next[slot] = Vpl(vec4(0.0), vec4(0.0, 0.0, 1.0, 0.0), vec4(0.0));
+        next[slot] = Vpl(vec4(0.0), vec4(0.0, 0.0, 1.0, LAMBERT_ROUGHNESS), vec4(0.0), vec4(0.0));
         return;
     }
     // Subset s: a stratified set of u_new_per over the whole sum, rotated by s and seed.
@@ -137,8 +137,9 @@ void main() {
     float m_c = luminance(cand.rgb) / albedo[int(points[2 * c].w)].w;
     float area = luminance(flux) / max(m_c, 1e-30);
     float exitance = vpl_stats.x / max(area, 1e-30);
-    next[slot] = Vpl(vec4(x, exitance), vec4(n, 0.0),
-                     vec4(flux, volume_radius(flux, u_e_cut, u_radius_scale)));
+    // Further generations emit diffusely (docs/technique.md).
+    next[slot] = Vpl(vec4(x, exitance), vec4(n, LAMBERT_ROUGHNESS),
+                     vec4(flux, volume_radius(flux, u_e_cut, u_radius_scale)), vec4(0.0));
 }
 #endif
 #endif

@@ -1,5 +1,5 @@
-// Radiance = direct + gi_intensity · albedo/π · indirect irradiance (compute), and the
-// frame's display image: exposure, ACES filmic, sRGB.
+// Radiance = direct + gi_intensity · (albedo/π · indirect irradiance [+ the glossy part,
+// glossy.glsl]) (compute), and the frame's display image: exposure, ACES filmic, sRGB.
 #include "common.glsl"
 #include "tonemap.glsl"
 
@@ -13,12 +13,19 @@ uniform sampler2D u_direct;
 uniform sampler2D u_indirect;  // irradiance, W/m²
 uniform sampler2D u_albedo;
 uniform float u_gi_intensity;
+#if GLOSSY
+uniform sampler2D u_glossy;    // radiance that glossy receivers and VPLs add
+#endif
 
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, textureSize(u_direct, 0)))) return;
     vec3 albedo = texelFetch(u_albedo, px, 0).rgb;
-    vec3 indirect = u_gi_intensity * diffuse_brdf(albedo) * texelFetch(u_indirect, px, 0).rgb;
+    vec3 indirect = diffuse_brdf(albedo) * texelFetch(u_indirect, px, 0).rgb;
+#if GLOSSY
+    indirect += texelFetch(u_glossy, px, 0).rgb;
+#endif
+    indirect *= u_gi_intensity;
     imageStore(u_indirect_radiance, px, vec4(indirect, 1.0));
     vec3 combined = texelFetch(u_direct, px, 0).rgb + indirect;
     imageStore(u_combined, px, vec4(combined, 1.0));

@@ -1,6 +1,7 @@
 // Direct light of one light, deferred: the light module's irradiance, PCF shadow from its
-// RSM views, Lambertian BRDF. Writes outgoing radiance (W/(m² sr)); each light after the
-// first adds to what the ones before it wrote. Compiled after the light's module.
+// RSM views, and the surface's BRDF: Lambertian, or with GLOSSY the glTF BRDF of glossy
+// surfaces (brdf.glsl) toward the camera. Writes outgoing radiance (W/(m² sr)); each light
+// after the first adds to what the ones before it wrote. Compiled after the light's module.
 // A compute shader: full-screen fragment passes run far slower on compute GPUs (H100).
 #include "common.glsl"
 
@@ -12,6 +13,10 @@ uniform sampler2D u_normal;
 uniform sampler2D u_albedo;
 uniform bool u_accumulate;  // false for the first light
 #include "shadow.glsl"
+#if GLOSSY
+#include "brdf.glsl"
+uniform vec3 u_eye;
+#endif
 
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
@@ -19,11 +24,19 @@ void main() {
     vec4 p = texelFetch(u_position, px, 0);
     vec3 radiance = vec3(0.0);
     if (p.w != 0.0) {
-        vec3 n = texelFetch(u_normal, px, 0).xyz;
-        vec3 irradiance = light_irradiance(p.xyz, n);
+        vec4 n = texelFetch(u_normal, px, 0);  // w: roughness
+        vec3 irradiance = light_irradiance(p.xyz, n.xyz);
         if (any(greaterThan(irradiance, vec3(0.0))))  // p.w = 1 + its facet's normal
             irradiance *= shadow_visibility(p.xyz, unpack_unit(p.w - 1.0));
-        radiance = diffuse_brdf(texelFetch(u_albedo, px, 0).rgb) * irradiance;
+        vec4 albedo = texelFetch(u_albedo, px, 0);  // a: metallic
+#if GLOSSY
+        vec3 f = surface_brdf(albedo.rgb, albedo.a, n.w, ROUGHNESS_MIN, n.xyz,
+                              light_toward(p.xyz), normalize(u_eye - p.xyz));
+        // light_irradiance is 0 where n·l ≤ 0; a Lambertian surface keeps exactly base/π.
+        radiance = (n.w < 0.0 ? diffuse_brdf(albedo.rgb) : f) * irradiance;
+#else
+        radiance = diffuse_brdf(albedo.rgb) * irradiance;
+#endif
     }
     if (u_accumulate) radiance += imageLoad(u_out, px).rgb;
     imageStore(u_out, px, vec4(radiance, 1.0));

@@ -1,4 +1,5 @@
-// G-buffer from the camera: world position, normal, albedo.
+// G-buffer from the camera: world position, normal (w = roughness, < 0: Lambertian),
+// albedo (base colour, a = metallic).
 #include "common.glsl"
 #include "transform.glsl"
 
@@ -21,7 +22,7 @@ void main() {
         facet = -facet;
     }
     out_position = vec4(v_position, 1.0 + pack_unit(facet));
-    out_normal = vec4(n, 0.0);
-    out_albedo = vec4(albedo, 1.0);
+    out_normal = vec4(n, u_lobe.x);
+    out_albedo = vec4(albedo, u_lobe.y);
 }
 #endif

@@ -3,7 +3,8 @@
 // point the rasterizer interpolated to; its barycentrics interpolate the vertex normals;
 // the facet normal is the triangle's own. The same textures and conventions as the full
 // G-buffer: position.w = 1 + packed facet normal (0 = nothing), normals facing the
-// camera's side on two-sided surfaces, albedo = factor × the material texture's colour.
+// camera's side on two-sided surfaces, albedo = factor × the material texture's colour,
+// normal.w = roughness and albedo.a = metallic (gbuffer.glsl).
 //
 // COMPUTE_RASTER 0: ids, depth and texture colours come from the hardware rasterizer
 // (visibility.glsl). 1: ids and depth from the compute rasterizer's buffer (raster.glsl),
@@ -91,7 +92,7 @@ void main() {
         facet = -facet;
     }
     imageStore(u_position, px, vec4(position, 1.0 + pack_unit(facet)));
-    imageStore(u_normal, px, vec4(n, 0.0));
-    imageStore(u_albedo_out, px, vec4(albedo, 1.0));
+    imageStore(u_normal, px, vec4(n, m.lobe.x));
+    imageStore(u_albedo_out, px, vec4(albedo, m.lobe.y));
 }
 #endif

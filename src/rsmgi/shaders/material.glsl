@@ -1,9 +1,10 @@
 // A mesh's material, the same in the G-buffer and the RSM: albedo = base colour factor ×
-// base colour texture (sRGB-decoded by the texture format, mipmapped); scene/material.py
-// says why metallic does not darken it yet.
+// base colour texture (sRGB-decoded by the texture format, mipmapped), and the lobe
+// (roughness, metallic) of glTF materials: roughness LAMBERT_ROUGHNESS for Lambertian ones.
 // Untextured meshes bind a 1×1 white texture, so there is no branch.
 uniform vec3 u_albedo;          // base colour factor, linear
 uniform sampler2D u_albedo_tex;
 uniform bool u_two_sided;
+uniform vec2 u_lobe;            // (roughness, metallic): scene/material.py shading_lobe
 
 vec3 material_albedo(vec2 uv) { return u_albedo * texture(u_albedo_tex, uv).rgb; }

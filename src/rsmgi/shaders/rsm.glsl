@@ -14,6 +14,11 @@ uniform float u_tile_size;      // RSM size of one view
 layout(location = 0) out vec4 out_position;  // xyz world, w = the light's distance
 layout(location = 1) out vec4 out_normal;    // xyz, w = the texel's surface area (m², > 0: seen)
 layout(location = 2) out vec4 out_flux;      // rgb watts reflected, a = facet normal (pack_unit)
+#if GLOSSY
+#include "brdf.glsl"
+layout(location = 3) out vec4 out_incident;  // rgb watts arriving, a = toward the light (pack_unit)
+layout(location = 4) out vec4 out_lobe;      // x = pack_lobe(roughness, metallic)
+#endif
 
 #include "rsm_texel.glsl"
 
@@ -36,5 +41,9 @@ void main() {
     out_position = vec4(v_position, light_distance(v_position));
     out_normal = vec4(n, texel_area(v_position, n, ndc));
     out_flux = vec4(incident * material_albedo(v_uv), pack_unit(facet));
+#if GLOSSY
+    out_incident = vec4(incident, pack_unit(light_toward(v_position)));
+    out_lobe = vec4(pack_lobe(u_lobe.x, u_lobe.y), 0.0, 0.0, 0.0);
+#endif
 }
 #endif

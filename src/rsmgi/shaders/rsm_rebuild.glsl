@@ -15,6 +15,11 @@ layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
 layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_position;
 layout(rgba32f, binding = OUT_IMAGE_2) writeonly uniform image2D u_normal;
 layout(rgba32f, binding = OUT_IMAGE_3) writeonly uniform image2D u_flux;
+#if GLOSSY
+#include "brdf.glsl"
+layout(rgba32f, binding = OUT_IMAGE_4) writeonly uniform image2D u_incident;  // as rsm.glsl
+layout(r32f, binding = OUT_IMAGE_5) writeonly uniform image2D u_lobe;
+#endif
 #include "mesh_table.glsl"
 #include "raster_buffer.glsl"
 uniform sampler2DArray u_albedo_array;  // linear colours, layer 0 white (geometry.py)
@@ -40,6 +45,10 @@ void main() {
         imageStore(u_position, at, vec4(0.0));
         imageStore(u_normal, at, vec4(0.0));
         imageStore(u_flux, at, vec4(0.0));
+#if GLOSSY
+        imageStore(u_incident, at, vec4(0.0));
+        imageStore(u_lobe, at, vec4(0.0));
+#endif
         return;
     }
     bool back = (hit.x & BACK_FACE_BIT) != 0u;
@@ -76,5 +85,9 @@ void main() {
     imageStore(u_position, at, vec4(p, light_distance(p)));
     imageStore(u_normal, at, vec4(n, texel_area(p, n, ndc)));
     imageStore(u_flux, at, vec4(incident * albedo, pack_unit(facet)));
+#if GLOSSY
+    imageStore(u_incident, at, vec4(incident, pack_unit(light_toward(p))));
+    imageStore(u_lobe, at, vec4(pack_lobe(m.lobe.x, m.lobe.y)));
+#endif
 }
 #endif

@@ -1,11 +1,17 @@
-// The VPL buffer: one diffuse point emitter per entry, flux in watts per channel.
+// The VPL buffer: one point emitter per entry, flux in watts per channel. Every stage
+// treats a VPL as diffuse, with `flux` (its surface's base colour × the light it
+// received); the glossy stage (glossy.glsl) adds the difference that a glossy VPL's lobe,
+// or a glossy receiver, makes.
 // Python allocates VPL_STRIDE_VEC4 vec4s per VPL; the check below keeps both in step.
 struct Vpl {
     vec4 position;  // xyz world position, w = exitance luminance of its surface (W/m²)
-    vec4 normal;    // xyz unit normal of the emitting surface
+    vec4 normal;    // xyz unit normal of the emitting surface, w = its lobe (brdf.glsl
+                    // pack_lobe; LAMBERT_ROUGHNESS: diffuse)
     vec4 flux;      // rgb flux (W), a = radius of the light volume (m)
+    vec4 incident;  // glossy VPLs: rgb watts received (before the base colour, scaled like
+                    // flux), a = the direction toward the light (pack_unit)
 };
-#if VPL_STRIDE_VEC4 != 3
+#if VPL_STRIDE_VEC4 != 4
 #error "Vpl struct and VPL_STRIDE_VEC4 disagree"
 #endif
 

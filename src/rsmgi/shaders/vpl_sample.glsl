@@ -20,6 +20,10 @@ layout(std430, binding = VPL_BINDING) writeonly buffer VplBuffer { Vpl vpls[]; }
 uniform sampler2D u_rsm_position;
 uniform sampler2D u_rsm_normal;
 uniform sampler2D u_rsm_flux;
+#if GLOSSY
+uniform sampler2D u_rsm_incident;
+uniform sampler2D u_rsm_lobe;
+#endif
 #if defined SAMPLER_IMPORTANCE
 uniform sampler2D u_lum_pyramid;  // level l: sums of 2^l x 2^l texels' largest flux channel
 #else
@@ -101,7 +105,15 @@ void main() {
     float radius = volume_radius(flux, u_e_cut, u_radius_scale);
     // Exitance: the texel's reflected flux over the surface area it covers (rsm.glsl).
     float exitance = luminance(texelFetch(u_rsm_flux, texel, 0).rgb) / max(n.w, 1e-30);
+#if GLOSSY
+    vec4 incident = texelFetch(u_rsm_incident, texel, 0);
+    float lobe = texelFetch(u_rsm_lobe, texel, 0).r;
+    incident.rgb *= n.w == 0.0 ? 0.0 : weight;
+#else
+    vec4 incident = vec4(0.0);
+    float lobe = LAMBERT_ROUGHNESS;
+#endif
     vpls[slot] = Vpl(vec4(texelFetch(u_rsm_position, texel, 0).xyz, exitance),
-                     vec4(n.xyz, 0.0), vec4(flux, radius));
+                     vec4(n.xyz, lobe), vec4(flux, radius), incident);
 }
 #endif

@@ -94,7 +94,7 @@ class Viewer:
         self._closing = False
         self._bad_sizes: set[tuple[int, int]] = set()  # window sizes that failed to build
         make_current(self.ctx)
-        self.renderer = Renderer(self.ctx, self.config, self.params)  # draw() times it
+        self.renderer = Renderer(self.ctx, self.config, self.params, self.scene)  # draw() times it
         self.blit = compute(self.ctx, "window.glsl", DEFINES)
         self._window: tuple | None = None  # the image for the window and its framebuffer
         self.panel = Panel(self)
@@ -338,7 +338,7 @@ class Viewer:
         """New stages for `config`; on failure the running ones stay and the panel says why."""
         t0 = time.perf_counter()
         try:
-            new = Renderer(self.ctx, config, self.params)
+            new = Renderer(self.ctx, config, self.params, self.scene)
         except InputError as exc:
             self.say(str(exc))
             return False

@@ -166,6 +166,7 @@ class _Reader:
             texture=texture,
             metallic=min(max(metallic, 0.0), 1.0),
             roughness=min(max(roughness, 0.0), 1.0),
+            brdf="gltf",
         )
         cache[index] = material
         return material

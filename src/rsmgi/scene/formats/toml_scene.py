@@ -18,7 +18,7 @@ import numpy as np
 from ...errors import InputError
 from ..camera import Camera
 from ..lights import DirectionalLight, PointLight, SpotLight
-from ..material import Material
+from ..material import BRDFS, Material
 from ..mesh import Mesh, box, quad, uv_sphere
 from ..scene import Scene
 from .common import bounds, default_light, framing_camera
@@ -37,7 +37,7 @@ LIGHT_KEYS = {
     "point": {"kind", "name", "position", "intensity"},
     "directional": {"kind", "name", "direction", "irradiance", "center", "extent"},
 }
-MATERIAL_KEYS = {"albedo", "two_sided", "metallic", "roughness"}
+MATERIAL_KEYS = {"albedo", "two_sided", "metallic", "roughness", "brdf"}
 ANIMATION_KEYS = {"start", "end", "fps", "tracks"}
 TRACK_KEYS = {"target", "channel", "keys", "interpolation"}
 CHANNELS = {
@@ -418,8 +418,15 @@ def _override_materials(where: _Where, overrides: dict, meshes: list[Mesh]) -> N
             if "albedo" in spec:
                 m.albedo = _vec(where, "albedo", spec["albedo"], lo=0.0)
             for key in ("metallic", "roughness"):
-                if key in spec:
+                if key in spec:  # a glTF parameter: the material is glTF's from here
                     setattr(m, key, _number(where, key, spec[key], lo=0.0))
+                    m.brdf = "gltf"
+            if "brdf" in spec:
+                if spec["brdf"] not in BRDFS:
+                    raise where.error(
+                        "brdf", f"brdf {spec['brdf']!r} unknown; choose one of {', '.join(BRDFS)}"
+                    )
+                m.brdf = spec["brdf"]
             if "two_sided" in spec:
                 m.two_sided = _bool(where, "two_sided", spec["two_sided"])
 

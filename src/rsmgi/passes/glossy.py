@@ -1,0 +1,71 @@
+"""Stage: the glossy part of the indirect light (glossy.glsl), for scenes shaded with the
+glTF BRDF (`--glossy`). The other indirect stages treat every receiver and every VPL as
+diffuse; this one adds, per pixel, what glossy receivers and glossy VPLs change: radiance,
+interleaved with the VPLs' subsets (K = 1: every VPL at every pixel), then filtered by the
+interleave filter when K > 1. Compose adds it to the indirect radiance.
+
+needs: gbuffer, vpls, camera, [ism]  ->  makes: radiance (W/(m² sr), signed)
+"""
+
+from __future__ import annotations
+
+import moderngl
+
+from ..gpu import compute, set_uniforms
+from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
+from .fullscreen import bind_textures
+from .stage import Stage, StageSpec
+
+
+def _groups(n: int, size: int) -> int:
+    return (n + size - 1) // size
+
+
+class GlossyGather(Stage):
+    needs = ("gbuffer", "vpls", "camera")
+    may_need = ("ism",)
+    makes = ("radiance",)
+
+    def __init__(
+        self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, k: int = 1
+    ) -> None:
+        super().__init__(ctx, spec)
+        self.size, self.k = (width, height), k
+        defines = {
+            **DEFINES,
+            "TILE_X": IMAGE_GROUP,
+            "TILE_Y": IMAGE_GROUP,
+            "OUT_FORMAT": "rgba16f" if k > 1 else "rgba32f",  # K > 1: read by the filter alone
+            "ISM": int(self.has("ism")),
+        }
+        self.prog = compute(ctx, "glossy.glsl", defines)
+        self.radiance = ctx.texture(self.size, 4, dtype="f2" if k > 1 else "f4")
+
+    def execute(self, f) -> None:
+        gbuf, vpls = self.get(f, "gbuffer"), self.get(f, "vpls")
+        textures = {"u_position": gbuf.position, "u_normal": gbuf.normal, "u_albedo": gbuf.albedo}
+        if self.has("ism"):
+            ism = self.get(f, "ism")
+            textures["u_ism"] = ism.texture
+            set_uniforms(self.prog, ism.uniforms())
+        bind_textures(self.prog, textures)
+        set_uniforms(
+            self.prog,
+            {
+                "u_origin": f.sphere[0],
+                "u_eye": self.get(f, "camera").eye,
+                "u_image_size": self.size,
+                "u_k": self.k,
+                "u_count": vpls.count,
+                "u_clamp2": f.clamp2,
+                "u_clamp_cap2": f.clamp_cap2,
+            },
+        )
+        vpls.bind()
+        self.radiance.bind_to_image(OUT_IMAGE, read=False, write=True)
+        w, h, k = *self.size, self.k
+        self.prog.run(
+            _groups(_groups(w, k), IMAGE_GROUP), _groups(_groups(h, k), IMAGE_GROUP), k * k
+        )
+        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+        self.put(f, "radiance", self.radiance)

@@ -1,0 +1,57 @@
+// The glTF 2.0 metallic-roughness BRDF (the specification's appendix B), the GLSL twin of
+// reference/brdf.py's gltf_brdf (tests/test_glossy.py holds them to each other):
+//   f = (1 − F)·base·(1 − metallic)/π + F·D·V,  F = F0 + (1 − F0)(1 − v·h)⁵,
+//   F0 = mix(DIELECTRIC_F0, base, metallic),  D: GGX, V: height-correlated Smith,
+//   α = max(roughness, floor)² (scene/material.py gives the floors and why).
+// A surface of roughness < 0 (LAMBERT_ROUGHNESS) is Lambertian: f = base/π.
+
+float ggx_d(float n_h, float a2) {
+    float t = n_h * n_h * (a2 - 1.0) + 1.0;
+    return a2 / (PI * t * t);
+}
+
+float smith_v(float n_l, float n_v, float a2) {
+    float gv = n_l * sqrt(n_v * n_v * (1.0 - a2) + a2);
+    float gl = n_v * sqrt(n_l * n_l * (1.0 - a2) + a2);
+    return 0.5 / max(gv + gl, 1e-30);
+}
+
+// f(l, v) for unit world vectors toward the light (l) and the viewer (v) at normal n.
+// n·v is clamped to a small positive value rather than cut: interpolated normals turn
+// away from the camera at silhouettes, where a cut would leave black pixels.
+vec3 gltf_brdf(vec3 base, float metallic, float roughness, float floor_roughness, vec3 n,
+               vec3 l, vec3 v) {
+    float n_l = dot(n, l);
+    if (n_l <= 0.0) return vec3(0.0);
+    float n_v = clamp(dot(n, v), 1e-4, 1.0);
+    vec3 h = normalize(l + v);
+    float n_h = clamp(dot(n, h), 0.0, 1.0), v_h = clamp(dot(v, h), 0.0, 1.0);
+    float r = max(roughness, floor_roughness);
+    float a2 = r * r * r * r;
+    vec3 f0 = mix(vec3(DIELECTRIC_F0), base, metallic);
+    float s = 1.0 - v_h, s2 = s * s;
+    vec3 fresnel = f0 + (1.0 - f0) * (s2 * s2 * s);
+    return (1.0 - fresnel) * base * ((1.0 - metallic) / PI)
+         + fresnel * (ggx_d(n_h, a2) * smith_v(n_l, n_v, a2));
+}
+
+// The BRDF of a G-buffer or VPL surface: Lambertian where roughness < 0.
+vec3 surface_brdf(vec3 base, float metallic, float roughness, float floor_roughness, vec3 n,
+                  vec3 l, vec3 v) {
+    if (roughness < 0.0) return dot(n, l) > 0.0 ? diffuse_brdf(base) : vec3(0.0);
+    return gltf_brdf(base, metallic, roughness, floor_roughness, n, l, v);
+}
+
+// (roughness, metallic) of a VPL, packed into one float as an integer below 2^24 (exact
+// in float32): 12 bits each; LAMBERT_ROUGHNESS (< 0) for a Lambertian one.
+float pack_lobe(float roughness, float metallic) {
+    if (roughness < 0.0) return LAMBERT_ROUGHNESS;
+    return floor(clamp(roughness, 0.0, 1.0) * 4095.0 + 0.5) * 4096.0
+         + floor(clamp(metallic, 0.0, 1.0) * 4095.0 + 0.5);
+}
+
+vec2 unpack_lobe(float code) {
+    if (code < 0.0) return vec2(LAMBERT_ROUGHNESS, 0.0);
+    float r = floor(code / 4096.0);
+    return vec2(r, code - r * 4096.0) / 4095.0;
+}

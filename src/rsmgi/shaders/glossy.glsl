@@ -1,0 +1,121 @@
+// The glossy part of the indirect light (passes/glossy.py): what the glTF BRDF of glossy
+// receivers and the lobes of glossy VPLs add to the diffuse estimate that the other
+// indirect stages make. Those treat every receiver as base/π (compose.glsl) and every VPL
+// as a diffuse emitter of its flux; this pass sums, per pixel and VPL,
+//     G · (f_x(l, v) ⊙ e_v(−l) − base_x/π ⊙ Φ_v/π),
+// G the clamped geometry term (vpl_geometry_pi), f_x the receiver's BRDF toward the
+// camera, e_v the VPL's emission per unit G: Φ_v/π for a diffuse VPL, Φ_in ⊙ f_v(ω_in, −l)
+// for a glossy one (Φ_in the power its surface received from ω_in). The result is
+// radiance (W/(m² sr)), signed (Fresnel takes light from the diffuse term); the sum over
+// every pair with the diffuse estimate is the one-bounce glTF estimate. Pairs of a
+// Lambertian receiver and a diffuse VPL add exactly 0 and are skipped, and a tile without
+// glossy pixels stages only glossy VPLs. Interleaved like gather.glsl (subset per
+// sub-image, scaled by K²), filtered by the same filter; positions relative to u_origin.
+#include "common.glsl"
+#include "vpl.glsl"
+#include "brdf.glsl"
+#if ISM
+#include "ism.glsl"
+#endif
+
+#if defined COMPUTE_SHADER
+layout(local_size_x = TILE_X, local_size_y = TILE_Y) in;
+layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
+layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
+uniform sampler2D u_position;
+uniform sampler2D u_normal;    // w: roughness (< 0: Lambertian)
+uniform sampler2D u_albedo;    // a: metallic
+uniform ivec2 u_image_size;
+uniform vec3 u_origin;
+uniform vec3 u_eye;
+uniform int u_k;
+uniform int u_count;
+uniform float u_clamp2;
+uniform float u_clamp_cap2;
+#if ISM
+#include "ism_lookup.glsl"
+#endif
+
+const int THREADS = TILE_X * TILE_Y;
+// Staged VPL: (p, 1/d_min²), (n, lobe), (Φ, index), (Φ_in, toward the light).
+shared vec4 s_a[THREADS];
+shared vec4 s_b[THREADS];
+shared vec4 s_c[THREADS];
+shared vec4 s_d[THREADS];
+shared uint s_count;
+shared uint s_glossy;  // pixels of this tile with a glossy surface
+
+// What a glossy VPL sends toward direction w per unit G: Φ_in ⊙ f_v(ω_in, w).
+vec3 vpl_emission(vec4 b, vec4 c, vec4 d, vec3 w) {
+    if (b.w < 0.0) return c.rgb / PI;
+    vec2 lobe = unpack_lobe(b.w);  // (roughness, metallic)
+    vec3 incident = d.rgb;
+    // flux = Φ_in ⊙ base: the base colour back, where any light arrived.
+    vec3 base = mix(vec3(0.0), c.rgb / max(incident, vec3(1e-30)), greaterThan(incident, vec3(0.0)));
+    return incident * gltf_brdf(base, lobe.y, lobe.x, VPL_ROUGHNESS_MIN, b.xyz,
+                                unpack_unit(d.a), w);
+}
+
+void main() {
+    int sx = int(gl_WorkGroupID.z) % u_k, sy = int(gl_WorkGroupID.z) / u_k;
+    uint tid = gl_LocalInvocationIndex;
+    if (tid == 0u) {
+        s_count = 0u;
+        s_glossy = 0u;
+    }
+    barrier();
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy) * u_k + ivec2(sx, sy);
+    bool inside = all(lessThan(px, u_image_size));
+    ivec2 at = min(px, u_image_size - 1);
+    vec4 p4 = texelFetch(u_position, at, 0);
+    vec4 n4 = texelFetch(u_normal, at, 0);
+    vec4 a4 = texelFetch(u_albedo, at, 0);
+    bool live = inside && p4.w != 0.0;
+    bool glossy = live && n4.w >= 0.0;
+    if (glossy) atomicAdd(s_glossy, 1u);
+    vec3 x = p4.xyz - u_origin, n = n4.xyz, base = a4.rgb;
+    vec3 v = normalize(u_eye - p4.xyz);
+    vec3 lambert = diffuse_brdf(base);
+    vec3 acc = vec3(0.0);
+    barrier();
+    bool tile_glossy = s_glossy != 0u;
+
+    int per_subset = u_count / (u_k * u_k);
+    int first = int(gl_WorkGroupID.z) * per_subset;
+    for (int start = 0; start < per_subset; start += THREADS) {
+        int idx = start + int(tid);
+        if (idx < per_subset) {
+            Vpl w = vpls[first + idx];
+            bool lit = any(greaterThan(w.flux.rgb + w.incident.rgb, vec3(0.0)));
+            if (lit && (tile_glossy || w.normal.w >= 0.0)) {
+                uint slot = atomicAdd(s_count, 1u);
+                s_a[slot] = vec4(w.position.xyz - u_origin, vpl_inv_clamp2(w, u_clamp2, u_clamp_cap2));
+                s_b[slot] = w.normal;
+                s_c[slot] = vec4(w.flux.rgb, float(first + idx));  // w: index, for its ISM
+                s_d[slot] = w.incident;
+            }
+        }
+        barrier();
+        uint count = s_count;
+        for (uint j = 0u; live && j < count; ++j) {
+            vec4 a = s_a[j], b = s_b[j];
+            if (!glossy && b.w < 0.0) continue;  // both diffuse: the other stages have it
+            vec3 d = a.xyz - x;
+            float g = vpl_geometry_pi(d, n, b.xyz, a.w);
+            if (g <= 0.0) continue;
+            float dist = length(d);
+#if ISM
+            g *= ism_visibility(int(s_c[j].w), -d, dist, b.xyz);
+            if (g <= 0.0) continue;
+#endif
+            vec3 l = d / dist;
+            vec3 f = glossy ? gltf_brdf(base, a4.a, n4.w, VPL_ROUGHNESS_MIN, n, l, v) : lambert;
+            acc += g * (f * vpl_emission(b, s_c[j], s_d[j], -l) - lambert * (s_c[j].rgb / PI));
+        }
+        barrier();
+        if (tid == 0u) s_count = 0u;
+        barrier();
+    }
+    if (inside) imageStore(u_out, px, vec4(acc * float(u_k * u_k), 0.0));
+}
+#endif

@@ -1,0 +1,288 @@
+"""Glossy shading (--glossy, issue 14): brdf.glsl is reference/brdf.py's glTF BRDF; direct
+light on a glossy plane is f(l, v)·E in closed form; the glossy stage's sum is the brute-
+force sum over the frame's own VPLs; Lambertian scenes are unchanged to the bit; glTF
+materials reach the G-buffer, the RSM and the VPLs, and scene files and Mitsuba."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from helpers import raw_texture, render, unpack_unit, vpl_clamp2
+from rsmgi.errors import InputError
+from rsmgi.gpu.shaders import source
+from rsmgi.passes.defines import DEFINES
+from rsmgi.passes.stage import CLAMP_CAP
+from rsmgi.reference.brdf import gltf_brdf
+from rsmgi.scene import (
+    Camera,
+    DirectionalLight,
+    Material,
+    Scene,
+    SpotLight,
+    load,
+    quad,
+    translate,
+    uv_sphere,
+)
+from rsmgi.scene.material import LAMBERT_ROUGHNESS, ROUGHNESS_MIN, VPL_ROUGHNESS_MIN
+
+SMALL = {"width": 64, "height": 48, "vpls": 64, "rsm_size": 128}
+
+
+def _frame(n: np.ndarray) -> np.ndarray:
+    """(..., 3, 3) rows: an orthonormal frame with `n` as its third axis, for each n."""
+    t = np.cross(n, np.where(np.abs(n[..., :1]) < 0.9, [1.0, 0, 0], [0, 1.0, 0]))
+    t /= np.linalg.norm(t, axis=-1, keepdims=True)
+    return np.stack([t, np.cross(n, t), n], -2)
+
+
+def _local(frames: np.ndarray, w: np.ndarray) -> np.ndarray:
+    return np.einsum("...ij,...j->...i", frames, w)
+
+
+def test01_brdf_glsl_is_the_numpy_brdf(ctx):
+    """At 256 random (n, l, v) and materials, brdf.glsl's gltf_brdf equals
+    reference/brdf.py's to float precision (relative 1e-4 of the larger value)."""
+    rng = np.random.default_rng(3)
+    count = 256
+
+    def unit(m):
+        v = rng.normal(size=(m, 3))
+        return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+    n, wl, v = unit(count), unit(count), unit(count)
+    wl *= np.sign((wl * n).sum(1))[:, None]  # lit from the normal's side
+    v *= np.sign((v * n).sum(1))[:, None] * np.where(np.arange(count) % 8 == 0, -1, 1)[:, None]
+    mat = np.column_stack([rng.uniform(0, 1, (count, 3)), rng.integers(0, 2, count),
+                           rng.uniform(0, 1, count)])  # fmt: skip
+    code = (
+        source(("common.glsl", "brdf.glsl"), "COMPUTE_SHADER", DEFINES)
+        + """
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) buffer Data { vec4 data[]; };
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    vec4 m = data[5 * i + 3], w = data[5 * i + 4];
+    data[5 * i] = vec4(gltf_brdf(m.rgb, m.w, w.x, ROUGHNESS_MIN, data[5 * i].xyz,
+                                 data[5 * i + 1].xyz, data[5 * i + 2].xyz), 0.0);
+}
+"""
+    )
+    data = np.zeros((count, 5, 4), np.float32)
+    data[:, 0, :3], data[:, 1, :3], data[:, 2, :3] = n, wl, v
+    data[:, 3, :3], data[:, 3, 3], data[:, 4, 0] = mat[:, :3], mat[:, 3], mat[:, 4]
+    buf = ctx.buffer(data.tobytes())
+    prog = ctx.compute_shader(code)
+    buf.bind_to_storage_buffer(0)
+    prog.run(count // 64)
+    got = np.frombuffer(buf.read(), np.float32).reshape(count, 5, 4)[:, 0, :3]
+    buf.release()
+    prog.release()
+    frames = _frame(n)
+    expect = np.array([
+        gltf_brdf(mat[i, :3], mat[i, 3], mat[i, 4], frames[i] @ wl[i], frames[i] @ v[i])
+        for i in range(count)
+    ])  # fmt: skip
+    front = (v * n).sum(1) > 1e-3
+    scale = np.maximum(np.abs(expect).max(1, keepdims=True), 1e-6)
+    np.testing.assert_allclose((got / scale)[front], (expect / scale)[front], atol=2e-4)
+    # Seen from behind the shading normal (a silhouette's interpolated normal), n·v is
+    # clamped to 1e-4 rather than cut to 0.
+    assert (got[~front] > 0).all() and np.isfinite(got).all()
+
+
+def _glossy_plane(roughness: float, metallic: float) -> Scene:
+    m = Material((0.6, 0.4, 0.2), name="plane", roughness=roughness, metallic=metallic,
+                 brdf="gltf")  # fmt: skip
+    return Scene(
+        [quad((-3, 0, 3), (6, 0, 0), (0, 0, -6), m, "plane")],
+        Camera(eye=(0.0, 1.2, 1.5), target=(0.0, 0.0, -0.5), fov_y=60.0),
+        DirectionalLight(direction=(0.3, -0.8, 0.6), irradiance=(2.0, 2.0, 2.0)),
+        name="glossy-plane",
+    )
+
+
+@pytest.mark.parametrize(("roughness", "metallic"), [(0.3, 0.0), (0.5, 1.0), (0.01, 0.0)])
+def test02_direct_light_on_a_glossy_plane_is_f_times_irradiance(ctx, roughness, metallic):
+    """A sun on a glTF plane: every pixel's direct radiance is f(l, v)·E·cosθ with f the
+    numpy BRDF at the pixel's own view direction (roughness below ROUGHNESS_MIN shaded at
+    ROUGHNESS_MIN), within 0.5% (half floats in the G-buffer's normal), 1% at the peak of
+    the sharpest lobe (float32 near D's maximum)."""
+    scene = _glossy_plane(roughness, metallic)
+    r = render(ctx, scene, gi=False, **SMALL)
+    p = raw_texture(r.frame.gbuffer.position)
+    ours = r.read("direct").astype(np.float64)
+    r.release()
+    lit = p[..., 3] > 0
+    wl = -np.array(scene.lights[0].direction, np.float64)
+    wl /= np.linalg.norm(wl)
+    v = np.asarray(scene.camera.eye) - p[..., :3]
+    v /= np.linalg.norm(v, axis=-1, keepdims=True)
+    frame = _frame(np.array([0.0, 1.0, 0.0]))  # world → the plane's frame (normal +y)
+    f = gltf_brdf((0.6, 0.4, 0.2), metallic, roughness, frame @ wl, v[lit] @ frame.T)
+    expect = f * (2.0 * wl[1])  # E = E_sun cosθ
+    rtol = 5e-3 if roughness >= ROUGHNESS_MIN else 1e-2
+    np.testing.assert_allclose(ours[lit], expect, rtol=rtol, atol=1e-4 * expect.max())
+    if roughness < ROUGHNESS_MIN:  # shaded at the limit: finite, and sharply peaked
+        assert np.isfinite(ours).all() and expect.max() > 20 * np.median(expect)
+
+
+def _glossy_box() -> Scene:
+    """A glossy floor, a glossy back wall and a gold sphere under a spot, seen by the
+    camera: glossy receivers, glossy VPLs and diffuse ones (the white side wall)."""
+    floor = Material((0.5, 0.4, 0.3), name="floor", roughness=0.3, brdf="gltf")
+    back = Material((0.2, 0.5, 0.3), name="back", roughness=0.6, metallic=0.0, brdf="gltf")
+    gold = Material((1.0, 0.77, 0.34), name="gold", metallic=1.0, roughness=0.4, brdf="gltf")
+    white = Material((0.8, 0.8, 0.8), name="white")
+    sphere = uv_sphere(0.3, gold, 24, 12, "sphere")
+    sphere.transform = translate((0.3, 0.3, -0.6))
+    return Scene(
+        [
+            quad((-1.5, 0, 1.5), (3, 0, 0), (0, 0, -3), floor, "floor"),
+            quad((-1.5, 0, -1.5), (3, 0, 0), (0, 2, 0), back, "back"),
+            quad((-1.5, 0, 1.5), (0, 0, -3), (0, 2, 0), white, "left"),
+            sphere,
+        ],
+        Camera(eye=(0.4, 1.2, 1.6), target=(-0.2, 0.4, -1.0), fov_y=60.0),
+        SpotLight(
+            position=(0.8, 1.8, 0.6),
+            direction=(-1.0, -1.2, -1.3),
+            intensity=(6.0, 6.0, 6.0),
+            beam_width=30,
+            cutoff=45,
+        ),
+        name="glossy-box",
+    )
+
+
+def _emission(vpl: dict, i: int, w: np.ndarray) -> np.ndarray:
+    """e_v(w) per unit geometry term (glossy.glsl): Φ/π, or Φ_in ⊙ f_v(ω_in, w)."""
+    flux = vpl["flux"][i]
+    if vpl["lobe"][i] < 0:
+        return np.broadcast_to(flux / np.pi, w.shape)
+    code = vpl["lobe"][i]
+    rough, metal = np.floor(code / 4096.0) / 4095.0, (code % 4096) / 4095.0
+    inc = vpl["incident"][i]
+    base = np.where(inc > 0, flux / np.maximum(inc, 1e-30), 0.0)
+    frame = _frame(vpl["normal"][i])
+    wi = frame @ unpack_unit(np.array(vpl["toward_light"][i]))
+    return inc * gltf_brdf(base, metal, rough, np.broadcast_to(wi, w.shape), w @ frame.T,
+                           floor=VPL_ROUGHNESS_MIN)  # fmt: skip
+
+
+def _receiver_brdf(gb: dict, wl: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Each pixel's BRDF toward wl (the light) from v: base/π, or glTF's per lobe."""
+    n4, a4 = gb["normal"], gb["albedo"]
+    f = np.broadcast_to(a4[:, :3] / np.pi, wl.shape).copy()
+    frames = _frame(n4[:, :3])
+    for rough, metal in {tuple(x) for x in np.c_[n4[:, 3], a4[:, 3]] if x[0] >= 0}:
+        m = (n4[:, 3] == rough) & (a4[:, 3] == metal)
+        f[m] = gltf_brdf(a4[m, :3], metal, rough, _local(frames[m], wl[m]),
+                         _local(frames[m], v[m]), floor=VPL_ROUGHNESS_MIN)  # fmt: skip
+    return f
+
+
+def test03_the_glossy_stage_is_the_brute_force_sum(ctx):
+    """Every pixel's glossy radiance (tiled: every VPL at every pixel) equals the numpy sum
+    over the frame's VPLs of G·(f_x ⊙ e_v − base/π ⊙ Φ/π), with each VPL's clamp, the
+    receivers' BRDF from the G-buffer: within 1% of the image's largest value or 3% of
+    the pixel's own (the packed light direction and float32 arithmetic), at pixels seen
+    at n·v > 0.01 (below, n·v is clamped)."""
+    scene = _glossy_box()
+    r = render(ctx, scene, indirect="tiled", glossy="on", **SMALL)
+    names = ("position", "normal", "albedo")
+    full = {name: raw_texture(getattr(r.frame.gbuffer, name)) for name in names}
+    vpl = r.frame.vpls.read()
+    ours = raw_texture(r.frame["glossy"])[..., :3]
+    cap = CLAMP_CAP * r.frame.sphere[1]
+    r.release()
+    live = full["position"][..., 3] > 0
+    gb = {name: full[name][live] for name in names}
+    x, n = gb["position"][:, :3], gb["normal"][:, :3]
+    v = np.asarray(scene.camera.eye) - x
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    assert (gb["normal"][:, 3] >= 0).any() and (gb["normal"][:, 3] < 0).any()
+    assert (vpl["lobe"] >= 0).any() and (vpl["lobe"] < 0).any()
+    clamp2 = vpl_clamp2(vpl, cap=cap)
+    lambert = gb["albedo"][:, :3] / np.pi
+    expect = np.zeros_like(x)
+    for i in np.flatnonzero((vpl["flux"] > 0).any(1)):
+        d = vpl["position"][i] - x
+        d2 = (d * d).sum(1)
+        wl = d / np.sqrt(d2)[:, None]
+        g = np.maximum((n * d).sum(1), 0) * np.maximum(-(vpl["normal"][i] * d).sum(1), 0)
+        g /= d2 * np.maximum(d2, clamp2[i])
+        f = _receiver_brdf(gb, wl, v)
+        expect += g[:, None] * (f * _emission(vpl, i, -wl) - lambert * vpl["flux"][i] / np.pi)
+    seen = (n * v).sum(1) > 0.01
+    scale = np.abs(expect).max()
+    assert scale > 0 and seen.mean() > 0.9
+    np.testing.assert_allclose(ours[live][seen], expect[seen], rtol=0.03, atol=0.01 * scale)
+    assert np.abs(ours[live][seen] - expect[seen]).mean() < 1e-3 * scale
+
+
+def test04_lambertian_scenes_are_unchanged_by_glossy_shading(ctx):
+    """`cornell` has no glTF material: --glossy on renders it exactly as off (the glossy
+    part is exactly 0), and auto with the scene builds no glossy stage."""
+    from rsmgi import Renderer, RenderSettings
+
+    scene = load("cornell")
+    images = {}
+    for mode in ("on", "off"):
+        r = render(ctx, scene, indirect="interleaved", glossy=mode, **SMALL)
+        images[mode] = r.read("combined")
+        r.release()
+    np.testing.assert_array_equal(images["on"], images["off"])
+    with Renderer(ctx, RenderSettings(**SMALL), scene=scene) as r:
+        assert r.config.glossy == "off" and "glossy" not in [s.name for s in r.stages]
+    with Renderer(ctx, RenderSettings(**SMALL), scene=load("glossyroom")) as r:
+        assert r.config.glossy == "on" and "glossy" in [s.name for s in r.stages]
+
+
+def test05_glossy_materials_reach_the_gbuffer_and_the_vpls(ctx):
+    """The G-buffer carries roughness (normal.w, LAMBERT_ROUGHNESS for Lambertian
+    surfaces) and metallic (albedo.a) on every G-buffer path; every lit VPL on a glossy
+    surface carries its lobe, the light it received (flux = incident ⊙ base colour) and
+    the direction toward the spot."""
+    scene = _glossy_box()
+    for path in ({"gbuffer": "full"}, {"gbuffer": "visibility", "raster": "hw"},
+                 {"gbuffer": "visibility", "raster": "compute"}):  # fmt: skip
+        r = render(ctx, scene, glossy="on", **SMALL, **path)
+        n4 = raw_texture(r.frame.gbuffer.normal)
+        a4 = raw_texture(r.frame.gbuffer.albedo)
+        vpl = r.frame.vpls.read()
+        r.release()
+        rough = set(np.round(n4[..., 3][n4[..., :3].any(-1)], 2))
+        assert rough <= {0.3, 0.6, 0.4, LAMBERT_ROUGHNESS}, (path, rough)
+        assert {0.3, 0.6, 0.4, LAMBERT_ROUGHNESS} <= rough, path
+        assert set(np.round(a4[..., 3][a4[..., :3].any(-1)], 2)) == {0.0, 1.0}
+    lit = (vpl["flux"] > 0).any(1)
+    glossy = lit & (vpl["lobe"] >= 0)
+    assert glossy.sum() > 10 and (lit & (vpl["lobe"] < 0)).sum() > 0
+    base = vpl["flux"][glossy] / vpl["incident"][glossy]
+    assert (base > 0).all() and (base <= 1.0 + 1e-4).all()
+    toward = unpack_unit(vpl["toward_light"][glossy])
+    spot = np.array(scene.lights[0].position) - vpl["position"][glossy]
+    spot /= np.linalg.norm(spot, axis=1, keepdims=True)
+    assert (np.einsum("ij,ij->i", toward, spot) > 0.999).all()
+
+
+def test06_scene_files_and_the_mitsuba_export_carry_the_brdf(tmp_path):
+    """A scene file's metallic or roughness makes the material glTF's; `brdf` names one
+    and an unknown name is refused; the export gives glTF materials `principled`."""
+    from rsmgi.reference.export import export_scene
+
+    path = tmp_path / "s.toml"
+    path.write_text('base = "cornell"\n[materials.white]\nroughness = 0.4\n'
+                    '[materials.red]\nbrdf = "gltf"\n')  # fmt: skip
+    scene = load(str(path))
+    kinds = {m.material.name: m.material.brdf for m in scene.meshes}
+    assert kinds["white"] == "gltf" and kinds["red"] == "gltf" and kinds["green"] == "lambert"
+    exported = export_scene(scene, 8, 8, 4, "one", tmp_path)
+    bsdfs = [v["bsdf"] for v in exported.values() if isinstance(v, dict) and "bsdf" in v]
+    types = {b.get("material", b)["type"] for b in bsdfs}
+    assert types == {"principled", "diffuse"}
+    path.write_text('base = "cornell"\n[materials.white]\nbrdf = "shiny"\n')
+    with pytest.raises(InputError, match="brdf 'shiny' unknown; choose one of lambert, gltf"):
+        load(str(path))
