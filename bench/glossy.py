@@ -22,6 +22,7 @@ import numpy as np
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
 from rsmgi.lights.base import LUMINANCE
+from rsmgi.pipeline import read_texture
 from rsmgi.reference.compare import compare, render_references
 from rsmgi.scene import load
 
@@ -47,12 +48,6 @@ def above_twice(ours: np.ndarray, ref_a: np.ndarray, ref_b: np.ndarray, mask) ->
     ref = 0.5 * (ref_a + ref_b) @ LUMINANCE
     sigma = 0.5 * np.abs(ref_a - ref_b) @ LUMINANCE
     return float(((ours @ LUMINANCE > 2 * ref + 3 * sigma) & mask).sum() / max(mask.sum(), 1))
-
-
-def raw_texture(tex) -> np.ndarray:
-    w, h = tex.size
-    dtype = {"f4": np.float32, "f2": np.float16}[tex.dtype]
-    return np.flipud(np.frombuffer(tex.read(), dtype).reshape(h, w, 4)).astype(np.float64)
 
 
 def mapping_ratio(gb: dict, direct: np.ndarray, scene) -> float:
@@ -116,7 +111,7 @@ def main() -> None:
                            visibility=visibility, indirect="interleaved")  # fmt: skip
         with Renderer(ctx, s, scene=scene) as r:
             result = compare(r, scene, ref)
-            r_gbuffer = {n: raw_texture(getattr(r.frame.gbuffer, n))
+            r_gbuffer = {n: read_texture(getattr(r.frame.gbuffer, n), 4).astype(np.float64)
                          for n in ("position", "normal", "albedo")}  # fmt: skip
         c, images = result["components"], result["images"]
         ia, ib = ref.component("indirect")

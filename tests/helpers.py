@@ -30,10 +30,7 @@ def vpl_data(n: int) -> np.ndarray:
 
 def raw_texture(tex) -> np.ndarray:
     """All four channels of an RGBA texture as float64, top row first."""
-    dtype = {"f4": np.float32, "f2": np.float16}[tex.dtype]
-    w, h = tex.size
-    a = np.frombuffer(tex.read(), dtype).reshape(h, w, tex.components)
-    return np.flipud(a).astype(np.float64)
+    return read_texture(tex, 4).astype(np.float64)
 
 
 def pixel_rays(camera: Camera, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:

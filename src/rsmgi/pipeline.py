@@ -233,11 +233,12 @@ def make_current(ctx: moderngl.Context) -> None:
     ctx.__enter__()
 
 
-def read_texture(tex: moderngl.Texture) -> np.ndarray:
+def read_texture(tex: moderngl.Texture, channels: int = 3) -> np.ndarray:
+    """The texture's first `channels` channels (float32, or uint8 for 8-bit), top row first."""
     # Compute passes wrote with imageStore: make those writes visible to glGetTexImage.
     tex.ctx.memory_barrier(moderngl.TEXTURE_UPDATE_BARRIER_BIT)
     dtype = {"f4": np.float32, "f2": np.float16, "f1": np.uint8}[tex.dtype]
     w, h = tex.size
     a = np.frombuffer(tex.read(), dtype).reshape(h, w, tex.components)
-    a = np.flipud(a[:, :, :3])
+    a = np.flipud(a[:, :, :channels])
     return np.ascontiguousarray(a if dtype == np.uint8 else a.astype(np.float32))

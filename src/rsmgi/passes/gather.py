@@ -44,6 +44,29 @@ def _gbuffer_textures(stage: Stage, f, prog) -> dict:
     return {"u_position": gbuf.position, "u_normal": gbuf.normal}
 
 
+def bind_vpl_sum(stage: Stage, f, prog, textures: dict, size: tuple[int, int], k: int) -> None:
+    """What a per-pixel sum over the VPLs reads (gather_uniforms.glsl): `textures`, the
+    stage's imperfect shadow maps where it has them, the VPLs and their uniforms."""
+    if stage.has("ism"):
+        ism = stage.get(f, "ism")
+        textures = {**textures, "u_ism": ism.texture}
+        set_uniforms(prog, ism.uniforms())
+    bind_textures(prog, textures)
+    vpls = stage.get(f, "vpls")
+    set_uniforms(
+        prog,
+        {
+            "u_origin": f.sphere[0],
+            "u_image_size": size,
+            "u_k": k,
+            "u_count": vpls.count,
+            "u_clamp2": f.clamp2,
+            "u_clamp_cap2": f.clamp_cap2,
+        },
+    )
+    vpls.bind()
+
+
 class TiledGather(Stage):
     needs = ("gbuffer", "vpls")
     may_need = ("ism", "compact")
@@ -71,28 +94,10 @@ class TiledGather(Stage):
         self.irradiance = ctx.texture(self.size, 4, dtype="f2" if k > 1 else "f4")
 
     def execute(self, f) -> None:
-        vpls = self.get(f, "vpls")
         w, h = self.size
         k = self.k
         tx, ty, px = self.tile
-        textures = _gbuffer_textures(self, f, self.prog)
-        if self.has("ism"):
-            ism = self.get(f, "ism")
-            textures["u_ism"] = ism.texture
-            set_uniforms(self.prog, ism.uniforms())
-        bind_textures(self.prog, textures)
-        set_uniforms(
-            self.prog,
-            {
-                "u_origin": f.sphere[0],
-                "u_image_size": self.size,
-                "u_k": k,
-                "u_count": vpls.count,
-                "u_clamp2": f.clamp2,
-                "u_clamp_cap2": f.clamp_cap2,
-            },
-        )
-        vpls.bind()
+        bind_vpl_sum(self, f, self.prog, _gbuffer_textures(self, f, self.prog), self.size, k)
         self.irradiance.bind_to_image(OUT_IMAGE, read=False, write=True)
         # One work group per tile of one K×K sub-image (z = the VPL subset).
         self.prog.run(_groups(_groups(w, k), tx), _groups(_groups(h, k), ty * px), k * k)

@@ -13,7 +13,7 @@ import moderngl
 
 from ..gpu import compute, set_uniforms
 from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
-from .fullscreen import bind_textures
+from .gather import bind_vpl_sum
 from .stage import Stage, StageSpec
 
 
@@ -42,26 +42,10 @@ class GlossyGather(Stage):
         self.radiance = ctx.texture(self.size, 4, dtype="f2" if k > 1 else "f4")
 
     def execute(self, f) -> None:
-        gbuf, vpls = self.get(f, "gbuffer"), self.get(f, "vpls")
+        gbuf = self.get(f, "gbuffer")
         textures = {"u_position": gbuf.position, "u_normal": gbuf.normal, "u_albedo": gbuf.albedo}
-        if self.has("ism"):
-            ism = self.get(f, "ism")
-            textures["u_ism"] = ism.texture
-            set_uniforms(self.prog, ism.uniforms())
-        bind_textures(self.prog, textures)
-        set_uniforms(
-            self.prog,
-            {
-                "u_origin": f.sphere[0],
-                "u_eye": self.get(f, "camera").eye,
-                "u_image_size": self.size,
-                "u_k": self.k,
-                "u_count": vpls.count,
-                "u_clamp2": f.clamp2,
-                "u_clamp_cap2": f.clamp_cap2,
-            },
-        )
-        vpls.bind()
+        bind_vpl_sum(self, f, self.prog, textures, self.size, self.k)
+        set_uniforms(self.prog, {"u_eye": self.get(f, "camera").eye})
         self.radiance.bind_to_image(OUT_IMAGE, read=False, write=True)
         w, h, k = *self.size, self.k
         self.prog.run(

@@ -107,6 +107,18 @@ def _placed(mesh, at, turn: float = 0.0):
     return mesh
 
 
+def _room_walls(w: float, h: float, d: float, floor, ceiling, back, front, left, right):
+    """The six one-sided walls, facing in, of a w × h × d room centred on x = z = 0."""
+    return [
+        quad((-w / 2, 0, d / 2), (w, 0, 0), (0, 0, -d), floor, "floor"),
+        quad((-w / 2, h, -d / 2), (w, 0, 0), (0, 0, d), ceiling, "ceiling"),
+        quad((-w / 2, 0, -d / 2), (w, 0, 0), (0, h, 0), back, "back"),
+        quad((w / 2, 0, d / 2), (-w, 0, 0), (0, h, 0), front, "front"),
+        quad((-w / 2, 0, d / 2), (0, 0, -d), (0, h, 0), left, "left"),
+        quad((w / 2, 0, -d / 2), (0, 0, d), (0, h, 0), right, "right"),
+    ]
+
+
 def room() -> Scene:
     """A closed 5 × 2.8 × 4 m room: one-sided walls facing in, a point light under the
     ceiling and a spot light on the back wall aimed at the floor, furniture of boxes."""
@@ -119,14 +131,7 @@ def room() -> Scene:
         Material((0.5, 0.33, 0.18), name="wood"),
         Material((0.65, 0.12, 0.1), name="fabric"),
     )
-    walls = [
-        quad((-w / 2, 0, d / 2), (w, 0, 0), (0, 0, -d), wood, "floor"),
-        quad((-w / 2, h, -d / 2), (w, 0, 0), (0, 0, d), plaster, "ceiling"),
-        quad((-w / 2, 0, -d / 2), (w, 0, 0), (0, h, 0), plaster, "back"),
-        quad((w / 2, 0, d / 2), (-w, 0, 0), (0, h, 0), plaster, "front"),
-        quad((-w / 2, 0, d / 2), (0, 0, -d), (0, h, 0), blue, "left"),
-        quad((w / 2, 0, -d / 2), (0, 0, d), (0, h, 0), plaster, "right"),
-    ]
+    walls = _room_walls(w, h, d, wood, plaster, plaster, plaster, blue, plaster)
     at_table = translate((0.4, 0.0, 0.0)) @ rotate_y(10)  # the table and its legs turn together
     table = [box((1.4, 0.05, 0.8), wood, "table_top")]
     table[0].transform = at_table @ translate((0.0, 0.75, 0.0))
@@ -263,14 +268,7 @@ def whiteroom() -> Scene:
     every other: visibility is exactly 1 between them."""
     w, h, d = 4.0, 2.8, 4.0
     white = Material((0.8, 0.8, 0.8), name="white")
-    walls = [
-        quad((-w / 2, 0, d / 2), (w, 0, 0), (0, 0, -d), white, "floor"),
-        quad((-w / 2, h, -d / 2), (w, 0, 0), (0, 0, d), white, "ceiling"),
-        quad((-w / 2, 0, -d / 2), (w, 0, 0), (0, h, 0), white, "back"),
-        quad((w / 2, 0, d / 2), (-w, 0, 0), (0, h, 0), white, "front"),
-        quad((-w / 2, 0, d / 2), (0, 0, -d), (0, h, 0), white, "left"),
-        quad((w / 2, 0, -d / 2), (0, 0, d), (0, h, 0), white, "right"),
-    ]
+    walls = _room_walls(w, h, d, *[white] * 6)
     return Scene(
         walls,
         Camera(eye=(0.0, 1.6, 1.9), target=(0.0, 0.9, -1.0), fov_y=70.0),
@@ -298,14 +296,7 @@ def glossyroom() -> Scene:
     gold = Material((1.0, 0.77, 0.34), name="gold", metallic=1.0, roughness=0.35, brdf="gltf")
     alu = Material((0.91, 0.92, 0.92), name="aluminium", metallic=1.0, roughness=0.5,
                    brdf="gltf")  # fmt: skip
-    walls = [
-        quad((-w / 2, 0, d / 2), (w, 0, 0), (0, 0, -d), floor, "floor"),
-        quad((-w / 2, h, -d / 2), (w, 0, 0), (0, 0, d), plaster, "ceiling"),
-        quad((-w / 2, 0, -d / 2), (w, 0, 0), (0, h, 0), plaster, "back"),
-        quad((w / 2, 0, d / 2), (-w, 0, 0), (0, h, 0), plaster, "front"),
-        quad((-w / 2, 0, d / 2), (0, 0, -d), (0, h, 0), red, "left"),
-        quad((w / 2, 0, -d / 2), (0, 0, d), (0, h, 0), green, "right"),
-    ]
+    walls = _room_walls(w, h, d, floor, plaster, plaster, plaster, red, green)
     sphere = uv_sphere(0.45, gold, name="gold_sphere")
     sphere.transform = translate((0.7, 0.45, -0.7))
     objects = [sphere, _placed(box((0.7, 1.0, 0.7), alu, "aluminium_box"), (-0.9, 0.5, -1.0), 25)]

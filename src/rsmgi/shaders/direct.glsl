@@ -30,10 +30,8 @@ void main() {
             irradiance *= shadow_visibility(p.xyz, unpack_unit(p.w - 1.0));
         vec4 albedo = texelFetch(u_albedo, px, 0);  // a: metallic
 #if GLOSSY
-        vec3 f = surface_brdf(albedo.rgb, albedo.a, n.w, ROUGHNESS_MIN, n.xyz,
-                              light_toward(p.xyz), normalize(u_eye - p.xyz));
-        // light_irradiance is 0 where n·l ≤ 0; a Lambertian surface keeps exactly base/π.
-        radiance = (n.w < 0.0 ? diffuse_brdf(albedo.rgb) : f) * irradiance;
+        radiance = surface_brdf(albedo.rgb, albedo.a, n.w, ROUGHNESS_MIN, n.xyz,
+                                light_toward(p.xyz), normalize(u_eye - p.xyz)) * irradiance;
 #else
         radiance = diffuse_brdf(albedo.rgb) * irradiance;
 #endif

@@ -25,15 +25,7 @@ layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
 #endif
-uniform ivec2 u_image_size;
-uniform vec3 u_origin;
-uniform int u_k;
-uniform int u_count;           // all VPLs; subset s is [s·M, (s+1)·M), M = count / k²
-uniform float u_clamp2;        // global d_min², or 0: each VPL's disc (vpl.glsl)
-uniform float u_clamp_cap2;    // the largest disc radius²
-#if ISM
-#include "ism_lookup.glsl"
-#endif
+#include "gather_uniforms.glsl"
 
 const int THREADS = TILE_X * TILE_Y;
 // Staged VPL: (p, 1/d_min²), (n, n·p), (Φ, index), with p relative to u_origin.

@@ -25,16 +25,8 @@ layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform sampler2D u_position;
 uniform sampler2D u_normal;    // w: roughness (< 0: Lambertian)
 uniform sampler2D u_albedo;    // a: metallic
-uniform ivec2 u_image_size;
-uniform vec3 u_origin;
 uniform vec3 u_eye;
-uniform int u_k;
-uniform int u_count;
-uniform float u_clamp2;
-uniform float u_clamp_cap2;
-#if ISM
-#include "ism_lookup.glsl"
-#endif
+#include "gather_uniforms.glsl"
 
 const int THREADS = TILE_X * TILE_Y;
 // Staged VPL: (p, 1/d_min²), (n, lobe), (Φ, index), (Φ_in, toward the light).
