@@ -9,7 +9,8 @@ Per row: direct and indirect mean ratio (luminance), their relative L1 against t
 reference's own noise, where the brightest 1% of the combined image's pixels lie (the
 share of ours within 2 pixels of the reference's), and "> 2×": the share of lit pixels
 whose indirect luminance exceeds twice the reference's plus 3σ of its noise (#9's
-splotch metric: fireflies). `--out` writes rsmgi | Mitsuba | error figures.
+splotch metric: fireflies), with σ per pixel and as the RMS over 5×5 pixels. `--out`
+writes rsmgi | Mitsuba | error figures.
 """
 
 from __future__ import annotations
@@ -44,9 +45,20 @@ def highlight_overlap(ours: np.ndarray, ref: np.ndarray, reach: int = 2) -> floa
     return float((a & near).sum() / max(a.sum(), 1))
 
 
-def above_twice(ours: np.ndarray, ref_a: np.ndarray, ref_b: np.ndarray, mask) -> float:
+def above_twice(
+    ours: np.ndarray, ref_a: np.ndarray, ref_b: np.ndarray, mask, window: int = 1
+) -> float:
+    """The share of `mask` above 2× the reference + 3σ, σ its noise from the two halves:
+    per pixel (window 1), or the RMS over a window² neighbourhood: one pixel's |a − b|
+    is a single sample of its noise, and where the indirect reference is the difference
+    of two large noisy terms (under a direct highlight) it is often far below it."""
     ref = 0.5 * (ref_a + ref_b) @ LUMINANCE
-    sigma = 0.5 * np.abs(ref_a - ref_b) @ LUMINANCE
+    half = 0.5 * (ref_a - ref_b) @ LUMINANCE
+    r = window // 2
+    pad = np.pad(half**2, r, mode="edge")
+    h, w = half.shape
+    sigma = np.sqrt(sum(pad[y : y + h, x : x + w] for y in range(window) for x in range(window))
+                    / window**2)  # fmt: skip
     return float(((ours @ LUMINANCE > 2 * ref + 3 * sigma) & mask).sum() / max(mask.sum(), 1))
 
 
@@ -105,7 +117,7 @@ def main() -> None:
     ctx = create_context()
     print(f"{a.scene} {w}×{h}, {a.vpls} VPLs interleaved, Mitsuba {ref.variant} {ref.spp} spp")
     print("| glossy | visibility | direct ratio | indirect ratio | indirect rel L1 / noise | "
-          "highlights | > 2× |\n|---|---|---|---|---|---|---|")  # fmt: skip
+          "highlights | > 2× | > 2× (5×5 σ) |\n|---|---|---|---|---|---|---|---|")  # fmt: skip
     for glossy, visibility in CASES:
         s = RenderSettings(width=w, height=h, vpls=a.vpls, glossy=glossy,
                            visibility=visibility, indirect="interleaved")  # fmt: skip
@@ -126,6 +138,7 @@ def main() -> None:
             f"{i['rel_l1']:.3f} / {i['rel_l1_noise']:.3f}",
             f"{highlight_overlap(*images['combined']):.2f}",
             f"{100 * above_twice(images['indirect'][0], ia, ib, mask):.2f}%",
+            f"{100 * above_twice(images['indirect'][0], ia, ib, mask, 5):.2f}%",
         ]
         if glossy == "on" and visibility == "none":
             print(f"mapping: Mitsuba's principled over the glTF BRDF on rsmgi's direct light: "
