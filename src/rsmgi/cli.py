@@ -164,6 +164,18 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--video", default=None, help="also encode the PNG frames to this .mp4")
     q.add_argument("--resume", action="store_true", help="skip frames already written")
 
+    b = command("batch", "render a job file's scenes × frames × settings variants, resumably")
+    b.add_argument("jobs", help="the job file (.toml; rsmgi/batch.py describes it)")
+    b.add_argument("--out", required=True, help="directory for the frames and manifest.jsonl")
+    b.add_argument(
+        "--executor", default="local", choices=("local", "ray"),
+        help="local: one worker process per GPU (one per two cores without one)",
+    )  # fmt: skip
+    b.add_argument(
+        "--workers", type=int, default=None,
+        help="worker processes on the first device (default: one per GPU)",
+    )  # fmt: skip
+
     command("scenes", "list the built-in scenes")
     v = command("views", "list the views (--view) of a configuration, without a GPU")
     _add_settings(v, BuildConfig)
@@ -321,6 +333,12 @@ def cmd_scenes(_: argparse.Namespace) -> int:
     for name, make in SCENES.items():
         print(f"{name:<10}{make().description}")
     return 0
+
+
+def cmd_batch(args: argparse.Namespace) -> int:
+    from .batch import cmd
+
+    return cmd(args)
 
 
 def cmd_sequence(args: argparse.Namespace) -> int:
@@ -551,6 +569,7 @@ COMMANDS = {
     "scenes": cmd_scenes,
     "views": cmd_views,
     "sequence": cmd_sequence,
+    "batch": cmd_batch,
     "graph": cmd_graph,
     "info": cmd_info,
     "bench": cmd_bench,

@@ -34,6 +34,20 @@ def create_context(gpu: int | None = None) -> moderngl.Context:
     return ctx
 
 
+def gpu_devices(limit: int = 16) -> list[int]:
+    """The EGL device indices that open a hardware (not software-rendered) GL 4.3 context."""
+    found = []
+    for index in range(limit):
+        try:
+            ctx = create_context(index)
+        except ContextError:
+            break  # no device of that index, nor any above it
+        if not is_software(ctx):
+            found.append(index)
+        ctx.release()
+    return found
+
+
 def is_software(ctx: moderngl.Context) -> bool:
     """llvmpipe and friends: GL timer queries there are not meaningful."""
     r = ctx.info.get("GL_RENDERER", "").lower()

@@ -1,0 +1,354 @@
+"""`rsmgi batch JOBS.toml --out DIR`: many scenes × frames × settings variants, rendered by
+worker processes (one per GPU, or one llvmpipe worker per two cores), resumable, with
+nothing lost, duplicated or half-written.
+
+A job file:
+
+    [settings]                 # for every item (any `rsmgi render` setting)
+    width = 320
+    [[item]]
+    source = "cornell"         # a built-in scene, a model file or a scene file (paths are
+                               # relative to the job file)
+    name = "box"               # optional: the frame ids' prefix (default: from source)
+    frames = 8                 # a scene file's animation: its first N frames (default:
+                               # all of them); anything else renders one frame
+    settings = { vpls = 256 }  # optional: this item's
+    [[item.variant]]           # optional: each a settings table, rendered separately
+    name = "ism"
+    visibility = "ism"
+
+Each frame has a stable id, `NAME-VARIANT-KKKKK` (`NAME-KKKKK` without variants), and
+becomes `DIR/ID.png`, written atomically (image_io). `DIR/manifest.jsonl` gets one line
+per finished frame: id, the inputs' content hash, settings, the output's SHA-256, the
+worker's GPU and its seconds. A re-run skips every frame whose file still matches its
+manifest line. Frame k of a scene file is posed at start + k/fps, rendered as `rsmgi
+sequence` renders it, so both give the same bytes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+import sys
+import time
+import tomllib
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .errors import InputError
+from .settings import NAMES, BuildConfig, FrameParams, RenderSettings
+
+MANIFEST = "manifest.jsonl"
+RETRIES = 2  # a frame whose worker died or failed is tried this many more times
+_ID = re.compile(r"[^A-Za-z0-9_.]+")
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One frame of a batch: what to render and where."""
+
+    id: str
+    source: str  # a built-in scene name or an absolute path
+    time: float | None  # a scene file's time, else None
+    settings: dict = field(hash=False)  # RenderSettings keyword arguments
+    inputs: str = ""  # SHA-256 of the source file's bytes, or of the built-in scene's name
+
+    @property
+    def output(self) -> str:
+        return f"{self.id}.png"
+
+
+def _where(path: Path, what: str) -> InputError:
+    return InputError(f"{path}: {what}")
+
+
+def _check_settings(path: Path, where: str, table) -> dict:
+    if not isinstance(table, dict):
+        raise _where(path, f"{where} must be a table of settings")
+    known = NAMES[BuildConfig] | NAMES[FrameParams]
+    for key in table:
+        if key not in known:
+            raise _where(
+                path, f"{where}: unknown setting '{key}'; `rsmgi render --help` lists them"
+            )
+    return dict(table)
+
+
+def _hash_source(source: str) -> str:
+    p = Path(source)
+    data = p.read_bytes() if p.is_file() else f"builtin:{source}".encode()
+    return hashlib.sha256(data).hexdigest()
+
+
+def _item_frames(path: Path, i: int, item) -> list[Frame]:
+    if not isinstance(item, dict) or not isinstance(item.get("source"), str):
+        raise _where(path, f"item {i + 1} needs a source (a scene name or a file)")
+    unknown = set(item) - {"source", "name", "frames", "settings", "variant"}
+    if unknown:
+        raise _where(path, f"item {i + 1}: unknown key '{sorted(unknown)[0]}'")
+    source = item["source"]
+    if Path(source).suffix:
+        resolved = (path.parent / source).resolve()
+        if not resolved.is_file():
+            raise _where(path, f"item {i + 1}: {source} does not exist")
+        source = str(resolved)
+    else:
+        from .scene.builtin import SCENES
+
+        if source not in SCENES:
+            raise _where(path, f"item {i + 1}: unknown scene '{source}'; `rsmgi scenes` lists them")
+    name = _ID.sub("_", str(item.get("name", Path(source).stem)))
+    settings = _check_settings(path, f"item {i + 1} settings", item.get("settings", {}))
+    variants = item.get("variant", [{}])
+    if not isinstance(variants, list) or not variants:
+        raise _where(path, f"item {i + 1}: [[item.variant]] must be tables of settings")
+    times: list[float | None] = [None]
+    if source.endswith(".toml"):
+        from .scene.formats.toml_scene import load_scene_file
+
+        sf = load_scene_file(source)
+        settings = {**sf.render, **settings}
+        count = item.get("frames", sf.frames if sf.tracks else 1)
+        if not isinstance(count, int) or count < 1:
+            raise _where(path, f"item {i + 1}: frames must be a positive integer")
+        times = [sf.time_of(k) for k in range(count)]
+    elif "frames" in item:
+        raise _where(path, f"item {i + 1}: frames needs a scene file (.toml) with an animation")
+    inputs = _hash_source(source)
+    frames = []
+    for j, variant in enumerate(variants):
+        variant = dict(variant) if isinstance(variant, dict) else variant
+        label = variant.pop("name", str(j)) if isinstance(variant, dict) else ""
+        extra = _check_settings(path, f"item {i + 1} variant {j + 1}", variant)
+        prefix = name if len(variants) == 1 else f"{name}-{_ID.sub('_', str(label))}"
+        for k, t in enumerate(times):
+            frames.append(Frame(f"{prefix}-{k:05d}", source, t, {**settings, **extra}, inputs))
+    return frames
+
+
+def load_jobs(path: str | os.PathLike) -> list[Frame]:
+    """Every frame of a job file, in file order; bad input is one InputError line."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such job file") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise _where(path, f"not valid TOML ({exc})") from None
+    unknown = set(data) - {"settings", "item"}
+    if unknown:
+        raise _where(
+            path, f"unknown table '{sorted(unknown)[0]}' (a job file has [settings] and [[item]])"
+        )
+    common = _check_settings(path, "[settings]", data.get("settings", {}))
+    items = data.get("item")
+    if not isinstance(items, list) or not items:
+        raise _where(path, "lists no [[item]]")
+    frames = []
+    for i, item in enumerate(items):
+        for frame in _item_frames(path, i, item):
+            frames.append(Frame(frame.id, frame.source, frame.time,
+                                {**common, **frame.settings}, frame.inputs))  # fmt: skip
+    seen: set[str] = set()
+    for frame in frames:
+        if frame.id in seen:
+            raise _where(path, f"two frames are called {frame.id}: give the items distinct names")
+        seen.add(frame.id)
+        RenderSettings(**frame.settings)  # bad values are refused before anything renders
+    return frames
+
+
+# ---- the manifest -------------------------------------------------------------------------
+def sha256_file(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def read_manifest(out: Path) -> dict[str, dict]:
+    """The manifest's lines by frame id (a torn last line, from a killed run, is dropped)."""
+    done: dict[str, dict] = {}
+    path = out / MANIFEST
+    if not path.is_file():
+        return done
+    for line in path.read_text(encoding="utf-8").splitlines():
+        try:
+            entry = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        done[entry["id"]] = entry
+    return done
+
+
+def finished(frame: Frame, entry: dict | None, out: Path) -> bool:
+    """The frame's file is there, matches its manifest line, and was made from the same
+    inputs and settings."""
+    if (
+        entry is None
+        or entry.get("inputs") != frame.inputs
+        or entry.get("settings") != frame.settings
+    ):
+        return False
+    file = out / frame.output
+    return file.is_file() and sha256_file(file) == entry.get("sha256")
+
+
+# ---- the workers --------------------------------------------------------------------------
+_RENDERERS: dict = {}  # per worker process: (source, config) → (Renderer, scene or SceneFile)
+
+
+def _worker_init(gpu: int | None) -> None:
+    global _CTX
+    from .gpu import create_context
+
+    _CTX = create_context(gpu)
+    _CTX.extra = {"gpu": gpu}
+
+
+def _render(frame: Frame, out: str) -> dict:
+    """In a worker: render one frame to its file; returns its manifest line."""
+    from .cli import check_finite, render_image
+    from .image_io import write_png
+    from .pipeline import Renderer
+
+    t0 = time.perf_counter()
+    settings = RenderSettings(**frame.settings)
+    key = (frame.source, settings.config)
+    if key not in _RENDERERS:
+        scene, sf = _load(frame.source)
+        first = sf.scene_at(sf.start) if sf is not None else scene
+        _RENDERERS[key] = (Renderer(_CTX, settings, scene=first), scene, sf)
+    renderer, scene, sf = _RENDERERS[key]
+    if sf is not None:
+        scene = sf.scene_at(sf.start if frame.time is None else frame.time)
+    renderer.render_frame(scene, settings.params)
+    check_finite(renderer.read("combined"))
+    path = Path(out) / frame.output
+    write_png(path, render_image(renderer, "combined", False, False))
+    return {
+        "id": frame.id,
+        "inputs": frame.inputs,
+        "settings": frame.settings,
+        "output": frame.output,
+        "sha256": sha256_file(path),
+        "gpu": _gpu_name(),
+        "seconds": round(time.perf_counter() - t0, 4),
+    }
+
+
+def _load(source: str):
+    from .scene import load
+
+    if source.endswith(".toml"):
+        from .scene.formats.toml_scene import load_scene_file
+
+        return None, load_scene_file(source)
+    return load(source), None
+
+
+def _gpu_name() -> str:
+    renderer = _CTX.info.get("GL_RENDERER", "?")
+    gpu = _CTX.extra.get("gpu")
+    return renderer if gpu is None else f"{renderer} (EGL device {gpu})"
+
+
+def default_workers() -> list[int | None]:
+    """One worker per EGL device that is a GPU; on a CPU machine, one per two cores."""
+    from .gpu.context import gpu_devices
+
+    gpus = gpu_devices()
+    if gpus:
+        return list(gpus)
+    return [None] * max(1, (os.cpu_count() or 2) // 2)
+
+
+@dataclass
+class Summary:
+    rendered: int = 0
+    skipped: int = 0
+    failed: dict[str, str] = field(default_factory=dict)  # id → its last one-line error
+    seconds: float = 0.0
+
+
+def run(
+    frames: list[Frame], out: str | os.PathLike, workers: list[int | None] | None = None
+) -> Summary:
+    """Render every frame not already finished in `out`, on one process per entry of
+    `workers` (EGL device indices; None: the default device). A worker that dies or a
+    frame that fails is retried, up to RETRIES more times, on a fresh process."""
+    import multiprocessing
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    done = read_manifest(out)
+    todo = [f for f in frames if not finished(f, done.get(f.id), out)]
+    summary = Summary(skipped=len(frames) - len(todo))
+    workers = workers or default_workers()
+    tries = {f.id: 0 for f in todo}
+    t0 = time.perf_counter()
+    from .progress import progress
+
+    spawn = multiprocessing.get_context("spawn")  # a fresh GL context per process
+    with (
+        open(out / MANIFEST, "a", encoding="utf-8") as manifest,
+        progress(len(todo), "frames", "frame") as update,
+    ):
+        pending = list(todo)
+        while pending:
+            pools = [ProcessPoolExecutor(1, spawn, _worker_init, (gpu,)) for gpu in workers]
+            running = {}
+            try:
+                for n, frame in enumerate(pending):
+                    running[pools[n % len(pools)].submit(_render, frame, str(out))] = frame
+                pending = []
+                while running:
+                    ready, _ = wait(running, return_when=FIRST_COMPLETED)
+                    for fut in ready:
+                        frame = running.pop(fut)
+                        try:
+                            entry = fut.result()
+                        except (BrokenProcessPool, Exception) as exc:
+                            tries[frame.id] += 1
+                            if tries[frame.id] > RETRIES:
+                                summary.failed[frame.id] = _one_line(exc)
+                                update(1)
+                            else:
+                                pending.append(frame)
+                            continue
+                        manifest.write(json.dumps(entry) + "\n")
+                        manifest.flush()
+                        summary.failed.pop(frame.id, None)
+                        summary.rendered += 1
+                        update(1)
+            finally:
+                for pool in pools:
+                    pool.shutdown(wait=True, cancel_futures=True)
+    summary.seconds = time.perf_counter() - t0
+    return summary
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0] if text else 'no message'}"
+
+
+def cmd(args) -> int:
+    frames = load_jobs(args.jobs)
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out: {out} is not a directory")
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"--workers: {args.workers} must be at least 1")
+    workers = None if args.workers is None else default_workers()[:1] * args.workers
+    if args.executor == "ray":
+        raise InputError("--executor ray is not built yet; use --executor local")
+    s = run(frames, out, workers)
+    print(f"rendered {s.rendered} frames into {out} ({s.skipped} already there) "
+          f"in {s.seconds:.1f} s", file=sys.stdout)  # fmt: skip
+    if s.failed:
+        for frame_id, error in sorted(s.failed.items()):
+            print(f"rsmgi: error: batch: frame {frame_id} failed: {error}", file=sys.stderr)
+        return 1
+    return 0

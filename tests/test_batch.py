@@ -1,0 +1,95 @@
+"""`rsmgi batch` (issue 15), local executor on llvmpipe: every frame byte-identical to
+the serial `rsmgi sequence` and `rsmgi render` of it, a re-run does no work, a deleted
+output is rendered again alone, and malformed job files are refused in one line with
+nothing written."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from rsmgi.batch import MANIFEST, load_jobs, run
+from rsmgi.cli import main
+from test_scene_files import _sequence
+
+SMALL = "[settings]\nwidth = 32\nheight = 24\nvpls = 64\nrsm_size = 64\n"
+
+
+def _jobs(tmp_path: Path) -> Path:
+    anim = _sequence(tmp_path)  # a scene file of 7 frames at 3 fps, its [render] 32×24
+    jobs = tmp_path / "jobs.toml"
+    jobs.write_text(
+        SMALL
+        + f'[[item]]\nsource = "{anim.name}"\nname = "anim"\nframes = 4\n'
+        + '[[item]]\nsource = "spheres"\n[[item.variant]]\nname = "a"\n'
+        + '[[item.variant]]\nname = "b"\nindirect = "interleaved"\n'
+    )
+    return jobs
+
+
+def test01_two_workers_render_what_sequence_and_render_do(tmp_path, capsys):
+    jobs = _jobs(tmp_path)
+    frames = load_jobs(jobs)
+    assert [f.id for f in frames] == [*(f"anim-{k:05d}" for k in range(4)),
+                                      "spheres-a-00000", "spheres-b-00000"]  # fmt: skip
+    s = run(frames, tmp_path / "out", workers=[None, None])
+    assert (s.rendered, s.skipped, s.failed) == (6, 0, {})
+    assert main(["sequence", str(tmp_path / "a.toml"), "--out", str(tmp_path / "seq")]) == 0
+    for k in range(4):
+        got = (tmp_path / "out" / f"anim-{k:05d}.png").read_bytes()
+        assert got == (tmp_path / "seq" / f"frame_{k:05d}.png").read_bytes(), k
+    flags = ["--width", "32", "--height", "24", "--vpls", "64", "--rsm-size", "64"]
+    for name, extra in (("a", []), ("b", ["--indirect", "interleaved"])):
+        one = tmp_path / f"{name}.png"
+        assert main(["render", "spheres", *flags, *extra, "--out", str(one)]) == 0
+        assert one.read_bytes() == (tmp_path / "out" / f"spheres-{name}-00000.png").read_bytes()
+    lines = [json.loads(x) for x in (tmp_path / "out" / MANIFEST).read_text().splitlines()]
+    assert sorted(x["id"] for x in lines) == sorted(f.id for f in frames)
+    assert all(len(x["sha256"]) == 64 and x["gpu"] and x["seconds"] > 0 for x in lines)
+
+
+def test02_a_rerun_does_no_work_and_a_deleted_frame_alone_is_rendered_again(tmp_path, capsys):
+    jobs = _jobs(tmp_path)
+    out = tmp_path / "out"
+    assert main(["batch", str(jobs), "--out", str(out), "--workers", "1"]) == 0
+    before = {p.name: p.stat().st_mtime_ns for p in out.glob("*.png")}
+    assert main(["batch", str(jobs), "--out", str(out)]) == 0
+    assert "rendered 0 frames" in capsys.readouterr().out
+    (out / "anim-00002.png").unlink()
+    (out / "spheres-b-00000.png").write_bytes(b"not the frame")  # a damaged file too
+    assert main(["batch", str(jobs), "--out", str(out), "--workers", "1"]) == 0
+    assert "rendered 2 frames" in capsys.readouterr().out
+    after = {p.name: p.stat().st_mtime_ns for p in out.glob("*.png")}
+    changed = {n for n in after if after[n] != before.get(n)}
+    assert changed == {"anim-00002.png", "spheres-b-00000.png"}
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("[[item]]\nsource = 3\n", "item 1 needs a source"),
+        ('[[item]]\nsource = "nope"\n', "unknown scene 'nope'"),
+        ('[[item]]\nsource = "missing.glb"\n', "missing.glb does not exist"),
+        ('[settings]\nwidht = 3\n[[item]]\nsource = "cornell"\n', "unknown setting 'widht'"),
+        ('[[item]]\nsource = "cornell"\nframes = 3\n', "frames needs a scene file"),
+        ('[[item]]\nsource = "cornell"\n[[item]]\nsource = "cornell"\n', "two frames are called"),
+        (
+            '[[item]]\nsource = "cornell"\nsettings = { vpls = 1000 }\n',
+            "--vpls: 1000 is not a perfect",
+        ),
+        ("[item\n", "not valid TOML"),
+        ("", "lists no [[item]]"),
+    ],
+)
+def test03_malformed_job_files_are_one_line_exit_2_and_write_nothing(
+    tmp_path, capsys, text, message
+):
+    jobs = tmp_path / "jobs.toml"
+    jobs.write_text(text)
+    out = tmp_path / "out"
+    assert main(["batch", str(jobs), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1, err
+    assert not out.exists()
