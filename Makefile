@@ -9,7 +9,7 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q -e '.[dev,reference,video,view]'
+	$(BIN)/pip install -q -e '.[dev,reference,video,view,ray]'
 	touch $(STAMP)
 
 # EGL and a GL driver (Mesa's, or NVIDIA's) come from the system, not from pip.

@@ -93,3 +93,101 @@ def test03_malformed_job_files_are_one_line_exit_2_and_write_nothing(
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1, err
     assert not out.exists()
+
+
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is `pid` (from /proc)."""
+    kids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            kids.append(int(stat.parent.name))
+    return kids
+
+
+def test04_a_killed_worker_loses_no_frame(tmp_path):
+    """SIGKILL one of two workers once it has rendered a frame: the batch still ends with
+    every frame, each byte-identical to an undisturbed run's, and one manifest line each."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    anim = _sequence(tmp_path)
+    jobs = tmp_path / "jobs.toml"
+    jobs.write_text(SMALL + f'[[item]]\nsource = "{anim.name}"\nname = "anim"\nframes = 5\n')
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "rsmgi", "batch", str(jobs), "--out", str(out), "--workers", "2"]
+    batch = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not list(out.glob("*.png")) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    workers = [
+        p for p in _children(batch.pid) if b"spawn_main" in Path(f"/proc/{p}/cmdline").read_bytes()
+    ]
+    assert workers, "no worker process to kill"
+    os.kill(workers[0], signal.SIGKILL)
+    assert len(list(out.glob("*.png"))) < 5  # killed mid-run
+    _, err = batch.communicate(timeout=300)
+    assert batch.returncode == 0, err
+    run(load_jobs(jobs), tmp_path / "calm", workers=[None])
+    names = sorted(p.name for p in (tmp_path / "calm").glob("*.png"))
+    assert names == sorted(p.name for p in out.glob("*.png")) and len(names) == 5
+    for name in names:
+        assert (out / name).read_bytes() == (tmp_path / "calm" / name).read_bytes(), name
+    lines = (out / MANIFEST).read_text().splitlines()
+    assert sorted(json.loads(x)["id"] for x in lines) == [n[:-4] for n in names]
+
+
+def _ray_workers() -> list[int]:
+    return [int(p.parent.name) for p in Path("/proc").glob("[0-9]*/cmdline")
+            if p.exists() and b"RayWorker" in p.read_bytes()]  # fmt: skip
+
+
+def test05_ray_actors_render_the_same_bytes_and_survive_a_killed_actor(tmp_path):
+    """A local Ray cluster, two actors, 2 scenes × 7 frames; one actor is SIGKILLed once
+    the first frame is written: every frame still arrives once, byte-identical to the
+    local executor's."""
+    pytest.importorskip("ray", reason="needs the ray extra: pip install 'rsmgi[ray]'")
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    anim = _sequence(tmp_path)
+    jobs = tmp_path / "jobs.toml"
+    jobs.write_text(
+        SMALL
+        + f'[[item]]\nsource = "{anim.name}"\nname = "a"\n'
+        + f'[[item]]\nsource = "{anim.name}"\nname = "b"\n'
+        + 'settings = { indirect = "interleaved" }\n'
+    )
+    out = tmp_path / "ray"
+    cmd = [sys.executable, "-m", "rsmgi", "batch", str(jobs), "--out", str(out),
+           "--executor", "ray", "--workers", "2"]  # fmt: skip
+    env = {**os.environ, "RAY_AUTH_MODE": "disabled"}
+    batch = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
+    )
+    deadline = time.monotonic() + 180
+    while not list(out.glob("*.png")) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    actors = _ray_workers()
+    assert actors, "no Ray actor to kill"
+    os.kill(actors[0], signal.SIGKILL)
+    assert len(list(out.glob("*.png"))) < 14  # killed mid-run
+    _, err = batch.communicate(timeout=300)
+    assert batch.returncode == 0, err
+    local = run(load_jobs(jobs), tmp_path / "local", workers=[None, None])
+    assert local.rendered == 14
+    names = sorted(p.name for p in (tmp_path / "local").glob("*.png"))
+    assert names == sorted(p.name for p in out.glob("*.png"))
+    for name in names:
+        assert (out / name).read_bytes() == (tmp_path / "local" / name).read_bytes(), name
+    ids = [json.loads(x)["id"] for x in (out / MANIFEST).read_text().splitlines()]
+    assert sorted(ids) == [n[:-4] for n in names]  # once each

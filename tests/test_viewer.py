@@ -10,7 +10,9 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -65,20 +67,28 @@ def display_env():
     xvfb = shutil.which("Xvfb")
     if xvfb is None:
         pytest.fail("Xvfb is missing: `make test` and .ci/run install Debian's xvfb")
-    read, write = os.pipe()
-    server = subprocess.Popen(
-        [xvfb, "-displayfd", str(write), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
-        pass_fds=(write,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )  # fmt: skip
-    os.close(write)
-    number = os.read(read, 16).decode().strip()
-    os.close(read)
-    env["DISPLAY"] = f":{number}"
-    try:
-        yield env
-    finally:
-        server.terminate()
-        server.wait(10)
+    with tempfile.TemporaryFile() as log:
+        read, write = os.pipe()
+        server = subprocess.Popen(
+            [xvfb, "-displayfd", str(write), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
+            pass_fds=(write,), stdout=subprocess.DEVNULL, stderr=log,
+        )  # fmt: skip
+        os.close(write)
+        number = os.read(read, 16).decode().strip()
+        os.close(read)
+        env["DISPLAY"] = f":{number}"
+        try:
+            yield env
+        finally:
+            alive = server.poll() is None
+            server.terminate()
+            server.wait(10)
+            log.seek(0)
+            if not alive:  # a failure of every window test after this: say why
+                warnings.warn(
+                    f"Xvfb :{number} exited during the tests: {log.read().decode()[-500:]}",
+                    stacklevel=2,
+                )
 
 
 def view(env, tmp: Path, steps: str, *args: str, source: str = "scene.toml", wait=True):

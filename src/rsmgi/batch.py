@@ -272,61 +272,185 @@ class Summary:
     seconds: float = 0.0
 
 
-def run(
-    frames: list[Frame], out: str | os.PathLike, workers: list[int | None] | None = None
-) -> Summary:
-    """Render every frame not already finished in `out`, on one process per entry of
-    `workers` (EGL device indices; None: the default device). A worker that dies or a
-    frame that fails is retried, up to RETRIES more times, on a fresh process."""
-    import multiprocessing
+class _Ledger:
+    """The driver's record of a batch: the manifest (its only writer, a line per finished
+    frame), the progress bar, the retries and the summary."""
 
+    def __init__(self, manifest, update, todo: list[Frame]) -> None:
+        self.manifest, self.update = manifest, update
+        self.tries = {f.id: 0 for f in todo}
+        self.summary = Summary()
+
+    def finished(self, entry: dict) -> None:
+        self.manifest.write(json.dumps(entry) + "\n")
+        self.manifest.flush()
+        self.summary.rendered += 1
+        self.update(1)
+
+    def failed(self, frame: Frame, exc: BaseException) -> bool:
+        """Whether to try the frame again."""
+        self.tries[frame.id] += 1
+        if self.tries[frame.id] <= RETRIES:
+            return True
+        self.summary.failed[frame.id] = _one_line(exc)
+        self.update(1)
+        return False
+
+
+def run(
+    frames: list[Frame] | str | os.PathLike,
+    out: str | os.PathLike,
+    workers: list[int | None] | int | None = None,
+    executor: str = "local",
+    address: str | None = None,
+) -> Summary:
+    """Render every frame (or a job file's) not already finished in `out`.
+
+    `local`: one process per entry of `workers` (EGL device indices, None: the default
+    device; default: `default_workers()`). `ray`: `workers` actors (default: one per GPU
+    of the cluster, or one per two CPUs) on the Ray cluster at `address` (default: a
+    local one). A worker that dies or a frame that fails is retried, up to RETRIES more
+    times, on a fresh worker; the frames that still fail are in the summary."""
+    from .progress import progress
+
+    if not isinstance(frames, list):
+        frames = load_jobs(frames)
+    if executor not in EXECUTORS:
+        raise InputError(f"--executor: {executor!r} unknown; choose one of {', '.join(EXECUTORS)}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     done = read_manifest(out)
     todo = [f for f in frames if not finished(f, done.get(f.id), out)]
-    summary = Summary(skipped=len(frames) - len(todo))
-    workers = workers or default_workers()
-    tries = {f.id: 0 for f in todo}
     t0 = time.perf_counter()
-    from .progress import progress
-
-    spawn = multiprocessing.get_context("spawn")  # a fresh GL context per process
     with (
         open(out / MANIFEST, "a", encoding="utf-8") as manifest,
         progress(len(todo), "frames", "frame") as update,
     ):
-        pending = list(todo)
-        while pending:
-            pools = [ProcessPoolExecutor(1, spawn, _worker_init, (gpu,)) for gpu in workers]
-            running = {}
-            try:
-                for n, frame in enumerate(pending):
-                    running[pools[n % len(pools)].submit(_render, frame, str(out))] = frame
-                pending = []
-                while running:
-                    ready, _ = wait(running, return_when=FIRST_COMPLETED)
-                    for fut in ready:
-                        frame = running.pop(fut)
-                        try:
-                            entry = fut.result()
-                        except (BrokenProcessPool, Exception) as exc:
-                            tries[frame.id] += 1
-                            if tries[frame.id] > RETRIES:
-                                summary.failed[frame.id] = _one_line(exc)
-                                update(1)
-                            else:
-                                pending.append(frame)
-                            continue
-                        manifest.write(json.dumps(entry) + "\n")
-                        manifest.flush()
-                        summary.failed.pop(frame.id, None)
-                        summary.rendered += 1
-                        update(1)
-            finally:
-                for pool in pools:
-                    pool.shutdown(wait=True, cancel_futures=True)
+        ledger = _Ledger(manifest, update, todo)
+        if todo:
+            EXECUTORS[executor](todo, out, workers, address, ledger)
+    from .image_io import partial_files
+
+    for path in partial_files(out):  # a killed worker's unfinished write (now redone)
+        path.unlink(missing_ok=True)
+    summary = ledger.summary
+    summary.skipped = len(frames) - len(todo)
     summary.seconds = time.perf_counter() - t0
     return summary
+
+
+def _run_local(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) -> None:
+    import multiprocessing
+
+    if isinstance(workers, int):
+        workers = default_workers()[:1] * workers
+    workers = workers or default_workers()
+    spawn = multiprocessing.get_context("spawn")  # a fresh GL context per process
+    pending = list(todo)
+    while pending:  # a round of fresh processes for what the last round left
+        pools = [ProcessPoolExecutor(1, spawn, _worker_init, (gpu,)) for gpu in workers]
+        running = {}
+        try:
+            for n, frame in enumerate(pending):
+                running[pools[n % len(pools)].submit(_render, frame, str(out))] = frame
+            pending = []
+            while running:
+                ready, _ = wait(running, return_when=FIRST_COMPLETED)
+                for fut in ready:
+                    frame = running.pop(fut)
+                    try:
+                        entry = fut.result()
+                    except (BrokenProcessPool, Exception) as exc:
+                        if ledger.failed(frame, exc):
+                            pending.append(frame)
+                        continue
+                    ledger.finished(entry)
+        finally:
+            for pool in pools:
+                pool.shutdown(wait=True, cancel_futures=True)
+
+
+class RayWorker:
+    """A Ray actor: one GL context on the GPU Ray gave it (its EGL device found by PCI
+    bus id: egl_device_of_cuda), and a live renderer per (source, config)."""
+
+    def __init__(self) -> None:
+        import ray
+
+        ids = ray.get_gpu_ids()
+        _worker_init(egl_device_of_cuda(int(ids[0])) if ids else None)
+
+    def render(self, frame: Frame, out: str) -> dict:
+        return _render(frame, out)
+
+    def pid(self) -> int:
+        return os.getpid()
+
+
+def egl_device_of_cuda(index: int) -> int:
+    """The EGL device of the GPU that nvidia-smi (and so Ray, which reads the same
+    driver) numbers `index`, matched by PCI bus id: EGL's device order is its own."""
+    import subprocess
+
+    from .gpu.context import egl_device_of_pci
+
+    rows = subprocess.run(
+        ["nvidia-smi", "--query-gpu=index,pci.bus_id", "--format=csv,noheader"],
+        capture_output=True, text=True, check=True,
+    ).stdout  # fmt: skip
+    bus = dict(line.split(", ") for line in rows.strip().splitlines())
+    return egl_device_of_pci(bus[str(index)])
+
+
+def _run_ray(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) -> None:
+    from collections import deque
+
+    try:
+        import ray
+        from ray.exceptions import RayActorError
+    except ImportError:
+        raise InputError("--executor ray needs Ray: pip install 'rsmgi[ray]'") from None
+    started = not ray.is_initialized()
+    if started:
+        ray.init(address=address, include_dashboard=False, log_to_driver=False,
+                 configure_logging=False)  # fmt: skip
+    try:
+        resources = ray.cluster_resources()
+        gpus = int(resources.get("GPU", 0))
+        count = (len(workers) if isinstance(workers, list) else workers) or gpus
+        count = count or max(1, int(resources.get("CPU", 2)) // 2)
+        actor = ray.remote(num_gpus=1 if gpus else 0, num_cpus=0 if gpus else 1)(RayWorker)
+        queue = deque(todo)
+        inflight = {}
+
+        def feed(worker) -> None:
+            if queue:
+                frame = queue.popleft()
+                inflight[worker.render.remote(frame, str(out))] = (worker, frame)
+
+        for _ in range(count):
+            feed(actor.remote())
+        while inflight:
+            (ref,), _ = ray.wait(list(inflight), num_returns=1)
+            worker, frame = inflight.pop(ref)
+            try:
+                entry = ray.get(ref)
+            except RayActorError as exc:  # the actor died: a new one takes its place
+                worker = actor.remote()
+                if ledger.failed(frame, exc):
+                    queue.appendleft(frame)
+            except Exception as exc:  # the frame failed in a live actor
+                if ledger.failed(frame, exc):
+                    queue.append(frame)
+            else:
+                ledger.finished(entry)
+            feed(worker)
+    finally:
+        if started:
+            ray.shutdown()
+
+
+EXECUTORS = {"local": _run_local, "ray": _run_ray}
 
 
 def _one_line(exc: BaseException) -> str:
@@ -341,10 +465,7 @@ def cmd(args) -> int:
         raise InputError(f"--out: {out} is not a directory")
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers: {args.workers} must be at least 1")
-    workers = None if args.workers is None else default_workers()[:1] * args.workers
-    if args.executor == "ray":
-        raise InputError("--executor ray is not built yet; use --executor local")
-    s = run(frames, out, workers)
+    s = run(frames, out, args.workers, args.executor, args.address)
     print(f"rendered {s.rendered} frames into {out} ({s.skipped} already there) "
           f"in {s.seconds:.1f} s", file=sys.stdout)  # fmt: skip
     if s.failed:

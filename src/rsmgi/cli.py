@@ -169,12 +169,15 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--out", required=True, help="directory for the frames and manifest.jsonl")
     b.add_argument(
         "--executor", default="local", choices=("local", "ray"),
-        help="local: one worker process per GPU (one per two cores without one)",
+        help="local: worker processes on this machine; ray: one actor per GPU of a Ray "
+        "cluster (pip install 'rsmgi[ray]')",
     )  # fmt: skip
     b.add_argument(
         "--workers", type=int, default=None,
-        help="worker processes on the first device (default: one per GPU)",
+        help="workers: local processes on the first device, or Ray actors (default: one "
+        "per GPU, or one per two cores without one)",
     )  # fmt: skip
+    b.add_argument("--address", default=None, help="a Ray cluster's address (default: local)")
 
     command("scenes", "list the built-in scenes")
     v = command("views", "list the views (--view) of a configuration, without a GPU")

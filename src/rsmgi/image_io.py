@@ -53,6 +53,11 @@ def check_writable(path: str | os.PathLike) -> Path:
     return p
 
 
+def partial_files(directory: Path) -> list[Path]:
+    """What `_atomic` leaves in `directory` when its process is killed mid-write."""
+    return [p for ext in ("png", "exr") for p in directory.glob(f".*.{ext}.*.{ext}")]
+
+
 def _atomic(path: Path, write: Callable[[str], None], flag: str = "--out") -> None:
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)

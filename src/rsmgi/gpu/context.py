@@ -48,6 +48,56 @@ def gpu_devices(limit: int = 16) -> list[int]:
     return found
 
 
+EGL_DRM_DEVICE_FILE_EXT = 0x3233
+
+
+def egl_pci_bus_ids() -> list[str | None]:
+    """The PCI bus id ("0000:3b:00.0") of each EGL device, in glcontext's device_index
+    order (eglQueryDevicesEXT's), from the DRM device file that EGL_EXT_device_drm names;
+    None for a device without one (llvmpipe). Empty where EGL lacks the extension."""
+    import ctypes
+    import os
+
+    try:
+        egl = ctypes.CDLL("libEGL.so.1")
+        get = egl.eglGetProcAddress
+        get.restype, get.argtypes = ctypes.c_void_p, [ctypes.c_char_p]
+        query_devices = ctypes.CFUNCTYPE(
+            ctypes.c_uint, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p),
+            ctypes.POINTER(ctypes.c_int),
+        )(get(b"eglQueryDevicesEXT"))  # fmt: skip
+        query_string = ctypes.CFUNCTYPE(ctypes.c_char_p, ctypes.c_void_p, ctypes.c_int)(
+            get(b"eglQueryDeviceStringEXT")
+        )
+    except (OSError, TypeError, AttributeError):
+        return []
+    count = ctypes.c_int(0)
+    devices = (ctypes.c_void_p * 32)()
+    if not query_devices(32, devices, ctypes.byref(count)):
+        return []
+    ids: list[str | None] = []
+    for device in devices[: count.value]:
+        drm = query_string(device, EGL_DRM_DEVICE_FILE_EXT)
+        if not drm:
+            ids.append(None)
+            continue
+        sysfs = f"/sys/class/drm/{os.path.basename(drm.decode())}/device"
+        ids.append(
+            os.path.basename(os.path.realpath(sysfs)).lower() if os.path.exists(sysfs) else None
+        )
+    return ids
+
+
+def egl_device_of_pci(bus_id: str) -> int:
+    """The EGL device index of the GPU at PCI `bus_id` (nvidia-smi's "00000000:3B:00.0" or
+    sysfs's "0000:3b:00.0")."""
+    want = bus_id.lower().split(":", 1)[-1]  # domain widths differ: compare bus:dev.fn
+    for index, found in enumerate(egl_pci_bus_ids()):
+        if found is not None and found.split(":", 1)[-1] == want:
+            return index
+    raise ContextError(f"no EGL device is the GPU at PCI {bus_id}")
+
+
 def is_software(ctx: moderngl.Context) -> bool:
     """llvmpipe and friends: GL timer queries there are not meaningful."""
     r = ctx.info.get("GL_RENDERER", "").lower()
