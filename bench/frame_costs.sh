@@ -44,3 +44,5 @@ bench glossyroom-off $R --scene glossyroom --indirect interleaved --glossy off
 bench glossyroom-ism-on $R --scene glossyroom --indirect interleaved --visibility ism --glossy on
 bench glossyroom-ism-off $R --scene glossyroom --indirect interleaved --visibility ism --glossy off
 timeout 60 python3 .device/gl_ceilings.py > "$out/ceilings.txt" 2>&1; tail -15 "$out/ceilings.txt"
+python3 bench/batch_scaling.py "$out/bs" --executors local --workers 1,2,4 --frames 48 \
+  --size 1920x1080 --vpls 1024 2>&1 | grep "^|"
