@@ -24,7 +24,7 @@ def job(path: Path, a) -> Path:
     w, h = a.size.split("x")
     lines = [
         f"[settings]\nwidth = {w}\nheight = {h}\nvpls = {a.vpls}\n",
-        f"indirect = \"interleaved\"\n[[item]]\nsource = \"{a.scene}\"\n",
+        f'indirect = "interleaved"\n[[item]]\nsource = "{a.scene}"\n',
     ]
     lines += [f'[[item.variant]]\nname = "s{k}"\nseed = {k}\n' for k in range(a.frames)]
     path.write_text("".join(lines))
