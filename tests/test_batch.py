@@ -191,3 +191,20 @@ def test05_ray_actors_render_the_same_bytes_and_survive_a_killed_actor(tmp_path)
         assert (out / name).read_bytes() == (tmp_path / "local" / name).read_bytes(), name
     ids = [json.loads(x)["id"] for x in (out / MANIFEST).read_text().splitlines()]
     assert sorted(ids) == [n[:-4] for n in names]  # once each
+
+
+def test06_a_frame_that_keeps_failing_is_listed_and_the_rest_arrive(tmp_path, capsys):
+    """A source that vanishes after the job was read fails on every worker: it is tried
+    three times, listed with its one-line error, and the other frames are all written."""
+    anim = _sequence(tmp_path)
+    gone = tmp_path / "gone.toml"
+    gone.write_text(anim.read_text())
+    jobs = tmp_path / "jobs.toml"
+    jobs.write_text(SMALL + '[[item]]\nsource = "spheres"\n'
+                    + '[[item]]\nsource = "gone.toml"\nframes = 1\n')  # fmt: skip
+    frames = load_jobs(jobs)
+    gone.unlink()
+    s = run(frames, tmp_path / "out", workers=[None])
+    assert s.rendered == 1 and list(s.failed) == ["gone-00000"]
+    assert "gone.toml" in s.failed["gone-00000"] and "\n" not in s.failed["gone-00000"]
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [MANIFEST, "spheres-00000.png"]

@@ -74,8 +74,16 @@ def display_env():
             pass_fds=(write,), stdout=subprocess.DEVNULL, stderr=log,
         )  # fmt: skip
         os.close(write)
-        number = os.read(read, 16).decode().strip()
-        os.close(read)
+        # Read up to the newline, and keep the pipe open while the server runs: Xvfb may
+        # write the number and the newline separately, and a write to a closed pipe is
+        # fatal to it ("Cannot write display number to fd").
+        number = b""
+        while not number.endswith(b"\n"):
+            chunk = os.read(read, 16)
+            if not chunk:
+                break
+            number += chunk
+        number = number.decode().strip()
         env["DISPLAY"] = f":{number}"
         try:
             yield env
@@ -83,6 +91,7 @@ def display_env():
             alive = server.poll() is None
             server.terminate()
             server.wait(10)
+            os.close(read)
             log.seek(0)
             if not alive:  # a failure of every window test after this: say why
                 warnings.warn(

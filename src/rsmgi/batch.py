@@ -293,7 +293,7 @@ class _Ledger:
         if self.tries[frame.id] <= RETRIES:
             return True
         self.summary.failed[frame.id] = _one_line(exc)
-        self.update(1)
+        self.update(1, failed=len(self.summary.failed))
         return False
 
 

@@ -11,6 +11,13 @@ from tqdm import tqdm
 
 @contextmanager
 def progress(total: int, desc: str, unit: str = "spp") -> Iterator[Callable[[int], object]]:
-    """Yields `update(n)`; the bar is hidden when stderr is not a terminal (CI, pipes)."""
+    """Yields `update(n, **shown)` (`shown`: counts to show beside the rate and ETA, such
+    as failures); the bar is hidden when stderr is not a terminal (CI, pipes)."""
     with tqdm(total=total, desc=desc, unit=unit, disable=None, leave=False, file=sys.stderr) as bar:
-        yield bar.update
+
+        def update(n: int, **shown) -> None:
+            if shown:
+                bar.set_postfix(shown, refresh=False)
+            bar.update(n)
+
+        yield update
