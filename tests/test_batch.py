@@ -109,7 +109,7 @@ def _children(pid: int) -> list[int]:
 
 
 def test04_a_killed_worker_loses_no_frame(tmp_path):
-    """SIGKILL one of two workers once it has rendered a frame: the batch still ends with
+    """SIGKILL one of two workers as soon as it starts: the batch still ends with
     every frame, each byte-identical to an undisturbed run's, and one manifest line each."""
     import os
     import signal
@@ -123,12 +123,13 @@ def test04_a_killed_worker_loses_no_frame(tmp_path):
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "rsmgi", "batch", str(jobs), "--out", str(out), "--workers", "2"]
     batch = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while not list(out.glob("*.png")) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    workers = [
-        p for p in _children(batch.pid) if b"spawn_main" in Path(f"/proc/{p}/cmdline").read_bytes()
-    ]
+    # Kill a worker as soon as it exists: it holds frames before its context is even made
+    # (about a second), so the kill always lands mid-run.
+    workers, deadline = [], time.monotonic() + 120
+    while not workers and time.monotonic() < deadline:
+        time.sleep(0.02)
+        workers = [p for p in _children(batch.pid)
+                   if b"spawn_main" in Path(f"/proc/{p}/cmdline").read_bytes()]  # fmt: skip
     assert workers, "no worker process to kill"
     os.kill(workers[0], signal.SIGKILL)
     assert len(list(out.glob("*.png"))) < 5  # killed mid-run
@@ -149,9 +150,8 @@ def _ray_workers() -> list[int]:
 
 
 def test05_ray_actors_render_the_same_bytes_and_survive_a_killed_actor(tmp_path):
-    """A local Ray cluster, two actors, 2 scenes × 7 frames; one actor is SIGKILLed once
-    the first frame is written: every frame still arrives once, byte-identical to the
-    local executor's."""
+    """A local Ray cluster, two actors, 2 scenes × 7 frames; one actor is SIGKILLed as soon
+    as it starts: every frame still arrives once, byte-identical to the local executor's."""
     pytest.importorskip("ray", reason="needs the ray extra: pip install 'rsmgi[ray]'")
     import os
     import signal
@@ -174,10 +174,10 @@ def test05_ray_actors_render_the_same_bytes_and_survive_a_killed_actor(tmp_path)
     batch = subprocess.Popen(
         cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
     )
-    deadline = time.monotonic() + 180
-    while not list(out.glob("*.png")) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    actors = _ray_workers()
+    actors, deadline = [], time.monotonic() + 180
+    while not actors and time.monotonic() < deadline:  # as test04: kill it once it exists
+        time.sleep(0.02)
+        actors = _ray_workers()
     assert actors, "no Ray actor to kill"
     os.kill(actors[0], signal.SIGKILL)
     assert len(list(out.glob("*.png"))) < 14  # killed mid-run
