@@ -208,3 +208,46 @@ def test06_a_frame_that_keeps_failing_is_listed_and_the_rest_arrive(tmp_path, ca
     assert s.rendered == 1 and list(s.failed) == ["gone-00000"]
     assert "gone.toml" in s.failed["gone-00000"] and "\n" not in s.failed["gone-00000"]
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [MANIFEST, "spheres-00000.png"]
+
+
+@pytest.mark.parametrize("executor", ["local", "ray"])
+def test07_ctrl_c_stops_cleanly_and_a_rerun_renders_the_rest(tmp_path, executor):
+    """Ctrl-C (SIGINT to the whole process group, as a terminal sends it) once the first
+    frame is in: one line, exit 130, no traceback, no partial file, every manifest line's
+    file intact; the same command then renders exactly the frames that are missing."""
+    if executor == "ray":
+        pytest.importorskip("ray", reason="needs the ray extra: pip install 'rsmgi[ray]'")
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    anim = _sequence(tmp_path)
+    jobs = tmp_path / "jobs.toml"
+    items = "".join(f'[[item]]\nsource = "{anim.name}"\nname = "{n}"\n' for n in "abc")
+    jobs.write_text(SMALL.replace("32", "96").replace("24", "72") + items)  # 21 frames
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "rsmgi", "batch", str(jobs), "--out", str(out),
+           "--executor", executor, "--workers", "2"]  # fmt: skip
+    env = {**os.environ, "RAY_AUTH_MODE": "disabled"}
+    batch = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             env=env, start_new_session=True)  # fmt: skip
+    manifest, deadline = out / MANIFEST, time.monotonic() + 180
+    while not (manifest.exists() and manifest.read_text()) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    os.killpg(batch.pid, signal.SIGINT)
+    _, err = batch.communicate(timeout=120)
+    assert batch.returncode == 130, err
+    assert "Traceback" not in err and "batch interrupted" in err.splitlines()[-1], err
+    lines = [json.loads(x) for x in manifest.read_text().splitlines()]
+    assert 1 <= len(lines) < 21
+    names = sorted(p.name for p in out.iterdir())
+    assert names == sorted([MANIFEST] + [x["output"] for x in lines]), names  # nothing else
+    from rsmgi.batch import sha256_file
+
+    assert all(sha256_file(out / x["output"]) == x["sha256"] for x in lines)
+    again = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=300)
+    assert again.returncode == 0, again.stderr
+    assert f"rendered {21 - len(lines)} frames" in again.stdout
+    assert len(list(out.glob("*.png"))) == 21

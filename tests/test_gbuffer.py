@@ -154,7 +154,7 @@ def test03_auto_measures_every_path_once_and_keeps_the_fastest(ctx, tmp_path, mo
 
     monkeypatch.setenv("RSMGI_CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(autotune, "_measured_here", {})
-    monkeypatch.setattr(autotune, "SIZE", (160, 90))  # the choice, not its accuracy, here
+    monkeypatch.setattr(autotune, "SOFTWARE", ((160, 90), 2))  # the choice, not its accuracy
     r = Renderer(ctx, RenderSettings(width=32, height=32, vpls=16, rsm_size=64))
     entry = json.loads((tmp_path / "autotune.json").read_text())[autotune.device_key(ctx)]
     ms = entry["ms"]

@@ -27,10 +27,12 @@ sequence` renders it, so both give the same bytes.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
 import re
+import signal
 import sys
 import time
 import tomllib
@@ -203,6 +205,9 @@ def _worker_init(gpu: int | None) -> None:
     global _CTX
     from .gpu import create_context
 
+    # Ctrl-C reaches the whole process group; the driver alone decides what stops (it lets
+    # a running frame finish, and kills workers only on a second Ctrl-C).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     _CTX = create_context(gpu)
     _CTX.extra = {"gpu": gpu}
 
@@ -272,6 +277,16 @@ class Summary:
     seconds: float = 0.0
 
 
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C during `run`: the frames that were running are finished and in the
+    manifest, nothing else was started, and no partial file is left; a re-run renders
+    the rest. `summary` says what this run did."""
+
+    def __init__(self, summary: Summary) -> None:
+        super().__init__("batch interrupted")
+        self.summary = summary
+
+
 class _Ledger:
     """The driver's record of a batch: the manifest (its only writer, a line per finished
     frame), the progress bar, the retries and the summary."""
@@ -322,17 +337,28 @@ def run(
     done = read_manifest(out)
     todo = [f for f in frames if not finished(f, done.get(f.id), out)]
     t0 = time.perf_counter()
-    with (
-        open(out / MANIFEST, "a", encoding="utf-8") as manifest,
-        progress(len(todo), "frames", "frame") as update,
-    ):
-        ledger = _Ledger(manifest, update, todo)
-        if todo:
-            EXECUTORS[executor](todo, out, workers, address, ledger)
-    from .image_io import partial_files
+    ledger = None
+    try:
+        with (
+            open(out / MANIFEST, "a", encoding="utf-8") as manifest,
+            progress(len(todo), "frames", "frame") as update,
+        ):
+            ledger = _Ledger(manifest, update, todo)
+            if todo:
+                EXECUTORS[executor](todo, out, workers, address, ledger)
+    except KeyboardInterrupt:
+        if ledger is None:
+            raise
+        raise Interrupted(_summary(ledger, frames, todo, t0)) from None
+    finally:
+        from .image_io import partial_files
 
-    for path in partial_files(out):  # a killed worker's unfinished write (now redone)
-        path.unlink(missing_ok=True)
+        for path in partial_files(out):  # a killed worker's unfinished write (redone later)
+            path.unlink(missing_ok=True)
+    return _summary(ledger, frames, todo, t0)
+
+
+def _summary(ledger: _Ledger, frames: list[Frame], todo: list[Frame], t0: float) -> Summary:
     summary = ledger.summary
     summary.skipped = len(frames) - len(todo)
     summary.seconds = time.perf_counter() - t0
@@ -365,9 +391,29 @@ def _run_local(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) 
                             pending.append(frame)
                         continue
                     ledger.finished(entry)
+        except KeyboardInterrupt:
+            _finish_running(running, ledger, pools)
+            raise
         finally:
             for pool in pools:
                 pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _finish_running(running: dict, ledger: _Ledger, pools: list) -> None:
+    """After Ctrl-C: start nothing more, and record the frames already running when they
+    end (a frame or so per worker). A second Ctrl-C kills the workers at once."""
+    for fut in running:
+        fut.cancel()  # only what no worker has taken yet
+    try:
+        for fut in running:
+            if fut.cancelled():
+                continue
+            with contextlib.suppress(Exception):  # unrecorded, so the next run renders it
+                ledger.finished(fut.result())
+    except KeyboardInterrupt:
+        for pool in pools:  # the executor has no public kill; its processes are a dict
+            for process in getattr(pool, "_processes", {}).values():
+                process.kill()
 
 
 class RayWorker:
@@ -407,7 +453,6 @@ def _run_ray(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) ->
 
     try:
         import ray
-        from ray.exceptions import RayActorError
     except ImportError:
         raise InputError("--executor ray needs Ray: pip install 'rsmgi[ray]'") from None
     started = not ray.is_initialized()
@@ -430,24 +475,41 @@ def _run_ray(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) ->
 
         for _ in range(count):
             feed(actor.remote())
-        while inflight:
-            (ref,), _ = ray.wait(list(inflight), num_returns=1)
-            worker, frame = inflight.pop(ref)
-            try:
-                entry = ray.get(ref)
-            except RayActorError as exc:  # the actor died: a new one takes its place
-                worker = actor.remote()
-                if ledger.failed(frame, exc):
-                    queue.appendleft(frame)
-            except Exception as exc:  # the frame failed in a live actor
-                if ledger.failed(frame, exc):
-                    queue.append(frame)
-            else:
-                ledger.finished(entry)
-            feed(worker)
+        try:
+            _drive_ray(inflight, queue, feed, actor, ledger)
+        except KeyboardInterrupt:
+            queue.clear()  # start nothing more; record what was running, unless Ctrl-C again
+            ready, _ = ray.wait(list(inflight), num_returns=len(inflight), timeout=60)
+            for ref in ready:
+                with contextlib.suppress(Exception):  # unrecorded: the next run renders it
+                    ledger.finished(ray.get(ref))
+            raise
     finally:
         if started:
             ray.shutdown()
+
+
+def _drive_ray(inflight: dict, queue, feed, actor, ledger: _Ledger) -> None:
+    """Until nothing is in flight: record each result, retry a dead actor's frame on a
+    new actor, and give the worker its next frame."""
+    import ray
+    from ray.exceptions import RayActorError
+
+    while inflight:
+        (ref,), _ = ray.wait(list(inflight), num_returns=1)
+        worker, frame = inflight.pop(ref)
+        try:
+            entry = ray.get(ref)
+        except RayActorError as exc:  # the actor died: a new one takes its place
+            worker = actor.remote()
+            if ledger.failed(frame, exc):
+                queue.appendleft(frame)
+        except Exception as exc:  # the frame failed in a live actor
+            if ledger.failed(frame, exc):
+                queue.append(frame)
+        else:
+            ledger.finished(entry)
+        feed(worker)
 
 
 EXECUTORS = {"local": _run_local, "ray": _run_ray}
@@ -465,7 +527,13 @@ def cmd(args) -> int:
         raise InputError(f"--out: {out} is not a directory")
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers: {args.workers} must be at least 1")
-    s = run(frames, out, args.workers, args.executor, args.address)
+    try:
+        s = run(frames, out, args.workers, args.executor, args.address)
+    except Interrupted as stop:
+        done = stop.summary.rendered
+        print(f"rsmgi: batch interrupted: {done} frames rendered into {out} this run; "
+              "run the same command again to render the rest", file=sys.stderr)  # fmt: skip
+        return 130
     print(f"rendered {s.rendered} frames into {out} ({s.skipped} already there) "
           f"in {s.seconds:.1f} s", file=sys.stdout)  # fmt: skip
     if s.failed:

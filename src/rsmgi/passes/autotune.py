@@ -7,9 +7,11 @@ atomics and no raster hardware at all. Which wins depends on the card: data-cent
 with little raster hardware, pay for raster output by the byte; a CPU rasterizer
 (llvmpipe) does not, and pays for the extra compute passes. So the first renderer of a
 process on a device it has not seen renders a few frames of `cornell` (big triangles:
-output-bound) with each, at 1280×720, times the G-buffer and RSM passes (the RSM is
+output-bound) with each, at 1280×720, and times the G-buffer and RSM passes (the RSM is
 rasterized as the G-buffer is; GL timer queries, or the wall clock on a software
-renderer), and caches the times and the fastest
+renderer). A software renderer is measured at 320×180 and for fewer frames, which ranks
+the paths as 1280×720 does (llvmpipe, 2 cores: full 17, visibility 36, compute 329 ms
+against 43, 314, 999) in 4 s instead of 48. The times and the fastest path are cached
 (`rsmgi info` shows the entry). Settings that fix one of the two choices pick among the
 paths they leave.
 """
@@ -28,11 +30,12 @@ import moderngl
 
 from .. import __version__
 from ..cache import cache_dir
-from ..gpu.context import describe
+from ..gpu.context import describe, is_software
 from .factory import GBUFFER_PATHS
 
 SIZE = (1280, 720)
 FRAMES = 6
+SOFTWARE = ((320, 180), 3)  # size and frames on llvmpipe: 1280×720 took 48 s on 2 cores
 MARGIN = 0.9  # another path must be 10% faster than the full G-buffer to be chosen
 PATHS = {name: settings for name, (settings, _) in GBUFFER_PATHS.items()}  # (gbuffer, raster)
 _measured_here: dict[str, dict] = {}  # this process's entries, by device
@@ -111,6 +114,11 @@ def _fastest(paths: list[str], ms: dict) -> str | None:
     return best
 
 
+def _setup(ctx: moderngl.Context) -> tuple[tuple[int, int], int]:
+    """The size and frame count to measure at on this device."""
+    return SOFTWARE if is_software(ctx) else (SIZE, FRAMES)
+
+
 def _measured(ctx: moderngl.Context) -> dict:
     times, failed = measure(ctx)
     compact_ms, compact_failed = measure_compact(ctx)
@@ -119,7 +127,7 @@ def _measured(ctx: moderngl.Context) -> dict:
         print(f"rsmgi: note: --gbuffer/--raster auto: the {path} path failed here "
               f"({reason}); it is not chosen", file=sys.stderr)  # fmt: skip
     choice = _fastest(list(times), times) or "full"
-    entry = {"choice": choice, "ms": times, "compact_ms": compact_ms, "size": list(SIZE),
+    entry = {"choice": choice, "ms": times, "compact_ms": compact_ms, "size": list(_setup(ctx)[0]),
              "date": _now()}  # fmt: skip
     if failed:
         entry["failed"] = failed
@@ -149,7 +157,7 @@ def _locked():
 
 
 def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
-    """Median time (ms) of the G-buffer and RSM passes of each path on `cornell` at SIZE
+    """Median time (ms) of the G-buffer and RSM passes of each path on `cornell` at `_setup`'s size
     (the RSM at 512²: it follows the G-buffer's rasterizer), and why the paths that
     failed (e.g. a driver that cannot build a shader) failed."""
     from ..pipeline import Renderer
@@ -158,15 +166,16 @@ def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
 
     scene = load("cornell")
     times, failed = {}, {}
+    (width, height), frames = _setup(ctx)
     for path, (gbuffer, raster) in PATHS.items():
         # The default RSM size: the RSM follows the G-buffer's rasterizer (factory.py).
-        config = BuildConfig(width=SIZE[0], height=SIZE[1], vpls=16, rsm_size=512, gi=False,
+        config = BuildConfig(width=width, height=height, vpls=16, rsm_size=512, gi=False,
                              gbuffer=gbuffer, raster=raster)  # fmt: skip
         try:
             with Renderer(ctx, config) as r:
                 r.render_frame(scene)  # first-use costs out of the way
                 r.timer.enabled = True
-                for _ in range(FRAMES):
+                for _ in range(frames):
                     r.render_frame(scene)
                     r.timer.collect()
                 samples = r.timer.samples
@@ -180,21 +189,22 @@ def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
 
 def measure_compact(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
     """Median time (ms) of the interleaved gather, its filter and the compact pass with
-    the compact G-buffer on and off: `cornell` at SIZE, 64 VPLs, the full G-buffer."""
+    the compact G-buffer on and off: `cornell` at `_setup`'s size, 64 VPLs, the full G-buffer."""
     from ..pipeline import Renderer
     from ..scene import load
     from ..settings import BuildConfig
 
     scene = load("cornell")
     times, failed = {}, {}
+    (width, height), frames = _setup(ctx)
     for compact in ("on", "off"):
-        config = BuildConfig(width=SIZE[0], height=SIZE[1], vpls=64, rsm_size=64,
+        config = BuildConfig(width=width, height=height, vpls=64, rsm_size=64,
                              gbuffer="full", indirect="interleaved", compact=compact)  # fmt: skip
         try:
             with Renderer(ctx, config) as r:
                 r.render_frame(scene)
                 r.timer.enabled = True
-                for _ in range(FRAMES):
+                for _ in range(frames):
                     r.render_frame(scene)
                     r.timer.collect()
                 s = r.timer.samples
