@@ -286,3 +286,97 @@ def test06_scene_files_and_the_mitsuba_export_carry_the_brdf(tmp_path):
     path.write_text('base = "cornell"\n[materials.white]\nbrdf = "shiny"\n')
     with pytest.raises(InputError, match="brdf 'shiny' unknown; choose one of lambert, gltf"):
         load(str(path))
+
+
+# Quadrants of a metallic-roughness texture: (G, B) = roughness and metallic in 1/255.
+MR_QUADRANTS = np.array([[[0, 255, 0], [0, 64, 255]], [[0, 128, 128], [0, 32, 64]]], np.uint8)
+MR_FACTORS = (0.8, 0.5)  # roughnessFactor, metallicFactor
+
+
+def _mr_quad(tmp_path):
+    """test_models' textured quad with a metallic-roughness texture of four quadrants."""
+    import base64
+
+    from test_models import png_bytes, quad_gltf, write
+
+    gltf = quad_gltf()
+    image = np.repeat(np.repeat(MR_QUADRANTS, 16, 0), 16, 1)
+    gltf["images"].append({"uri": "data:image/png;base64,"
+                           + base64.b64encode(png_bytes(image)).decode()})  # fmt: skip
+    gltf["textures"].append({"source": 1})
+    pbr = gltf["materials"][0]["pbrMetallicRoughness"]
+    pbr.update(roughnessFactor=MR_FACTORS[0], metallicFactor=MR_FACTORS[1],
+               metallicRoughnessTexture={"index": 1})  # fmt: skip
+    scene = load(str(write(tmp_path, "mr.gltf", gltf)))
+    scene.camera.eye, scene.camera.target, scene.camera.fov_y = (0, 1, 2.4), (0, 1, 0), 45
+    scene.lights = [SpotLight(position=(0, 1, 3), direction=(0, 0, -1), intensity=(5, 5, 5),
+                              beam_width=40, cutoff=45)]  # fmt: skip
+    return scene, image
+
+
+def test07_metallic_roughness_textures_multiply_the_factors_everywhere(ctx, tmp_path):
+    """A glTF metallicRoughnessTexture (roughness in G, metallic in B, v down the image)
+    scales the factors in the G-buffer on all three paths and in the RSM's lobes on both
+    rasterizers; the Mitsuba export writes the same products (roughness clamped to
+    ROUGHNESS_MIN) as two grey textures of `principled`."""
+    scene, image = _mr_quad(tmp_path)
+    material = scene.meshes[0].material
+    np.testing.assert_array_equal(material.metallic_roughness_texture[..., :3], image)
+    expected = MR_QUADRANTS[..., 1:].astype(float) / 255.0 * MR_FACTORS  # (row, col, r|m)
+    pairs = expected.reshape(-1, 2)
+    for path in ({"gbuffer": "full"}, {"gbuffer": "visibility", "raster": "hw"},
+                 {"gbuffer": "visibility", "raster": "compute"}):  # fmt: skip
+        r = render(ctx, scene, width=64, height=64, vpls=64, rsm_size=64, glossy="on", **path)
+        rough = raw_texture(r.frame.gbuffer.normal)[..., 3]
+        metal = raw_texture(r.frame.gbuffer.albedo)[..., 3]
+        from rsmgi.pipeline import read_texture
+
+        code = read_texture(r.frame.rsm.lobe, 1)[..., 0].astype(np.float64)
+        seen = read_texture(r.frame.rsm.normal, 4)[..., 3] > 0  # texel area: on the quad
+        r.release()
+        for row, col in np.ndindex(2, 2):  # the quad fills the view: a quadrant each
+            y, x = 8 + 32 * row, 8 + 32 * col
+            got = (rough[y : y + 16, x : x + 16], metal[y : y + 16, x : x + 16])
+            np.testing.assert_allclose(got[0], expected[row, col, 0], atol=2e-3, err_msg=path)
+            np.testing.assert_allclose(got[1], expected[row, col, 1], atol=2e-3, err_msg=path)
+        c = code[seen]  # the RSM: pack_lobe codes (brdf.glsl) of the texels on the quad
+        assert seen.sum() > 100
+        r_m = np.stack([np.floor(c / 4096), c % 4096], -1) / 4095.0
+        near = np.abs(r_m[:, None, :] - pairs[None]).max(-1) < 2e-3  # the rest: filtered edges
+        assert near.any(1).mean() > 0.6 and (near.mean(0) > 0.1).all(), (path, near.mean(0))
+    from rsmgi.image_io import read_exr
+    from rsmgi.reference.export import export_scene
+
+    exported = export_scene(scene, 8, 8, 4, "one", tmp_path)
+    (bsdf,) = [v["bsdf"] for k, v in exported.items() if k.startswith("mesh")]
+    assert bsdf["type"] == "principled"
+    for channel, key in ((0, "roughness"), (1, "metallic")):
+        grey = read_exr(bsdf[key]["filename"])[..., 0]
+        want = np.repeat(np.repeat(expected[..., channel], 16, 0), 16, 1)
+        if key == "roughness":
+            want = np.maximum(want, ROUGHNESS_MIN)
+        np.testing.assert_allclose(grey, want, atol=1e-6)
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test08_scene_files_set_textures_on_materials(tmp_path):
+    """`texture` and `metallic_roughness_texture` in [materials.NAME] (paths relative to
+    the scene file) set the images; the second makes the material glTF's; a missing file
+    is one line naming it."""
+    from PIL import Image
+
+    sub = tmp_path / "maps"
+    sub.mkdir()
+    Image.fromarray(np.repeat(np.repeat(MR_QUADRANTS, 4, 0), 4, 1)).save(sub / "mr.png")
+    Image.fromarray(np.full((4, 4, 3), 200, np.uint8)).save(sub / "base.png")
+    path = tmp_path / "s.toml"
+    text = ('[[primitives]]\nkind = "plane"\nname = "floor"\nsize = 4.0\n'
+            '[materials.floor]\ntexture = "maps/base.png"\n'
+            'metallic_roughness_texture = "maps/mr.png"\n')  # fmt: skip
+    path.write_text(text)
+    (mesh,) = load(str(path)).meshes
+    assert mesh.material.brdf == "gltf" and mesh.material.texture[0, 0, 0] == 200
+    assert mesh.material.metallic_roughness_texture.shape[:2] == (8, 8)
+    path.write_text(text.replace("maps/mr.png", "maps/nope.png"))
+    with pytest.raises(InputError, match=r"s\.toml:\d+: texture .*nope\.png does not exist"):
+        load(str(path))

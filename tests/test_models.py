@@ -410,6 +410,8 @@ MORE_BAD = {
     "vec2 positions": (_field(["accessors", 0, "type"], "VEC2"), "q.gltf"),
     "small stride": (_field(["bufferViews", 0, "byteStride"], 4), "byteStride 4"),
     "NaN uvs": (None, "uvs contain NaN"),
+    "second uv set": (_field(["materials", 0, "pbrMetallicRoughness", "baseColorTexture", "texCoord"], 1), "only TEXCOORD_0 is read"),
+    "missing metallic-roughness texture": (_field(["materials", 0, "pbrMetallicRoughness", "metallicRoughnessTexture"], {"index": 7}), "uses a missing texture 7"),
 }  # fmt: skip
 
 

@@ -60,6 +60,7 @@ OUT_IMAGE_3 = 2
 OUT_IMAGE_4 = 3
 OUT_IMAGE_5 = 4
 ALBEDO_UNIT = 0  # texture unit of a mesh's base colour texture (G-buffer and RSM draws)
+LOBE_UNIT = 1  # and of its metallic-roughness texture
 PRESENT_RADIANCE = 0
 PRESENT_COLOR = 1
 PRESENT_NORMAL = 2

@@ -17,7 +17,7 @@ import numpy as np
 from ..gpu import set_uniforms
 from ..gpu.resources import release_all
 from ..scene import Mesh, Scene
-from .defines import ALBEDO_UNIT, VERTEX_FLOATS
+from .defines import ALBEDO_UNIT, LOBE_UNIT, VERTEX_FLOATS
 
 SRGB8_ALPHA8 = 0x8C43  # GL internal format: the texture unit decodes sRGB to linear
 
@@ -25,15 +25,16 @@ SRGB8_ALPHA8 = 0x8C43  # GL internal format: the texture unit decodes sRGB to li
 ARRAY_MAX_SIDE = 2048  # texture_array(): larger textures are scaled down to this
 
 
-def _linear_rgba(image: np.ndarray, size: tuple[int, int]) -> np.ndarray:
-    """An 8-bit sRGB texture as linear RGBA float16 of `size` (w, h), alpha 1."""
+def _linear_rgba(image: np.ndarray, size: tuple[int, int], srgb: bool = True) -> np.ndarray:
+    """An 8-bit texture (sRGB-decoded, or as it is with `srgb` False) as linear RGBA
+    float16 of `size` (w, h), alpha 1."""
     from PIL import Image
 
     rgb = np.ascontiguousarray(image[..., :3])
     if (rgb.shape[1], rgb.shape[0]) != size:
         rgb = np.asarray(Image.fromarray(rgb).resize(size, Image.Resampling.LANCZOS))
     c = rgb.astype(np.float64) / 255.0
-    linear = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    linear = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4) if srgb else c
     return np.concatenate([linear, np.ones(linear.shape[:2] + (1,))], -1).astype(np.float16)
 
 
@@ -57,11 +58,12 @@ class SceneGeometry:
         self.ctx = ctx
         self._uploads: dict[int, _Upload] = {}  # by Mesh.uid
         self._textures: dict[int, _Texture] = {}  # by id() of the material's texture array
-        self.white = self._make_texture(np.full((1, 1, 4), 255, np.uint8))
+        self.white = self._make_texture(np.full((1, 1, 4), 255, np.uint8), srgb=False)
         self._packed: tuple | None = None  # (key, vertices, indices, vertex and index bases)
-        self._array: tuple | None = None  # (key, texture array, layer of each mesh)
+        # By `albedo` (texture_array): (key, texture array, layers of each mesh, images).
+        self._arrays: dict[bool, tuple] = {}
 
-    def _make_texture(self, image: np.ndarray) -> moderngl.Texture:
+    def _make_texture(self, image: np.ndarray, srgb: bool) -> moderngl.Texture:
         rgba = (
             image
             if image.shape[2] == 4
@@ -75,21 +77,23 @@ class SceneGeometry:
             raise InputError(f"texture: {w}×{h} is above this GL's limit of {limit}; scale it down")
         # Rows top first: texture coordinate v = 0 is the image's top row, as in glTF.
         tex = self.ctx.texture(
-            (w, h), 4, np.ascontiguousarray(rgba).tobytes(), internal_format=SRGB8_ALPHA8
-        )
+            (w, h), 4, np.ascontiguousarray(rgba).tobytes(),
+            internal_format=SRGB8_ALPHA8 if srgb else None,
+        )  # fmt: skip
         tex.build_mipmaps()
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
         return tex
 
-    def texture(self, image: np.ndarray | None) -> moderngl.Texture:
-        """The GPU copy of a material texture, uploaded once per array."""
+    def texture(self, image: np.ndarray | None, srgb: bool = True) -> moderngl.Texture:
+        """The GPU copy of a material texture (a base colour: `srgb`; a metallic-roughness
+        texture: linear), uploaded once per array."""
         if image is None:
             return self.white
         entry = self._textures.get(id(image))
         if entry is None or entry.array() is not image:
             if entry is not None:
                 entry.texture.release()
-            entry = _Texture(weakref.ref(image), self._make_texture(image))
+            entry = _Texture(weakref.ref(image), self._make_texture(image, srgb))
             self._textures[id(image)] = entry
         return entry.texture
 
@@ -173,39 +177,54 @@ class SceneGeometry:
         self._packed = (key, vertices, indices, vbases, ibases)
         return self._packed[1:]
 
-    def texture_array(self, scene: Scene) -> tuple[moderngl.TextureArray, list[int]]:
-        """Every mesh's base colour texture as a layer of one array, for passes that cannot
-        bind a texture per mesh (the compute rasterizer's rebuild), and each mesh's layer.
-        Layer 0 is white (untextured meshes). Linear RGBA16F: filtering it is filtering
-        after the sRGB decode, as the texture unit does for the meshes' own SRGB8 textures.
-        Textures of other sizes are resized to the largest (at most ARRAY_MAX_SIDE)."""
-        images = [m.material.texture for m in scene.meshes]
-        key = tuple(id(i) for i in images)
+    def texture_array(
+        self, scene: Scene, albedo: bool = True
+    ) -> tuple[moderngl.TextureArray, list[tuple[int, int]]]:
+        """Every mesh's base colour texture (unless not `albedo`) and metallic-roughness
+        texture as layers of one array, for passes that cannot bind a texture per mesh
+        (the visibility buffer's rebuild, the compute RSM), and each mesh's (base colour,
+        metallic-roughness) layers. Layer 0 is white (no texture). Linear RGBA16F:
+        filtering it is filtering after the sRGB decode, as the texture unit does for the
+        meshes' own SRGB8 textures. Textures of other sizes are resized to the largest
+        (at most ARRAY_MAX_SIDE)."""
+        images = [(m.material.texture if albedo else None, m.material.lobe_image())
+                  for m in scene.meshes]  # fmt: skip
+        key = tuple((id(a), id(b)) for a, b in images)
+        held = self._arrays.pop(albedo, None)
         if (
-            self._array is not None
-            and self._array[0] == key
-            and all(a is b for a, b in zip(self._array[3], images, strict=True))
+            held is not None
+            and held[0] == key
+            and all(a is c and b is d for (a, b), (c, d) in zip(held[3], images, strict=True))
         ):
-            return self._array[1], self._array[2]
-        if self._array is not None:
-            self._array[1].release()
-        distinct = list({id(i): i for i in images if i is not None}.values())
-        w = min(max([i.shape[1] for i in distinct] or [1]), ARRAY_MAX_SIDE)
-        h = min(max([i.shape[0] for i in distinct] or [1]), ARRAY_MAX_SIDE)
-        layers = [np.ones((h, w, 4), np.float16)] + [_linear_rgba(i, (w, h)) for i in distinct]
+            self._arrays[albedo] = held
+            return held[1], held[2]
+        if held is not None:
+            held[1].release()
+        # Distinct images, each with whether it is sRGB (a base colour).
+        distinct = {}
+        for pair in images:
+            for image, srgb in zip(pair, (True, False), strict=True):
+                if image is not None:
+                    distinct.setdefault(id(image), (image, srgb))
+        shapes = [i.shape for i, _ in distinct.values()]
+        w = min(max([s[1] for s in shapes] or [1]), ARRAY_MAX_SIDE)
+        h = min(max([s[0] for s in shapes] or [1]), ARRAY_MAX_SIDE)
+        layers = [np.ones((h, w, 4), np.float16)]
+        layers += [_linear_rgba(i, (w, h), srgb) for i, srgb in distinct.values()]
         array = self.ctx.texture_array((w, h, len(layers)), 4, np.stack(layers).tobytes(),
                                        dtype="f2")  # fmt: skip
         array.build_mipmaps()
         array.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-        layer_of = {id(i): k + 1 for k, i in enumerate(distinct)}
-        mesh_layers = [layer_of.get(id(i), 0) if i is not None else 0 for i in images]
-        self._array = (key, array, mesh_layers, images)
+        layer_of = {key: k + 1 for k, key in enumerate(distinct)}
+        mesh_layers = [tuple(layer_of[id(i)] if i is not None else 0 for i in pair)
+                       for pair in images]  # fmt: skip
+        self._arrays[albedo] = (key, array, mesh_layers, images)
         return array, mesh_layers
 
     def release(self) -> None:
-        if self._array is not None:
-            self._array[1].release()
-            self._array = None
+        for held in self._arrays.values():
+            held[1].release()
+        self._arrays.clear()
         if self._packed is not None:
             release_all(self._packed[1:3])
             self._packed = None
@@ -233,6 +252,7 @@ class SceneGeometry:
             # A mirroring transform flips the winding: keep its front faces front.
             self.ctx.front_face = "cw" if np.linalg.det(model[:3, :3]) < 0 else "ccw"
             self.texture(material.texture).use(ALBEDO_UNIT)
+            self.texture(material.lobe_image(), srgb=False).use(LOBE_UNIT)
             set_uniforms(
                 prog,
                 {
@@ -241,11 +261,13 @@ class SceneGeometry:
                     "u_view_proj": view_proj,
                     "u_albedo": material.shading_albedo(),
                     "u_albedo_tex": ALBEDO_UNIT,
+                    "u_lobe_tex": LOBE_UNIT,
                     "u_two_sided": bool(material.two_sided),
                     "u_lobe": material.shading_lobe(),
                     **(per_mesh(index) if per_mesh else {}),
                 },
-                optional=(*optional, "u_lobe"),  # programs that shade no glossy light lack it
+                # Programs that shade no glossy light lack the lobe.
+                optional=(*optional, "u_lobe", "u_lobe_tex"),
             )
             self._vao(prog, mesh).render(moderngl.TRIANGLES)
         self.ctx.front_face = "ccw"

@@ -30,9 +30,12 @@ class MeshTable:
         self.records = ctx.buffer(reserve=RECORD.itemsize)
         self.triangles = 0  # in the frame last bound
 
-    def bind(self, scene: Scene, geometry: SceneGeometry, layers: list[int] | None = None) -> None:
-        """Write this frame's records (`layers`: each mesh's texture array layer) and bind
-        them with the packed vertices and indices."""
+    def bind(
+        self, scene: Scene, geometry: SceneGeometry, layers: list[tuple[int, int]] | None = None
+    ) -> None:
+        """Write this frame's records (`layers`: each mesh's base colour and metallic-
+        roughness layers of the texture array) and bind them with the packed vertices and
+        indices."""
         vertices, indices, vertex_bases, index_bases = geometry.packed(scene)
         counts = [len(m.indices) for m in scene.meshes]
         tri_bases = np.cumsum([0, *counts])
@@ -49,8 +52,10 @@ class MeshTable:
              two_sided * TWO_SIDED + (dets < 0) * MIRRORED], -1,
         )  # fmt: skip
         data["albedo"][:, :3] = [m.material.shading_albedo() for m in scene.meshes]
-        data["albedo"][:, 3] = layers if layers is not None else 0
+        layers = np.asarray(layers if layers is not None else [(0, 0)] * n).reshape(n, 2)
+        data["albedo"][:, 3] = layers[:, 0]
         data["lobe"][:, :2] = [m.material.shading_lobe() for m in scene.meshes]
+        data["lobe"][:, 2] = layers[:, 1]
         data["model"] = models.transpose(0, 2, 1).reshape(n, 16)  # GLSL is column-major
         data["normal"] = normals.transpose(0, 2, 1).reshape(n, 16)
         if self.records.size < data.nbytes:

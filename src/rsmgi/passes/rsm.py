@@ -221,7 +221,7 @@ class ComputeRsmStage(RsmStage):
             set_uniforms(
                 prog,
                 {"u_view_proj": view_proj, "u_tile": (float(x), float(y)),
-                 "u_tile_size": float(s), "u_meshes": meshes, "u_albedo_array": 0},
+                 "u_tile_size": float(s), "u_meshes": meshes, "u_texture_array": 0},
             )  # fmt: skip
             prog.run(*groups((s, s), IMAGE_GROUP))
         self.ctx.memory_barrier(

@@ -82,8 +82,10 @@ class _Visibility(Stage):
     def _targets(self) -> tuple[moderngl.Texture, ...]:
         return self.out.position, self.out.normal, self.out.albedo
 
-    def _layers(self, scene: Scene, geometry: SceneGeometry) -> list[int] | None:
-        return None
+    def _layers(self, scene: Scene, geometry: SceneGeometry) -> list[tuple[int, int]]:
+        # The rasterizer samples base colours: the array holds metallic-roughness alone.
+        self.array, layers = geometry.texture_array(scene, albedo=False)
+        return layers
 
 
 class HardwareVisibility(_Visibility):
@@ -113,7 +115,8 @@ class HardwareVisibility(_Visibility):
         self.ctx.enable_only(moderngl.NOTHING)
 
     def _inputs(self, scene: Scene, geometry: SceneGeometry) -> dict:
-        return {"u_ids": self.ids, "u_depth": self.out.depth, "u_texel": self.texel}
+        return {"u_ids": self.ids, "u_depth": self.out.depth, "u_texel": self.texel,
+                "u_texture_array": self.array}  # fmt: skip
 
 
 class ComputeVisibility(_Visibility):
@@ -126,7 +129,7 @@ class ComputeVisibility(_Visibility):
         self.depth_vao = fullscreen_vao(ctx, self.depth_prog)
         self.depth_fbo = ctx.framebuffer(depth_attachment=self.out.depth)
 
-    def _layers(self, scene: Scene, geometry: SceneGeometry) -> list[int]:
+    def _layers(self, scene: Scene, geometry: SceneGeometry) -> list[tuple[int, int]]:
         self.array, layers = geometry.texture_array(scene)
         return layers
 
@@ -136,7 +139,7 @@ class ComputeVisibility(_Visibility):
 
     def _inputs(self, scene: Scene, geometry: SceneGeometry) -> dict:
         self.rasterizer.target.bind_to_storage_buffer(RASTER_TARGET_BINDING)
-        return {"u_albedo_array": self.array}
+        return {"u_texture_array": self.array}
 
     def _fill_depth(self) -> None:
         """Draw the rasterizer's depths into the G-buffer's depth texture (restoring the

@@ -48,17 +48,24 @@ def gltf_brdf(
     return np.where(((n_l > 0) & (n_v > 0))[..., None], f, 0.0)
 
 
-def mitsuba_bsdf(base, metallic: float, roughness: float, kind: str = "principled") -> dict:
+def mitsuba_bsdf(
+    base, metallic: float | dict, roughness: float | dict, kind: str = "principled"
+) -> dict:
     """The Mitsuba 3 BSDF dict for a glTF material. `principled` (the mapping used for
     validation, chosen by `bench/bsdf_mapping.py`): Mitsuba's principled BSDF with the
     same base colour, metallic and roughness and specular 0.5 (F0 = 0.04); `split`:
     `roughconductor` for metals and `roughplastic` for dielectrics, GGX, α = roughness².
-    `base`: RGB, or a Mitsuba texture dict."""
+    `base`: RGB, or a Mitsuba texture dict; `metallic` and `roughness` (principled
+    only): numbers, or texture dicts (roughness already clamped to ROUGHNESS_MIN)."""
     rgb = base if isinstance(base, dict) else {"type": "rgb", "value": [float(c) for c in base]}
-    alpha = max(roughness, ROUGHNESS_MIN) ** 2
     if kind == "principled":
-        return {"type": "principled", "base_color": rgb, "metallic": float(metallic),
-                "roughness": float(max(roughness, ROUGHNESS_MIN)), "specular": 0.5}  # fmt: skip
+        metal = metallic if isinstance(metallic, dict) else float(metallic)
+        rough = roughness if isinstance(roughness, dict) else float(max(roughness, ROUGHNESS_MIN))
+        return {"type": "principled", "base_color": rgb, "metallic": metal,
+                "roughness": rough, "specular": 0.5}  # fmt: skip
+    if isinstance(metallic, dict) or isinstance(roughness, dict):
+        raise ValueError("the split mapping takes no metallic-roughness texture")
+    alpha = max(roughness, ROUGHNESS_MIN) ** 2
     if metallic >= 0.5:
         # F0 = base colour: a conductor of reflectance 1 tinted by it (no complex IOR).
         return {"type": "roughconductor", "distribution": "ggx", "alpha": alpha,

@@ -57,7 +57,10 @@ def _bsdf(mesh: Mesh, mesh_dir: Path, key: str) -> dict:
     if material.glossy:  # the mapping that bench/bsdf_mapping.py chose (reference/brdf.py)
         from .brdf import mitsuba_bsdf
 
-        bsdf = mitsuba_bsdf(reflectance, material.metallic, material.roughness)
+        metallic, roughness = material.metallic, material.roughness
+        if material.metallic_roughness_texture is not None:
+            metallic, roughness = _lobe_bitmaps(material, mesh_dir / key)
+        bsdf = mitsuba_bsdf(reflectance, metallic, roughness)
     else:
         bsdf = {"type": "diffuse", "reflectance": reflectance}
     # Mitsuba's BSDFs are one-sided (black from behind), as rsmgi's default.
@@ -73,6 +76,24 @@ def _bitmap(material, path: Path) -> dict:
     linear = np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** 2.4)
     write_exr(path, (linear * material.shading_albedo()).astype(np.float32))
     return {"type": "bitmap", "filename": str(path), "raw": True, "filter_type": "bilinear"}
+
+
+def _lobe_bitmaps(material, stem: Path) -> tuple[dict, dict]:
+    """The metallic-roughness texture's B and G times the factors (roughness clamped to
+    ROUGHNESS_MIN, as rsmgi's direct light clamps it) as two grey linear EXRs."""
+    from ..image_io import write_exr
+    from ..scene.material import ROUGHNESS_MIN
+
+    texel = material.metallic_roughness_texture.astype(np.float64) / 255.0
+    roughness = np.maximum(texel[..., 1] * material.roughness, ROUGHNESS_MIN)
+    metallic = texel[..., 2] * material.metallic
+    out = []
+    for name, value in (("metallic", metallic), ("roughness", roughness)):
+        path = stem.parent / f"{stem.name}_{name}.exr"
+        write_exr(path, np.repeat(value[..., None], 3, -1).astype(np.float32))
+        out.append({"type": "bitmap", "filename": str(path), "raw": True,
+                    "filter_type": "bilinear"})  # fmt: skip
+    return out[0], out[1]
 
 
 def light_dicts(scene: Scene) -> dict[str, dict]:

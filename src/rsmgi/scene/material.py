@@ -33,7 +33,10 @@ LAMBERT_ROUGHNESS = -1.0  # the G-buffer's and VPLs' roughness of a Lambertian s
 class Material:
     """Base colour `albedo` (a linear factor) × `texture` (8-bit sRGB, (H, W, 3|4), top row
     first, sampled at the mesh's uvs with v pointing down the image as in glTF). `brdf`
-    picks the BRDF (see the module); `metallic` and `roughness` are read by `gltf` alone.
+    picks the BRDF (see the module); `metallic` and `roughness` are read by `gltf` alone,
+    each × its channel of `metallic_roughness_texture` where there is one (glTF's
+    metallicRoughnessTexture: 8-bit linear, (H, W, 3|4), roughness in G, metallic in B,
+    sampled as `texture` is).
 
     One-sided materials reflect only on the side their normal faces and are black on the
     other; every surface still blocks light from both sides.
@@ -46,6 +49,7 @@ class Material:
     metallic: float = 0.0
     roughness: float = 1.0
     brdf: str = "lambert"
+    metallic_roughness_texture: np.ndarray | None = None
 
     @property
     def glossy(self) -> bool:
@@ -63,19 +67,26 @@ class Material:
             raise InputError(
                 f"{where}: brdf {self.brdf!r} unknown; choose one of {', '.join(BRDFS)}"
             )
-        t = self.texture
-        if t is not None:
+        for name, kind in (("texture", "sRGB"), ("metallic_roughness_texture", "linear")):
+            t = getattr(self, name)
+            if t is None:
+                continue
             ok = isinstance(t, np.ndarray) and t.dtype == np.uint8 and t.ndim == 3
             if not ok or t.shape[2] not in (3, 4) or min(t.shape[:2]) < 1:
-                raise InputError(f"{where}: texture must be an (H, W, 3 or 4) uint8 sRGB array")
+                raise InputError(f"{where}: {name} must be an (H, W, 3 or 4) uint8 {kind} array")
 
     def shading_albedo(self) -> np.ndarray:
         """The linear factor the shaders multiply the texture by: the base colour."""
         return np.asarray(self.albedo, np.float64)
 
     def shading_lobe(self) -> tuple[float, float]:
-        """(roughness, metallic) as the G-buffer and the VPLs carry them: roughness
-        LAMBERT_ROUGHNESS marks a Lambertian surface."""
+        """(roughness, metallic) factors as the G-buffer and the VPLs carry them (the
+        shaders multiply in the metallic-roughness texture): roughness LAMBERT_ROUGHNESS
+        marks a Lambertian surface."""
         if not self.glossy:
             return LAMBERT_ROUGHNESS, 0.0
         return float(self.roughness), float(self.metallic)
+
+    def lobe_image(self) -> np.ndarray | None:
+        """The metallic-roughness texture the shaders read (None: the factors alone)."""
+        return self.metallic_roughness_texture if self.glossy else None

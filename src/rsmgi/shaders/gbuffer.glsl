@@ -22,7 +22,8 @@ void main() {
         facet = -facet;
     }
     out_position = vec4(v_position, 1.0 + pack_unit(facet));
-    out_normal = vec4(n, u_lobe.x);
-    out_albedo = vec4(albedo, u_lobe.y);
+    vec2 lobe = material_lobe(v_uv);
+    out_normal = vec4(n, lobe.x);
+    out_albedo = vec4(albedo, lobe.y);
 }
 #endif

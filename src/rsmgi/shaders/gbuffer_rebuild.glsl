@@ -6,10 +6,11 @@
 // camera's side on two-sided surfaces, albedo = factor × the material texture's colour,
 // normal.w = roughness and albedo.a = metallic (gbuffer.glsl).
 //
-// COMPUTE_RASTER 0: ids, depth and texture colours come from the hardware rasterizer
+// COMPUTE_RASTER 0: ids, depth and base colour texels come from the hardware rasterizer
 // (visibility.glsl). 1: ids and depth from the compute rasterizer's buffer (raster.glsl),
-// and the texture is sampled here, from the scene's texture array, with the derivatives
-// of the triangle's uvs across one pixel (what the rasterizer's quads take).
+// and the base colour texture is sampled here, from the scene's texture array, with the
+// derivatives of the triangle's uvs across one pixel (what the rasterizer's quads take).
+// Metallic-roughness textures are sampled here on both paths, from the same array.
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
@@ -18,9 +19,9 @@ layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_position;
 layout(rgba16f, binding = OUT_IMAGE_2) writeonly uniform image2D u_normal;
 layout(rgba16f, binding = OUT_IMAGE_3) writeonly uniform image2D u_albedo_out;
 #include "mesh_table.glsl"
+uniform sampler2DArray u_texture_array;  // linear, layer 0 white (geometry.py texture_array)
 #if COMPUTE_RASTER
 #include "raster_buffer.glsl"
-uniform sampler2DArray u_albedo_array;  // linear colours, layer 0 white (geometry.py)
 #else
 uniform usampler2D u_ids;
 uniform sampler2D u_depth;  // the raster's depth: 1 where nothing was drawn (ids stale)
@@ -38,6 +39,18 @@ vec3 ray_barycentrics(vec2 pixel, vec2 size, vec3 p0, vec3 p1, vec3 p2, out vec3
     float inv = 1.0 / dot(q, e1);
     vec3 r = cross(s, e1);
     return vec3(dot(s, q), dot(dir, r), dot(e2, r)) * inv;
+}
+
+// The triangle's uv at `px` and its derivatives across one pixel (uv_grad.xy: along x).
+vec2 pixel_uv(ivec2 px, vec2 size, vec3 p0, vec3 p1, vec3 p2, uvec3 vi, vec2 bary,
+              out vec4 uv_grad) {
+    vec2 t0 = vertex_uv(vi.x), t1 = vertex_uv(vi.y), t2 = vertex_uv(vi.z);
+    vec3 dir;
+    vec3 dx = ray_barycentrics(vec2(px) + vec2(1.5, 0.5), size, p0, p1, p2, dir);
+    vec3 dy = ray_barycentrics(vec2(px) + vec2(0.5, 1.5), size, p0, p1, p2, dir);
+    uv_grad.xy = (dx.x - bary.x) * (t1 - t0) + (dx.y - bary.y) * (t2 - t0);
+    uv_grad.zw = (dy.x - bary.x) * (t1 - t0) + (dy.y - bary.y) * (t2 - t0);
+    return t0 + bary.x * (t1 - t0) + bary.y * (t2 - t0);
 }
 
 void store_empty(ivec2 px) {
@@ -75,24 +88,25 @@ void main() {
     vec3 e1 = p1 - p0, e2 = p2 - p0;
     vec3 facet = normalize(cross(e1, e2));
     if (dot(facet, n) < 0.0) facet = -facet;  // as facet_normal(): on the normal's side
+    vec4 uv_grad = vec4(0.0);
+    vec2 uv = vec2(0.0);
+    if (COMPUTE_RASTER != 0 || m.lobe.z > 0.0)
+        uv = pixel_uv(px, vec2(size), p0, p1, p2, vi, vec2(u, v), uv_grad);
 #if COMPUTE_RASTER
-    vec2 t0 = vertex_uv(vi.x), t1 = vertex_uv(vi.y), t2 = vertex_uv(vi.z);
-    vec2 uv = t0 + u * (t1 - t0) + v * (t2 - t0);
-    vec3 dx = ray_barycentrics(vec2(px) + vec2(1.5, 0.5), vec2(size), p0, p1, p2, dir);
-    vec3 dy = ray_barycentrics(vec2(px) + vec2(0.5, 1.5), vec2(size), p0, p1, p2, dir);
-    vec2 uv_dx = (dx.x - u) * (t1 - t0) + (dx.y - v) * (t2 - t0);
-    vec2 uv_dy = (dy.x - u) * (t1 - t0) + (dy.y - v) * (t2 - t0);
-    vec3 texel = textureGrad(u_albedo_array, vec3(uv, m.albedo.w), uv_dx, uv_dy).rgb;
+    vec3 texel = textureGrad(u_texture_array, vec3(uv, m.albedo.w), uv_grad.xy, uv_grad.zw).rgb;
 #else
     vec3 texel = texelFetch(u_texel, px, 0).rgb;
 #endif
+    vec2 lobe = m.lobe.xy;  // × the metallic-roughness texture's G, B, as material.glsl
+    if (m.lobe.z > 0.0)
+        lobe *= textureGrad(u_texture_array, vec3(uv, m.lobe.z), uv_grad.xy, uv_grad.zw).gb;
     vec3 albedo = m.albedo.rgb * texel;
     if (back) {  // as gbuffer.glsl: two-sided surfaces turn round, one-sided ones are black
         if ((m.bases.w & MESH_TWO_SIDED) != 0u) n = -n; else albedo = vec3(0.0);
         facet = -facet;
     }
     imageStore(u_position, px, vec4(position, 1.0 + pack_unit(facet)));
-    imageStore(u_normal, px, vec4(n, m.lobe.x));
-    imageStore(u_albedo_out, px, vec4(albedo, m.lobe.y));
+    imageStore(u_normal, px, vec4(n, lobe.x));
+    imageStore(u_albedo_out, px, vec4(albedo, lobe.y));
 }
 #endif

@@ -10,7 +10,8 @@ const uint MESH_MIRRORED = 2u;  // the transform's determinant is negative: wind
 struct MeshRecord {
     uvec4 bases;        // first triangle (frame numbering), first vertex, first index, flags
     vec4 albedo;        // base colour factor (linear), w = the texture's layer (compute raster)
-    vec4 lobe;          // roughness (< 0: Lambertian), metallic (scene/material.py)
+    vec4 lobe;          // roughness (< 0: Lambertian), metallic (scene/material.py) factors,
+                        // z = the metallic-roughness texture's layer (0: none)
     mat4 model;
     mat4 normal_matrix; // mat3 in the upper left
 };

@@ -43,7 +43,8 @@ void main() {
     out_flux = vec4(incident * material_albedo(v_uv), pack_unit(facet));
 #if GLOSSY
     out_incident = vec4(incident, pack_unit(light_toward(v_position)));
-    out_lobe = vec4(pack_lobe(u_lobe.x, u_lobe.y), 0.0, 0.0, 0.0);
+    vec2 lobe = material_lobe(v_uv);
+    out_lobe = vec4(pack_lobe(lobe.x, lobe.y), 0.0, 0.0, 0.0);
 #endif
 }
 #endif

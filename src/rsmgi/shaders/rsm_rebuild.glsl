@@ -22,7 +22,7 @@ layout(r32f, binding = OUT_IMAGE_5) writeonly uniform image2D u_lobe;
 #endif
 #include "mesh_table.glsl"
 #include "raster_buffer.glsl"
-uniform sampler2DArray u_albedo_array;  // linear colours, layer 0 white (geometry.py)
+uniform sampler2DArray u_texture_array;  // linear, layer 0 white (geometry.py texture_array)
 uniform mat4 u_view_proj;   // this view's
 uniform vec2 u_tile;        // the view's tile origin in the atlas (texels)
 uniform float u_tile_size;  // RSM size of one view
@@ -75,7 +75,7 @@ void main() {
     vec3 bx = clip_barycentrics(c, ndc + vec2(step, 0.0)) - b;
     vec3 by = clip_barycentrics(c, ndc + vec2(0.0, step)) - b;
     vec2 uv_dx = bx.x * t0 + bx.y * t1 + bx.z * t2, uv_dy = by.x * t0 + by.y * t1 + by.z * t2;
-    vec3 albedo = m.albedo.rgb * textureGrad(u_albedo_array, vec3(uv, m.albedo.w), uv_dx,
+    vec3 albedo = m.albedo.rgb * textureGrad(u_texture_array, vec3(uv, m.albedo.w), uv_dx,
                                              uv_dy).rgb;
     vec3 incident = light_texel_power(p, ndc);  // watts arriving through this texel
     // The light sees this face from behind: a one-sided surface reflects nothing there.
@@ -87,7 +87,9 @@ void main() {
     imageStore(u_flux, at, vec4(incident * albedo, pack_unit(facet)));
 #if GLOSSY
     imageStore(u_incident, at, vec4(incident, pack_unit(light_toward(p))));
-    imageStore(u_lobe, at, vec4(pack_lobe(m.lobe.x, m.lobe.y)));
+    vec2 lobe = m.lobe.xy;  // × the metallic-roughness texture's G, B, as material.glsl
+    if (m.lobe.z > 0.0) lobe *= textureGrad(u_texture_array, vec3(uv, m.lobe.z), uv_dx, uv_dy).gb;
+    imageStore(u_lobe, at, vec4(pack_lobe(lobe.x, lobe.y)));
 #endif
 }
 #endif

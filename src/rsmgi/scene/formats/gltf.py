@@ -3,8 +3,9 @@
 float factors stay floats, nothing is quantised or dropped).
 
 Read: the node hierarchy (matrix or TRS), every triangle primitive of every mesh with its
-material (base colour factor and texture, metallic, roughness, doubleSided), TEXCOORD_0,
-the first camera, and KHR_lights_punctual lights in radiometric units (÷ 683 lm/W).
+material (base colour factor and texture, metallic and roughness factors and their
+texture, doubleSided), TEXCOORD_0, the first camera, and KHR_lights_punctual lights in
+radiometric units (÷ 683 lm/W).
 """
 
 from __future__ import annotations
@@ -151,12 +152,8 @@ class _Reader:
         m = g.materials[index]
         pbr = m.pbrMetallicRoughness or pygltflib.PbrMetallicRoughness()
         factor = [float(v) for v in (pbr.baseColorFactor or [1, 1, 1, 1])[:3]]
-        texture = None
-        if pbr.baseColorTexture is not None:
-            t = pbr.baseColorTexture.index
-            if not 0 <= t < len(g.textures) or g.textures[t].source is None:
-                raise InputError(f"{self.where}: material {index} uses a missing texture {t}")
-            texture = self.image(g.textures[t].source)
+        texture = self.texture(index, pbr.baseColorTexture)
+        metallic_roughness = self.texture(index, pbr.metallicRoughnessTexture)
         metallic = 1.0 if pbr.metallicFactor is None else float(pbr.metallicFactor)
         roughness = 1.0 if pbr.roughnessFactor is None else float(pbr.roughnessFactor)
         material = Material(
@@ -167,9 +164,25 @@ class _Reader:
             metallic=min(max(metallic, 0.0), 1.0),
             roughness=min(max(roughness, 0.0), 1.0),
             brdf="gltf",
+            metallic_roughness_texture=metallic_roughness,
         )
         cache[index] = material
         return material
+
+    def texture(self, material: int, info) -> np.ndarray | None:
+        """The image of a material's texture reference (None: no reference, or a missing
+        file with allow_missing_textures)."""
+        if info is None:
+            return None
+        t = info.index
+        if not 0 <= t < len(self.gltf.textures) or self.gltf.textures[t].source is None:
+            raise InputError(f"{self.where}: material {material} uses a missing texture {t}")
+        if info.texCoord not in (None, 0):
+            raise InputError(
+                f"{self.where}: material {material} samples texture {t} with TEXCOORD_"
+                f"{info.texCoord}; only TEXCOORD_0 is read (re-export with one uv set)"
+            )
+        return self.image(self.gltf.textures[t].source)
 
     def primitive(self, mesh_index: int, k: int, prim, world: np.ndarray, cache: dict) -> Mesh:
         where = f"{self.where}: mesh {mesh_index} primitive {k}"

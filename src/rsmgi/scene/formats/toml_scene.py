@@ -21,7 +21,7 @@ from ..lights import DirectionalLight, PointLight, SpotLight
 from ..material import BRDFS, Material
 from ..mesh import Mesh, box, quad, uv_sphere
 from ..scene import Scene
-from .common import bounds, default_light, framing_camera
+from .common import bounds, default_light, framing_camera, read_image
 
 TOP = {
     "base", "base_lights", "render", "camera", "models", "primitives", "lights", "materials",
@@ -37,7 +37,8 @@ LIGHT_KEYS = {
     "point": {"kind", "name", "position", "intensity"},
     "directional": {"kind", "name", "direction", "irradiance", "center", "extent"},
 }
-MATERIAL_KEYS = {"albedo", "two_sided", "metallic", "roughness", "brdf"}
+MATERIAL_KEYS = {"albedo", "two_sided", "metallic", "roughness", "brdf", "texture",
+                 "metallic_roughness_texture"}  # fmt: skip
 ANIMATION_KEYS = {"start", "end", "fps", "tracks"}
 TRACK_KEYS = {"target", "channel", "keys", "interpolation"}
 CHANNELS = {
@@ -256,7 +257,7 @@ def _load(path: Path, allow_missing_textures: bool) -> SceneFile:
     meshes = [m for obj in objects.values() for m in obj.meshes]
     if not meshes:
         raise InputError(f"{path}: the scene has no [[models]] and no [[primitives]]")
-    _override_materials(where, data.get("materials", {}), meshes)
+    _override_materials(where, data.get("materials", {}), meshes, allow_missing_textures)
     box_ = bounds(meshes)
     keep = data.get("base_lights", True)
     if not isinstance(keep, bool) or ("base_lights" in data and base is None):
@@ -398,7 +399,16 @@ def _place(where: _Where, objects: dict, spec: dict, name: str, meshes: list[Mes
     objects[name] = obj
 
 
-def _override_materials(where: _Where, overrides: dict, meshes: list[Mesh]) -> None:
+def _texture(where: _Where, key: str, value, allow_missing: bool) -> np.ndarray | None:
+    """A material's texture file, relative to the scene file."""
+    if not isinstance(value, str) or not value:
+        raise where.error(key, f"{key} must be an image file's path (relative to the scene file)")
+    return read_image(where(key), where.path.parent / value, allow_missing)
+
+
+def _override_materials(
+    where: _Where, overrides: dict, meshes: list[Mesh], allow_missing: bool
+) -> None:
     if not isinstance(overrides, dict):
         raise where.error("materials", "[materials] must be tables named after materials")
     names = {m.material.name for m in meshes}
@@ -411,6 +421,8 @@ def _override_materials(where: _Where, overrides: dict, meshes: list[Mesh]) -> N
                 f"materials.{name}", f"[materials.{name}]: no material of that name{hint}"
             )
         _keys(where, spec, MATERIAL_KEYS, f"[materials.{name}]")
+        images = {key: _texture(where, key, spec[key], allow_missing)
+                  for key in ("texture", "metallic_roughness_texture") if key in spec}  # fmt: skip
         for mesh in meshes:
             m = mesh.material
             if m.name != name:
@@ -421,6 +433,11 @@ def _override_materials(where: _Where, overrides: dict, meshes: list[Mesh]) -> N
                 if key in spec:  # a glTF parameter: the material is glTF's from here
                     setattr(m, key, _number(where, key, spec[key], lo=0.0))
                     m.brdf = "gltf"
+            if "texture" in spec:
+                m.texture = images["texture"]
+            if "metallic_roughness_texture" in spec:  # glTF's too
+                m.metallic_roughness_texture = images["metallic_roughness_texture"]
+                m.brdf = "gltf"
             if "brdf" in spec:
                 if spec["brdf"] not in BRDFS:
                     raise where.error(
