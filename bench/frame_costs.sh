@@ -12,7 +12,7 @@ B="--scene cornell $R"
 bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
   local name=$1; shift
   python3 -m rsmgi bench "$@" --frames ${FRAMES:-10} --json "$out/$name.json" > "$out/$name.txt" 2>&1
-  echo "== $name"; grep -E "^(ism|gbuffer|rsm|compact|bounce|nearfield|vpls|indirect|filter|glossy|direct|frame)" "$out/$name.txt"
+  echo "== $name"; grep -E "^(ism|gbuffer|rsm|compact|bounce|nearfield|vpls|indirect|filter|glossy|direct|frame|CPU submit|GPU pad)" "$out/$name.txt"
 }
 if [ -z "${ESSENTIAL:-}" ]; then  # ESSENTIAL=1: the compute paths' figures alone (less device time)
 python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \

@@ -207,6 +207,33 @@ def test05_the_compute_rsm_is_the_raster_rsm(ctx, name):
     assert ctx.error == "GL_NO_ERROR"
 
 
+def test05b_tiles_a_removed_light_leaves_are_emptied_once_and_stay_empty(ctx):
+    """The compute RSM rebuilds an idle atlas tile only when it turns idle: after the
+    point light (six tiles) goes, those tiles hold nothing, frame after frame, and with
+    it back the atlas is the first frame's again."""
+    from rsmgi.scene import load
+
+    scene = load("room")  # a spot and a point light: seven views in a 4×4 atlas
+    lights = list(scene.lights)
+    r = render(ctx, scene, **COMPUTE, width=32, height=24, vpls=16, rsm_size=32)
+    first = rsm_arrays(r)
+    spot = [light for light in lights if type(light).__name__ == "SpotLight"]
+    assert len(spot) == 1 and len(lights) == 2
+    scene.lights = spot
+    for _ in range(2):
+        r.render_frame(scene)
+        a = rsm_arrays(r)
+        seen = np.abs(a["normal"]).sum(-1).reshape(4, 32, 4, 32).sum((1, 3)) > 0  # per tile
+        assert np.argwhere(seen).tolist() == [[0, 0]], seen
+    scene.lights = lights
+    r.render_frame(scene)
+    again = rsm_arrays(r)
+    r.release()
+    for key in first:
+        np.testing.assert_array_equal(again[key], first[key])
+    assert ctx.error == "GL_NO_ERROR"
+
+
 def test06_the_paraboloid_point_light_keeps_the_raster_rsm(ctx):
     from rsmgi.passes.rsm import RsmStage
     from rsmgi.scene import load

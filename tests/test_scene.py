@@ -103,6 +103,26 @@ def test07_nan_vertices_and_bad_albedo_are_rejected():
         scene.validate()
 
 
+def test07b_what_changes_after_a_validated_frame_is_checked_again():
+    """validate() skips what it checked before unchanged (every frame asks), and still
+    refuses a material or transform made bad between frames."""
+    for change, needle in (
+        (lambda m: setattr(m.material, "albedo", (np.nan, 0, 0)), "albedo"),
+        (lambda m: setattr(m.material, "roughness", 2.0), "roughness"),
+        (lambda m: setattr(m.material, "texture", np.zeros((4, 4, 3))), "texture"),
+        (lambda m: m.transform.__setitem__((0, 0), 0.0), "singular"),
+        (lambda m: m.transform.__setitem__((0, 3), 1e9), "reach"),
+    ):
+        scene = load("spheres")
+        scene.validate()
+        scene.validate()
+        change(scene.meshes[1])
+        with pytest.raises(InputError, match=needle):
+            scene.validate()
+        with pytest.raises(InputError, match=needle):  # and again: no half-cached pass
+            scene.validate()
+
+
 def test08_wall_scene_wall_is_taller_than_the_view_and_splits_the_floor():
     scene = load("wall")
     wall = next(m for m in scene.meshes if m.name == "wall")

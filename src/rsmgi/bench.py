@@ -1,8 +1,11 @@
 """`rsmgi bench`: per-pass GPU milliseconds over many frames of one scene.
 
-On a GPU, each timed frame is preceded by a few milliseconds of dummy GPU work, so the
+On a GPU, each timed frame is preceded by dummy GPU work that lasts longer than the CPU
+takes to submit a frame (at least PAD_MS; twice the slowest warm-up submission), so the
 CPU has queued the whole frame before the GPU starts it and GL_TIME_ELAPSED measures the
-passes themselves. Queries are read only after the last frame (no stall inside a frame).
+passes themselves, not the GPU waiting for commands. The CPU's own cost is reported
+beside it (`cpu_submit_ms`), and back-to-back wall time shows which of the two binds.
+Queries are read only after the last frame (no stall inside a frame).
 Three loops: per-pass times, whole-frame GPU time (one query per frame), and wall-clock
 throughput of back-to-back frames. On llvmpipe every pass is timed by the wall clock
 around glFinish instead.
@@ -29,10 +32,10 @@ TIMER_LIMIT_MS = 4294.9
 
 
 class GpuPad:
-    """Dummy GPU work of about PAD_MS, calibrated once."""
+    """Dummy GPU work of about `ms`, calibrated once."""
 
-    def __init__(self, ctx: moderngl.Context) -> None:
-        self.ctx = ctx
+    def __init__(self, ctx: moderngl.Context, ms: float = PAD_MS) -> None:
+        self.ctx, self.ms = ctx, ms
         self.prog = compute(ctx, "gpu_pad.glsl", DEFINES)
         self.sink = ctx.buffer(reserve=16)
         self.iterations = 1024
@@ -42,7 +45,7 @@ class GpuPad:
                 self.run()
             ctx.finish()
             ms = max(q.elapsed / 1e6, 1e-3)
-            self.iterations = min(max(16, int(self.iterations * PAD_MS / ms)), 1 << 24)
+            self.iterations = min(max(16, int(self.iterations * self.ms / ms)), 1 << 24)
 
     def run(self) -> None:
         self.sink.bind_to_storage_buffer(PAD_BINDING)
@@ -55,11 +58,17 @@ def run_bench(
 ) -> dict:
     renderer = Renderer(ctx, settings, scene=scene)
     timer = renderer.timer
+    warm_submit = []
     for _ in range(warmup):
+        ctx.finish()
+        t0 = time.perf_counter()
         renderer.render_frame(scene)
+        warm_submit.append((time.perf_counter() - t0) * 1e3)
     ctx.finish()
     software = is_software(ctx)
-    pad = None if software else GpuPad(ctx)
+    # The pad must outlast the submission, or the GPU waits for commands inside the query.
+    pad_ms = max([PAD_MS, *(2.0 * t for t in warm_submit[1:])])  # the first compiles
+    pad = None if software else GpuPad(ctx, pad_ms)
 
     # 1. Per-pass times.
     timer.enabled = True
@@ -111,6 +120,7 @@ def run_bench(
         "frames": frames,
         "warmup": warmup,
         "timing": "wall clock + glFinish" if software else "GL_TIME_ELAPSED after a GPU pad",
+        "pad_ms": None if software else pad_ms,
         "gpu": info["renderer"],
         "driver": info["version"],
         "host": platform.node(),
@@ -148,4 +158,6 @@ def format_table(result: dict) -> str:
     lines.append(f"{'frame wall':<12}{result['frame_wall_ms']:>12.3f}  (back-to-back)")
     c = result["cpu_submit_ms"]
     lines.append(f"{'CPU submit':<12}{c['median']:>12.3f}{c['min']:>10.3f}{c['max']:>10.3f}")
+    if result.get("pad_ms"):
+        lines.append(f"{'GPU pad':<12}{result['pad_ms']:>12.3f}  (before each timed frame)")
     return "\n".join(lines)

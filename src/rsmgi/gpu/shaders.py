@@ -135,8 +135,10 @@ class UniformError(KeyError):
 
 
 def _member(prog, name: str, optional) -> object | None:
-    if name in prog:
+    try:  # a dict lookup: `name in prog` walks every member (moderngl has no __contains__)
         return prog[name]
+    except KeyError:
+        pass
     if optional is True or name in optional:
         return None
     label = (getattr(prog, "extra", None) or {}).get("name", "program")
@@ -155,7 +157,8 @@ def set_uniforms(
     `optional` (True: all of them optional, for a light's uniforms shared by programs).
 
     numpy matrices are row-major here and go to GL column-major; a 3-D array is an array
-    of matrices.
+    of matrices. A value equal to the one last written to the program is not written
+    again: GL keeps it, and most uniforms are the same frame after frame.
     """
     for name, value in values.items():
         member = _member(prog, name, optional)
@@ -163,13 +166,35 @@ def set_uniforms(
             continue
         if isinstance(value, np.ndarray) and value.ndim == 3:
             data = np.ascontiguousarray(value.transpose(0, 2, 1), dtype=np.float32)
-            member.write(data[: member.array_length].tobytes())
+            write_uniform(prog, name, member, data[: member.array_length].tobytes())
         elif isinstance(value, np.ndarray) and value.ndim == 2 and value.shape[0] == value.shape[1]:
-            member.write(np.ascontiguousarray(value.T, dtype=np.float32).tobytes())
+            data = np.ascontiguousarray(value.T, dtype=np.float32)
+            write_uniform(prog, name, member, data.tobytes())
         elif isinstance(value, np.ndarray) and value.ndim == 2:  # an array of vectors
             flat = np.ascontiguousarray(value, dtype=np.float32)
-            member.write(flat[: member.array_length].tobytes())
+            write_uniform(prog, name, member, flat[: member.array_length].tobytes())
         elif isinstance(value, np.ndarray):
-            member.value = tuple(float(x) for x in value)
+            write_uniform(prog, name, member, tuple(float(x) for x in value))
         else:
-            member.value = value
+            write_uniform(prog, name, member, value)
+
+
+def write_uniform(prog, name: str, member, value) -> None:
+    """Write `value` (bytes: raw; else as moderngl's `value`) unless the program has it
+    already. Every write to a program's uniforms goes through here, so the record of what
+    it holds stays true (a new program, e.g. after a shader reload, starts with none)."""
+    held = _held(prog)
+    if name in held and held[name] == value and type(held[name]) is type(value):
+        return
+    if isinstance(value, bytes):
+        member.write(value)
+    else:
+        member.value = value
+    held[name] = value
+
+
+def _held(prog) -> dict:
+    extra = getattr(prog, "extra", None)
+    if extra is None:
+        extra = prog.extra = {}
+    return extra.setdefault("uniforms", {})

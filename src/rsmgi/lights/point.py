@@ -19,6 +19,8 @@ FACES = (
     ((0, 0, 1), (0, 1, 0)),
     ((0, 0, -1), (0, 1, 0)),
 )
+# Their world-to-view rotations, once: a face's view is this and a translation.
+FACE_ROTATIONS = np.stack([look_at((0, 0, 0), d, up) for d, up in FACES])
 
 
 class Point(LightKind):
@@ -29,7 +31,9 @@ class Point(LightKind):
         near, far = scene.depth_range(light.position, sphere)
         pos = np.asarray(light.position, np.float64)
         proj = perspective(90.0, 1.0, near, far)
-        views = np.stack([proj @ look_at(pos, pos + np.asarray(d), up) for d, up in FACES])
+        views = FACE_ROTATIONS.copy()  # = look_at(pos, pos + d, up) of each face
+        views[:, :3, 3] = -FACE_ROTATIONS[:, :3, :3] @ pos
+        views = proj @ views
         return self._setup(light, views, rsm_size, {})
 
     def _setup(

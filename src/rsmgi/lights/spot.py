@@ -3,6 +3,8 @@ whose frustum is the cone."""
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..scene import Scene, SpotLight
@@ -12,7 +14,13 @@ from .base import LightKind, LightSetup, luminance, register, rgb
 
 def cone_power_factor(light: SpotLight) -> float:
     """∫ f dω over the cone (sr) of the light's profile (SpotLight.falloff)."""
-    theta = np.linspace(0.0, np.radians(light.cutoff), 4097)
+    return _cone_integral(float(light.beam_width), float(light.cutoff))
+
+
+@functools.lru_cache(maxsize=64)  # every frame asks; the cone rarely changes
+def _cone_integral(beam_width: float, cutoff: float) -> float:
+    light = SpotLight(beam_width=beam_width, cutoff=cutoff)
+    theta = np.linspace(0.0, np.radians(cutoff), 4097)
     f = light.falloff(np.cos(theta))
     return 2 * np.pi * float(np.trapezoid(f * np.sin(theta), theta))
 

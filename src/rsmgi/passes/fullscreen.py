@@ -19,13 +19,13 @@ def bind_textures(
 ) -> None:
     """Bind textures to consecutive units and point the named samplers at them; a sampler
     the program lacks is an error unless listed in `optional`."""
-    from ..gpu.shaders import _member
+    from ..gpu.shaders import _member, write_uniform
 
     for unit, (name, tex) in enumerate(textures.items()):
         tex.use(unit)
         member = _member(prog, name, optional)
         if member is not None:
-            member.value = unit
+            write_uniform(prog, name, member, unit)
 
 
 def groups(size: tuple[int, int], local: int) -> tuple[int, int]:

@@ -185,6 +185,7 @@ class ComputeRsmStage(RsmStage):
         super()._allocate(size)
         release_all(self.rasterizer)
         self.rasterizer = ComputeRasterizer(self.ctx, (size, size))
+        self._empty: set[tuple[int, int]] = set()  # tile origins known to hold nothing
 
     def execute(self, f) -> None:
         lights: LightsSetup = self.get(f, "lights")
@@ -209,12 +210,14 @@ class ComputeRsmStage(RsmStage):
         array.use(0)
         # Tiles that no view draws this frame (fewer lights than the atlas has room for):
         # rebuilt from the cleared target, they hold nothing, as after the raster RSM's
-        # clear of the whole atlas.
+        # clear of the whole atlas. Once: an idle tile stays empty until a view uses it.
         used = {origin for *_, origin in views}
         side = self.atlas.size // s
         idle = [(tx * s, ty * s) for ty in range(side) for tx in range(side)]
+        idle = [o for o in idle if o not in used]
         first = lights.lights[0]
-        views += [(first, 0, first.views[0], o) for o in idle if o not in used]
+        views += [(first, 0, first.views[0], o) for o in idle if o not in self._empty]
+        self._empty = set(idle)
         for light, _, view_proj, (x, y) in views:
             prog = self.progs[light.kind]
             set_uniforms(prog, light.uniforms, optional=True)  # not every kind reads each

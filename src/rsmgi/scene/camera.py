@@ -10,14 +10,21 @@ from ..errors import InputError
 from .limits import MAX_COORDINATE
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b of two 3-vectors (np.cross costs ten times more on vectors this small, and
+    every light view of every frame takes two)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])  # fmt: skip
+
+
 def look_at(eye, target, up) -> np.ndarray:
     """World-to-view matrix (right-handed, the camera looks down -z)."""
     eye, target, up = (np.asarray(v, np.float64) for v in (eye, target, up))
     f = target - eye
     f /= np.linalg.norm(f)
-    s = np.cross(f, up)
+    s = _cross(f, up)
     s /= np.linalg.norm(s)
-    u = np.cross(s, f)
+    u = _cross(s, f)
     m = np.eye(4)
     m[0, :3], m[1, :3], m[2, :3] = s, u, -f
     m[:3, 3] = -m[:3, :3] @ eye

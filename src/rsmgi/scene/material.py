@@ -11,7 +11,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -50,12 +50,34 @@ class Material:
     roughness: float = 1.0
     brdf: str = "lambert"
     metallic_roughness_texture: np.ndarray | None = None
+    # What validate() last passed (every frame asks; materials rarely change).
+    _valid: tuple | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def glossy(self) -> bool:
         return self.brdf == "gltf"
 
     def validate(self, where: str) -> None:
+        key = self._key()
+        if key is not None and key == self._valid:
+            return
+        self._check(where)
+        self._valid = key
+
+    def _key(self) -> tuple | None:
+        """The fields as they are now (None where the albedo is not three numbers, which
+        _check then refuses); NaN never equals itself, so it is checked every time."""
+        try:
+            albedo = tuple(float(c) for c in self.albedo)
+        except (TypeError, ValueError):
+            return None
+        images = tuple(
+            (id(t), getattr(t, "shape", None), str(getattr(t, "dtype", "")))
+            for t in (self.texture, self.metallic_roughness_texture)
+        )
+        return (albedo, self.two_sided, self.metallic, self.roughness, self.brdf, images)
+
+    def _check(self, where: str) -> None:
         a = np.asarray(self.albedo, dtype=np.float64)
         if a.shape != (3,) or not np.isfinite(a).all() or (a < 0).any() or (a > 1).any():
             raise InputError(f"{where}: albedo {self.albedo} must be three finite values in [0, 1]")
