@@ -234,6 +234,40 @@ def test05b_tiles_a_removed_light_leaves_are_emptied_once_and_stay_empty(ctx):
     assert ctx.error == "GL_NO_ERROR"
 
 
+def test05c_a_full_large_list_still_draws_every_triangle(ctx, monkeypatch):
+    """The RSM draws all its views at once, so its large triangles can outnumber the
+    large list (sized for one view). With room for only 4, setup threads draw the rest,
+    and the id pass of the 32-bit scheme draws them all again: the same bits."""
+    from rsmgi.passes import raster
+    from rsmgi.pipeline import read_texture
+    from rsmgi.scene import load
+
+    def arrays(r) -> list[np.ndarray]:
+        a = r.frame["rsm"]
+        rsm = [np.frombuffer(getattr(a, k).read(), np.float32) for k in ("position", "normal")]
+        return [*rsm, read_texture(a.flux), read_texture(r.frame.gbuffer.position)]
+
+    scene = load("room")  # seven views
+    r = render(ctx, scene, **COMPUTE, width=64, height=48, vpls=16, rsm_size=128)
+    full = arrays(r)
+    r.release()
+
+    def tiny(self, triangles: int) -> None:
+        if self.large_capacity == 0:
+            self.large_capacity = 4
+            self.tris = self.ctx.buffer(reserve=raster.TRI_BYTES * 4)
+            self.large = self.ctx.buffer(reserve=raster.LARGE_BYTES * 4)
+
+    monkeypatch.setattr(raster.ComputeRasterizer, "_fit", tiny)
+    r = render(ctx, scene, **COMPUTE, width=64, height=48, vpls=16, rsm_size=128)
+    assert r.stage("rsm").rasterizer.large_capacity == 4
+    small = arrays(r)
+    r.release()
+    for a, b in zip(full, small, strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert ctx.error == "GL_NO_ERROR"
+
+
 def test06_the_paraboloid_point_light_keeps_the_raster_rsm(ctx):
     from rsmgi.passes.rsm import RsmStage
     from rsmgi.scene import load

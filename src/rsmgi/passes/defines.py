@@ -52,6 +52,7 @@ RASTER_TILE = 16
 RASTER_SMALL_AREA = 64
 RASTER_SETUP_GROUP = 64
 RASTER_EXPAND_GROUP = 256
+RASTER_MAX_VIEWS = 16  # views one compute-raster draw takes (the RSM's tiles at once)
 MAX_GROUPS_X = 65535  # work groups along x that every GL 4.3 dispatches
 FILTER_LONG, FILTER_SHORT = 64, 4  # the interleave filter's strips: 64×4, then 4×64
 OUT_IMAGE = 0  # image units: a pass's first, second and third output
@@ -91,6 +92,7 @@ DEFINES: dict[str, int | float | str] = {
     "RASTER_SMALL_AREA": RASTER_SMALL_AREA,
     "RASTER_SETUP_GROUP": RASTER_SETUP_GROUP,
     "RASTER_EXPAND_GROUP": RASTER_EXPAND_GROUP,
+    "RASTER_MAX_VIEWS": RASTER_MAX_VIEWS,
     "MAX_GROUPS_X": f"{MAX_GROUPS_X}u",
     "COMPUTE_RASTER": 0,  # 1: the G-buffer rebuild reads the compute rasterizer's target
     "BACK_FACE_BIT": f"{BACK_FACE_BIT:#x}u",

@@ -23,6 +23,7 @@ from .defines import (
     RASTER_COUNTERS_BINDING,
     RASTER_KERNELS,
     RASTER_LARGE_BINDING,
+    RASTER_MAX_VIEWS,
     RASTER_MODES,
     RASTER_PAIRS_BINDING,
     RASTER_SETUP_GROUP,
@@ -78,7 +79,8 @@ class ComputeRasterizer:
         self.large: moderngl.Buffer | None = None
 
     def _fit(self, triangles: int) -> None:
-        """Room for every triangle to be large (grown, never shrunk)."""
+        """Room for as many large triangles as a view has triangles (grown, never shrunk);
+        beyond that, across a draw's views, setup threads rasterize them (raster.glsl)."""
         if triangles <= self.large_capacity:
             return
         release_all(self.tris, self.large)
@@ -89,14 +91,14 @@ class ComputeRasterizer:
     def run(self, table: MeshTable, view_proj: np.ndarray, meshes: int) -> None:
         """Clear the target and draw the whole of it."""
         self.clear()
-        self.draw(table, view_proj, meshes)
+        self.draw(table, [view_proj], meshes)
 
     def clear(self) -> None:
         self._bind()
         self._run(
             "RASTER_CLEAR",
             self.modes[0],
-            self._viewport(None),
+            {"u_size": self.size, "u_stride": self.size[0]},
             *groups(self.size, RASTER_TILE),  # CLEAR: RASTER_TILE² groups
         )
 
@@ -111,31 +113,41 @@ class ComputeRasterizer:
             if buf is not None:
                 buf.bind_to_storage_buffer(binding)
 
-    def _viewport(self, viewport: tuple[int, int, int, int] | None) -> dict:
-        x, y, w, h = viewport or (0, 0, *self.size)
-        return {"u_size": (w, h), "u_offset": (x, y), "u_stride": self.size[0],
-                "u_pair_capacity": self.pair_capacity}  # fmt: skip
-
     def draw(
         self,
         table: MeshTable,
-        view_proj: np.ndarray,
+        view_projs: list[np.ndarray],
         meshes: int,
-        viewport: tuple[int, int, int, int] | None = None,
+        origins: list[tuple[int, int]] | None = None,
+        size: tuple[int, int] | None = None,
     ) -> None:
-        """Rasterize the bound table's triangles into `viewport` (x, y, w, h) of the
-        target (default: all of it), nearer than what is there already."""
-        triangles = table.triangles
+        """Rasterize the bound table's triangles as seen by each of `view_projs` into its
+        viewport of the target: `size` (default: the target's) at its origin in
+        `origins` (default: 0, 0), nearer than what is there already. Up to
+        RASTER_MAX_VIEWS views go in one set of dispatches."""
+        origins = origins or [(0, 0)] * len(view_projs)
+        for first in range(0, len(view_projs), RASTER_MAX_VIEWS):
+            views = slice(first, first + RASTER_MAX_VIEWS)
+            self._draw(table, view_projs[views], meshes, origins[views], size or self.size)
+
+    def _draw(self, table: MeshTable, view_projs, meshes: int, origins, size) -> None:
+        triangles, n = table.triangles, len(view_projs)
         self._fit(triangles)
         self._bind()
-        common = self._viewport(viewport)
-        setup_groups = -(-triangles // RASTER_SETUP_GROUP)
+        offsets = np.zeros((RASTER_MAX_VIEWS, 2))
+        offsets[:n] = origins
+        matrices = np.zeros((RASTER_MAX_VIEWS, 4, 4))
+        matrices[:n] = view_projs
+        common = {"u_size": tuple(size), "u_offsets": offsets, "u_stride": self.size[0],
+                  "u_pair_capacity": self.pair_capacity,
+                  "u_large_capacity": self.large_capacity}  # fmt: skip
+        setup_groups = -(-triangles * n // RASTER_SETUP_GROUP)
         setup_grid = (min(setup_groups, MAX_GROUPS_X), -(-setup_groups // MAX_GROUPS_X))
         self._run("RASTER_ARGS", self.modes[0], {**common, "u_which": 2}, 1)
         for mode in self.modes:
             again = mode == "RASTER_MODE_ID"  # reuses the depth pass's large list and pairs
-            setup = {**common, "u_view_proj": view_proj, "u_triangles": triangles,
-                     "u_meshes": meshes}  # fmt: skip
+            setup = {**common, "u_view_projs": matrices, "u_triangles": triangles,
+                     "u_views": n, "u_meshes": meshes}  # fmt: skip
             self._run("RASTER_SETUP", mode, setup, *setup_grid)
             if not again:
                 self._run("RASTER_ARGS", mode, {**common, "u_which": 0}, 1)

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import moderngl
+import numpy as np
 
 from ..errors import InputError
 from ..gpu import compute, max_image_size, program, set_uniforms
@@ -26,6 +27,7 @@ from .defines import (
     OUT_IMAGE_3,
     OUT_IMAGE_4,
     OUT_IMAGE_5,
+    RASTER_MAX_VIEWS,
     RASTER_TARGET_BINDING,
 )
 from .fullscreen import BackgroundClear, groups
@@ -187,6 +189,19 @@ class ComputeRsmStage(RsmStage):
         self.rasterizer = ComputeRasterizer(self.ctx, (size, size))
         self._empty: set[tuple[int, int]] = set()  # tile origins known to hold nothing
 
+    def _rebuild(self, views: list, meshes: int) -> None:
+        """Rebuild the tiles of `views` (one light's) in one dispatch."""
+        light, s = views[0][0], self.rsm_size
+        matrices = np.zeros((RASTER_MAX_VIEWS, 4, 4))
+        tiles = np.zeros((RASTER_MAX_VIEWS, 2))
+        for k, (_, _, view_proj, origin) in enumerate(views):
+            matrices[k], tiles[k] = view_proj, origin
+        prog = self.progs[light.kind]
+        set_uniforms(prog, light.uniforms, optional=True)  # not every kind reads each
+        set_uniforms(prog, {"u_view_projs": matrices, "u_tiles": tiles, "u_tile_size": float(s),
+                            "u_meshes": meshes, "u_texture_array": 0})  # fmt: skip
+        prog.run(*groups((s, s), IMAGE_GROUP), len(views))
+
     def execute(self, f) -> None:
         lights: LightsSetup = self.get(f, "lights")
         scene, geometry = self.get(f, "scene"), self.get(f, "geometry")
@@ -200,8 +215,9 @@ class ComputeRsmStage(RsmStage):
             for light in lights.lights
             for v, view_proj in enumerate(light.views)
         ]
-        for _, _, view_proj, (x, y) in views:
-            self.rasterizer.draw(self.table, view_proj, meshes, viewport=(x, y, s, s))
+        # Every view in one set of dispatches, each into its tile.
+        self.rasterizer.draw(self.table, [v[2] for v in views], meshes, [v[3] for v in views],
+                             (s, s))  # fmt: skip
         a = self.atlas
         self.rasterizer.target.bind_to_storage_buffer(RASTER_TARGET_BINDING)
         units = (OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3, OUT_IMAGE_4, OUT_IMAGE_5)
@@ -218,15 +234,12 @@ class ComputeRsmStage(RsmStage):
         first = lights.lights[0]
         views += [(first, 0, first.views[0], o) for o in idle if o not in self._empty]
         self._empty = set(idle)
-        for light, _, view_proj, (x, y) in views:
-            prog = self.progs[light.kind]
-            set_uniforms(prog, light.uniforms, optional=True)  # not every kind reads each
-            set_uniforms(
-                prog,
-                {"u_view_proj": view_proj, "u_tile": (float(x), float(y)),
-                 "u_tile_size": float(s), "u_meshes": meshes, "u_texture_array": 0},
-            )  # fmt: skip
-            prog.run(*groups((s, s), IMAGE_GROUP))
+        by_light: dict[int, list] = {}  # a dispatch per light: its views along z
+        for view in views:
+            by_light.setdefault(id(view[0]), []).append(view)
+        for group in by_light.values():
+            for first_view in range(0, len(group), RASTER_MAX_VIEWS):
+                self._rebuild(group[first_view : first_view + RASTER_MAX_VIEWS], meshes)
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
         )

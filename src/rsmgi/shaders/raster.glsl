@@ -8,7 +8,8 @@
 //           rasterized by its own thread; a larger one is appended to the large list.
 //   ARGS    one thread: the indirect dispatch sizes from a count (expand, then tiles), or
 //           the counts reset for the next view.
-// A draw fills one viewport of the target (the RSM atlas holds a view per tile).
+// A draw fills one viewport of the target per view, all of one size (the RSM atlas holds
+// a view per tile): every kernel works on all of a draw's views at once.
 //   EXPAND  per large triangle: one pair (triangle, tile) per RASTER_TILE² tile it
 //           touches. A triangle whose pairs do not fit is rasterized by its work group.
 //   TILES   per pair: one thread per pixel of the tile.
@@ -48,17 +49,18 @@ layout(std430, binding = RASTER_TARGET_BINDING) buffer RasterTarget { uint targe
 // integers as float bits are denormals, which a GPU may flush).
 struct Tri { vec4 e0, e1, e2; vec3 w; uint id; };
 layout(std430, binding = RASTER_TRIS_BINDING) buffer Tris { Tri tris[]; };
-// Per large triangle: its pixel bounding box (x | y << 16, min then max), whether its
-// pairs overflowed (then its work group rasterized it in EXPAND), and its first pair.
+// Per large triangle: its pixel bounding box in its viewport (x | y << 16, min then max),
+// whether its pairs overflowed (then its work group rasterized it in EXPAND), its view.
 layout(std430, binding = RASTER_LARGE_BINDING) buffer Large { uvec4 large[]; };
 layout(std430, binding = RASTER_PAIRS_BINDING) buffer Pairs { uvec2 pairs[]; };
 // [0..2] EXPAND's dispatch, [3] large triangles, [4..6] TILES' dispatch, [7] pairs.
 layout(std430, binding = RASTER_COUNTERS_BINDING) buffer Counters { uint counters[8]; };
 
-uniform ivec2 u_size;           // the viewport's size in pixels (CLEAR: the target's)
-uniform ivec2 u_offset;         // the viewport's origin in the target
+uniform ivec2 u_size;           // the viewports' size in pixels (CLEAR: the target's)
+uniform vec2 u_offsets[RASTER_MAX_VIEWS];  // each view's viewport origin in the target
 uniform int u_stride;           // the target's width in pixels
 uniform uint u_pair_capacity;   // pairs that the pair buffer holds
+uniform uint u_large_capacity;  // large triangles that the large list holds
 
 // The top-left rule on an exact zero: of two triangles sharing the edge, whose normalised
 // coefficients are exactly opposite, one takes the pixel.
@@ -66,7 +68,7 @@ bool inside(float e, vec2 ab) {
     return e > 0.0 || (e == 0.0 && (ab.x > 0.0 || (ab.x == 0.0 && ab.y > 0.0)));
 }
 
-void raster_pixel(Tri t, ivec2 px) {
+void raster_pixel(Tri t, ivec2 px, uint view) {
     precise vec2 p = (vec2(px) + 0.5) * (2.0 / vec2(u_size)) - 1.0;
     precise float e0 = t.e0.x * p.x + t.e0.y * p.y + t.e0.z;
     precise float e1 = t.e1.x * p.x + t.e1.y * p.y + t.e1.z;
@@ -80,7 +82,8 @@ void raster_pixel(Tri t, ivec2 px) {
     precise float d = z * 0.5 + 0.5;
     uint depth = floatBitsToUint(d);
     uint id = t.id;
-    int i = (px.y + u_offset.y) * u_stride + px.x + u_offset.x;
+    ivec2 at = px + ivec2(u_offsets[view]);
+    int i = at.y * u_stride + at.x;
 #if RASTER_MODE == RASTER_MODE_64
     atomicMin(target64[i], (uint64_t(depth) << 32) | uint64_t(id));
 #elif RASTER_MODE == RASTER_MODE_DEPTH
@@ -116,8 +119,9 @@ void main() {
 
 #elif RASTER_KERNEL == RASTER_SETUP
 #include "mesh_table.glsl"
-uniform mat4 u_view_proj;
-uniform uint u_triangles;
+uniform mat4 u_view_projs[RASTER_MAX_VIEWS];
+uniform uint u_triangles;       // per view
+uniform uint u_views;
 
 // The pixel bounding box of the triangle's part in front of the near plane (z ≥ -w):
 // the vertices there and the edges' crossings of it. Empty (x > z) when none is.
@@ -148,16 +152,17 @@ vec3 exact_cross(vec3 a, vec3 b) {
 }
 
 void main() {
-    uint tri = gl_GlobalInvocationID.y * (gl_NumWorkGroups.x * RASTER_SETUP_GROUP)
+    uint job = gl_GlobalInvocationID.y * (gl_NumWorkGroups.x * RASTER_SETUP_GROUP)
                + gl_GlobalInvocationID.x;
-    if (tri >= u_triangles) return;
+    if (job >= u_triangles * u_views) return;
+    uint view = job / u_triangles, tri = job - view * u_triangles;  // a view's in a row
     MeshRecord m = meshes[mesh_of(tri)];
     uvec3 vi = triangle_vertices(m, tri);
     // precise: the id pass must classify and set up every triangle exactly as the depth
     // pass did (two programs, compiled apart).
     precise vec4 c[3];
     for (int k = 0; k < 3; ++k)
-        c[k] = u_view_proj * (m.model * vec4(vertex_vec3(vi[k], 0), 1.0));
+        c[k] = u_view_projs[view] * (m.model * vec4(vertex_vec3(vi[k], 0), 1.0));
     if (c[0].z > c[0].w && c[1].z > c[1].w && c[2].z > c[2].w) return;  // beyond far
     ivec4 box = pixel_box(c);
     if (box.x > box.z || box.y > box.w) return;
@@ -173,18 +178,24 @@ void main() {
     Tri t = Tri(vec4(s * a0, c[0].z), vec4(s * a1, c[1].z), vec4(s * a2, c[2].z),
                 vec3(c[0].w, c[1].w, c[2].w), id);
     ivec2 extent = box.zw - box.xy + 1;
-    if (extent.x * extent.y <= RASTER_SMALL_AREA) {
-        for (int y = box.y; y <= box.w; ++y)
-            for (int x = box.x; x <= box.z; ++x) raster_pixel(t, ivec2(x, y));
-        return;
-    }
+    bool small = extent.x * extent.y <= RASTER_SMALL_AREA;
 #if RASTER_MODE != RASTER_MODE_ID
     // The id pass reuses the depth pass's large list and pairs.
-    uint slot = atomicAdd(counters[3], 1u);
-    tris[slot] = t;
-    large[slot] = uvec4(uint(box.x) | (uint(box.y) << 16), uint(box.z) | (uint(box.w) << 16),
-                        0u, 0u);
+    uint slot = small ? 0u : atomicAdd(counters[3], 1u);
+    if (!small && slot < u_large_capacity) {
+        tris[slot] = t;
+        large[slot] = uvec4(uint(box.x) | (uint(box.y) << 16),
+                            uint(box.z) | (uint(box.w) << 16), 0u, view);
+        return;
+    }
+#else
+    // The depth pass's list overflowed: some large triangles are in no list, so this
+    // pass draws every large one here (those in the list twice: the same ids, no harm).
+    if (!small && counters[3] <= u_large_capacity) return;
 #endif
+    // A small triangle, or one the full large list has no room for: by this thread.
+    for (int y = box.y; y <= box.w; ++y)
+        for (int x = box.x; x <= box.z; ++x) raster_pixel(t, ivec2(x, y), view);
 }
 
 #elif RASTER_KERNEL == RASTER_ARGS
@@ -199,7 +210,7 @@ void main() {
         counters[7] = 0u;
         return;
     }
-    uint n = u_which == 0 ? counters[3] : min(counters[7], u_pair_capacity);
+    uint n = u_which == 0 ? min(counters[3], u_large_capacity) : min(counters[7], u_pair_capacity);
     uint x = min(n, MAX_GROUPS_X), y = n == 0u ? 1u : (n + x - 1u) / x;
     int at = u_which == 0 ? 0 : 4;
     counters[at] = x;
@@ -236,12 +247,12 @@ void expand(uint slot, uint lane) {
     ivec2 extent = box.zw - box.xy + 1;
     uint pixels = uint(extent.x * extent.y);
     for (uint k = lane; k < pixels; k += RASTER_EXPAND_GROUP)
-        raster_pixel(t, box.xy + ivec2(k % uint(extent.x), k / uint(extent.x)));
+        raster_pixel(t, box.xy + ivec2(k % uint(extent.x), k / uint(extent.x)), large[slot].w);
 }
 
 void main() {
     uint slot = group_index();
-    bool live = slot < counters[3];  // the same for the whole work group
+    bool live = slot < min(counters[3], u_large_capacity);  // the same for the whole group
     uint lane = gl_LocalInvocationID.x;
 #if RASTER_MODE != RASTER_MODE_ID
     if (live && lane == 0u) {
@@ -265,7 +276,7 @@ void main() {
     uint row = uint((u_size.x + RASTER_TILE - 1) / RASTER_TILE);
     ivec2 px = ivec2(pair.y % row, pair.y / row) * RASTER_TILE + ivec2(gl_LocalInvocationID.xy);
     if (any(greaterThanEqual(px, u_size))) return;
-    raster_pixel(tris[pair.x], px);
+    raster_pixel(tris[pair.x], px, large[pair.x].w);
 }
 #endif
 #endif

@@ -23,8 +23,9 @@ layout(r32f, binding = OUT_IMAGE_5) writeonly uniform image2D u_lobe;
 #include "mesh_table.glsl"
 #include "raster_buffer.glsl"
 uniform sampler2DArray u_texture_array;  // linear, layer 0 white (geometry.py texture_array)
-uniform mat4 u_view_proj;   // this view's
-uniform vec2 u_tile;        // the view's tile origin in the atlas (texels)
+// The dispatch's views, one per z of the work groups: a light's views (and idle tiles).
+uniform mat4 u_view_projs[RASTER_MAX_VIEWS];
+uniform vec2 u_tiles[RASTER_MAX_VIEWS];  // their tile origins in the atlas (texels)
 uniform float u_tile_size;  // RSM size of one view
 
 // Perspective-correct barycentrics of the point of clip-space triangle c at `ndc`.
@@ -39,7 +40,8 @@ void main() {
     ivec2 texel = ivec2(gl_GlobalInvocationID.xy);
     int s = int(u_tile_size);
     if (any(greaterThanEqual(texel, ivec2(s)))) return;
-    ivec2 at = ivec2(u_tile) + texel;
+    uint view = gl_WorkGroupID.z;
+    ivec2 at = ivec2(u_tiles[view]) + texel;
     uvec2 hit = raster_hit(at, imageSize(u_position));
     if (hit.y == RASTER_EMPTY || hit.x == RASTER_EMPTY) {  // as the raster RSM's clear: empty tiles reflect nothing
         imageStore(u_position, at, vec4(0.0));
@@ -59,7 +61,7 @@ void main() {
     vec4 c[3];
     for (int k = 0; k < 3; ++k) {
         w[k] = (m.model * vec4(vertex_vec3(vi[k], 0), 1.0)).xyz;
-        c[k] = u_view_proj * vec4(w[k], 1.0);
+        c[k] = u_view_projs[view] * vec4(w[k], 1.0);
     }
     vec2 ndc = (vec2(texel) + 0.5) / u_tile_size * 2.0 - 1.0;
     vec3 b = clip_barycentrics(c, ndc);
