@@ -9,7 +9,10 @@ Per row: direct and indirect mean ratio (luminance), their relative L1 against t
 reference's own noise, where the brightest 1% of the combined image's pixels lie (the
 share of ours within 2 pixels of the reference's), and "> 2×": the share of lit pixels
 whose indirect luminance exceeds twice the reference's plus 3σ of its noise (#9's
-splotch metric: fireflies), with σ per pixel and as the RMS over 5×5 pixels. `--out`
+splotch metric: fireflies), with σ per pixel and as the RMS over 5×5 pixels, once as
+rendered (a sample at each pixel centre) and once from 4×4 samples a pixel averaged, as
+Mitsuba's box filter integrates each pixel: at a silhouette the centre sample is all one
+surface and the reference a blend of two, which the first counts as a firefly. `--out`
 writes rsmgi | Mitsuba | error figures.
 """
 
@@ -99,6 +102,15 @@ def mapping_ratio(gb: dict, direct: np.ndarray, scene) -> float:
     return float(ours.sum() / predicted.sum())
 
 
+def supersampled_indirect(ctx, scene, settings: RenderSettings, k: int = 4) -> np.ndarray:
+    """The indirect image rendered at k× the size and averaged over k×k pixel blocks."""
+    big = settings.replace(width=settings.width * k, height=settings.height * k)
+    with Renderer(ctx, big, scene=scene) as r:
+        r.render_frame(scene)
+        image = r.read("indirect")
+    return image.reshape(settings.height, k, settings.width, k, 3).mean((1, 3))
+
+
 def lum_ratio(component: dict) -> float:
     return float(np.dot(component["mean_ratio"], LUMINANCE))
 
@@ -117,7 +129,8 @@ def main() -> None:
     ctx = create_context()
     print(f"{a.scene} {w}×{h}, {a.vpls} VPLs interleaved, Mitsuba {ref.variant} {ref.spp} spp")
     print("| glossy | visibility | direct ratio | indirect ratio | indirect rel L1 / noise | "
-          "highlights | > 2× | > 2× (5×5 σ) |\n|---|---|---|---|---|---|---|---|")  # fmt: skip
+          "highlights | > 2× | > 2× (5×5 σ) | > 2×, 4×4 a pixel | the same, 5×5 σ |\n"
+          "|---|---|---|---|---|---|---|---|---|---|")  # fmt: skip
     for glossy, visibility in CASES:
         s = RenderSettings(width=w, height=h, vpls=a.vpls, glossy=glossy,
                            visibility=visibility, indirect="interleaved")  # fmt: skip
@@ -140,6 +153,9 @@ def main() -> None:
             f"{100 * above_twice(images['indirect'][0], ia, ib, mask):.2f}%",
             f"{100 * above_twice(images['indirect'][0], ia, ib, mask, 5):.2f}%",
         ]
+        sampled = supersampled_indirect(ctx, scene, s)
+        cells += [f"{100 * above_twice(sampled, ia, ib, mask):.2f}%",
+                  f"{100 * above_twice(sampled, ia, ib, mask, 5):.2f}%"]  # fmt: skip
         if glossy == "on" and visibility == "none":
             print(f"mapping: Mitsuba's principled over the glTF BRDF on rsmgi's direct light: "
                   f"{mapping_ratio(r_gbuffer, images['direct'][0], scene):.3f}")  # fmt: skip
