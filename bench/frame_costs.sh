@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The GPU figures of docs/benchmarks.md for 2026-12-15 (third session) in one device run:
+# The GPU figures that docs/benchmarks.md still lacks, in one device run:
 #   bash bench/frame_costs.sh OUT_DIR BEFORE_SRC
 # (BEFORE_SRC: `git archive REV src` of the tree to compare with, unpacked.)
 set -u
@@ -14,6 +14,19 @@ bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
   python3 -m rsmgi bench "$@" --frames ${FRAMES:-10} --json "$out/$name.json" > "$out/$name.txt" 2>&1
   echo "== $name"; grep -E "^(ism|gbuffer|rsm|compact|bounce|nearfield|vpls|indirect|filter|glossy|direct|frame|CPU submit|GPU pad)" "$out/$name.txt"
 }
+# The figures the open issues still lack, first (a run cut short keeps them):
+bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
+bench cornell-ism-b1 $B --indirect interleaved --visibility ism
+bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
+bench cornell-ism-b3 $B --indirect interleaved --visibility ism --bounces 3
+bench whiteroom-b1 $R --scene whiteroom --indirect interleaved
+bench whiteroom-b2 $R --scene whiteroom --indirect interleaved --bounces 2
+bench glossyroom-on $R --scene glossyroom --indirect interleaved --glossy on
+bench glossyroom-off $R --scene glossyroom --indirect interleaved --glossy off
+bench glossyroom-ism-on $R --scene glossyroom --indirect interleaved --visibility ism --glossy on
+bench glossyroom-ism-off $R --scene glossyroom --indirect interleaved --visibility ism --glossy off
+python3 bench/batch_scaling.py "$out/bs" --executors local --workers 1,2,4 --frames 48 \
+  --size 1920x1080 --vpls 1024 2>&1 | grep "^|"
 if [ -z "${ESSENTIAL:-}" ]; then  # ESSENTIAL=1: the compute paths' figures alone (less device time)
 python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
   -- $B --indirect interleaved --visibility ism \
@@ -35,14 +48,4 @@ bench cornell-compute-ism $B --indirect interleaved --raster compute --visibilit
 [ -z "${ESSENTIAL:-}" ] && bench atrium-ism $R --scene atrium --indirect interleaved --visibility ism
 [ -z "${ESSENTIAL:-}" ] && bench atrium-ism-fine $R --scene atrium --indirect interleaved --visibility ism --ism-quality fine
 bench atrium-vis-ism $R --scene atrium --indirect interleaved --visibility ism --gbuffer visibility --raster hw
-bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
-bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
-bench cornell-ism-b3 $B --indirect interleaved --visibility ism --bounces 3
-bench whiteroom-b2 $R --scene whiteroom --indirect interleaved --bounces 2
-bench glossyroom-on $R --scene glossyroom --indirect interleaved --glossy on
-bench glossyroom-off $R --scene glossyroom --indirect interleaved --glossy off
-bench glossyroom-ism-on $R --scene glossyroom --indirect interleaved --visibility ism --glossy on
-bench glossyroom-ism-off $R --scene glossyroom --indirect interleaved --visibility ism --glossy off
 timeout 60 python3 .device/gl_ceilings.py > "$out/ceilings.txt" 2>&1; tail -15 "$out/ceilings.txt"
-python3 bench/batch_scaling.py "$out/bs" --executors local --workers 1,2,4 --frames 48 \
-  --size 1920x1080 --vpls 1024 2>&1 | grep "^|"
