@@ -15,6 +15,10 @@ bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
   echo "== $name"; grep -E "^(ism|gbuffer|rsm|compact|bounce|nearfield|vpls|indirect|filter|glossy|direct|frame|CPU submit|GPU pad)" "$out/$name.txt"
 }
 # The figures the open issues still lack, first (a run cut short keeps them):
+python3 -c "from rsmgi.gpu.context import gpu_devices, egl_pci_bus_ids
+from rsmgi.batch import egl_device_of_cuda
+print('EGL GPUs', gpu_devices(), 'PCI', egl_pci_bus_ids(), 'CUDA 0 -> EGL', egl_device_of_cuda(0))" \
+  > "$out/pci.txt" 2>&1; cat "$out/pci.txt"; nvidia-smi --query-gpu=index,pci.bus_id --format=csv >> "$out/pci.txt"
 bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
 bench cornell-ism-b1 $B --indirect interleaved --visibility ism
 bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
