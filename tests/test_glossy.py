@@ -380,3 +380,29 @@ def test08_scene_files_set_textures_on_materials(tmp_path):
     path.write_text(text.replace("maps/mr.png", "maps/nope.png"))
     with pytest.raises(InputError, match=r"s\.toml:\d+: texture .*nope\.png does not exist"):
         load(str(path))
+
+
+def test09_one_image_as_base_colour_and_metallic_roughness_is_decoded_for_each(ctx):
+    """A glTF may point both textures at one image: the base colour reads it sRGB-decoded
+    and the lobe reads it linear, on every G-buffer path (the GPU copies are kept apart)."""
+    image = np.zeros((8, 8, 3), np.uint8)
+    image[...] = (200, 128, 64)
+    mat = Material((1.0, 1.0, 1.0), name="both", texture=image, metallic=0.5, roughness=0.8,
+                   brdf="gltf", metallic_roughness_texture=image)  # fmt: skip
+    spot = SpotLight(position=(0, 0, 3), direction=(0, 0, -1), intensity=(5, 5, 5))
+    scene = Scene([quad((-1, -1, 0), (2, 0, 0), (0, 2, 0), mat, "q")],
+                  Camera(eye=(0, 0, 2.4), target=(0, 0, 0), fov_y=45), spot)  # fmt: skip
+    c = image[0, 0] / 255.0
+    base = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    for path in ({"gbuffer": "full"}, {"gbuffer": "visibility", "raster": "hw"},
+                 {"gbuffer": "visibility", "raster": "compute"}):  # fmt: skip
+        r = render(ctx, scene, width=32, height=32, vpls=16, rsm_size=64, glossy="on", **path)
+        n4, a4 = raw_texture(r.frame.gbuffer.normal), raw_texture(r.frame.gbuffer.albedo)
+        r.release()
+        centre = (slice(12, 20), slice(12, 20))
+        np.testing.assert_allclose(a4[centre][..., :3], np.broadcast_to(base, (8, 8, 3)),
+                                   atol=3e-3, err_msg=str(path))  # fmt: skip
+        lobe = (n4[centre][..., 3], a4[centre][..., 3])
+        np.testing.assert_allclose(lobe[0], 0.8 * 128 / 255, atol=2e-3, err_msg=str(path))
+        np.testing.assert_allclose(lobe[1], 0.5 * 64 / 255, atol=2e-3, err_msg=str(path))
+    assert ctx.error == "GL_NO_ERROR"

@@ -57,7 +57,9 @@ class SceneGeometry:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self._uploads: dict[int, _Upload] = {}  # by Mesh.uid
-        self._textures: dict[int, _Texture] = {}  # by id() of the material's texture array
+        # By (id() of the material's texture array, sRGB-decoded): one image can be both a
+        # base colour and a metallic-roughness texture (a glTF may point both at it).
+        self._textures: dict[tuple[int, bool], _Texture] = {}
         self.white = self._make_texture(np.full((1, 1, 4), 255, np.uint8), srgb=False)
         self._packed: tuple | None = None  # (key, vertices, indices, vertex and index bases)
         # By `albedo` (texture_array): (key, texture array, layers of each mesh, images).
@@ -89,12 +91,12 @@ class SceneGeometry:
         texture: linear), uploaded once per array."""
         if image is None:
             return self.white
-        entry = self._textures.get(id(image))
+        entry = self._textures.get((id(image), srgb))
         if entry is None or entry.array() is not image:
             if entry is not None:
                 entry.texture.release()
             entry = _Texture(weakref.ref(image), self._make_texture(image, srgb))
-            self._textures[id(image)] = entry
+            self._textures[(id(image), srgb)] = entry
         return entry.texture
 
     def _entry(self, mesh: Mesh) -> _Upload:
@@ -200,12 +202,13 @@ class SceneGeometry:
             return held[1], held[2]
         if held is not None:
             held[1].release()
-        # Distinct images, each with whether it is sRGB (a base colour).
+        # Distinct (image, sRGB-decoded) layers: a base colour is, a metallic-roughness
+        # texture is not, and one image may be both.
         distinct = {}
         for pair in images:
             for image, srgb in zip(pair, (True, False), strict=True):
                 if image is not None:
-                    distinct.setdefault(id(image), (image, srgb))
+                    distinct.setdefault((id(image), srgb), (image, srgb))
         shapes = [i.shape for i, _ in distinct.values()]
         w = min(max([s[1] for s in shapes] or [1]), ARRAY_MAX_SIDE)
         h = min(max([s[0] for s in shapes] or [1]), ARRAY_MAX_SIDE)
@@ -216,8 +219,11 @@ class SceneGeometry:
         array.build_mipmaps()
         array.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
         layer_of = {key: k + 1 for k, key in enumerate(distinct)}
-        mesh_layers = [tuple(layer_of[id(i)] if i is not None else 0 for i in pair)
-                       for pair in images]  # fmt: skip
+        mesh_layers = [
+            tuple(layer_of[(id(i), srgb)] if i is not None else 0
+                  for i, srgb in zip(pair, (True, False), strict=True))
+            for pair in images
+        ]  # fmt: skip
         self._arrays[albedo] = (key, array, mesh_layers, images)
         return array, mesh_layers
 
