@@ -210,11 +210,13 @@ def test06_a_frame_that_keeps_failing_is_listed_and_the_rest_arrive(tmp_path, ca
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [MANIFEST, "spheres-00000.png"]
 
 
-@pytest.mark.parametrize("executor", ["local", "ray"])
-def test07_ctrl_c_stops_cleanly_and_a_rerun_renders_the_rest(tmp_path, executor):
+@pytest.mark.parametrize(("executor", "when"), [("local", "running"), ("local", "startup"),
+                                               ("ray", "running")])  # fmt: skip
+def test07_ctrl_c_stops_cleanly_and_a_rerun_renders_the_rest(tmp_path, executor, when):
     """Ctrl-C (SIGINT to the whole process group, as a terminal sends it) once the first
-    frame is in: one line, exit 130, no traceback, no partial file, every manifest line's
-    file intact; the same command then renders exactly the frames that are missing."""
+    frame is in, or as soon as a worker process exists (during its imports): one line,
+    exit 130, no traceback, no partial file, every manifest line's file intact; the same
+    command then renders exactly the frames that are missing."""
     if executor == "ray":
         pytest.importorskip("ray", reason="needs the ray extra: pip install 'rsmgi[ray]'")
     import os
@@ -234,14 +236,21 @@ def test07_ctrl_c_stops_cleanly_and_a_rerun_renders_the_rest(tmp_path, executor)
     batch = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                              env=env, start_new_session=True)  # fmt: skip
     manifest, deadline = out / MANIFEST, time.monotonic() + 180
-    while not (manifest.exists() and manifest.read_text()) and time.monotonic() < deadline:
-        time.sleep(0.01)
+    if when == "startup":
+        while time.monotonic() < deadline and not [
+            p for p in _children(batch.pid)
+            if b"spawn_main" in Path(f"/proc/{p}/cmdline").read_bytes()
+        ]:  # fmt: skip
+            time.sleep(0.005)
+    else:
+        while not (manifest.exists() and manifest.read_text()) and time.monotonic() < deadline:
+            time.sleep(0.01)
     os.killpg(batch.pid, signal.SIGINT)
     _, err = batch.communicate(timeout=120)
     assert batch.returncode == 130, err
-    assert "Traceback" not in err and "batch interrupted" in err.splitlines()[-1], err
-    lines = [json.loads(x) for x in manifest.read_text().splitlines()]
-    assert 1 <= len(lines) < 21
+    assert err.count("\n") == 1 and "batch interrupted" in err, err  # one line, no traceback
+    lines = [json.loads(x) for x in manifest.read_text().splitlines()] if manifest.exists() else []
+    assert len(lines) < 21
     names = sorted(p.name for p in out.iterdir())
     assert names == sorted([MANIFEST] + [x["output"] for x in lines]), names  # nothing else
     from rsmgi.batch import sha256_file

@@ -206,8 +206,11 @@ def _worker_init(gpu: int | None) -> None:
     from .gpu import create_context
 
     # Ctrl-C reaches the whole process group; the driver alone decides what stops (it lets
-    # a running frame finish, and kills workers only on a second Ctrl-C).
+    # a running frame finish, and kills workers only on a second Ctrl-C). The mask the
+    # driver started this process with (_sigint_deferred) is lifted once SIGINT is ignored.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    with contextlib.suppress(AttributeError, OSError):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     _CTX = create_context(gpu)
     _CTX.extra = {"gpu": gpu}
 
@@ -294,12 +297,18 @@ class _Ledger:
     def __init__(self, manifest, update, todo: list[Frame]) -> None:
         self.manifest, self.update = manifest, update
         self.tries = {f.id: 0 for f in todo}
+        self.recorded: set[str] = set()
         self.summary = Summary()
 
     def finished(self, entry: dict) -> None:
-        self.manifest.write(json.dumps(entry) + "\n")
-        self.manifest.flush()
-        self.summary.rendered += 1
+        """Record a finished frame (once: Ctrl-C may offer it again)."""
+        if entry["id"] in self.recorded:
+            return
+        with _no_interrupt():  # the line and its record together
+            self.manifest.write(json.dumps(entry) + "\n")
+            self.manifest.flush()
+            self.recorded.add(entry["id"])
+            self.summary.rendered += 1
         self.update(1)
 
     def failed(self, frame: Frame, exc: BaseException) -> bool:
@@ -367,30 +376,47 @@ def _summary(ledger: _Ledger, frames: list[Frame], todo: list[Frame], t0: float)
 
 def _run_local(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) -> None:
     import multiprocessing
+    from collections import deque
 
     if isinstance(workers, int):
         workers = default_workers()[:1] * workers
     workers = workers or default_workers()
     spawn = multiprocessing.get_context("spawn")  # a fresh GL context per process
-    pending = list(todo)
+    pending = deque(todo)
     while pending:  # a round of fresh processes for what the last round left
         pools = [ProcessPoolExecutor(1, spawn, _worker_init, (gpu,)) for gpu in workers]
-        running = {}
+        running: dict = {}  # future → (frame, pool): one frame a pool at a time
+        again: list[Frame] = []  # for the next round's fresh processes
+
+        def feed(pool, running=running) -> None:
+            if pending:
+                frame = pending.popleft()
+                with _sigint_deferred():  # the child starts here and inherits the mask
+                    running[pool.submit(_render, frame, str(out))] = (frame, pool)
+
         try:
-            for n, frame in enumerate(pending):
-                running[pools[n % len(pools)].submit(_render, frame, str(out))] = frame
-            pending = []
+            for pool in pools:
+                feed(pool)
             while running:
                 ready, _ = wait(running, return_when=FIRST_COMPLETED)
                 for fut in ready:
-                    frame = running.pop(fut)
+                    frame, pool = running[fut]
                     try:
                         entry = fut.result()
-                    except (BrokenProcessPool, Exception) as exc:
+                    except BrokenProcessPool as exc:  # the worker died: its pool is done
+                        del running[fut]
                         if ledger.failed(frame, exc):
-                            pending.append(frame)
+                            again.append(frame)
                         continue
-                    ledger.finished(entry)
+                    except Exception as exc:
+                        del running[fut]
+                        if ledger.failed(frame, exc):
+                            again.append(frame)
+                    else:
+                        ledger.finished(entry)  # before it leaves `running`: Ctrl-C here
+                        del running[fut]  # finds it there, and the ledger writes it once
+                    feed(pool)
+            pending.extend(again)
         except KeyboardInterrupt:
             _finish_running(running, ledger, pools)
             raise
@@ -399,15 +425,48 @@ def _run_local(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) 
                 pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _finish_running(running: dict, ledger: _Ledger, pools: list) -> None:
-    """After Ctrl-C: start nothing more, and record the frames already running when they
-    end (a frame or so per worker). A second Ctrl-C kills the workers at once."""
-    for fut in running:
-        fut.cancel()  # only what no worker has taken yet
+@contextlib.contextmanager
+def _no_interrupt():
+    """Ctrl-C held back until the block ends, so that it cannot land between two steps that
+    must happen together (a frame handed to a worker and noted as running; a manifest
+    line and its record). Any thread may take the signal, and Python raises it in the main
+    thread at whatever line it has reached, so a signal mask alone would not do this."""
+    caught: list[bool] = []
     try:
-        for fut in running:
-            if fut.cancelled():
-                continue
+        previous = signal.signal(signal.SIGINT, lambda *_: caught.append(True))
+    except ValueError:  # not the main thread: signals are not ours to change
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if caught:
+            raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _sigint_deferred():
+    """As _no_interrupt, while a worker process starts, with SIGINT also blocked: the
+    child inherits the blocked mask through exec, so a Ctrl-C during its start-up imports
+    stays pending there (dropped when _worker_init ignores SIGINT): no traceback."""
+    with _no_interrupt():
+        try:
+            before = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        except (AttributeError, OSError):  # no POSIX signal masks here
+            yield
+            return
+        try:
+            yield
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, before)  # a pending one: caught above
+
+
+def _finish_running(running: dict, ledger: _Ledger, pools: list) -> None:
+    """After Ctrl-C: start nothing more, and record the frames running when they end (one
+    a worker). A second Ctrl-C kills the workers at once."""
+    try:
+        for fut in list(running):
             with contextlib.suppress(Exception):  # unrecorded, so the next run renders it
                 ledger.finished(fut.result())
     except KeyboardInterrupt:
@@ -469,9 +528,10 @@ def _run_ray(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) ->
         inflight = {}
 
         def feed(worker) -> None:
-            if queue:
-                frame = queue.popleft()
-                inflight[worker.render.remote(frame, str(out))] = (worker, frame)
+            with _no_interrupt():  # handed out and in flight together
+                if queue:
+                    frame = queue.popleft()
+                    inflight[worker.render.remote(frame, str(out))] = (worker, frame)
 
         for _ in range(count):
             feed(actor.remote())
@@ -497,18 +557,21 @@ def _drive_ray(inflight: dict, queue, feed, actor, ledger: _Ledger) -> None:
 
     while inflight:
         (ref,), _ = ray.wait(list(inflight), num_returns=1)
-        worker, frame = inflight.pop(ref)
+        worker, frame = inflight[ref]
         try:
             entry = ray.get(ref)
         except RayActorError as exc:  # the actor died: a new one takes its place
+            del inflight[ref]
             worker = actor.remote()
             if ledger.failed(frame, exc):
                 queue.appendleft(frame)
         except Exception as exc:  # the frame failed in a live actor
+            del inflight[ref]
             if ledger.failed(frame, exc):
                 queue.append(frame)
         else:
-            ledger.finished(entry)
+            ledger.finished(entry)  # before it leaves `inflight`, as in _run_local
+            del inflight[ref]
         feed(worker)
 
 
@@ -531,7 +594,8 @@ def cmd(args) -> int:
         s = run(frames, out, args.workers, args.executor, args.address)
     except Interrupted as stop:
         done = stop.summary.rendered
-        print(f"rsmgi: batch interrupted: {done} frames rendered into {out} this run; "
+        frames = "frame" if done == 1 else "frames"
+        print(f"rsmgi: batch interrupted: {done} {frames} rendered into {out} this run; "
               "run the same command again to render the rest", file=sys.stderr)  # fmt: skip
         return 130
     print(f"rendered {s.rendered} frames into {out} ({s.skipped} already there) "
