@@ -11,7 +11,8 @@ output-bound) with each, at 1280×720, and times the G-buffer and RSM passes (th
 rasterized as the G-buffer is; GL timer queries, or the wall clock on a software
 renderer). A software renderer is measured at 320×180 and for fewer frames, which ranks
 the paths as 1280×720 does (llvmpipe, 2 cores: full 17, visibility 36, compute 329 ms
-against 43, 314, 999) in 4 s instead of 48. The times and the fastest path are cached
+against 43, 314, 999; the compact G-buffer on 90 against off 84 ms, as 1325 against
+1243) in 4 s instead of 48. The times and the fastest path are cached
 (`rsmgi info` shows the entry). Settings that fix one of the two choices pick among the
 paths they leave.
 """
