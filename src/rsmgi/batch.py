@@ -403,15 +403,12 @@ def _run_local(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) 
                     frame, pool = running[fut]
                     try:
                         entry = fut.result()
-                    except BrokenProcessPool as exc:  # the worker died: its pool is done
-                        del running[fut]
-                        if ledger.failed(frame, exc):
-                            again.append(frame)
-                        continue
                     except Exception as exc:
                         del running[fut]
                         if ledger.failed(frame, exc):
                             again.append(frame)
+                        if isinstance(exc, BrokenProcessPool):
+                            continue  # the worker died: its pool takes no more frames
                     else:
                         ledger.finished(entry)  # before it leaves `running`: Ctrl-C here
                         del running[fut]  # finds it there, and the ledger writes it once

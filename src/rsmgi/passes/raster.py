@@ -40,6 +40,13 @@ MIN_PAIRS = 65536  # triangles are rasterized by their expand work group (slower
 ATOMICS_64 = ("GL_ARB_gpu_shader_int64", "GL_NV_shader_atomic_int64")
 
 
+def per_view(values, shape: tuple[int, ...]) -> np.ndarray:
+    """`values` (one per view) padded with zeros to a RASTER_MAX_VIEWS uniform array."""
+    out = np.zeros((RASTER_MAX_VIEWS, *shape))
+    out[: len(values)] = values
+    return out
+
+
 def has_atomics_64(ctx: moderngl.Context) -> bool:
     return all(e in ctx.extensions for e in ATOMICS_64)
 
@@ -134,11 +141,9 @@ class ComputeRasterizer:
         triangles, n = table.triangles, len(view_projs)
         self._fit(triangles)
         self._bind()
-        offsets = np.zeros((RASTER_MAX_VIEWS, 2))
-        offsets[:n] = origins
-        matrices = np.zeros((RASTER_MAX_VIEWS, 4, 4))
-        matrices[:n] = view_projs
-        common = {"u_size": tuple(size), "u_offsets": offsets, "u_stride": self.size[0],
+        matrices = per_view(view_projs, (4, 4))
+        common = {"u_size": tuple(size), "u_offsets": per_view(origins, (2,)),
+                  "u_stride": self.size[0],
                   "u_pair_capacity": self.pair_capacity,
                   "u_large_capacity": self.large_capacity}  # fmt: skip
         setup_groups = -(-triangles * n // RASTER_SETUP_GROUP)

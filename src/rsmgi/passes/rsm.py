@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import moderngl
-import numpy as np
 
 from ..errors import InputError
 from ..gpu import compute, max_image_size, program, set_uniforms
@@ -32,7 +31,7 @@ from .defines import (
 )
 from .fullscreen import BackgroundClear, groups
 from .mesh_table import MeshTable
-from .raster import ComputeRasterizer
+from .raster import ComputeRasterizer, per_view
 from .stage import Stage, StageSpec
 
 
@@ -192,14 +191,12 @@ class ComputeRsmStage(RsmStage):
     def _rebuild(self, views: list, meshes: int) -> None:
         """Rebuild the tiles of `views` (one light's) in one dispatch."""
         light, s = views[0][0], self.rsm_size
-        matrices = np.zeros((RASTER_MAX_VIEWS, 4, 4))
-        tiles = np.zeros((RASTER_MAX_VIEWS, 2))
-        for k, (_, _, view_proj, origin) in enumerate(views):
-            matrices[k], tiles[k] = view_proj, origin
         prog = self.progs[light.kind]
         set_uniforms(prog, light.uniforms, optional=True)  # not every kind reads each
-        set_uniforms(prog, {"u_view_projs": matrices, "u_tiles": tiles, "u_tile_size": float(s),
-                            "u_meshes": meshes, "u_texture_array": 0})  # fmt: skip
+        set_uniforms(prog, {"u_view_projs": per_view([v[2] for v in views], (4, 4)),
+                            "u_tiles": per_view([v[3] for v in views], (2,)),
+                            "u_tile_size": float(s), "u_meshes": meshes,
+                            "u_texture_array": 0})  # fmt: skip
         prog.run(*groups((s, s), IMAGE_GROUP), len(views))
 
     def execute(self, f) -> None:

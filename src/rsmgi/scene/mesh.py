@@ -57,17 +57,7 @@ class Mesh:
             self._validate_arrays(where)
             p = self.positions.astype(np.float64)
             self._checked = (arrays, p.min(0), p.max(0))
-        if self._validate_transform(where):  # a transform not checked with these arrays
-            lo, hi = self._checked[1:]
-            corners = np.array([[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                                for z in (lo[2], hi[2])])  # fmt: skip
-            reach = np.abs(corners @ self.transform.astype(np.float64).T)[:, :3].max()
-            if not reach <= MAX_COORDINATE:
-                self._transform_checked = None
-                raise InputError(
-                    f"{where}: world-space positions reach {reach:.3g} m, beyond "
-                    f"±{MAX_COORDINATE:g} m that float32 shading can carry; scale the scene down"
-                )
+        self._validate_transform(where)
         self.material.validate(where)
 
     def _validate_arrays(self, where: str) -> None:
@@ -94,15 +84,15 @@ class Mesh:
         if len(self.indices) == 0 or self.indices.max() >= n:
             raise InputError(f"{where}: indices must be non-empty and below the vertex count {n}")
 
-    def _validate_transform(self, where: str) -> bool:
-        """Check the transform; False where this one was checked last with these arrays
-        (an svd per mesh per frame adds up)."""
+    def _validate_transform(self, where: str) -> None:
+        """Check the transform, and how far it carries the mesh; skipped where this one
+        passed last with these arrays (an svd per mesh per frame adds up)."""
         m = self.transform
         key = None
         if isinstance(m, np.ndarray):
             key = (m.shape, m.dtype.str, m.tobytes(), self._checked[0])
             if key == self._transform_checked:
-                return False
+                return
         if m.shape != (4, 4) or not np.isfinite(m).all():
             raise InputError(f"{where}: transform must be a finite 4x4 matrix")
         if not np.array_equal(m[3], [0, 0, 0, 1]):
@@ -113,8 +103,17 @@ class Mesh:
                 f"{where}: transform is singular (it flattens the mesh, so its normals are "
                 "undefined); give every axis a non-zero scale"
             )
-        self._transform_checked = key
-        return True
+        lo, hi = self._checked[1:]
+        corners = np.array(
+            [[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+        )
+        reach = np.abs(corners @ m.astype(np.float64).T)[:, :3].max()
+        if not reach <= MAX_COORDINATE:
+            raise InputError(
+                f"{where}: world-space positions reach {reach:.3g} m, beyond "
+                f"±{MAX_COORDINATE:g} m that float32 shading can carry; scale the scene down"
+            )
+        self._transform_checked = key  # only once every check has passed
 
     def _world_summary(self) -> tuple:
         """(positions, transform bytes, min, max, area) in world space, recomputed only
