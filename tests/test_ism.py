@@ -200,10 +200,15 @@ def test07_the_one_dispatch_build_makes_the_multi_pass_builds_maps(ctx, monkeypa
     bits, for every map size that fits and a VPL count that is not a power of two."""
     from rsmgi.passes import ism
 
-    for size in (8, 32, 64):
+    defines, fits = ism.DEFINES, ism.ISM_BUILD_MAX_SIZE  # before the loop patches them
+    # (map size, the fused build's queue of near splats): 2 entries overflow it at once
+    for size, queue in ((8, None), (32, None), (32, 2), (64, None)):
         atlases = {}
-        for limit in (ism.ISM_BUILD_MAX_SIZE, 0):
+        for limit in (fits, 0):
             monkeypatch.setattr(ism, "ISM_BUILD_MAX_SIZE", limit)
+            monkeypatch.setattr(
+                ism, "DEFINES", defines if queue is None else {**defines, "ISM_NEAR_QUEUE": queue}
+            )
             settings = RenderSettings(
                 width=32, height=32, vpls=49, visibility="ism", ism_points=8192, ism_size=size
             )
@@ -214,5 +219,29 @@ def test07_the_one_dispatch_build_makes_the_multi_pass_builds_maps(ctx, monkeypa
             atlases[limit] = np.frombuffer(r.frame.ism.texture.read(), np.float32)
             r.release()
         assert (atlases[0] > 0).mean() > 0.3
-        np.testing.assert_array_equal(atlases[ism.ISM_BUILD_MAX_SIZE], atlases[0])
+        np.testing.assert_array_equal(atlases[fits], atlases[0])
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test08_the_pool_in_stride_order_holds_every_point_once_where_the_stride_puts_it(ctx):
+    """Each VPL reads a contiguous run of the pool (ism_splat_common.glsl), which holds
+    point k of the meshes' order at k·s⁻¹ mod n: run r, r + 1, ... is points r·s, r·s + s, ..."""
+    from rsmgi.passes.ism import _coprime_stride
+    from rsmgi.passes.points import SurfacePoints
+
+    scene = load("cornell")
+    n = 1000  # not a power of two: the stride is not 1 mod n
+    stride = _coprime_stride(n)
+    worlds = {}
+    for s in (1, stride):
+        pool = SurfacePoints(ctx, n, seed=0, stride=s)
+        pool.sample(scene)
+        pool.move(scene)
+        worlds[s] = np.frombuffer(pool.world.read(), np.float32).reshape(n, 8)
+        pool.release()
+    k = np.arange(n)
+    assert len(np.unique(worlds[1][:, :3], axis=0)) == n  # n distinct points
+    np.testing.assert_array_equal(worlds[stride][(k * pow(stride, -1, n)) % n], worlds[1])
+    run = worlds[stride][(37 + np.arange(50)) % n]  # a VPL's subset starting at 37
+    np.testing.assert_array_equal(run, worlds[1][((37 + np.arange(50)) * stride) % n])
     assert ctx.error == "GL_NO_ERROR"

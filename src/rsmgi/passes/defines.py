@@ -40,8 +40,12 @@ PYRAMID_GROUP = 8  # work groups of 8² for the luminance pyramid and the ISM pu
 POINT_GROUP = 256  # work groups for per-point passes (ISM points, GPU pad)
 ISM_BUILD_GROUP = 256  # threads of the work group that builds one VPL's map (ism_build.glsl)
 # Largest ISM map built in shared memory: its level 0 and pyramid, (4/3)·64²·4 bytes,
-# fit the 32 KiB that every GL 4.3 gives a work group.
+# and the queue of near splats (8 bytes each) fit the 32 KiB that every GL 4.3 gives a
+# work group.
 ISM_BUILD_MAX_SIZE = 64
+# Near splats (several texels each) that the build queues per VPL to splat them together
+# after the far ones (ism_build.glsl); more than this are splatted where they were found.
+ISM_NEAR_QUEUE = 1024
 # The compute rasterizer (raster.glsl): its kernels and atomic schemes, tiles of
 # RASTER_TILE² pixels (a work group each), and the bounding-box area in pixels up to which
 # one thread rasterizes a triangle alone.
@@ -106,6 +110,7 @@ DEFINES: dict[str, int | float | str] = {
     "PYRAMID_GROUP": PYRAMID_GROUP,
     "POINT_GROUP": POINT_GROUP,
     "ISM_BUILD_GROUP": ISM_BUILD_GROUP,
+    "ISM_NEAR_QUEUE": ISM_NEAR_QUEUE,
     "FILTER_LONG": FILTER_LONG,
     "FILTER_SHORT": FILTER_SHORT,
     "OUT_IMAGE": OUT_IMAGE,

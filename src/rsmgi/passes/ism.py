@@ -102,7 +102,8 @@ class IsmStage(Stage):
         self.depth = ctx.texture(size, 1, dtype="f4")
         self.depth.build_mipmaps(0, self.levels - 1)
         self.depth.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
-        self.pool = SurfacePoints(ctx, points, POOL_SEED)
+        # stored in the order of the stride, so that each VPL's subset is contiguous
+        self.pool = SurfacePoints(ctx, points, POOL_SEED, stride=_coprime_stride(points))
         self.prog_splat = compute(ctx, "ism_splat.glsl", DEFINES)
         self.prog_pull = compute(ctx, "ism_pullpush.glsl", DEFINES)
         # Maps up to ISM_BUILD_MAX_SIZE are built in shared memory by one work group per
@@ -136,7 +137,6 @@ class IsmStage(Stage):
         uniforms = {
             "u_pool": self.points,
             "u_per_vpl": per_vpl,
-            "u_stride": _coprime_stride(self.points),
             "u_map_size": self.map_size,
             "u_tiles_x": self.tiles_x,
             "u_point_radius": self.point_radius,
@@ -221,7 +221,7 @@ class RasterIsmStage(IsmStage):
         ctx.enable_only(moderngl.BLEND | moderngl.PROGRAM_POINT_SIZE)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
         ctx.blend_equation = moderngl.MIN
-        set_uniforms(self.prog_raster, uniforms, optional=("u_pool", "u_stride", "u_per_vpl"))
+        set_uniforms(self.prog_raster, uniforms, optional=("u_pool", "u_per_vpl"))
         self.raster_vao.render(moderngl.POINTS, vertices=per_vpl, instances=count)
         ctx.blend_equation = moderngl.FUNC_ADD
         ctx.enable_only(moderngl.NOTHING)

@@ -3,8 +3,10 @@ set of meshes (in object space, with a fixed seed), moved with their meshes ever
 (ism_points.glsl). The imperfect shadow maps splat them; further bounces gather light at
 them (passes/ism.py, passes/bounce.py).
 
-`world` holds two vec4s per point, mesh by mesh: world position (w = the mesh's index)
-and normal.
+`world` holds two vec4s per point: world position (w = the mesh's index) and normal. By
+default mesh by mesh; with a `stride` s (coprime with the count n), point k of that order
+is stored at k·s⁻¹ mod n, so the arithmetic progression k0 + j·s that an imperfect
+shadow map splats is the contiguous run k0·s⁻¹ + j of the buffer: its reads coalesce.
 """
 
 from __future__ import annotations
@@ -20,8 +22,9 @@ from .defines import DEFINES, ISM_OBJECT_POINTS_BINDING, ISM_WORLD_POINTS_BINDIN
 
 
 class SurfacePoints:
-    def __init__(self, ctx: moderngl.Context, count: int, seed: int) -> None:
+    def __init__(self, ctx: moderngl.Context, count: int, seed: int, stride: int = 1) -> None:
         self.ctx, self.count, self.seed = ctx, count, seed
+        self.inverse = pow(stride, -1, count)  # ValueError unless coprime
         self.world = ctx.buffer(reserve=count * 32)
         self.prog = compute(ctx, "ism_points.glsl", DEFINES)
         self.meshes: list[tuple[int, moderngl.Buffer, int]] = []  # (index, object points, n)
@@ -35,6 +38,7 @@ class SurfacePoints:
         rng = np.random.default_rng(self.seed)
         release_all(self.meshes)  # the previous scene's points
         self.meshes = []
+        first = 0  # the mesh's first point in mesh order
         for index, (mesh, n) in enumerate(
             zip(scene.meshes, split_by_area(scene.meshes, self.count), strict=True)
         ):
@@ -43,7 +47,11 @@ class SurfacePoints:
             pts, nrm = sample_surface(mesh, n, rng)
             data = np.zeros((n, 2, 4), np.float32)
             data[:, 0, :3], data[:, 1, :3] = pts, nrm
+            # where each point goes in `world` (exact: n < 2^31, and Python ints)
+            dest = (np.arange(first, first + n, dtype=np.int64) * self.inverse) % self.count
+            data[:, 0, 3] = dest.astype(np.uint32).view(np.float32)
             self.meshes.append((index, self.ctx.buffer(data.tobytes()), n))
+            first += n
         self._key = key
         return True
 
@@ -57,7 +65,6 @@ class SurfacePoints:
     def move(self, scene: Scene) -> None:
         """The points to world space with this frame's transforms."""
         self.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
-        offset = 0
         for index, buffer, n in self.meshes:
             buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
             model = scene.meshes[index].transform.astype(np.float64)
@@ -65,10 +72,9 @@ class SurfacePoints:
             set_uniforms(
                 self.prog,
                 {"u_model": model, "u_normal_matrix": normal_matrix, "u_count": n,
-                 "u_offset": offset, "u_mesh": index},
+                 "u_mesh": index},
             )  # fmt: skip
             self.prog.run((n + POINT_GROUP - 1) // POINT_GROUP)
-            offset += n
         self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
 
     def release(self) -> None:

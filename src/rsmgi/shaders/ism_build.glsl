@@ -6,6 +6,10 @@
 // on global image atomics and on the 2·log2(size) dispatches of the pull-push with
 // barriers between them. Used for maps whose pyramid fits GL's minimum of 32 KiB of
 // shared memory (ISM_BUILD_MAX_SIZE); larger ones take the multi-pass build.
+// Near splats cover up to 7² texels, far ones one: 1–2% of the points are near, but one
+// in a warp held its 31 neighbours through its square (2.8 texel steps per point instead
+// of 1.1 on `cornell`), so near splats are queued and splatted together afterwards, a
+// texel per thread.
 #include "common.glsl"
 #include "vpl.glsl"
 #include "ism.glsl"
@@ -24,6 +28,10 @@ const uint EMPTY = 0xffffffffu;
 // Level 0 as distance bits (then as float bits after the splat), levels 1... after it.
 shared uint s_map[SIDE * SIDE];
 shared float s_up[(SIDE * SIDE) / 3 + 1];  // levels 1..log2(SIDE): SIDE²/4 + SIDE²/16 + ...
+// Near splats: (x | y << 8 | f << 16 in the map, the distance's bits); the count may pass
+// ISM_NEAR_QUEUE, the splats past it were splatted at once.
+shared uvec2 s_near[ISM_NEAR_QUEUE];
+shared uint s_near_count;
 
 // Offset of level l ≥ 1 in s_up, and read/write of texel p of level l ≥ 0.
 int level_offset(int l) {
@@ -41,26 +49,50 @@ void put(int l, int offset, ivec2 p, float v) {
     else s_up[offset + p.y * side + p.x] = v;
 }
 
+// The (2f + 1)² square of a near splat, centred on texel c of the map, or the part of it
+// that thread s of `step` threads splats.
+void splat_square(ivec2 c, int f, uint bits, int s, int step) {
+    int w = 2 * f + 1;
+    for (int m = s; m < w * w; m += step) {
+        ivec2 q = clamp(c + ivec2(m % w, m / w) - f, ivec2(0), ivec2(SIDE - 1));
+        atomicMin(s_map[q.y * SIDE + q.x], bits);
+    }
+}
+
 void main() {
     int i = u_first_vpl + int(gl_WorkGroupID.x);
     int lid = int(gl_LocalInvocationID.x);
     for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) s_map[t] = EMPTY;
+    if (lid == 0) s_near_count = 0u;
     barrier();
-    // 1. splat
+    // 1. splat: far points at once (a texel each), near ones into the queue
     ivec2 tile = ivec2(i % u_tiles_x, i / u_tiles_x) * SIDE;
+    IsmVpl v = ism_vpl(i);
     for (int j = lid; j < u_per_vpl; j += ISM_BUILD_GROUP) {
         ivec2 centre;
         int f;
         float dist, cos_reach;
         vec3 local;
-        if (!ism_splat_target(i, j, centre, f, dist, local, cos_reach)) continue;
+        if (!ism_splat_target(v, i, j, centre, f, dist, local, cos_reach)) continue;
         uint bits = floatBitsToUint(dist);
-        for (int dy = -f; dy <= f; ++dy)
-            for (int dx = -f; dx <= f; ++dx) {
-                ivec2 q = clamp(centre + ivec2(dx, dy), tile, tile + SIDE - 1);
-                if (ism_covers(q, tile, local, cos_reach))
-                    atomicMin(s_map[(q.y - tile.y) * SIDE + (q.x - tile.x)], bits);
-            }
+        ivec2 c = centre - tile;
+        if (f == 0) {
+            if (ism_covers(centre, tile, local, cos_reach)) atomicMin(s_map[c.y * SIDE + c.x], bits);
+            continue;
+        }
+        uint slot = atomicAdd(s_near_count, 1u);
+        if (slot < uint(ISM_NEAR_QUEUE))
+            s_near[slot] = uvec2(uint(c.x) | uint(c.y) << 8 | uint(f) << 16, bits);
+        else
+            splat_square(c, f, bits, 0, 1);  // the queue is full
+    }
+    barrier();
+    // 1b. the near splats, 9 threads each: a texel each for f = 1, the rest in turns
+    uint near = min(s_near_count, uint(ISM_NEAR_QUEUE));
+    for (uint t = uint(lid); t < near * 9u; t += uint(ISM_BUILD_GROUP)) {
+        uvec2 e = s_near[t / 9u];
+        ivec2 c = ivec2(e.x & 0xffu, (e.x >> 8) & 0xffu);
+        splat_square(c, int(e.x >> 16), e.y, int(t % 9u), 9);
     }
     barrier();
     // 2. level 0: empty -> -1 (distances are positive, so their bits are floats already)

@@ -1,7 +1,6 @@
 // Where splat j of VPL i lands in the ISM atlas, shared by the compute (atomics) and the
 // raster (GL points) splat. Needs the VPL buffer and the world points bound.
 uniform int u_pool;        // points in the pool
-uniform int u_stride;      // coprime with u_pool: a VPL's subset is offset + j·stride
 uniform int u_map_size;
 uniform int u_tiles_x;
 uniform float u_point_radius;
@@ -12,30 +11,49 @@ uint ism_hash(uint v) {
     return v;
 }
 
+// What every splat of one VPL needs, read once per VPL rather than once per point.
+struct IsmVpl {
+    vec3 position, n, t, b;  // the VPL and its frame (z along its normal)
+    uint first;              // its subset of the pool: points first, first + 1, ... (wrapped)
+    bool lit;                // an empty VPL lights nothing and splats nothing
+};
+
+// A VPL's subset is a contiguous run of the pool, which passes/points.py stores in the
+// order of a coprime stride: the same random-looking spread over the scene's surfaces as
+// points first·s, first·s + s, ... of the meshes' order, read as coalesced loads.
+IsmVpl ism_vpl(int i) {
+    Vpl v = vpls[i];
+    IsmVpl s;
+    s.position = v.position.xyz;
+    s.n = v.normal.xyz;
+    ism_basis(s.n, s.t, s.b);
+    s.first = ism_hash(uint(i)) % uint(u_pool);
+    s.lit = v.flux.r + v.flux.g + v.flux.b > 0.0;
+    return s;
+}
+
 // False if the point lies behind the VPL (or the VPL is empty). Else the centre texel,
 // the footprint's half-size f in texels, the distance, the point's direction in the VPL's
 // frame and the cosine that ism_covers tests (−1: every texel of the footprint). A point stands for a disc of
 // radius u_point_radius; its angular radius α = r/dist maps to α·size/(2(1 + cosθ))
 // texels of the paraboloid, shrunk by |cos| of the disc's tilt (a floor seen from the
 // floor is a sliver).
-bool ism_splat_target(int i, int j, out ivec2 centre, out int f, out float dist,
+bool ism_splat_target(IsmVpl v, int i, int j, out ivec2 centre, out int f, out float dist,
                       out vec3 local, out float cos_reach) {
-    Vpl v = vpls[i];
     centre = ivec2(0);
     f = 0;
     dist = 0.0;
     local = vec3(0.0, 0.0, 1.0);
     cos_reach = -1.0;
-    if (v.flux.r + v.flux.g + v.flux.b <= 0.0) return false;  // an empty VPL lights nothing
-    int k = int((ism_hash(uint(i)) + uint(j) * uint(u_stride)) % uint(u_pool));
-    vec3 d = world_points[2 * k].xyz - v.position.xyz;
+    if (!v.lit) return false;
+    uint k = v.first + uint(j);  // j < u_pool, so one wrap at most
+    if (k >= uint(u_pool)) k -= uint(u_pool);
+    vec3 d = world_points[2 * k].xyz - v.position;
     vec3 point_normal = world_points[2 * k + 1].xyz;
     dist = length(d);
-    vec3 n = v.normal.xyz, t, b;
-    float z = dot(d, n);
+    float z = dot(d, v.n);
     if (z <= 0.0 || dist <= 0.0) return false;  // behind the VPL's hemisphere
-    ism_basis(n, t, b);
-    local = vec3(dot(d, t), dot(d, b), z) / dist;
+    local = vec3(dot(d, v.t), dot(d, v.b), z) / dist;
     float facing = abs(dot(point_normal, d)) / dist;
     float texels = facing * u_point_radius / dist * float(u_map_size) * 0.5 / (1.0 + local.z);
     f = min(int(texels + 0.5), MAX_FOOTPRINT);
