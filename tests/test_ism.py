@@ -245,3 +245,43 @@ def test08_the_pool_in_stride_order_holds_every_point_once_where_the_stride_puts
     run = worlds[stride][(37 + np.arange(50)) % n]  # a VPL's subset starting at 37
     np.testing.assert_array_equal(run, worlds[1][((37 + np.arange(50)) * stride) % n])
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test09_further_bounces_copy_the_maps_of_earlier_generations(ctx, monkeypatch):
+    """With --bounces 2 the last build copies generation 1's maps from ism-1's atlas
+    (each subset's first VPLs, passes/bounce.py) and splats only the new generation's,
+    which are the maps a full rebuild makes."""
+    from rsmgi.passes import ism
+
+    settings = RenderSettings(
+        width=32, height=32, vpls=64, bounces=2, visibility="ism", ism_points=8192, ism_size=16
+    )
+    scene = load("cornell")
+    atlases = {}
+    for reuse in (True, False):
+        if not reuse:
+            full = ism.IsmStage._reuse
+            monkeypatch.setattr(
+                ism.IsmStage, "_reuse", lambda self, f, v: {**full(self, f, v), "u_reuse_per": 0}
+            )
+        with Renderer(ctx, settings) as r:
+            f = r.render_frame(scene)
+            vpls, last, first = f["vpls"], f["ism"], f["ism-1"]
+            tiles = {}
+            for name, a in (("last", last), ("first", first)):
+                img = read_texture(a.texture, 1)[::-1]  # bottom row first, as GL's
+                s = a.map_size
+                rows = img.reshape(-1, s, a.tiles_x, s).transpose(0, 2, 1, 3).reshape(-1, s, s)
+                tiles[name] = rows
+            atlases[reuse] = (tiles, vpls.k, vpls.generations, vpls.count)
+    (tiles, k, generations, count), (rebuilt, *_) = atlases[True], atlases[False]
+    per, old_per = count // (k * k), generations[0]
+    assert len(generations) == 2 and generations[1] > 0
+    for i in range(count):
+        s, j = divmod(i, per)
+        if j < old_per:  # generation 1: copied from ism-1
+            np.testing.assert_array_equal(tiles["last"][i], tiles["first"][s * old_per + j])
+        else:  # generation 2: splatted, as a full rebuild does
+            np.testing.assert_array_equal(tiles["last"][i], rebuilt["last"][i])
+    assert (tiles["last"][:count] > 0).mean() > 0.3
+    assert ctx.error == "GL_NO_ERROR"

@@ -44,6 +44,7 @@ from .points import SurfacePoints
 from .stage import Stage, StageSpec
 from .vpl import VPL_BYTES, VplBuffer, cut_irradiance
 
+MAX_GROUPS = 65535  # work groups per dispatch dimension that every GL 4.3 allows
 CANDIDATES_PER_VPL = 4  # candidates per VPL of the new generation's largest count
 MAX_CANDIDATES = 1 << 16
 POOL_SEED = 7
@@ -148,8 +149,7 @@ class Bounce(Stage):
             prog = self.progs["BOUNCE_CANDIDATES"]
             bind_textures(prog, {"u_ism": ism.texture})
             set_uniforms(prog, ism.uniforms())
-        groups = -(-self.candidates // VPL_LOCAL_SIZE)
-        self._run("BOUNCE_CANDIDATES", uniforms, groups)
+        self._run("BOUNCE_CANDIDATES", uniforms, min(self.candidates, MAX_GROUPS))
         self._run("BOUNCE_SCAN", uniforms, 1)
         self._run("BOUNCE_EMIT", uniforms, -(-out.count // VPL_LOCAL_SIZE))
         self.put(f, "vpls", out)

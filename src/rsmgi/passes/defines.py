@@ -17,6 +17,7 @@ BOUNCE_CANDIDATES_BINDING = 5  # the candidates' flux and running sum,
 BOUNCE_ALBEDO_BINDING = 6  # each mesh's albedo (sharing the rebuild's binding points)
 BOUNCE_KERNELS = {"BOUNCE_CANDIDATES": 1, "BOUNCE_SCAN": 2, "BOUNCE_EMIT": 3}
 BOUNCE_SCAN_GROUP = 1024  # the running sum's one work group
+BOUNCE_GATHER_GROUP = 64  # threads that gather one candidate's irradiance together
 # The compute rasterizer's storage buffers (raster.glsl). They share binding points with
 # the VPL and ISM buffers above: every pass binds its buffers right before it runs.
 RASTER_TARGET_BINDING = 0  # per pixel: id, depth bits
@@ -85,6 +86,7 @@ DEFINES: dict[str, int | float | str] = {
     "BOUNCE_ALBEDO_BINDING": BOUNCE_ALBEDO_BINDING,
     **BOUNCE_KERNELS,
     "BOUNCE_SCAN_GROUP": BOUNCE_SCAN_GROUP,
+    "BOUNCE_GATHER_GROUP": BOUNCE_GATHER_GROUP,
     "RASTER_TARGET_BINDING": RASTER_TARGET_BINDING,
     "RASTER_TRIS_BINDING": RASTER_TRIS_BINDING,
     "RASTER_LARGE_BINDING": RASTER_LARGE_BINDING,

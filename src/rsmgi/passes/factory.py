@@ -413,11 +413,16 @@ def _glossy_stages(config: BuildConfig, k: int, visibility: dict) -> list[StageS
     return stages
 
 
-def _ism(config: BuildConfig, vpls: str, suffix: str, count: int) -> StageSpec:
+def _ism(config: BuildConfig, vpls: str, suffix: str, count: int, g: int = 1) -> StageSpec:
+    """The shadow maps of `vpls` (generations 1..g): those of generations 1..g-1 are the
+    previous build's (ism-{g-1}), copied."""
+    inputs = {"scene": "scene", "vpls": vpls}
+    if g > 1:
+        inputs["previous"] = f"ism-{g - 1}"
     return _spec(
         ISM_SPLATS[config.ism_splat],
         "ism" + suffix,
-        {"scene": "scene", "vpls": vpls},
+        inputs,
         {"ism": "ism" + suffix, "ism-maps": "ism-maps" + suffix},
         vpl_count=count,
         points=config.ism_points,
@@ -433,7 +438,7 @@ def _generations(config: BuildConfig, stages: list[StageSpec], k: int) -> dict[s
     ism = config.visibility == "ism"
     for g in range(1, config.bounces):
         if ism:
-            stages.append(_ism(config, f"vpls-{g}", f"-{g}", g * config.vpls))
+            stages.append(_ism(config, f"vpls-{g}", f"-{g}", g * config.vpls, g))
         last = g == config.bounces - 1
         inputs = {"scene": "scene", "vpls": f"vpls-{g}", "params": "params"}
         if ism:
@@ -444,7 +449,7 @@ def _generations(config: BuildConfig, stages: list[StageSpec], k: int) -> dict[s
         )
     if not ism:
         return {}
-    stages.append(_ism(config, "vpls", "", config.bounces * config.vpls))
+    stages.append(_ism(config, "vpls", "", config.bounces * config.vpls, config.bounces))
     return {"ism": "ism"}
 
 

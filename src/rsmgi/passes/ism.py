@@ -6,7 +6,11 @@ own small paraboloid depth map of one atlas, and pull-push closes the holes. Two
 variants: IsmStage splats with compute atomics, RasterIsmStage as GL points with MIN
 blending (the same maps).
 
-needs: scene, vpls  ->  makes: ism (the filled atlas, R32F distances, -1 = nothing seen)
+With further bounces, the maps of the generations that the previous build (`previous`)
+already made are copied from its atlas, and only the new generation's are splatted.
+
+needs: scene, vpls, [previous: the ism of the generations before the last]
+  ->  makes: ism (the filled atlas, R32F distances, -1 = nothing seen)
 """
 
 from __future__ import annotations
@@ -74,6 +78,7 @@ POOL_SEED = 0  # the point pool is drawn once per set of meshes, always the same
 
 class IsmStage(Stage):
     needs = ("scene", "vpls")
+    may_need = ("previous",)
     makes = ("ism", "ism-maps")
     can_fuse = True  # splat and pull-push in one dispatch (ism_build.glsl) where maps fit
 
@@ -145,13 +150,25 @@ class IsmStage(Stage):
         vpls.bind()
         self.pool.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
         if self.fused:
-            self._build(uniforms, vpls.count)
+            self._build({**uniforms, **self._reuse(f, vpls)}, vpls.count)
         else:
             self._splat(uniforms, per_vpl, vpls.count)
             self._pull_push()  # 3. pull-push
         atlas = IsmAtlas(self.depth, self.map_size, self.tiles_x, self.bias_rel, self.bias_abs)
         self.put(f, "ism", atlas)
         self.put(f, "ism-maps", self.depth)
+
+    def _reuse(self, f, vpls: VplBuffer) -> dict:
+        """Which maps the previous build made (the fused build copies them): in each
+        interleaving subset, the VPLs before the last generation's (passes/bounce.py)."""
+        previous: IsmAtlas | None = self.get(f, "previous") if self.has("previous") else None
+        per = vpls.count // (vpls.k * vpls.k)
+        reuse = per - vpls.generations[-1] if previous is not None else 0
+        # (with nothing to reuse, its own atlas is bound there and never read)
+        source = previous.texture if previous is not None else self.depth
+        source.bind_to_image(OUT_IMAGE_2, read=True, write=False)
+        tiles_x = previous.tiles_x if previous is not None else 1
+        return {"u_subset_per": max(per, 1), "u_reuse_per": reuse, "u_reuse_tiles_x": tiles_x}
 
     def _build(self, uniforms: dict, count: int) -> None:
         """Splat and pull-push, one work group per VPL (ism_build.glsl)."""

@@ -21,6 +21,8 @@
 #if defined COMPUTE_SHADER
 #if BOUNCE_KERNEL == BOUNCE_SCAN
 layout(local_size_x = BOUNCE_SCAN_GROUP) in;
+#elif BOUNCE_KERNEL == BOUNCE_CANDIDATES
+layout(local_size_x = BOUNCE_GATHER_GROUP) in;
 #else
 layout(local_size_x = VPL_LOCAL_SIZE) in;
 #endif
@@ -48,16 +50,19 @@ uniform uint u_seed;
 #endif
 
 #if BOUNCE_KERNEL == BOUNCE_CANDIDATES
+// A work group per candidate (in turns, when there are more candidates than groups): its
+// threads split the previous generation's VPLs and sum in shared memory. A thread per
+// candidate left 4096 threads to loop over 1024 VPLs each, too few to hide the loads'
+// latency on a GPU of 132 SMs.
+shared vec3 s_e[BOUNCE_GATHER_GROUP];
 void main() {
-    int c = int(gl_GlobalInvocationID.x);
-    if (c >= u_candidates) return;
-    vec3 x = points[2 * c].xyz, n = points[2 * c + 1].xyz;
-    vec4 mesh = albedo[int(points[2 * c].w)];
-    int subsets = u_k * u_k;
-    vec3 e = vec3(0.0);
-    for (int s = 0; s < subsets; ++s) {
-        for (int j = u_prev_per - u_gen_per; j < u_prev_per; ++j) {
-            int i = s * u_prev_per + j;
+    int t = int(gl_LocalInvocationIndex);
+    int subsets = u_k * u_k, first = u_prev_per - u_gen_per, count = subsets * u_gen_per;
+    for (int c = int(gl_WorkGroupID.x); c < u_candidates; c += int(gl_NumWorkGroups.x)) {
+        vec3 x = points[2 * c].xyz, n = points[2 * c + 1].xyz;
+        vec3 e = vec3(0.0);
+        for (int q = t; q < count; q += BOUNCE_GATHER_GROUP) {
+            int i = (q / u_gen_per) * u_prev_per + first + q % u_gen_per;
             Vpl v = previous[i];
             vec3 d = v.position.xyz - x;
             float w = vpl_geometry_pi(d, n, v.normal.xyz, vpl_inv_clamp2(v, u_clamp2, u_clamp_cap2));
@@ -66,9 +71,19 @@ void main() {
 #endif
             e += v.flux.rgb * w;
         }
+        s_e[t] = e;
+        barrier();
+        for (int stride = BOUNCE_GATHER_GROUP / 2; stride > 0; stride >>= 1) {
+            if (t < stride) s_e[t] += s_e[t + stride];
+            barrier();
+        }
+        if (t == 0) {
+            vec4 mesh = albedo[int(points[2 * c].w)];
+            vec3 flux = mesh.rgb * (s_e[0] / PI) * mesh.w;
+            candidates[c] = vec4(flux, max(flux.r, max(flux.g, flux.b)));
+        }
+        barrier();  // s_e is reused by the next candidate
     }
-    vec3 flux = mesh.rgb * (e / PI) * mesh.w;
-    candidates[c] = vec4(flux, max(flux.r, max(flux.g, flux.b)));
 }
 
 #elif BOUNCE_KERNEL == BOUNCE_SCAN

@@ -21,6 +21,12 @@ layout(std430, binding = ISM_WORLD_POINTS_BINDING) readonly buffer WorldPoints {
 layout(r32f, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform int u_per_vpl;     // points each VPL splats
 uniform int u_first_vpl;   // this dispatch's first VPL
+// With further bounces: in each interleaving subset of u_subset_per VPLs, the first
+// u_reuse_per have maps in the previous build's atlas (its VPL s·u_reuse_per + j; 0: none).
+uniform int u_subset_per;
+uniform int u_reuse_per;
+uniform int u_reuse_tiles_x;
+layout(r32f, binding = OUT_IMAGE_2) readonly uniform image2D u_previous;
 #include "ism_splat_common.glsl"
 
 const int SIDE = ISM_BUILD_SIZE;  // the map's side (a power of two)
@@ -59,14 +65,28 @@ void splat_square(ivec2 c, int f, uint bits, int s, int step) {
     }
 }
 
+// Whether VPL i's map is the previous build's: then it is copied (the whole group alike).
+bool copy_previous(int i, ivec2 tile, int lid) {
+    int j = i % u_subset_per;
+    if (j >= u_reuse_per) return false;
+    int old = (i / u_subset_per) * u_reuse_per + j;
+    ivec2 from = ivec2(old % u_reuse_tiles_x, old / u_reuse_tiles_x) * SIDE;
+    for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) {
+        ivec2 p = ivec2(t % SIDE, t / SIDE);
+        imageStore(u_out, tile + p, imageLoad(u_previous, from + p));
+    }
+    return true;
+}
+
 void main() {
     int i = u_first_vpl + int(gl_WorkGroupID.x);
     int lid = int(gl_LocalInvocationID.x);
+    ivec2 tile = ivec2(i % u_tiles_x, i / u_tiles_x) * SIDE;
+    if (copy_previous(i, tile, lid)) return;
     for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) s_map[t] = EMPTY;
     if (lid == 0) s_near_count = 0u;
     barrier();
     // 1. splat: far points at once (a texel each), near ones into the queue
-    ivec2 tile = ivec2(i % u_tiles_x, i / u_tiles_x) * SIDE;
     IsmVpl v = ism_vpl(i);
     for (int j = lid; j < u_per_vpl; j += ISM_BUILD_GROUP) {
         ivec2 centre;
