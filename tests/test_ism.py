@@ -258,12 +258,14 @@ def test09_further_bounces_copy_the_maps_of_earlier_generations(ctx, monkeypatch
     )
     scene = load("cornell")
     atlases = {}
+    full = ism.IsmStage._reuse
+
+    def rebuild_all(self, f, vpls) -> dict:
+        return {**full(self, f, vpls), "u_reuse_per": 0}
+
     for reuse in (True, False):
         if not reuse:
-            full = ism.IsmStage._reuse
-            monkeypatch.setattr(
-                ism.IsmStage, "_reuse", lambda self, f, v: {**full(self, f, v), "u_reuse_per": 0}
-            )
+            monkeypatch.setattr(ism.IsmStage, "_reuse", rebuild_all)
         with Renderer(ctx, settings) as r:
             f = r.render_frame(scene)
             vpls, last, first = f["vpls"], f["ism"], f["ism-1"]
