@@ -19,27 +19,25 @@ python3 -c "from rsmgi.gpu.context import gpu_devices, egl_pci_bus_ids
 from rsmgi.batch import egl_device_of_cuda
 print('EGL GPUs', gpu_devices(), 'PCI', egl_pci_bus_ids(), 'CUDA 0 -> EGL', egl_device_of_cuda(0))" \
   > "$out/pci.txt" 2>&1; cat "$out/pci.txt"; nvidia-smi --query-gpu=index,pci.bus_id --format=csv >> "$out/pci.txt"
-bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
 bench cornell-ism-b1 $B --indirect interleaved --visibility ism
+bench cornell-b1 $B --indirect interleaved
 bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
+bench glossyroom-on $R --scene glossyroom --indirect interleaved --glossy on
+bench glossyroom-off $R --scene glossyroom --indirect interleaved --glossy off
+python3 bench/viewer.py "$out/viewer.json" --size ${SIZE:-1920x1080} --frames 60 --panel on \
+  --scene cornell --vpls ${VPLS:-1024} --indirect interleaved 2>&1 | tail -9
+python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
+  -- $B --indirect interleaved --visibility ism \
+  -- $B --indirect interleaved --visibility ism --bounces 2 2>&1 | tail -4
+bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
+python3 bench/batch_scaling.py "$out/bs" --executors local --workers 1,2,4 --frames 48 \
+  --size 1920x1080 --vpls 1024 2>&1 | grep "^|"
 bench cornell-ism-b3 $B --indirect interleaved --visibility ism --bounces 3
 bench whiteroom-b1 $R --scene whiteroom --indirect interleaved
 bench whiteroom-b2 $R --scene whiteroom --indirect interleaved --bounces 2
-bench glossyroom-on $R --scene glossyroom --indirect interleaved --glossy on
-bench glossyroom-off $R --scene glossyroom --indirect interleaved --glossy off
 bench glossyroom-ism-on $R --scene glossyroom --indirect interleaved --visibility ism --glossy on
 bench glossyroom-ism-off $R --scene glossyroom --indirect interleaved --visibility ism --glossy off
-python3 bench/batch_scaling.py "$out/bs" --executors local --workers 1,2,4 --frames 48 \
-  --size 1920x1080 --vpls 1024 2>&1 | grep "^|"
-if [ -z "${ESSENTIAL:-}" ]; then  # ESSENTIAL=1: the compute paths' figures alone (less device time)
-python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
-  -- $B --indirect interleaved --visibility ism \
-  -- $B --indirect interleaved \
-  -- $B --indirect tiled 2>&1 | tail -6
-python3 bench/viewer.py "$out/viewer.json" --size ${SIZE:-1920x1080} --frames 60 --panel on \
-  --scene cornell --vpls ${VPLS:-1024} --indirect interleaved 2>&1 | tail -9
 bench cornell-ism-fine $B --indirect interleaved --visibility ism --ism-quality fine
-fi
 bench cornell-full $B --indirect interleaved --gbuffer full
 bench cornell-compact-on $B --indirect interleaved --compact on
 bench cornell-compact-off $B --indirect interleaved --compact off
