@@ -287,3 +287,13 @@ def test09_further_bounces_copy_the_maps_of_earlier_generations(ctx, monkeypatch
             np.testing.assert_array_equal(tiles["last"][i], rebuilt["last"][i])
     assert (tiles["last"][:count] > 0).mean() > 0.3
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test10_the_fused_builds_shared_memory_fits_every_gl_43():
+    """Level 0, its pyramid and the near-splat queue of the largest fused map, and the
+    counter, within the 32 KiB that GL 4.3 guarantees a work group (ism_build.glsl)."""
+    from rsmgi.passes.defines import ISM_BUILD_MAX_SIZE, ISM_NEAR_QUEUE
+
+    side = ISM_BUILD_MAX_SIZE
+    used = 4 * side * side + 4 * (side * side // 3 + 1) + 8 * ISM_NEAR_QUEUE + 4
+    assert used <= 32768, used

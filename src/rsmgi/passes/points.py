@@ -49,7 +49,7 @@ class SurfacePoints:
             data[:, 0, :3], data[:, 1, :3] = pts, nrm
             # where each point goes in `world` (exact: n < 2^31, and Python ints)
             dest = (np.arange(first, first + n, dtype=np.int64) * self.inverse) % self.count
-            data[:, 0, 3] = dest.astype(np.uint32).view(np.float32)
+            data[:, 0, 3] = dest.astype(np.uint32).view(np.float32)  # the shader's uint
             self.meshes.append((index, self.ctx.buffer(data.tobytes()), n))
             first += n
         self._key = key

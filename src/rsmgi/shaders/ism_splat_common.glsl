@@ -11,7 +11,7 @@ uint ism_hash(uint v) {
     return v;
 }
 
-// What every splat of one VPL needs, read once per VPL rather than once per point.
+// What every splat of one VPL needs, read once per thread rather than once per point.
 struct IsmVpl {
     vec3 position, n, t, b;  // the VPL and its frame (z along its normal)
     uint first;              // its subset of the pool: points first, first + 1, ... (wrapped)
