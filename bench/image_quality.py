@@ -1,0 +1,95 @@
+"""Every built-in scene against Mitsuba with the defaults: means and splotches (issue 11).
+
+    python3 bench/image_quality.py OUT.json [--size 128] [--spp 1024] [--vpls 1024] [SCENE ...]
+
+One reference per scene (two halves of --spp per path depth, the aligned sampler of
+rsmgi.reference: its indirect has none of the direct light's noise), then rsmgi with the
+defaults and each visibility (none, ism). Per run, over the pixels where the combined
+reference is above 1% of its mean (as `rsmgi compare`): the direct and indirect mean
+ratios per channel with the reference's noise, the indirect relative L1 and its noise
+floor, and "> 2×": the share of those pixels whose indirect luminance exceeds twice the
+reference's plus 3σ, with σ per pixel (|a − b|/2 of the halves) and as its 5×5 RMS.
+Prints a Markdown table; writes every number to OUT.json.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from rsmgi import Renderer, RenderSettings
+from rsmgi.gpu import create_context
+from rsmgi.lights.base import LUMINANCE
+from rsmgi.reference.compare import compare, render_references
+from rsmgi.scene import load
+from rsmgi.scene.builtin import SCENES
+
+
+def box_mean(a: np.ndarray, r: int) -> np.ndarray:
+    pad = np.pad(a, r, mode="edge")
+    windows = np.lib.stride_tricks.sliding_window_view(pad, (2 * r + 1, 2 * r + 1))
+    return windows.mean(axis=(-1, -2))
+
+
+def above_twice(ours: np.ndarray, a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> dict:
+    """Shares of `mask` whose indirect luminance exceeds 2× the reference + 3σ."""
+    lum = np.asarray(LUMINANCE, np.float64)
+    o, ra, rb = (x.astype(np.float64) @ lum for x in (ours, a, b))
+    ref, sigma = 0.5 * (ra + rb), 0.5 * np.abs(ra - rb)
+    out = {}
+    for name, s in (("pixel", sigma), ("5x5", np.sqrt(box_mean(sigma**2, 2)))):
+        out[name] = float(((o > 2 * ref + 3 * s) & mask).sum() / max(mask.sum(), 1))
+    return out
+
+
+def arg(args: list[str], name: str, default: int) -> int:
+    return int(args[args.index(name) + 1]) if name in args else default
+
+
+def main() -> None:
+    out = Path(sys.argv[1])
+    args = sys.argv[2:]
+    size, spp, vpls = arg(args, "--size", 128), arg(args, "--spp", 1024), arg(args, "--vpls", 1024)
+    values = {args[i + 1] for i, a in enumerate(args) if a.startswith("--")}
+    names = [a for a in args if not a.startswith("--") and a not in values] or list(SCENES)
+    ctx = create_context()
+    records = []
+    print(
+        "| scene | visibility | direct ratio R G B | indirect ratio R G B (±noise) | "
+        "indirect rel L1 / noise | > 2× (σ per pixel / 5×5) |\n|---|---|---|---|---|---|"
+    )
+    for name in names:
+        t0 = time.perf_counter()
+        reference = render_references(load(name), size, size, spp)
+        seconds = time.perf_counter() - t0
+        for visibility in ("none", "ism"):
+            settings = RenderSettings(width=size, height=size, vpls=vpls, visibility=visibility)
+            with Renderer(ctx, settings) as r:
+                result = compare(r, load(name), reference)
+            ours, _ = result["images"]["indirect"]
+            combined = 0.5 * sum(reference.one_bounce)
+            mask = combined.mean(-1) > result["threshold"]
+            shares = above_twice(ours, *reference.component("indirect"), mask)
+            d, i = result["components"]["direct"], result["components"]["indirect"]
+            records.append({
+                "scene": name, "visibility": visibility, "size": size, "spp": reference.spp,
+                "vpls": vpls, "variant": reference.variant, "reference_s": seconds,
+                "direct": d, "indirect": i, "above_2x": shares,
+            })  # fmt: skip
+            print(
+                f"| {name} | {visibility} | {' '.join(f'{v:.3f}' for v in d['mean_ratio'])} | "
+                f"{' '.join(f'{v:.3f}' for v in i['mean_ratio'])} "
+                f"(±{max(i['mean_ratio_noise']):.3f}) | {i['rel_l1']:.3f} / "
+                f"{i['rel_l1_noise']:.3f} | {100 * shares['pixel']:.2f}% / "
+                f"{100 * shares['5x5']:.2f}% |",
+                flush=True,
+            )
+        out.write_text(json.dumps(records, indent=1))
+
+
+if __name__ == "__main__":
+    main()
