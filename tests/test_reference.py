@@ -106,13 +106,12 @@ def test05_metrics_of_a_scaled_image_and_of_synthetic_noise():
 
 
 # The estimator's own error on these scenes, beside the reference's noise: direct light is
-# within 0.7% of the path tracer, and one bounce on `spheres` at 48², 256 VPLs is 1.058,
-# 1.048, 1.032 of it (2026-12-18, against the aligned reference at ±0.2–0.3%; 1.047 ±
-# 0.006 against the old independent sampler's, whose noise the 3.5% that this allowed
-# before leaned on). Each check allows that plus 4 standard deviations of the
-# reference's measured noise.
+# within 0.7% of the path tracer, and one bounce on `spheres` at 48², 256 VPLs is 1.056,
+# 1.043, 1.022 of it (2026-12-18, ±0.004, against the reference whose indirect has no
+# direct noise; 1.047 ± 0.006 before, whose noise the 3.5% that this allowed leaned on).
+# Each check allows that plus 4 standard deviations of the reference's measured noise.
 DIRECT_MODEL_ERROR = 0.01
-INDIRECT_MODEL_ERROR = 0.065
+INDIRECT_MODEL_ERROR = 0.06
 Z = 4.0
 SPP = 1024  # two 512-spp halves per path depth: about 1 s at 48² with scalar_rgb
 
@@ -226,16 +225,11 @@ def test11_directional_light_agrees_with_the_path_tracer(variant):
 def test12_long_references_render_in_passes_that_report_progress():
     from rsmgi.reference.mitsuba_backend import MAX_PASSES, split_passes
 
-    for spp in (1, 7, 63, 101, 1001, (1 << 20) + 1):  # the independent sampler
+    for spp in (1, 16, 63, 64, 100, 512, 1000, 1 << 20):
         passes = split_passes(spp)
         assert sum(passes) == spp and len(passes) <= MAX_PASSES
         assert max(passes) - min(passes) <= 1
-    for spp in (4, 12, 16, 64, 100, 512, 1000, 1 << 20):  # the low-discrepancy one
-        passes = split_passes(spp)
-        assert sum(passes) == spp and len(passes) <= MAX_PASSES + 3 * 8
-        assert all(p & (p - 1) == 0 and p.bit_length() % 2 == 1 for p in passes)  # 4^k
-    assert split_passes(63) == [63] and split_passes(64) == [16] * 4
-    assert split_passes(2048) == [256] * 8 and split_passes(1000) == [64] * 15 + [16] * 2 + [4] * 2
+    assert len(split_passes(512)) == MAX_PASSES and split_passes(32) == [32]
 
 
 @pytest.mark.mitsuba
@@ -249,13 +243,12 @@ def test13_the_passes_of_a_reference_add_up_to_one_render(variant):
 
 @pytest.mark.mitsuba
 def test14_the_indirect_reference_is_depth_3_minus_depth_2_of_the_same_samples(variant):
-    """With the same seed, the two depths share their first two vertices (the
-    low-discrepancy sampler), so their difference is the bounce alone: no pixel below zero.
-    The independent sampler's shifted streams left 3% of `wall`'s pixels negative."""
+    """With the same seed, the two depths draw the same random numbers for their first two
+    vertices, so their difference is the bounce alone: no pixel below zero. One scalar
+    call of 16 spp left 3% of `wall`'s pixels negative."""
     from rsmgi.reference.export import BOUNCE_NAMES
-    from rsmgi.reference.mitsuba_backend import render_reference, sampler_for
+    from rsmgi.reference.mitsuba_backend import render_reference
 
-    assert sampler_for(16) == "ldsampler"
     images = [
         render_reference(load("wall"), 32, 32, 16, b, seed=5) for b in ("direct", BOUNCE_NAMES[1])
     ]

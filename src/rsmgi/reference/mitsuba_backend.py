@@ -80,16 +80,17 @@ def to_mitsuba(value, mi):
 
 
 MAX_PASSES = 16  # a long render is split into passes (independent seeds) for progress
-PASS_SEEDS = 1 << 12  # pass k of seed s renders with seed s·PASS_SEEDS + k
-# Mitsuba's low-discrepancy sampler draws dimension d of sample j from (j, d) alone, so a
-# render at path depth 3 and one at depth 2 with the same seed share every sample of
-# their first two vertices, and their difference, the indirect light, has none of the
-# direct light's noise. The independent sampler continues one random stream per pixel on
-# the CPU: a path that stops early shifts all later samples, and atrium's indirect came
-# out as the difference of two unrelated direct estimates (40% of its pixels below zero at
-# 16 spp). The low-discrepancy sampler takes powers of 4 only, so references of a
-# multiple of 4 spp render in passes of powers of 4; others fall back to `independent`.
-ALIGNED_SAMPLER, FALLBACK_SAMPLER = "ldsampler", "independent"
+PASS_SEEDS = 1 << 20  # pass k of seed s renders with seed s·PASS_SEEDS + k
+# The indirect reference is depth 3 − depth 2 of the same seed, and it has none of the
+# direct light's noise only where both renders draw the same random numbers for their
+# first two vertices. The JIT variants give every sample its own random stream, so they
+# do at any spp. The scalar variants continue one stream per pixel across its samples: a
+# path that stops early shifts every later sample of the pixel, and `atrium`'s indirect
+# came out as the difference of two unrelated direct estimates (16% of its pixels below
+# zero at 64×64, 16 spp). So on scalar variants every pass is one sample (about 15% slower
+# than one call). Mitsuba's low-discrepancy sampler, which also aligns the samples, was
+# tried and dropped: its dimensions are correlated, and `room`'s indirect came out 7% high.
+SCALAR_PASS = 1
 
 
 def render_reference(
@@ -103,17 +104,16 @@ def render_reference(
 ) -> np.ndarray:
     """A path-traced image (H, W, 3) float32 of linear radiance.
 
-    At 64 spp and more it renders in up to 16 passes of independent seeds, averaged by
-    their sample counts (the same estimator as one pass); `progress(n)` is called with the
-    samples per pixel of each finished pass."""
+    It renders in passes of independent seeds, averaged by their sample counts (the same
+    estimator as one pass): on scalar variants one sample each, on the others up to 16
+    from 64 spp on. `progress(n)` is called with the samples per pixel of each pass."""
     mi = require_mitsuba()
-    mi.set_variant(choose_variant())
-    passes = split_passes(spp)
-    sampler = sampler_for(spp)
+    variant = choose_variant()
+    mi.set_variant(variant)
+    passes = [SCALAR_PASS] * spp if variant.startswith("scalar") else split_passes(spp)
     total = np.zeros((height, width, 3), np.float64)
     with tempfile.TemporaryDirectory(prefix="rsmgi-mitsuba-") as tmp:
         desc = export_scene(scene, width, height, spp, bounces, Path(tmp))
-        desc["sensor"]["sampler"]["type"] = sampler
         mscene = mi.load_dict(to_mitsuba(desc, mi))
         for k, n in enumerate(passes):
             image = mi.render(mscene, spp=n, seed=seed * PASS_SEEDS + k)
@@ -123,25 +123,8 @@ def render_reference(
     return (total / spp).astype(np.float32)
 
 
-def sampler_for(spp: int) -> str:
-    return ALIGNED_SAMPLER if spp % 4 == 0 else FALLBACK_SAMPLER
-
-
 def split_passes(spp: int) -> list[int]:
-    """spp as passes of at least 16 spp and up to MAX_PASSES of them where spp allows:
-    nearly equal ones for the independent sampler, powers of 4 for the low-discrepancy one
-    (the largest, then the rest by its base-4 digits: at most 3 of each smaller power)."""
-    if sampler_for(spp) == FALLBACK_SAMPLER:
-        count = 1 if spp < 64 else min(MAX_PASSES, spp // 16)
-        base, extra = divmod(spp, count)
-        return [base + (k < extra) for k in range(count)]
-    size = 4
-    while size * 4 <= spp and (size < 16 or spp // size > MAX_PASSES):
-        size *= 4
-    passes = [size] * (spp // size)
-    rest = spp % size
-    while rest:
-        size //= 4
-        passes += [size] * (rest // size)
-        rest %= size
-    return passes
+    """spp as at most MAX_PASSES nearly equal passes (one pass below 64 spp)."""
+    count = 1 if spp < 64 else min(MAX_PASSES, spp // 16)
+    base, extra = divmod(spp, count)
+    return [base + (k < extra) for k in range(count)]
