@@ -255,3 +255,24 @@ def test14_the_indirect_reference_is_depth_3_minus_depth_2_of_the_same_samples(v
     indirect = images[1] - images[0]
     assert indirect.max() > 0
     assert indirect.min() >= -1e-6 * images[1].max(), (indirect.min(), variant)
+
+
+def test15_the_passes_of_two_seeds_never_share_random_streams():
+    """Mitsuba's scalar variants seed pixel i of an image of P pixels with seed·P + i in
+    32 bits: at 128² seeds 2^18 apart render the same image (checked with Mitsuba 3.9.1),
+    which once made a reference's two halves equal and its noise zero."""
+    from rsmgi.reference.mitsuba_backend import plan_passes, scalar_distinct_seeds
+
+    assert scalar_distinct_seeds(128 * 128) == 1 << 18
+    assert scalar_distinct_seeds(1920 * 1080) == 1 << 22  # 1920·1080 = 2^10 · 2025
+    assert scalar_distinct_seeds(33 * 33) == 1 << 32
+    cases = ((128, 128, 512), (256, 256, 2048), (1024, 1024, 1024), (1024, 1024, 2048))
+    for w, h, half in (*cases, (640, 480, 64)):
+        m = scalar_distinct_seeds(w * h)
+        a, b = (plan_passes(half, s, w * h, "scalar_rgb") for s in (1, 2))
+        seeds = [p[0] % m for p in a + b]
+        assert len(set(seeds)) == len(seeds)
+        assert sum(n for _, n in a) == sum(n for _, n in b) == half
+        # one-sample passes wherever seed 2's fit (1024² at 2 × 2048 spp: not)
+        assert all(n == 1 for _, n in a + b) == (3 * half <= m)
+    assert plan_passes(64, 1, 128 * 128, "llvm_ad_rgb") == [(4096 + k, 16) for k in range(4)]

@@ -80,7 +80,7 @@ def to_mitsuba(value, mi):
 
 
 MAX_PASSES = 16  # a long render is split into passes (independent seeds) for progress
-PASS_SEEDS = 1 << 20  # pass k of seed s renders with seed s·PASS_SEEDS + k
+PASS_SEEDS = 1 << 12  # multi-sample pass k of seed s renders with seed s·PASS_SEEDS + k
 # The indirect reference is depth 3 − depth 2 of the same seed, and it has none of the
 # direct light's noise only where both renders draw the same random numbers for their
 # first two vertices. The JIT variants give every sample its own random stream, so they
@@ -90,7 +90,22 @@ PASS_SEEDS = 1 << 20  # pass k of seed s renders with seed s·PASS_SEEDS + k
 # zero at 64×64, 16 spp). So on scalar variants every pass is one sample (about 15% slower
 # than one call). Mitsuba's low-discrepancy sampler, which also aligns the samples, was
 # tried and dropped: its dimensions are correlated, and `room`'s indirect came out 7% high.
-SCALAR_PASS = 1
+
+
+def scalar_distinct_seeds(pixels: int) -> int:
+    """How many seeds give an image of `pixels` pixels distinct random streams on the
+    scalar variants: each pixel's stream is seeded with seed·pixels + index in 32 bits, so
+    seeds that differ by 2^32 / (the largest power of 2 dividing `pixels`) collide."""
+    return 1 << (33 - (pixels & -pixels).bit_length())
+
+
+def plan_passes(spp: int, seed: int, pixels: int, variant: str) -> list[tuple[int, int]]:
+    """(Mitsuba seed, samples) of each pass: one-sample passes with the seeds seed·spp + k
+    on scalar variants where they stay distinct (so seeds s and s + 1 never share
+    samples), else passes of many samples, whose indirect keeps the direct's noise."""
+    if variant.startswith("scalar") and (seed + 1) * spp <= scalar_distinct_seeds(pixels):
+        return [(seed * spp + k, 1) for k in range(spp)]
+    return [(seed * PASS_SEEDS + k, n) for k, n in enumerate(split_passes(spp))]
 
 
 def render_reference(
@@ -105,18 +120,18 @@ def render_reference(
     """A path-traced image (H, W, 3) float32 of linear radiance.
 
     It renders in passes of independent seeds, averaged by their sample counts (the same
-    estimator as one pass): on scalar variants one sample each, on the others up to 16
-    from 64 spp on. `progress(n)` is called with the samples per pixel of each pass."""
+    estimator as one pass; plan_passes). `progress(n)` is called with the samples per
+    pixel of each pass."""
     mi = require_mitsuba()
     variant = choose_variant()
     mi.set_variant(variant)
-    passes = [SCALAR_PASS] * spp if variant.startswith("scalar") else split_passes(spp)
+    passes = plan_passes(spp, seed, width * height, variant)
     total = np.zeros((height, width, 3), np.float64)
     with tempfile.TemporaryDirectory(prefix="rsmgi-mitsuba-") as tmp:
         desc = export_scene(scene, width, height, spp, bounces, Path(tmp))
         mscene = mi.load_dict(to_mitsuba(desc, mi))
-        for k, n in enumerate(passes):
-            image = mi.render(mscene, spp=n, seed=seed * PASS_SEEDS + k)
+        for pass_seed, n in passes:
+            image = mi.render(mscene, spp=n, seed=pass_seed)
             total += n * np.array(image, dtype=np.float64)[..., :3]
             if progress:
                 progress(n)
