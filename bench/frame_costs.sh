@@ -20,6 +20,9 @@ from rsmgi.batch import egl_device_of_cuda
 print('EGL GPUs', gpu_devices(), 'PCI', egl_pci_bus_ids(), 'CUDA 0 -> EGL', egl_device_of_cuda(0))" \
   > "$out/pci.txt" 2>&1; cat "$out/pci.txt"; nvidia-smi --query-gpu=index,pci.bus_id --format=csv >> "$out/pci.txt"
 bench cornell-ism-b1 $B --indirect interleaved --visibility ism
+# STAGED=DIR: an experiment's src, timed beside cornell-ism-b1 (same run, same card)
+[ -n "${STAGED:-}" ] && ( export PYTHONPATH="$STAGED:${PYTHONPATH:-}"
+  bench cornell-ism-staged $B --indirect interleaved --visibility ism )
 bench cornell-b1 $B --indirect interleaved
 bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
 bench glossyroom-on $R --scene glossyroom --indirect interleaved --glossy on
