@@ -32,6 +32,7 @@ python3 bench/viewer.py "$out/viewer.json" --size ${SIZE:-1920x1080} --frames 60
 python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
   -- $B --indirect interleaved --visibility ism \
   -- $B --indirect interleaved --visibility ism --bounces 2 2>&1 | tail -4
+[ -n "${QUICK:-}" ] && exit 0  # QUICK=1: the open issues' figures alone, about two minutes
 bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
 python3 bench/batch_scaling.py "$out/bs" --executors local --workers 1,2,4 --frames 48 \
   --size 1920x1080 --vpls 1024 2>&1 | grep "^|"
