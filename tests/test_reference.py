@@ -260,19 +260,25 @@ def test14_the_indirect_reference_is_depth_3_minus_depth_2_of_the_same_samples(v
 def test15_the_passes_of_two_seeds_never_share_random_streams():
     """Mitsuba's scalar variants seed pixel i of an image of P pixels with seed·P + i in
     32 bits: at 128² seeds 2^18 apart render the same image (checked with Mitsuba 3.9.1),
-    which once made a reference's two halves equal and its noise zero."""
+    which once made a reference's two halves equal and its noise zero. Where the seeds
+    would repeat, the reference is refused instead."""
+    from rsmgi.errors import InputError
     from rsmgi.reference.mitsuba_backend import plan_passes, scalar_distinct_seeds
 
     assert scalar_distinct_seeds(128 * 128) == 1 << 18
     assert scalar_distinct_seeds(1920 * 1080) == 1 << 22  # 1920·1080 = 2^10 · 2025
     assert scalar_distinct_seeds(33 * 33) == 1 << 32
-    cases = ((128, 128, 512), (256, 256, 2048), (1024, 1024, 1024), (1024, 1024, 2048))
-    for w, h, half in (*cases, (640, 480, 64)):
+    sizes = ((128, 128, 512), (256, 256, 2048), (1024, 1024, 1365), (640, 480, 64), (48, 48, 1))
+    for w, h, half in sizes:
         m = scalar_distinct_seeds(w * h)
-        a, b = (plan_passes(half, s, w * h, "scalar_rgb") for s in (1, 2))
-        seeds = [p[0] % m for p in a + b]
-        assert len(set(seeds)) == len(seeds)
-        assert sum(n for _, n in a) == sum(n for _, n in b) == half
-        # one-sample passes wherever seed 2's fit (1024² at 2 × 2048 spp: not)
-        assert all(n == 1 for _, n in a + b) == (3 * half <= m)
+        passes = [plan_passes(half, s, w * h, "scalar_rgb") for s in (0, 1, 2)]
+        seeds = [p[0] % m for run in passes for p in run]
+        assert len(set(seeds)) == len(seeds)  # no two samples of seeds 0, 1, 2 alike
+        assert all(n == 1 for run in passes for _, n in run)
+        assert all(sum(n for _, n in run) == half for run in passes)
+    for w, h, half, seed in ((1024, 1024, 1366, 2), (1024, 1024, 4097, 0), (2048, 2048, 342, 2)):
+        with pytest.raises(InputError, match="distinct seeds"):
+            plan_passes(half, seed, w * h, "scalar_rgb")
+    with pytest.raises(InputError, match="seed"):
+        plan_passes(4, -1, 64, "scalar_rgb")
     assert plan_passes(64, 1, 128 * 128, "llvm_ad_rgb") == [(4096 + k, 16) for k in range(4)]

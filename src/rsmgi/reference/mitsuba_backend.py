@@ -94,18 +94,32 @@ PASS_SEEDS = 1 << 12  # multi-sample pass k of seed s renders with seed s·PASS_
 
 def scalar_distinct_seeds(pixels: int) -> int:
     """How many seeds give an image of `pixels` pixels distinct random streams on the
-    scalar variants: each pixel's stream is seeded with seed·pixels + index in 32 bits, so
-    seeds that differ by 2^32 / (the largest power of 2 dividing `pixels`) collide."""
+    scalar variants, which seed a pixel's stream with seed·`pixels` + an index in 32 bits:
+    seeds 2^32 / 2^v apart render the same image, 2^v the largest power of 2 dividing
+    `pixels` (measured with Mitsuba 3.9.1 at 32², 64², 128², 256², 48², 96×64, 120×68 and
+    40×30)."""
     return 1 << (33 - (pixels & -pixels).bit_length())
 
 
 def plan_passes(spp: int, seed: int, pixels: int, variant: str) -> list[tuple[int, int]]:
-    """(Mitsuba seed, samples) of each pass: one-sample passes with the seeds seed·spp + k
-    on scalar variants where they stay distinct (so seeds s and s + 1 never share
-    samples), else passes of many samples, whose indirect keeps the direct's noise."""
-    if variant.startswith("scalar") and (seed + 1) * spp <= scalar_distinct_seeds(pixels):
-        return [(seed * spp + k, 1) for k in range(spp)]
-    return [(seed * PASS_SEEDS + k, n) for k, n in enumerate(split_passes(spp))]
+    """(Mitsuba seed, samples) of each pass. Scalar variants: one-sample passes seeded
+    seed·spp + k, so that the depths of one seed share their samples and seeds s and
+    s + 1 of one spp never do; refused where those seeds would repeat (too many samples
+    for a size divisible by a large power of 2). Other variants: up to MAX_PASSES passes
+    seeded seed·PASS_SEEDS + k."""
+    if seed < 0:
+        raise InputError(f"seed: {seed} must be 0 or more")
+    if not variant.startswith("scalar"):
+        return [(seed * PASS_SEEDS + k, n) for k, n in enumerate(split_passes(spp))]
+    distinct = scalar_distinct_seeds(pixels)
+    if (seed + 1) * spp > distinct:
+        raise InputError(
+            f"--spp: {spp} samples with seed {seed} need {(seed + 1) * spp} distinct seeds, "
+            f"and Mitsuba's {variant} has {distinct} for an image of {pixels} pixels; use at "
+            f"most {distinct // (seed + 1)} spp, a size that is not a multiple of a large "
+            "power of 2, or the llvm_ad_rgb variant"
+        )
+    return [(seed * spp + k, 1) for k in range(spp)]
 
 
 def render_reference(
