@@ -297,3 +297,29 @@ def test10_the_fused_builds_shared_memory_fits_every_gl_43():
     side = ISM_BUILD_MAX_SIZE
     used = 4 * side * side + 4 * (side * side // 3 + 1) + 8 * ISM_NEAR_QUEUE + 4
     assert used <= 32768, used
+
+
+def test11_the_pool_follows_a_mesh_moved_between_frames_of_one_scene(ctx):
+    """The points are moved only when a transform changed (passes/points.py), so moving a
+    mesh of the same scene must still move its points, and the maps with them."""
+    from rsmgi.scene import translate
+
+    scene = load("cornell")
+    settings = RenderSettings(width=32, height=32, vpls=64, visibility="ism", ism_points=4096)
+    with Renderer(ctx, settings) as r:
+        r.render_frame(scene)
+        pool = r.stage("ism").pool
+        first = np.frombuffer(pool.world.read(), np.float32).reshape(-1, 8).copy()
+        atlas = read_texture(r.frame["ism"].texture, 1).copy()
+        r.render_frame(scene)  # nothing moved: the same points, the same maps
+        np.testing.assert_array_equal(np.frombuffer(pool.world.read(), np.float32), first.ravel())
+        np.testing.assert_array_equal(read_texture(r.frame["ism"].texture, 1), atlas)
+        index = max(range(len(scene.meshes)), key=lambda i: scene.meshes[i].world_area())
+        scene.meshes[index].transform = translate((0.0, 0.1, 0.0)) @ scene.meshes[index].transform
+        r.render_frame(scene)
+        moved = np.frombuffer(pool.world.read(), np.float32).reshape(-1, 8)
+    of_mesh = first[:, 3] == index  # w: the mesh's index
+    assert of_mesh.any() and (~of_mesh).any()
+    np.testing.assert_allclose(moved[of_mesh, 1] - first[of_mesh, 1], 0.1, atol=1e-5)
+    np.testing.assert_array_equal(moved[~of_mesh], first[~of_mesh])
+    assert ctx.error == "GL_NO_ERROR"

@@ -29,6 +29,7 @@ class SurfacePoints:
         self.prog = compute(ctx, "ism_points.glsl", DEFINES)
         self.meshes: list[tuple[int, moderngl.Buffer, int]] = []  # (index, object points, n)
         self._key: tuple | None = None
+        self._poses: tuple | None = None  # the transforms `world` was last moved with
 
     def sample(self, scene: Scene) -> bool:
         """Draw the points for this set of meshes, if they are new; True if drawn."""
@@ -53,6 +54,7 @@ class SurfacePoints:
             self.meshes.append((index, self.ctx.buffer(data.tobytes()), n))
             first += n
         self._key = key
+        self._poses = None
         return True
 
     def counts(self, meshes: int) -> np.ndarray:
@@ -63,7 +65,12 @@ class SurfacePoints:
         return counts
 
     def move(self, scene: Scene) -> None:
-        """The points to world space with this frame's transforms."""
+        """The points to world space with this frame's transforms (nothing to do where
+        none changed since the last frame: `world` is this pool's alone)."""
+        poses = tuple(scene.meshes[index].transform.tobytes() for index, _, _ in self.meshes)
+        if poses == self._poses:
+            return
+        self._poses = poses
         self.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
         for index, buffer, n in self.meshes:
             buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
