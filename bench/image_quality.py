@@ -1,6 +1,7 @@
 """Every built-in scene against Mitsuba with the defaults: means and splotches (issue 11).
 
-    python3 bench/image_quality.py OUT.json [--size 128] [--spp 1024] [--vpls 1024] [SCENE ...]
+    python3 bench/image_quality.py OUT.json [--size 128] [--spp 1024] [--vpls 1024]
+        [KEY=VALUE ...] [SCENE ...]
 
 One reference per scene (two halves of --spp per path depth, the aligned sampler of
 rsmgi.reference: its indirect has none of the direct light's noise), then rsmgi with the
@@ -9,7 +10,8 @@ reference is above 1% of its mean (as `rsmgi compare`): the direct and indirect 
 ratios per channel with the reference's noise, the indirect relative L1 and its noise
 floor, and "> 2×": the share of those pixels whose indirect luminance exceeds twice the
 reference's plus 3σ, with σ per pixel (|a − b|/2 of the halves) and as its 5×5 RMS.
-Prints a Markdown table; writes every number to OUT.json.
+KEY=VALUE are further RenderSettings fields for rsmgi (e.g. ism_quality=fine). Prints a
+Markdown table; writes every number to OUT.json.
 """
 
 from __future__ import annotations
@@ -55,7 +57,9 @@ def main() -> None:
     args = sys.argv[2:]
     size, spp, vpls = arg(args, "--size", 128), arg(args, "--spp", 1024), arg(args, "--vpls", 1024)
     values = {args[i + 1] for i, a in enumerate(args) if a.startswith("--")}
-    names = [a for a in args if not a.startswith("--") and a not in values] or list(SCENES)
+    free = [a for a in args if not a.startswith("--") and a not in values]
+    extra = dict(a.split("=", 1) for a in free if "=" in a)
+    names = [a for a in free if "=" not in a] or list(SCENES)
     ctx = create_context()
     records = []
     print(
@@ -67,7 +71,9 @@ def main() -> None:
         reference = render_references(load(name), size, size, spp)
         seconds = time.perf_counter() - t0
         for visibility in ("none", "ism"):
-            settings = RenderSettings(width=size, height=size, vpls=vpls, visibility=visibility)
+            settings = RenderSettings(
+                width=size, height=size, vpls=vpls, visibility=visibility, **extra
+            )
             with Renderer(ctx, settings) as r:
                 result = compare(r, load(name), reference)
             ours, _ = result["images"]["indirect"]
@@ -77,7 +83,8 @@ def main() -> None:
             d, i = result["components"]["direct"], result["components"]["indirect"]
             records.append({
                 "scene": name, "visibility": visibility, "size": size, "spp": reference.spp,
-                "vpls": vpls, "variant": reference.variant, "reference_s": seconds,
+                "vpls": vpls, "settings": extra, "variant": reference.variant,
+                "reference_s": seconds,
                 "direct": d, "indirect": i, "above_2x": shares,
             })  # fmt: skip
             print(
