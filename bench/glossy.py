@@ -140,8 +140,7 @@ def main() -> None:
                          for n in ("position", "normal", "albedo")}  # fmt: skip
         c, images = result["components"], result["images"]
         ia, ib = ref.component("indirect")
-        combined = 0.5 * sum(ref.one_bounce)
-        mask = combined.mean(-1) > result["threshold"]
+        mask = result["mask"]  # compare's pixels: the combined reference above its threshold
         i = c["indirect"]
         cells = [
             glossy,

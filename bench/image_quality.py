@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from ism_quality import box_mean  # bench/ is the script's own directory
 
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
@@ -29,12 +30,6 @@ from rsmgi.lights.base import LUMINANCE
 from rsmgi.reference.compare import compare, render_references
 from rsmgi.scene import load
 from rsmgi.scene.builtin import SCENES
-
-
-def box_mean(a: np.ndarray, r: int) -> np.ndarray:
-    pad = np.pad(a, r, mode="edge")
-    windows = np.lib.stride_tricks.sliding_window_view(pad, (2 * r + 1, 2 * r + 1))
-    return windows.mean(axis=(-1, -2))
 
 
 def above_twice(ours: np.ndarray, a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> dict:
@@ -77,9 +72,7 @@ def main() -> None:
             with Renderer(ctx, settings) as r:
                 result = compare(r, load(name), reference)
             ours, _ = result["images"]["indirect"]
-            combined = 0.5 * sum(reference.one_bounce)
-            mask = combined.mean(-1) > result["threshold"]
-            shares = above_twice(ours, *reference.component("indirect"), mask)
+            shares = above_twice(ours, *reference.component("indirect"), result["mask"])
             d, i = result["components"]["direct"], result["components"]["indirect"]
             records.append({
                 "scene": name, "visibility": visibility, "size": size, "spp": reference.spp,

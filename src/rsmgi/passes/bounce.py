@@ -37,6 +37,7 @@ from .defines import (
     BOUNCE_NEXT_BINDING,
     DEFINES,
     ISM_WORLD_POINTS_BINDING,
+    MAX_GROUPS_X,
     VPL_LOCAL_SIZE,
 )
 from .fullscreen import bind_textures
@@ -44,7 +45,6 @@ from .points import SurfacePoints
 from .stage import Stage, StageSpec
 from .vpl import VPL_BYTES, VplBuffer, cut_irradiance
 
-MAX_GROUPS = 65535  # work groups per dispatch dimension that every GL 4.3 allows
 CANDIDATES_PER_VPL = 4  # candidates per VPL of the new generation's largest count
 MAX_CANDIDATES = 1 << 16
 POOL_SEED = 7
@@ -149,7 +149,7 @@ class Bounce(Stage):
             prog = self.progs["BOUNCE_CANDIDATES"]
             bind_textures(prog, {"u_ism": ism.texture})
             set_uniforms(prog, ism.uniforms())
-        self._run("BOUNCE_CANDIDATES", uniforms, min(self.candidates, MAX_GROUPS))
+        self._run("BOUNCE_CANDIDATES", uniforms, min(self.candidates, MAX_GROUPS_X))
         self._run("BOUNCE_SCAN", uniforms, 1)
         self._run("BOUNCE_EMIT", uniforms, -(-out.count // VPL_LOCAL_SIZE))
         self.put(f, "vpls", out)

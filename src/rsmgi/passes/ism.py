@@ -28,6 +28,7 @@ from .defines import (
     ISM_BUILD_MAX_SIZE,
     ISM_POINT_RADIUS,
     ISM_WORLD_POINTS_BINDING,
+    MAX_GROUPS_X,
     OUT_IMAGE,
     OUT_IMAGE_2,
     POINT_GROUP,
@@ -39,7 +40,6 @@ from .stage import Stage, StageSpec
 from .vpl import VplBuffer
 
 SUBSET_FRACTION = 4  # each VPL splats 1/4 of the point pool
-MAX_GROUPS = 65535  # work groups per dispatch dimension that every GL 4.3 allows
 # Depth biases by --ism-quality: (relative, absolute in point spacings). A receiver is lit
 # where it is no farther than the map's depth × (1 + relative) + absolute. `fast` (32²,
 # 65536 points) was tuned on `wall` against the leak and over-occlusion bounds
@@ -161,22 +161,22 @@ class IsmStage(Stage):
     def _reuse(self, f, vpls: VplBuffer) -> dict:
         """Which maps the previous build made (the fused build copies them): in each
         interleaving subset, the VPLs before the last generation's (passes/bounce.py)."""
-        previous: IsmAtlas | None = self.get(f, "previous") if self.has("previous") else None
-        per = vpls.count // (vpls.k * vpls.k)
-        reuse = per - vpls.generations[-1] if previous is not None else 0
-        # (with nothing to reuse, its own atlas is bound there and never read)
-        source = previous.texture if previous is not None else self.depth
-        source.bind_to_image(OUT_IMAGE_2, read=True, write=False)
-        tiles_x = previous.tiles_x if previous is not None else 1
-        return {"u_subset_per": max(per, 1), "u_reuse_per": reuse, "u_reuse_tiles_x": tiles_x}
+        per = max(vpls.count // (vpls.k * vpls.k), 1)
+        if not self.has("previous"):  # its own atlas is bound there, and never read
+            self.depth.bind_to_image(OUT_IMAGE_2, read=True, write=False)
+            return {"u_subset_per": per, "u_reuse_per": 0, "u_reuse_tiles_x": 1}
+        previous: IsmAtlas = self.get(f, "previous")
+        previous.texture.bind_to_image(OUT_IMAGE_2, read=True, write=False)
+        reuse = per - vpls.generations[-1]
+        return {"u_subset_per": per, "u_reuse_per": reuse, "u_reuse_tiles_x": previous.tiles_x}
 
     def _build(self, uniforms: dict, count: int) -> None:
         """Splat and pull-push, one work group per VPL (ism_build.glsl)."""
         set_uniforms(self.prog_build, uniforms, optional=("u_atlas_size", "u_map_size"))
         self.depth.bind_to_image(OUT_IMAGE, read=False, write=True)
-        for first in range(0, count, MAX_GROUPS):
+        for first in range(0, count, MAX_GROUPS_X):
             set_uniforms(self.prog_build, {"u_first_vpl": first})
-            self.prog_build.run(min(MAX_GROUPS, count - first))
+            self.prog_build.run(min(MAX_GROUPS_X, count - first))
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
         )
@@ -186,10 +186,10 @@ class IsmStage(Stage):
         set_uniforms(self.prog_splat, uniforms, optional=("u_atlas_size",))
         self.atlas.bind_to_image(OUT_IMAGE, read=True, write=True)
         # One row of work groups per VPL, at most 65535 rows (GL's minimum limit) a go.
-        for first in range(0, count, MAX_GROUPS):
+        for first in range(0, count, MAX_GROUPS_X):
             set_uniforms(self.prog_splat, {"u_first_vpl": first})
             self.prog_splat.run(
-                (per_vpl + POINT_GROUP - 1) // POINT_GROUP, min(MAX_GROUPS, count - first)
+                (per_vpl + POINT_GROUP - 1) // POINT_GROUP, min(MAX_GROUPS_X, count - first)
             )
         self.ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
 

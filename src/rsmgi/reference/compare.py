@@ -106,7 +106,13 @@ def compare(
     # reference (whose noise is small next to its values): a small fraction of its mean.
     threshold = threshold_fraction * float(combined_ref.mean())
     mask = combined_ref.mean(-1) > threshold
-    result = {"threshold": threshold, "variant": reference.variant, "components": {}, "images": {}}
+    result = {
+        "threshold": threshold,
+        "mask": mask,
+        "variant": reference.variant,
+        "components": {},
+        "images": {},
+    }
     for name in COMPONENTS:
         a, b = reference.component(name)
         result["components"][name] = metrics(ours[name], a, b, threshold, mask)
