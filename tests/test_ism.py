@@ -323,3 +323,70 @@ def test11_the_pool_follows_a_mesh_moved_between_frames_of_one_scene(ctx):
     np.testing.assert_allclose(moved[of_mesh, 1] - first[of_mesh, 1], 0.1, atol=1e-5)
     np.testing.assert_array_equal(moved[~of_mesh], first[~of_mesh])
     assert ctx.error == "GL_NO_ERROR"
+
+
+def vpl_irradiance_at(r: Renderer, scene: Scene, position, normal) -> np.ndarray:
+    """Irradiance (mean of RGB) from one unit VPL at `position` facing `normal`."""
+    r.render_frame(scene)
+    data = np.zeros((1, 3, 4), np.float32)
+    data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = position, normal, 1.0
+    r.frame.vpls.buffer.write(data.tobytes())
+    rerun_after(r, "vpls")
+    return read_texture(r.frame["irradiance-far"]).mean(-1)
+
+
+def test12_the_receiver_plane_test_keeps_a_bare_floor_from_shadowing_itself(ctx, monkeypatch):
+    # A wall VPL 20 cm above a bare floor sees it at grazing angles: one 3° texel spans
+    # depths from 1.3 to 4.2 m at 2 m, far beyond fine's 5% bias. Nothing occludes the
+    # floor, so every shadowed pixel is the map's own error.
+    from rsmgi.passes import ism as ism_pass
+
+    scene = occluder_scene()
+    scene.meshes = scene.meshes[:1]
+    common = {"width": 128, "height": 96, "vpls": 1}
+    at = ((0.0, 0.2, 0.0), (1.0, 0.0, 0.0))
+    lit = vpl_irradiance_at(Renderer(ctx, RenderSettings(**common)), scene, *at)
+    shadowed = {}
+    for plane in (True, False):
+        fine = ism_pass.LOOKUPS["fine"]
+        monkeypatch.setitem(ism_pass.LOOKUPS, "fine", ism_pass.IsmLookup(
+            fine.bias_rel, fine.bias_spacings, plane))  # fmt: skip
+        r = Renderer(ctx, RenderSettings(visibility="ism", ism_quality="fine", **common))
+        seen = vpl_irradiance_at(r, scene, *at)
+        m = lit > 0
+        assert m.sum() > 2000
+        shadowed[plane] = (seen[m] < 0.5 * lit[m]).mean()
+    # Measured on llvmpipe: 3.2% with the test, 54% without it at the same biases.
+    assert shadowed[True] < 0.06 and shadowed[False] > 0.3, shadowed
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test13_the_receiver_plane_test_lights_nothing_behind_an_opaque_card(ctx, monkeypatch):
+    # It only ever compares a nearer depth than the receiver's own, so it can pass a
+    # surface's own texels, never a 50 cm gap to the card: the shadow behind it is the
+    # plain test's, texel for texel (the few pixels lit there are holes between the card's
+    # points, the same for both), and the light beside it is no less.
+    from rsmgi.passes import ism as ism_pass
+
+    scene = occluder_scene()
+    common = {"width": 128, "height": 96, "vpls": 1, "ism_quality": "fine"}
+    at = ((0.0, 1.0, 0.0), (0.0, -1.0, 0.0))
+    lit = vpl_irradiance_at(Renderer(ctx, RenderSettings(**common)), scene, *at)
+    seen = {}
+    for plane in (True, False):
+        fine = ism_pass.LOOKUPS["fine"]
+        monkeypatch.setitem(ism_pass.LOOKUPS, "fine", ism_pass.IsmLookup(
+            fine.bias_rel, fine.bias_spacings, plane))  # fmt: skip
+        r = Renderer(ctx, RenderSettings(visibility="ism", **common))
+        seen[plane] = vpl_irradiance_at(r, scene, *at)
+    gb = gbuffer_arrays(r)
+    pos = gb["position"]
+    on_floor = gb["covered"] & (np.abs(pos[..., 1]) < 1e-3)
+    reach = np.maximum(np.abs(pos[..., 0]), np.abs(pos[..., 2]))
+    behind, beside = on_floor & (reach < 0.7), on_floor & (reach > 1.5) & (lit > 0)
+    assert behind.sum() > 30 and beside.sum() > 300
+    np.testing.assert_array_equal(seen[True][behind], seen[False][behind])
+    assert seen[True][behind].sum() < 0.05 * lit[behind].sum()
+    ratio = {k: (v[beside] / lit[beside]).mean() for k, v in seen.items()}
+    assert ratio[True] > 0.97 and ratio[True] >= ratio[False], ratio
+    assert ctx.error == "GL_NO_ERROR"

@@ -40,13 +40,26 @@ from .stage import Stage, StageSpec
 from .vpl import VplBuffer
 
 SUBSET_FRACTION = 4  # each VPL splats 1/4 of the point pool
-# Depth biases by --ism-quality: (relative, absolute in point spacings). A receiver is lit
-# where it is no farther than the map's depth × (1 + relative) + absolute. `fast` (32²,
-# 65536 points) was tuned on `wall` against the leak and over-occlusion bounds
-# (docs/technique.md); `fine` (64², 262144 points, so texels of 3° and spacings of half
-# the size) affords a third of each, which resolves a 3 cm shelf board 4% in front of the
-# wall it shades (bench/ism_quality.py; docs/validation.md).
-BIASES = {"fast": (0.25, 3.0), "fine": (0.08, 1.0)}
+
+
+@dataclass(frozen=True)
+class IsmLookup:
+    """How --ism-quality compares a receiver with its VPL's map (ism_lookup.glsl): lit
+    where its depth is no more than the map's × (1 + bias_rel) + bias_spacings spacings."""
+
+    bias_rel: float
+    bias_spacings: float
+    receiver_plane: bool  # the receiver's depth at the texel's centre, not its own
+
+
+# `fast` (32², 65536 points) was tuned on `wall` against the leak and over-occlusion
+# bounds (docs/technique.md). `fine` (64², 262144 points: texels of 3°, spacings of half
+# the size) compares at the texel's centre, which frees the biases of the receiver's own
+# slope: a 3 cm shelf board 4% in front of the wall it shades is resolved, and the means
+# stay within 1–4% of exact visibility (bench/ism_quality.py; docs/validation.md). At 32²
+# the centre test reaches the board only with biases that leave junctions seen edge-on
+# in a texel with a nearer surface (atrium's slab edge) 11% dark, so `fast` keeps its own.
+LOOKUPS = {"fast": IsmLookup(0.25, 3.0, False), "fine": IsmLookup(0.05, 1.5, True)}
 
 
 @dataclass
@@ -56,6 +69,7 @@ class IsmAtlas:
     tiles_x: int
     bias_rel: float
     bias_abs: float
+    receiver_plane: bool
 
     def uniforms(self) -> dict:
         return {
@@ -63,6 +77,7 @@ class IsmAtlas:
             "u_ism_tiles_x": self.tiles_x,
             "u_ism_bias_rel": self.bias_rel,
             "u_ism_bias_abs": self.bias_abs,
+            "u_ism_receiver_plane": self.receiver_plane,
         }
 
 
@@ -93,7 +108,7 @@ class IsmStage(Stage):
     ) -> None:
         super().__init__(ctx, spec)
         self.points, self.map_size = points, map_size
-        self.bias_rel, self.bias_spacings = BIASES[quality]
+        self.lookup = LOOKUPS[quality]
         self.tiles_x = math.ceil(math.sqrt(vpl_count))
         tiles_y = math.ceil(vpl_count / self.tiles_x)
         size = (self.tiles_x * map_size, tiles_y * map_size)
@@ -130,7 +145,7 @@ class IsmStage(Stage):
         # A VPL's subset spaces its points about this far apart on every surface.
         spacing = math.sqrt(area / (self.points / SUBSET_FRACTION))
         self.point_radius = ISM_POINT_RADIUS * spacing  # discs that overlap their neighbours
-        self.bias_abs = self.bias_spacings * spacing
+        self.bias_abs = self.lookup.bias_spacings * spacing
 
     def execute(self, f) -> None:
         scene: Scene = self.get(f, "scene")
@@ -154,7 +169,9 @@ class IsmStage(Stage):
         else:
             self._splat(uniforms, per_vpl, vpls.count)
             self._pull_push()  # 3. pull-push
-        atlas = IsmAtlas(self.depth, self.map_size, self.tiles_x, self.bias_rel, self.bias_abs)
+        lookup = self.lookup
+        atlas = IsmAtlas(self.depth, self.map_size, self.tiles_x, lookup.bias_rel, self.bias_abs,
+                         lookup.receiver_plane)  # fmt: skip
         self.put(f, "ism", atlas)
         self.put(f, "ism-maps", self.depth)
 

@@ -116,7 +116,7 @@ void main() {
                 float w = vpl_geometry_pi(d, n[q], b.xyz, a.w);  // 1/π at the end
 #if ISM
                 if (w > 0.0) {  // only pairs that carry light pay for the lookup
-                    w *= ism_visibility(int(s_c[j].w), -d, length(d), b.xyz);
+                    w *= ism_visibility(int(s_c[j].w), -d, length(d), b.xyz, n[q]);
                 }
 #endif
                 acc[q] += flux * w;

@@ -97,7 +97,7 @@ void main() {
             if (g <= 0.0) continue;
             float dist = length(d);
 #if ISM
-            g *= ism_visibility(int(s_c[j].w), -d, dist, b.xyz);
+            g *= ism_visibility(int(s_c[j].w), -d, dist, b.xyz, n);
             if (g <= 0.0) continue;
 #endif
             vec3 l = d / dist;

@@ -1,15 +1,33 @@
-// Visibility of point x from VPL `index` at y with normal n, from its imperfect shadow
-// map: 1 if x is no farther than the map's depth in that direction (with a bias).
+// Visibility of point x (normal nx) from VPL `index` at y with normal n, from its imperfect
+// shadow map: 1 if x is no farther than the map's depth in that direction (with a bias).
 uniform sampler2D u_ism;
 uniform int u_ism_map_size;
 uniform int u_ism_tiles_x;
 uniform float u_ism_bias_rel;   // relative depth bias
 uniform float u_ism_bias_abs;   // absolute depth bias (m), about the point spacing
+uniform bool u_ism_receiver_plane;  // compare at the texel's centre (--ism-quality fine)
 
-float ism_visibility(int index, vec3 d, float dist, vec3 n) {
+// d: from the VPL to x, of length dist.
+float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
     vec3 t, b;
     ism_basis(n, t, b);
     vec3 local = vec3(dot(d, t), dot(d, b), dot(d, n)) / dist;
-    float stored = texelFetch(u_ism, ism_texel(index, local, u_ism_map_size, u_ism_tiles_x), 0).r;
-    return stored < 0.0 || dist <= stored * (1.0 + u_ism_bias_rel) + u_ism_bias_abs ? 1.0 : 0.0;
+    ivec2 texel = ism_texel(index, local, u_ism_map_size, u_ism_tiles_x);
+    float stored = texelFetch(u_ism, texel, 0).r;
+    if (stored < 0.0) return 1.0;
+    float depth = dist;
+    if (u_ism_receiver_plane) {
+        // Far points mark a texel where they cover its centre (ism_splat_common.glsl), so
+        // the map holds the depth along the centre's ray, and on a slanted receiver that
+        // differs from x's own by up to the texel's depth spread: what the relative bias
+        // otherwise absorbs. Where x's tangent plane meets the centre's ray nearer than x,
+        // compare that depth instead (adaptive depth bias, Dou et al. 2014): a surface
+        // no longer shadows itself, and the biases can be small enough for thin occluders.
+        // Where the plane meets it farther, x's own distance is kept, so this only lights.
+        ivec2 tile = ivec2(index % u_ism_tiles_x, index / u_ism_tiles_x) * u_ism_map_size;
+        vec3 c = paraboloid_decode((vec2(texel - tile) + 0.5) / float(u_ism_map_size));
+        float along_x = dot(nx, d), along_c = dot(nx, c.x * t + c.y * b + c.z * n) * dist;
+        if (along_x * along_c > 0.0) depth = min(dist, dist * along_x / along_c);
+    }
+    return depth <= stored * (1.0 + u_ism_bias_rel) + u_ism_bias_abs ? 1.0 : 0.0;
 }
