@@ -105,8 +105,9 @@ class BuildConfig:
     )  # fmt: skip
     ism_quality: str = setting(
         "fast", "imperfect shadow maps: fast (32² maps, 65536 points) or fine (64² maps, "
-        "262144 points, tighter depth biases: thin occluders and contact shadows, at about "
-        "3x the build on llvmpipe; docs/validation.md)", ISM_QUALITIES,
+        "262144 points, depths compared at each texel's centre with small biases: thin "
+        "occluders and contact shadows, at about 4x the build on llvmpipe; "
+        "docs/validation.md)", ISM_QUALITIES,
     )  # fmt: skip
     ism_points: int | None = setting(
         None, "scene points for the ISMs (each VPL splats a quarter of them; default: "
