@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from helpers import gbuffer_arrays, rerun_after
 from rsmgi import Renderer, RenderSettings
@@ -330,20 +331,24 @@ def vpl_irradiance_at(r: Renderer, scene: Scene, position, normal) -> np.ndarray
     r.render_frame(scene)
     data = np.zeros((1, 3, 4), np.float32)
     data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = position, normal, 1.0
+    data[0, 2, 3] = 20.0  # its light volume's radius, for the splats: the whole scene
     r.frame.vpls.buffer.write(data.tobytes())
     rerun_after(r, "vpls")
     return read_texture(r.frame["irradiance-far"]).mean(-1)
 
 
-def test12_the_receiver_plane_test_keeps_a_bare_floor_from_shadowing_itself(ctx, monkeypatch):
+@pytest.mark.parametrize("indirect", ["tiled", "splat"])  # gather.glsl, splat_shade.glsl
+def test12_the_receiver_plane_test_keeps_a_bare_floor_from_shadowing_itself(
+    ctx, monkeypatch, indirect
+):
     # A wall VPL 20 cm above a bare floor sees it at grazing angles: one 3° texel spans
-    # depths from 1.3 to 4.2 m at 2 m, far beyond fine's 5% bias. Nothing occludes the
+    # depths from 1.6 to 2.7 m at 2 m, far beyond fine's 5% bias. Nothing occludes the
     # floor, so every shadowed pixel is the map's own error.
     from rsmgi.passes import ism as ism_pass
 
     scene = occluder_scene()
     scene.meshes = scene.meshes[:1]
-    common = {"width": 128, "height": 96, "vpls": 1}
+    common = {"width": 128, "height": 96, "vpls": 1, "indirect": indirect}
     at = ((0.0, 0.2, 0.0), (1.0, 0.0, 0.0))
     lit = vpl_irradiance_at(Renderer(ctx, RenderSettings(**common)), scene, *at)
     shadowed = {}
