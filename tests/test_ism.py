@@ -395,3 +395,27 @@ def test13_the_receiver_plane_test_lights_nothing_behind_an_opaque_card(ctx, mon
     ratio = {k: (v[beside] / lit[beside]).mean() for k, v in seen.items()}
     assert ratio[True] > 0.97 and ratio[True] >= ratio[False], ratio
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test14_every_lookup_site_takes_the_receiver_plane_test(ctx, monkeypatch):
+    # The gathers, the glossy gather and the bounce stage each pass their receivers'
+    # normals to ism_visibility; with `fine` every one of them compiles, binds the
+    # test's uniform and gives finite light within a few % of the plain test.
+    from rsmgi.passes import ism as ism_pass
+
+    fine = ism_pass.LOOKUPS["fine"]
+    images = {}
+    for plane in (True, False):
+        monkeypatch.setitem(ism_pass.LOOKUPS, "fine", ism_pass.IsmLookup(
+            fine.bias_rel, fine.bias_spacings, plane))  # fmt: skip
+        settings = RenderSettings(
+            width=48, height=48, vpls=64, visibility="ism", ism_quality="fine",
+            glossy="on", bounces=2,
+        )  # fmt: skip
+        with Renderer(ctx, settings) as r:
+            r.render_frame(load("glossyroom"))
+            images[plane] = r.read("indirect")
+    assert np.isfinite(images[True]).all() and images[True].mean() > 0
+    assert images[True].mean() >= images[False].mean()  # it only ever lights
+    assert images[True].mean() < 1.1 * images[False].mean()  # measured: 1.025
+    assert ctx.error == "GL_NO_ERROR"
