@@ -20,9 +20,12 @@ from rsmgi.batch import egl_device_of_cuda
 print('EGL GPUs', gpu_devices(), 'PCI', egl_pci_bus_ids(), 'CUDA 0 -> EGL', egl_device_of_cuda(0))" \
   > "$out/pci.txt" 2>&1; cat "$out/pci.txt"; nvidia-smi --query-gpu=index,pci.bus_id --format=csv >> "$out/pci.txt"
 bench cornell-ism-b1 $B --indirect interleaved --visibility ism
-# STAGED=DIR: an experiment's src, timed beside cornell-ism-b1 (same run, same card)
+bench cornell-ism-fine $B --indirect interleaved --visibility ism --ism-quality fine
+# STAGED=DIR: an experiment's src, timed beside cornell-ism-b1 and cornell-ism-fine (same
+# run, same card); bench/experiments/README.md lists them
 [ -n "${STAGED:-}" ] && ( export PYTHONPATH="$STAGED:${PYTHONPATH:-}"
-  bench cornell-ism-staged $B --indirect interleaved --visibility ism )
+  bench cornell-ism-staged $B --indirect interleaved --visibility ism
+  bench cornell-ism-fine-staged $B --indirect interleaved --visibility ism --ism-quality fine )
 bench cornell-b1 $B --indirect interleaved
 bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
 bench glossyroom-on $R --scene glossyroom --indirect interleaved --glossy on
@@ -41,7 +44,6 @@ bench whiteroom-b1 $R --scene whiteroom --indirect interleaved
 bench whiteroom-b2 $R --scene whiteroom --indirect interleaved --bounces 2
 bench glossyroom-ism-on $R --scene glossyroom --indirect interleaved --visibility ism --glossy on
 bench glossyroom-ism-off $R --scene glossyroom --indirect interleaved --visibility ism --glossy off
-bench cornell-ism-fine $B --indirect interleaved --visibility ism --ism-quality fine
 bench cornell-full $B --indirect interleaved --gbuffer full
 bench cornell-compact-on $B --indirect interleaved --compact on
 bench cornell-compact-off $B --indirect interleaved --compact off
