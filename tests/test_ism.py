@@ -337,6 +337,16 @@ def vpl_irradiance_at(r: Renderer, scene: Scene, position, normal) -> np.ndarray
     return read_texture(r.frame["irradiance-far"]).mean(-1)
 
 
+def fine_with_plane(monkeypatch, plane: bool) -> None:
+    """--ism-quality fine with or without its receiver-plane test, biases alike."""
+    from dataclasses import replace
+
+    from rsmgi.passes import ism as ism_pass
+
+    fine = replace(ism_pass.LOOKUPS["fine"], receiver_plane=plane)
+    monkeypatch.setitem(ism_pass.LOOKUPS, "fine", fine)
+
+
 @pytest.mark.parametrize("indirect", ["tiled", "splat"])  # gather.glsl, splat_shade.glsl
 def test12_the_receiver_plane_test_keeps_a_bare_floor_from_shadowing_itself(
     ctx, monkeypatch, indirect
@@ -344,8 +354,6 @@ def test12_the_receiver_plane_test_keeps_a_bare_floor_from_shadowing_itself(
     # A wall VPL 20 cm above a bare floor sees it at grazing angles: one 3° texel spans
     # depths from 1.6 to 2.7 m at 2 m, far beyond fine's 5% bias. Nothing occludes the
     # floor, so every shadowed pixel is the map's own error.
-    from rsmgi.passes import ism as ism_pass
-
     scene = occluder_scene()
     scene.meshes = scene.meshes[:1]
     common = {"width": 128, "height": 96, "vpls": 1, "indirect": indirect}
@@ -353,9 +361,7 @@ def test12_the_receiver_plane_test_keeps_a_bare_floor_from_shadowing_itself(
     lit = vpl_irradiance_at(Renderer(ctx, RenderSettings(**common)), scene, *at)
     shadowed = {}
     for plane in (True, False):
-        fine = ism_pass.LOOKUPS["fine"]
-        monkeypatch.setitem(ism_pass.LOOKUPS, "fine", ism_pass.IsmLookup(
-            fine.bias_rel, fine.bias_spacings, plane))  # fmt: skip
+        fine_with_plane(monkeypatch, plane)
         r = Renderer(ctx, RenderSettings(visibility="ism", ism_quality="fine", **common))
         seen = vpl_irradiance_at(r, scene, *at)
         m = lit > 0
@@ -371,17 +377,13 @@ def test13_the_receiver_plane_test_lights_nothing_behind_an_opaque_card(ctx, mon
     # surface's own texels, never a 50 cm gap to the card: the shadow behind it is the
     # plain test's, texel for texel (the few pixels lit there are holes between the card's
     # points, the same for both), and the light beside it is no less.
-    from rsmgi.passes import ism as ism_pass
-
     scene = occluder_scene()
     common = {"width": 128, "height": 96, "vpls": 1, "ism_quality": "fine"}
     at = ((0.0, 1.0, 0.0), (0.0, -1.0, 0.0))
     lit = vpl_irradiance_at(Renderer(ctx, RenderSettings(**common)), scene, *at)
     seen = {}
     for plane in (True, False):
-        fine = ism_pass.LOOKUPS["fine"]
-        monkeypatch.setitem(ism_pass.LOOKUPS, "fine", ism_pass.IsmLookup(
-            fine.bias_rel, fine.bias_spacings, plane))  # fmt: skip
+        fine_with_plane(monkeypatch, plane)
         r = Renderer(ctx, RenderSettings(visibility="ism", **common))
         seen[plane] = vpl_irradiance_at(r, scene, *at)
     gb = gbuffer_arrays(r)
@@ -401,13 +403,9 @@ def test14_every_lookup_site_takes_the_receiver_plane_test(ctx, monkeypatch):
     # The gathers, the glossy gather and the bounce stage each pass their receivers'
     # normals to ism_visibility; with `fine` every one of them compiles, binds the
     # test's uniform and gives finite light within a few % of the plain test.
-    from rsmgi.passes import ism as ism_pass
-
-    fine = ism_pass.LOOKUPS["fine"]
     images = {}
     for plane in (True, False):
-        monkeypatch.setitem(ism_pass.LOOKUPS, "fine", ism_pass.IsmLookup(
-            fine.bias_rel, fine.bias_spacings, plane))  # fmt: skip
+        fine_with_plane(monkeypatch, plane)
         settings = RenderSettings(
             width=48, height=48, vpls=64, visibility="ism", ism_quality="fine",
             glossy="on", bounces=2,
