@@ -1,7 +1,8 @@
 """Imperfect shadow maps against exact visibility for the same VPLs (docs/validation.md,
 "Imperfect shadow maps").
 
-    python3 bench/ism_quality.py [--size 96] [--vpls 256] [--embree] [SCENE ...]
+    python3 bench/ism_quality.py [--size 96] [--vpls 256] [--embree]
+        [--lookup QUALITY:REL,SPACINGS,plane|plain ...] [SCENE ...]
 
 rsmgi's VPL sum with --visibility ism (its `irradiance-far`, before the near field) is
 compared with the same VPLs' sum where every pixel–VPL pair is ray cast against the
@@ -12,7 +13,9 @@ wall just above its board; and blotchiness, the mean |e − ē| of the per-pixel
 smooth over the image, however large; and "> 2×", the share of pixels whose light exceeds
 twice the exact light plus 5% of its mean. `--embree` casts the rays with Embree through
 trimesh (`pip install embreex`; not a dependency of rsmgi): needed for `atrium`'s 220k
-triangles, which the numpy caster would take hours over.
+triangles, which the numpy caster would take hours over. `--lookup` replaces a quality's
+depth test (passes/ism.py LOOKUPS) for a sweep, and then measures only that quality:
+e.g. `--lookup fast:0.05,2,plane` is the row "plane, 5% + 2" of docs/validation.md.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from helpers import gbuffer_arrays, vpl_clamp2
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
 from rsmgi.lights.base import LUMINANCE as LUM
+from rsmgi.passes import ism as ism_pass
 from rsmgi.passes.stage import CLAMP_CAP
 from rsmgi.pipeline import read_texture
 from rsmgi.reference import raycast
@@ -99,22 +103,40 @@ def measure(ctx, name: str, size: int, n: int, **ism) -> dict:
     return out
 
 
+def lookups(args: list[str]) -> list[tuple[str, str, ism_pass.IsmLookup]]:
+    """The --lookup arguments as (label, quality, the depth test to give it)."""
+    runs = []
+    for i in [i for i, a in enumerate(args) if a == "--lookup"]:
+        quality, spec = args[i + 1].split(":")
+        rel, spacings, test = spec.split(",")
+        lookup = ism_pass.IsmLookup(float(rel), float(spacings), test == "plane")
+        runs.append((f"{quality}, {test} {float(rel):.0%} + {spacings}", quality, lookup))
+    return runs
+
+
 def main() -> None:
     args = sys.argv[1:]
     size = int(args[args.index("--size") + 1]) if "--size" in args else 96
     n = int(args[args.index("--vpls") + 1]) if "--vpls" in args else 256
-    names = [a for a in args if not a.startswith("--") and not a.isdigit()] or [
+    valued = {args[i + 1] for i, a in enumerate(args) if a in ("--size", "--vpls", "--lookup")}
+    names = [a for a in args if not a.startswith("--") and a not in valued] or [
         "corridor", "shelf", "cornell", "wall",
     ]  # fmt: skip
+    runs = [
+        ("fast (defaults)", {}),
+        ("fast, 1M points", {"ism_points": 1 << 20}),
+        ("fast, 64² maps", {"ism_size": 64}),
+        ("fine", {"ism_quality": "fine"}),
+    ]
+    if "--lookup" in args:
+        runs = [(label, {"ism_quality": q, "lookup": lk}) for label, q, lk in lookups(args)]
     ctx = create_context()
     print("| scene | ISM | mean ratio | band | blotchiness | > 2× |\n|---|---|---|---|---|---|")
     for name in names:
-        for label, ism in (
-            ("fast (defaults)", {}),
-            ("fast, 1M points", {"ism_points": 1 << 20}),
-            ("fast, 64² maps", {"ism_size": 64}),
-            ("fine", {"ism_quality": "fine"}),
-        ):
+        for label, ism in runs:
+            ism = dict(ism)
+            if "lookup" in ism:
+                ism_pass.LOOKUPS[ism["ism_quality"]] = ism.pop("lookup")
             m = measure(ctx, name, size, n, **ism)
             band = f"{m['band']:.3f}" if "band" in m else "–"
             print(
