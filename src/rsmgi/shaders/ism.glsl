@@ -25,9 +25,19 @@ vec3 paraboloid_decode(vec2 st) {
     return vec3(2.0 * uv, 1.0 - r2) / (1.0 + r2);
 }
 
+// The first texel of VPL `index`'s map in the atlas (maps of map_size², tiles_x a row).
+ivec2 ism_tile(int index, int map_size, int tiles_x) {
+    return ivec2(index % tiles_x, index / tiles_x) * map_size;
+}
+
+// The direction (in the VPL's frame) through the centre of texel q of the map at `tile`.
+vec3 ism_texel_direction(ivec2 q, ivec2 tile, int map_size) {
+    return paraboloid_decode((vec2(q - tile) + 0.5) / float(map_size));
+}
+
 // The texel of VPL `index`'s map that direction `local` falls into.
 ivec2 ism_texel(int index, vec3 local, int map_size, int tiles_x) {
-    ivec2 tile = ivec2(index % tiles_x, index / tiles_x) * map_size;
+    ivec2 tile = ism_tile(index, map_size, tiles_x);
     ivec2 t = ivec2(paraboloid_encode(local) * float(map_size));
     return tile + clamp(t, ivec2(0), ivec2(map_size - 1));
 }

@@ -70,7 +70,7 @@ bool copy_previous(int i, ivec2 tile, int lid) {
     int j = i % u_subset_per;
     if (j >= u_reuse_per) return false;
     int old = (i / u_subset_per) * u_reuse_per + j;
-    ivec2 from = ivec2(old % u_reuse_tiles_x, old / u_reuse_tiles_x) * SIDE;
+    ivec2 from = ism_tile(old, SIDE, u_reuse_tiles_x);
     for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) {
         ivec2 p = ivec2(t % SIDE, t / SIDE);
         imageStore(u_out, tile + p, imageLoad(u_previous, from + p));
@@ -81,7 +81,7 @@ bool copy_previous(int i, ivec2 tile, int lid) {
 void main() {
     int i = u_first_vpl + int(gl_WorkGroupID.x);
     int lid = int(gl_LocalInvocationID.x);
-    ivec2 tile = ivec2(i % u_tiles_x, i / u_tiles_x) * SIDE;
+    ivec2 tile = ism_tile(i, SIDE, u_tiles_x);
     if (copy_previous(i, tile, lid)) return;
     for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) s_map[t] = EMPTY;
     if (lid == 0) s_near_count = 0u;

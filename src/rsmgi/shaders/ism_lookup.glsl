@@ -24,8 +24,8 @@ float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
         // compare that depth instead (adaptive depth bias, Dou et al. 2014): a surface
         // no longer shadows itself, and the biases can be small enough for thin occluders.
         // Where the plane meets it farther, x's own distance is kept, so this only lights.
-        ivec2 tile = ivec2(index % u_ism_tiles_x, index / u_ism_tiles_x) * u_ism_map_size;
-        vec3 c = paraboloid_decode((vec2(texel - tile) + 0.5) / float(u_ism_map_size));
+        ivec2 tile = ism_tile(index, u_ism_map_size, u_ism_tiles_x);
+        vec3 c = ism_texel_direction(texel, tile, u_ism_map_size);
         float along_x = dot(nx, d), along_c = dot(nx, c.x * t + c.y * b + c.z * n) * dist;
         if (along_x * along_c > 0.0) depth = min(dist, dist * along_x / along_c);
     }

@@ -26,7 +26,7 @@ void main() {
     float dist, cos_reach;
     vec3 local;
     if (!ism_splat_target(ism_vpl(i), i, j, centre, f, dist, local, cos_reach)) return;
-    ivec2 tile = ivec2(i % u_tiles_x, i / u_tiles_x) * u_map_size;
+    ivec2 tile = ism_tile(i, u_map_size, u_tiles_x);
     uint bits = floatBitsToUint(dist);
     for (int dy = -f; dy <= f; ++dy)
         for (int dx = -f; dx <= f; ++dx) {

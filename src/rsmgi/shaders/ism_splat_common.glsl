@@ -74,6 +74,6 @@ bool ism_splat_target(IsmVpl v, int i, int j, out ivec2 centre, out int f, out f
 // always for near points (cos_reach = −1), else where its widened disc covers q's centre.
 bool ism_covers(ivec2 q, ivec2 tile, vec3 local, float cos_reach) {
     if (cos_reach < -0.5) return true;
-    vec3 dir = paraboloid_decode((vec2(q - tile) + 0.5) / float(u_map_size));
+    vec3 dir = ism_texel_direction(q, tile, u_map_size);
     return dot(dir, local) >= cos_reach;
 }

@@ -17,7 +17,7 @@ flat out vec4 v_disc;   // the point's direction in the VPL's frame, ism_covers'
 
 void main() {
     int i = gl_InstanceID;
-    ivec2 tile = ivec2(i % u_tiles_x, i / u_tiles_x) * u_map_size;
+    ivec2 tile = ism_tile(i, u_map_size, u_tiles_x);
     v_tile = ivec4(tile, tile + u_map_size);
     ivec2 centre;
     int f;
@@ -45,7 +45,7 @@ void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
     if (any(lessThan(p, v_tile.xy)) || any(greaterThanEqual(p, v_tile.zw))) discard;
     if (v_disc.w >= -0.5) {  // as ism_covers (ism_splat_common.glsl)
-        vec3 dir = paraboloid_decode((vec2(p - v_tile.xy) + 0.5) / float(u_map_size));
+        vec3 dir = ism_texel_direction(p, v_tile.xy, u_map_size);
         if (dot(dir, v_disc.xyz) < v_disc.w) discard;
     }
     out_dist = v_dist;
