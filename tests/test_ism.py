@@ -72,15 +72,31 @@ def occluder_scene() -> Scene:
     )
 
 
-def one_vpl_irradiance(r: Renderer, scene: Scene) -> np.ndarray:
-    """Irradiance from one VPL 1 m above the floor, facing down."""
+def one_vpl_irradiance(
+    r: Renderer, scene: Scene, position=(0.0, 1.0, 0.0), normal=(0.0, -1.0, 0.0)
+) -> np.ndarray:
+    """Irradiance (mean of RGB) from one unit VPL at `position` facing `normal` (by default
+    1 m above the floor, facing down)."""
     r.render_frame(scene)
-    f = r.frame
     data = np.zeros((1, 3, 4), np.float32)
-    data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = (0.0, 1.0, 0.0), (0, -1, 0), 1.0
-    f.vpls.buffer.write(data.tobytes())
+    data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = position, normal, 1.0
+    data[0, 2, 3] = 20.0  # its light volume's radius, for the splats: the whole scene
+    r.frame.vpls.buffer.write(data.tobytes())
     rerun_after(r, "vpls")  # the ISM (if any) and the gather on the injected VPL
-    return read_texture(f["irradiance-far"]).mean(-1)  # the VPL alone, no near field
+    return read_texture(r.frame["irradiance-far"]).mean(-1)  # the VPL alone, no near field
+
+
+def card_regions(r: Renderer, lit: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The floor pixels in the card's shadow from one_vpl_irradiance's default VPL, and
+    those well beside it that the VPL lights."""
+    gb = gbuffer_arrays(r)
+    pos = gb["position"]
+    on_floor = gb["covered"] & (np.abs(pos[..., 1]) < 1e-3)
+    reach = np.maximum(np.abs(pos[..., 0]), np.abs(pos[..., 2]))
+    behind = on_floor & (reach < 0.7)  # the card's shadow on the floor has half-size 1
+    beside = on_floor & (reach > 1.5) & (lit > 0)
+    assert behind.sum() > 30 and beside.sum() > 300
+    return behind, beside
 
 
 def test02_a_vpl_behind_an_opaque_card_lights_nothing_behind_it_and_all_beside(ctx):
@@ -89,13 +105,7 @@ def test02_a_vpl_behind_an_opaque_card_lights_nothing_behind_it_and_all_beside(c
     lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene)
     r = Renderer(ctx, RenderSettings(visibility="ism", **common))
     seen = one_vpl_irradiance(r, scene)
-    gb = gbuffer_arrays(r)
-    pos = gb["position"]
-    on_floor = gb["covered"] & (np.abs(pos[..., 1]) < 1e-3)
-    reach = np.maximum(np.abs(pos[..., 0]), np.abs(pos[..., 2]))
-    behind = on_floor & (reach < 0.7)  # the card's shadow on the floor has half-size 1
-    beside = on_floor & (reach > 1.5) & (lit > 0)
-    assert behind.sum() > 30 and beside.sum() > 300
+    behind, beside = card_regions(r, lit)
     assert (seen[behind] == 0).all()
     assert np.median(seen[beside] / lit[beside]) == 1.0
     assert (seen[beside] / lit[beside]).mean() > 0.9  # a few texels over-occlude
@@ -326,17 +336,6 @@ def test11_the_pool_follows_a_mesh_moved_between_frames_of_one_scene(ctx):
     assert ctx.error == "GL_NO_ERROR"
 
 
-def vpl_irradiance_at(r: Renderer, scene: Scene, position, normal) -> np.ndarray:
-    """Irradiance (mean of RGB) from one unit VPL at `position` facing `normal`."""
-    r.render_frame(scene)
-    data = np.zeros((1, 3, 4), np.float32)
-    data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = position, normal, 1.0
-    data[0, 2, 3] = 20.0  # its light volume's radius, for the splats: the whole scene
-    r.frame.vpls.buffer.write(data.tobytes())
-    rerun_after(r, "vpls")
-    return read_texture(r.frame["irradiance-far"]).mean(-1)
-
-
 def fine_with_plane(monkeypatch, plane: bool) -> None:
     """--ism-quality fine with or without its receiver-plane test, biases alike."""
     from dataclasses import replace
@@ -358,12 +357,12 @@ def test12_the_receiver_plane_test_keeps_a_bare_floor_from_shadowing_itself(
     scene.meshes = scene.meshes[:1]
     common = {"width": 128, "height": 96, "vpls": 1, "indirect": indirect}
     at = ((0.0, 0.2, 0.0), (1.0, 0.0, 0.0))
-    lit = vpl_irradiance_at(Renderer(ctx, RenderSettings(**common)), scene, *at)
+    lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene, *at)
     shadowed = {}
     for plane in (True, False):
         fine_with_plane(monkeypatch, plane)
         r = Renderer(ctx, RenderSettings(visibility="ism", ism_quality="fine", **common))
-        seen = vpl_irradiance_at(r, scene, *at)
+        seen = one_vpl_irradiance(r, scene, *at)
         m = lit > 0
         assert m.sum() > 2000
         shadowed[plane] = (seen[m] < 0.5 * lit[m]).mean()
@@ -379,19 +378,13 @@ def test13_the_receiver_plane_test_lights_nothing_behind_an_opaque_card(ctx, mon
     # points, the same for both), and the light beside it is no less.
     scene = occluder_scene()
     common = {"width": 128, "height": 96, "vpls": 1, "ism_quality": "fine"}
-    at = ((0.0, 1.0, 0.0), (0.0, -1.0, 0.0))
-    lit = vpl_irradiance_at(Renderer(ctx, RenderSettings(**common)), scene, *at)
+    lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene)
     seen = {}
     for plane in (True, False):
         fine_with_plane(monkeypatch, plane)
         r = Renderer(ctx, RenderSettings(visibility="ism", **common))
-        seen[plane] = vpl_irradiance_at(r, scene, *at)
-    gb = gbuffer_arrays(r)
-    pos = gb["position"]
-    on_floor = gb["covered"] & (np.abs(pos[..., 1]) < 1e-3)
-    reach = np.maximum(np.abs(pos[..., 0]), np.abs(pos[..., 2]))
-    behind, beside = on_floor & (reach < 0.7), on_floor & (reach > 1.5) & (lit > 0)
-    assert behind.sum() > 30 and beside.sum() > 300
+        seen[plane] = one_vpl_irradiance(r, scene)
+    behind, beside = card_regions(r, lit)
     np.testing.assert_array_equal(seen[True][behind], seen[False][behind])
     assert seen[True][behind].sum() < 0.05 * lit[behind].sum()
     ratio = {k: (v[beside] / lit[beside]).mean() for k, v in seen.items()}
