@@ -103,14 +103,16 @@ def measure(ctx, name: str, size: int, n: int, **ism) -> dict:
     return out
 
 
-def lookups(args: list[str]) -> list[tuple[str, str, ism_pass.IsmLookup]]:
-    """The --lookup arguments as (label, quality, the depth test to give it)."""
+def lookups(args: list[str]) -> list[tuple[str, dict, ism_pass.IsmLookup]]:
+    """The --lookup arguments as (label, RenderSettings fields, the depth test to give
+    their quality)."""
     runs = []
     for i in [i for i, a in enumerate(args) if a == "--lookup"]:
         quality, spec = args[i + 1].split(":")
         rel, spacings, test = spec.split(",")
         lookup = ism_pass.IsmLookup(float(rel), float(spacings), test == "plane")
-        runs.append((f"{quality}, {test} {float(rel):.0%} + {spacings}", quality, lookup))
+        label = f"{quality}, {test} {float(rel):.0%} + {spacings}"
+        runs.append((label, {"ism_quality": quality}, lookup))
     return runs
 
 
@@ -122,21 +124,18 @@ def main() -> None:
     names = [a for a in args if not a.startswith("--") and a not in valued] or [
         "corridor", "shelf", "cornell", "wall",
     ]  # fmt: skip
-    runs = [
-        ("fast (defaults)", {}),
-        ("fast, 1M points", {"ism_points": 1 << 20}),
-        ("fast, 64² maps", {"ism_size": 64}),
-        ("fine", {"ism_quality": "fine"}),
+    runs = lookups(args) or [
+        ("fast (defaults)", {}, None),
+        ("fast, 1M points", {"ism_points": 1 << 20}, None),
+        ("fast, 64² maps", {"ism_size": 64}, None),
+        ("fine", {"ism_quality": "fine"}, None),
     ]
-    if "--lookup" in args:
-        runs = [(label, {"ism_quality": q, "lookup": lk}) for label, q, lk in lookups(args)]
     ctx = create_context()
     print("| scene | ISM | mean ratio | band | blotchiness | > 2× |\n|---|---|---|---|---|---|")
     for name in names:
-        for label, ism in runs:
-            ism = dict(ism)
-            if "lookup" in ism:
-                ism_pass.LOOKUPS[ism["ism_quality"]] = ism.pop("lookup")
+        for label, ism, lookup in runs:
+            if lookup:
+                ism_pass.LOOKUPS[ism["ism_quality"]] = lookup
             m = measure(ctx, name, size, n, **ism)
             band = f"{m['band']:.3f}" if "band" in m else "–"
             print(
