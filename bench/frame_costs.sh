@@ -21,6 +21,8 @@ print('EGL GPUs', gpu_devices(), 'PCI', egl_pci_bus_ids(), 'CUDA 0 -> EGL', egl_
   > "$out/pci.txt" 2>&1; cat "$out/pci.txt"; nvidia-smi --query-gpu=index,pci.bus_id --format=csv >> "$out/pci.txt"
 bench cornell-ism-b1 $B --indirect interleaved --visibility ism
 bench cornell-ism-fine $B --indirect interleaved --visibility ism --ism-quality fine
+# fine's maps with half its points: what the build costs with map size and with points
+bench cornell-ism-fine-half $B --indirect interleaved --visibility ism --ism-quality fine --ism-points 131072
 # STAGED=DIR: an experiment's src, timed beside cornell-ism-b1 and cornell-ism-fine (same
 # run, same card); bench/experiments/README.md lists them
 [ -n "${STAGED:-}" ] && ( export PYTHONPATH="$STAGED:${PYTHONPATH:-}"
@@ -35,8 +37,8 @@ python3 bench/viewer.py "$out/viewer.json" --size ${SIZE:-1920x1080} --frames 60
 python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
   -- $B --indirect interleaved --visibility ism \
   -- $B --indirect interleaved --visibility ism --bounces 2 2>&1 | tail -4
-[ -n "${QUICK:-}" ] && exit 0  # QUICK=1: the open issues' figures alone, about two minutes
 bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
+[ -n "${QUICK:-}" ] && exit 0  # QUICK=1: the open issues' figures alone, about two minutes
 python3 bench/batch_scaling.py "$out/bs" --executors local --workers 1,2,4 --frames 48 \
   --size 1920x1080 --vpls 1024 2>&1 | grep "^|"
 bench cornell-ism-b3 $B --indirect interleaved --visibility ism --bounces 3

@@ -2,7 +2,8 @@
 "Imperfect shadow maps").
 
     python3 bench/ism_quality.py [--size 96] [--vpls 256] [--embree]
-        [--lookup QUALITY:REL,SPACINGS,plane|plain ...] [SCENE ...]
+        [--lookup QUALITY:REL,SPACINGS,plane|plain ...] [--ism-size N] [--ism-points N]
+        [SCENE ...]
 
 rsmgi's VPL sum with --visibility ism (its `irradiance-far`, before the near field) is
 compared with the same VPLs' sum where every pixel–VPL pair is ray cast against the
@@ -16,10 +17,12 @@ trimesh (`pip install embreex`; not a dependency of rsmgi): needed for `atrium`'
 triangles, which the numpy caster would take hours over. `--lookup` replaces a quality's
 depth test (passes/ism.py LOOKUPS) for a sweep, and then measures only that quality:
 e.g. `--lookup fast:0.05,2,plane` is the row "plane, 5% + 2" of docs/validation.md.
+`--ism-size` and `--ism-points` give every run those maps and that point budget.
 """
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 import numpy as np
@@ -45,7 +48,7 @@ def box_mean(a: np.ndarray, r: int) -> np.ndarray:
     return (c[k:, k:] - c[:-k, k:] - c[k:, :-k] + c[:-k, :-k]) / (k * k)
 
 
-EMBREE = "--embree" in sys.argv
+EMBREE = False  # main() sets it from --embree
 
 
 def embree_blocked(tris: np.ndarray):
@@ -103,40 +106,51 @@ def measure(ctx, name: str, size: int, n: int, **ism) -> dict:
     return out
 
 
-def lookups(args: list[str]) -> list[tuple[str, dict, ism_pass.IsmLookup]]:
-    """The --lookup arguments as (label, RenderSettings fields, the depth test to give
-    their quality)."""
-    runs = []
-    for i in [i for i, a in enumerate(args) if a == "--lookup"]:
-        quality, spec = args[i + 1].split(":")
-        rel, spacings, test = spec.split(",")
+def lookup_run(spec: str) -> tuple[str, dict, ism_pass.IsmLookup]:
+    """One --lookup QUALITY:REL,SPACINGS,plane|plain as (label, RenderSettings fields,
+    the depth test to give that quality)."""
+    try:
+        quality, rest = spec.split(":")
+        rel, spacings, test = rest.split(",")
         lookup = ism_pass.IsmLookup(float(rel), float(spacings), test == "plane")
-        label = f"{quality}, {test} {float(rel):.0%} + {spacings}"
-        runs.append((label, {"ism_quality": quality}, lookup))
-    return runs
+        if quality not in ism_pass.LOOKUPS or test not in ("plane", "plain"):
+            raise ValueError
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{spec!r}: expected e.g. fast:0.05,2,plane") from None
+    return f"{quality}, {test} {float(rel):.0%} + {spacings}", {"ism_quality": quality}, lookup
+
+
+def arguments() -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("scenes", nargs="*", default=["corridor", "shelf", "cornell", "wall"])
+    p.add_argument("--size", type=int, default=96, help="image side, px")
+    p.add_argument("--vpls", type=int, default=256)
+    p.add_argument("--embree", action="store_true", help="cast the exact rays with Embree")
+    p.add_argument("--lookup", type=lookup_run, action="append", default=[],
+                   help="QUALITY:REL,SPACINGS,plane|plain: a depth test to measure")  # fmt: skip
+    p.add_argument("--ism-size", type=int, help="every run's map side")
+    p.add_argument("--ism-points", type=int, help="every run's point budget")
+    return p.parse_args()
 
 
 def main() -> None:
-    args = sys.argv[1:]
-    size = int(args[args.index("--size") + 1]) if "--size" in args else 96
-    n = int(args[args.index("--vpls") + 1]) if "--vpls" in args else 256
-    valued = {args[i + 1] for i, a in enumerate(args) if a in ("--size", "--vpls", "--lookup")}
-    names = [a for a in args if not a.startswith("--") and a not in valued] or [
-        "corridor", "shelf", "cornell", "wall",
-    ]  # fmt: skip
-    runs = lookups(args) or [
+    global EMBREE
+    a = arguments()
+    EMBREE = a.embree
+    runs = a.lookup or [
         ("fast (defaults)", {}, None),
         ("fast, 1M points", {"ism_points": 1 << 20}, None),
         ("fast, 64² maps", {"ism_size": 64}, None),
         ("fine", {"ism_quality": "fine"}, None),
     ]
+    fixed = {k: v for k, v in (("ism_size", a.ism_size), ("ism_points", a.ism_points)) if v}
     ctx = create_context()
     print("| scene | ISM | mean ratio | band | blotchiness | > 2× |\n|---|---|---|---|---|---|")
-    for name in names:
+    for name in a.scenes:
         for label, ism, lookup in runs:
             if lookup:
                 ism_pass.LOOKUPS[ism["ism_quality"]] = lookup
-            m = measure(ctx, name, size, n, **ism)
+            m = measure(ctx, name, a.size, a.vpls, **{**ism, **fixed})
             band = f"{m['band']:.3f}" if "band" in m else "–"
             print(
                 f"| {name} | {label} | {m['ratio']:.3f} | {band} | {m['blotch']:.3f} "
