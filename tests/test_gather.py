@@ -267,6 +267,38 @@ def test07_importance_sampling_never_picks_a_texel_without_flux(ctx):
         np.testing.assert_allclose(v["flux"].max(1), total / 256, rtol=1e-3)
 
 
+@pytest.mark.parametrize("size", [16, 32, 64, 1024])  # 1, 2, 2 and 3 dispatches
+def test07b_the_luminance_pyramid_is_every_level_of_2x2_sums(ctx, size):
+    """Each level of the importance sampler's pyramid, several to a dispatch, against the
+    same float32 sums in numpy (x first, then y), to the bit."""
+    from types import SimpleNamespace
+
+    from rsmgi.passes.vpl import LuminancePyramid
+
+    rng = np.random.default_rng(size)
+    flux = rng.uniform(-0.2, 1.0, (size, size, 4)).astype(np.float32)  # < 0 counts as 0
+    normal = np.zeros((size, size, 4), np.float32)
+    normal[..., 3] = rng.uniform(size=(size, size)) > 0.3  # w = 0: the light saw nothing
+    rsm = SimpleNamespace(
+        size=size,
+        flux=ctx.texture((size, size), 4, flux.tobytes(), dtype="f4"),
+        normal=ctx.texture((size, size), 4, normal.tobytes(), dtype="f4"),
+    )
+    pyramid = LuminancePyramid(ctx)
+    texture = pyramid.build(rsm)
+    want = np.where(normal[..., 3] != 0, np.maximum(flux[..., :3], 0).max(-1), 0)
+    want = want.astype(np.float32)
+    for level in range(pyramid.levels):
+        n = size >> level
+        got = np.frombuffer(texture.read(level=level), np.float32).reshape(n, n)
+        np.testing.assert_array_equal(got, want, err_msg=f"level {level}")
+        want = ((want[0::2, 0::2] + want[0::2, 1::2]) + want[1::2, 0::2]) + want[1::2, 1::2]
+    assert want.size == 0 or size == 1
+    for t in (rsm.flux, rsm.normal, texture):
+        t.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
 @pytest.mark.parametrize("sampler", ["grid", "importance"])
 def test08_interleaved_vpl_subsets_each_cover_the_whole_rsm(ctx, sampler):
     r = render(

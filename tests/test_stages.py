@@ -16,6 +16,7 @@ from rsmgi.cli import main
 from rsmgi.gpu.resources import live_gl_objects
 from rsmgi.gpu.shaders import Compiles, UniformError, compute, set_uniforms
 from rsmgi.passes import factory
+from rsmgi.passes.defines import DEFINES
 from rsmgi.passes.gather import TiledGather
 from rsmgi.passes.stage import StageSpec
 from rsmgi.scene import PointLight, load, translate
@@ -149,7 +150,7 @@ def test07_config_flags_are_generated_from_the_declarations(capsys):
 
 
 def test08_a_uniform_the_program_lacks_is_an_error_unless_optional(ctx):
-    prog = compute(ctx, "lum_pyramid.glsl", {"PYRAMID_GROUP": 8, "OUT_IMAGE": 0})
+    prog = compute(ctx, "lum_pyramid.glsl", DEFINES)
     set_uniforms(prog, {"u_src_level": 0})
     with pytest.raises(UniformError, match="u_src_levle"):
         set_uniforms(prog, {"u_src_levle": 0})
@@ -231,7 +232,6 @@ def test14_the_benchmarks_gpu_pad_compiles_with_the_shared_defines(ctx):
     import inspect
 
     from rsmgi import bench
-    from rsmgi.passes.defines import DEFINES
 
     assert 'compute(ctx, "gpu_pad.glsl", DEFINES)' in inspect.getsource(bench.GpuPad)
     compute(ctx, "gpu_pad.glsl", DEFINES).release()

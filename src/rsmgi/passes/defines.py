@@ -38,6 +38,9 @@ ISM_POINT_RADIUS = 0.75
 ISM_COVER_RADIUS = 1.2
 IMAGE_GROUP = 16  # work groups of IMAGE_GROUP² threads for per-pixel passes
 PYRAMID_GROUP = 8  # work groups of 8² for the luminance pyramid and the ISM pull-push
+# Levels of the luminance pyramid that one dispatch writes (lum_pyramid.glsl): a thread's
+# 2x2 texels, then the group's PYRAMID_GROUP² sums halved down to one.
+PYRAMID_LEVELS = PYRAMID_GROUP.bit_length() + 1
 POINT_GROUP = 256  # work groups for per-point passes (ISM points, GPU pad)
 ISM_BUILD_GROUP = 256  # threads of the work group that builds one VPL's map (ism_build.glsl)
 # Largest ISM map built in shared memory: its level 0 and pyramid, (4/3)·64²·4 bytes,
@@ -110,6 +113,7 @@ DEFINES: dict[str, int | float | str] = {
     "ISM_COVER_RADIUS": ISM_COVER_RADIUS,
     "IMAGE_GROUP": IMAGE_GROUP,
     "PYRAMID_GROUP": PYRAMID_GROUP,
+    "PYRAMID_LEVELS": PYRAMID_LEVELS,
     "POINT_GROUP": POINT_GROUP,
     "ISM_BUILD_GROUP": ISM_BUILD_GROUP,
     "ISM_NEAR_QUEUE": ISM_NEAR_QUEUE,

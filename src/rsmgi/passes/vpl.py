@@ -24,6 +24,7 @@ from .defines import (
     DEFINES,
     OUT_IMAGE,
     PYRAMID_GROUP,
+    PYRAMID_LEVELS,
     VPL_BINDING,
     VPL_LOCAL_SIZE,
     VPL_STATS_BINDING,
@@ -100,13 +101,17 @@ class LuminancePyramid:
 
     def build(self, rsm: RsmAtlas) -> moderngl.Texture:
         self._fit(rsm.size)
-        for level in range(self.levels):
-            n = max(rsm.size >> level, 1)
-            src = rsm.flux if level == 0 else self.texture
+        for base in range(0, self.levels, PYRAMID_LEVELS):
+            n = rsm.size >> base
+            src = rsm.flux if base == 0 else self.texture
             bind_textures(self.prog, {"u_src": src, "u_src_normal": rsm.normal})
-            set_uniforms(self.prog, {"u_src_level": level - 1})
-            self.texture.bind_to_image(OUT_IMAGE, read=False, write=True, level=level)
-            groups = (n + PYRAMID_GROUP - 1) // PYRAMID_GROUP
+            levels = min(PYRAMID_LEVELS, self.levels - base)
+            uniforms = {"u_src_level": base - 1, "u_size": n, "u_levels": levels}
+            set_uniforms(self.prog, uniforms)
+            for k in range(PYRAMID_LEVELS):  # the units past the chain's top are never written
+                level = base + min(k, levels - 1)
+                self.texture.bind_to_image(OUT_IMAGE + k, read=False, write=True, level=level)
+            groups = (max(n // 2, 1) + PYRAMID_GROUP - 1) // PYRAMID_GROUP
             self.prog.run(groups, groups)
             self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         return self.texture
