@@ -10,12 +10,14 @@ reference is above 1% of its mean (as `rsmgi compare`): the direct and indirect 
 ratios per channel with the reference's noise, the indirect relative L1 and its noise
 floor, and "> 2×": the share of those pixels whose indirect luminance exceeds twice the
 reference's plus 3σ, with σ per pixel (|a − b|/2 of the halves) and as its 5×5 RMS.
-KEY=VALUE are further RenderSettings fields for rsmgi (e.g. ism_quality=fine). Prints a
-Markdown table; writes every number to OUT.json.
+KEY=VALUE are further RenderSettings fields for rsmgi (e.g. ism_quality=fine);
+KEY=A,B renders each value against the same reference. Prints a Markdown table; writes
+every number to OUT.json.
 """
 
 from __future__ import annotations
 
+import itertools
 import json
 import sys
 import time
@@ -38,7 +40,7 @@ def above_twice(ours: np.ndarray, a: np.ndarray, b: np.ndarray, mask: np.ndarray
     o, ra, rb = (x.astype(np.float64) @ lum for x in (ours, a, b))
     ref, sigma = 0.5 * (ra + rb), 0.5 * np.abs(ra - rb)
     out = {}
-    for name, s in (("pixel", sigma), ("5x5", np.sqrt(box_mean(sigma**2, 2)))):
+    for name, s in (("pixel", sigma), ("5x5", np.sqrt(np.maximum(box_mean(sigma**2, 2), 0)))):
         out[name] = float(((o > 2 * ref + 3 * s) & mask).sum() / max(mask.sum(), 1))
     return out
 
@@ -53,19 +55,21 @@ def main() -> None:
     size, spp, vpls = arg(args, "--size", 128), arg(args, "--spp", 1024), arg(args, "--vpls", 1024)
     values = {args[i + 1] for i, a in enumerate(args) if a.startswith("--")}
     free = [a for a in args if not a.startswith("--") and a not in values]
-    extra = dict(a.split("=", 1) for a in free if "=" in a)
+    pairs = [a.split("=", 1) for a in free if "=" in a]
+    variants = [dict(zip([k for k, _ in pairs], combo, strict=True))
+                for combo in itertools.product(*(v.split(",") for _, v in pairs))]  # fmt: skip
     names = [a for a in free if "=" not in a] or list(SCENES)
     ctx = create_context()
     records = []
     print(
-        "| scene | visibility | direct ratio R G B | indirect ratio R G B (±noise) | "
-        "indirect rel L1 / noise | > 2× (σ per pixel / 5×5) |\n|---|---|---|---|---|---|"
+        "| scene | settings | visibility | direct ratio R G B | indirect ratio R G B (±noise) | "
+        "indirect rel L1 / noise | > 2× (σ per pixel / 5×5) |\n|---|---|---|---|---|---|---|"
     )
     for name in names:
         t0 = time.perf_counter()
         reference = render_references(load(name), size, size, spp)
         seconds = time.perf_counter() - t0
-        for visibility in ("none", "ism"):
+        for extra, visibility in itertools.product(variants, ("none", "ism")):
             settings = RenderSettings(
                 width=size, height=size, vpls=vpls, visibility=visibility, **extra
             )
@@ -81,7 +85,8 @@ def main() -> None:
                 "direct": d, "indirect": i, "above_2x": shares,
             })  # fmt: skip
             print(
-                f"| {name} | {visibility} | {' '.join(f'{v:.3f}' for v in d['mean_ratio'])} | "
+                f"| {name} | {' '.join(f'{k}={v}' for k, v in extra.items()) or 'defaults'} "
+                f"| {visibility} | {' '.join(f'{v:.3f}' for v in d['mean_ratio'])} | "
                 f"{' '.join(f'{v:.3f}' for v in i['mean_ratio'])} "
                 f"(±{max(i['mean_ratio_noise']):.3f}) | {i['rel_l1']:.3f} / "
                 f"{i['rel_l1_noise']:.3f} | {100 * shares['pixel']:.2f}% / "

@@ -55,24 +55,17 @@ def exact_floor_irradiance(scene: Scene, points: np.ndarray) -> np.ndarray:
 W, H = 128, 96
 
 
-@pytest.fixture(scope="module")
-def exact(gl_context):
-    """The floor pixels (≥ 1 cm from the wall) and their exact indirect radiance, once:
-    every sampler sees the same G-buffer."""
-    r = render(gl_context, corner(), width=W, height=H, vpls=64, gi=False)
+def floor_pixels(ctx, scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    r = render(ctx, scene, width=W, height=H, vpls=64, gi=False)
     gb = gbuffer_arrays(r)
     r.release()
     p = gb["position"]
     floor = gb["covered"] & (p[..., 1] < 1e-4) & (p[..., 0] > 0.01)
-    return floor, p[floor], RHO_FLOOR / np.pi * exact_floor_irradiance(corner(), p[floor])
+    return floor, p
 
 
-# Before the near field (global clamp at 2% of the scene radius): importance sampling
-# put 0.5% of the floor above 2× (dots), the grid's 15 cm beside the wall got 0.52×.
-@pytest.mark.parametrize("sampler", ["grid", "importance"])
-def test01_no_splotches_and_no_dark_corner_where_a_floor_meets_a_lit_wall(ctx, exact, sampler):
-    floor, points, expected = exact
-    r = render(ctx, corner(), width=W, height=H, vpls=256, vpl_sampling=sampler)
+def check_corner(ctx, scene, floor, points, expected, **settings) -> None:
+    r = render(ctx, scene, width=W, height=H, vpls=256, **settings)
     ours = r.read("indirect")[..., 1][floor]
     r.release()
     hot = (ours > 2 * expected).mean()
@@ -83,3 +76,35 @@ def test01_no_splotches_and_no_dark_corner_where_a_floor_meets_a_lit_wall(ctx, e
     assert hot <= 0.002, f"{hot:.2%} of the floor above 2× the exact indirect light"
     assert abs(ratio - 1) <= 0.05, f"floor's indirect light {ratio:.3f}× the exact"
     assert near_ratio >= 0.85, f"the corner's indirect light is {near_ratio:.3f}× the exact"
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.fixture(scope="module")
+def exact(gl_context):
+    """The floor pixels (≥ 1 cm from the wall) and their exact indirect radiance, once:
+    every sampler sees the same G-buffer."""
+    floor, p = floor_pixels(gl_context, corner())
+    return floor, p[floor], RHO_FLOOR / np.pi * exact_floor_irradiance(corner(), p[floor])
+
+
+# Before the near field (global clamp at 2% of the scene radius): importance sampling
+# put 0.5% of the floor above 2× (dots), the grid's 15 cm beside the wall got 0.52×.
+@pytest.mark.parametrize("near_field", ["screen", "rsm"])
+@pytest.mark.parametrize("sampler", ["grid", "importance"])
+def test01_no_splotches_and_no_dark_corner_where_a_floor_meets_a_lit_wall(
+    ctx, exact, sampler, near_field
+):
+    check_corner(ctx, corner(), *exact, vpl_sampling=sampler, near_field=near_field)
+
+
+# The screen's near field has no emitters here: 0.68× (grid) and 0.80× (importance) in
+# the 15 cm beside the wall (docs/validation.md).
+@pytest.mark.parametrize("sampler", ["grid", "importance"])
+def test02_the_rsm_near_field_keeps_the_corner_when_the_wall_is_off_screen(ctx, sampler):
+    scene = corner()
+    scene.camera = Camera(eye=(0.7, 1.1, 0.0), target=(0.7, 0.0, 0.0), up=(1.0, 0.0, 0.0),
+                          fov_y=60.0)  # fmt: skip
+    floor, p = floor_pixels(ctx, scene)
+    assert floor.all() and p[..., 0].min() > 0.05  # only floor on screen, no wall
+    expected = RHO_FLOOR / np.pi * exact_floor_irradiance(scene, p[floor])
+    check_corner(ctx, scene, floor, p[floor], expected, vpl_sampling=sampler, near_field="rsm")

@@ -54,6 +54,7 @@ GBUFFERS = ("auto", "full", "visibility")
 RASTERS = ("auto", "hw", "compute")
 COMPACTS = ("auto", "on", "off")
 GLOSSIES = ("auto", "on", "off")
+NEAR_FIELDS = ("screen", "rsm")
 
 
 @dataclass(frozen=True)
@@ -98,6 +99,12 @@ class BuildConfig:
         "importance", "VPL placement: ∝ the flux's largest channel over all lights' RSMs (the "
         "most accurate and steadiest: docs/validation.md), grid, jittered grid; auto = grid "
         "for one light view, importance for several", VPL_SAMPLERS,
+    )  # fmt: skip
+    near_field: str = setting(
+        "screen", "where the near field (the light that each VPL's distance clamp leaves "
+        "out, in corners) is gathered from: screen (the pixels about each pixel: misses "
+        "emitters the camera does not see) or rsm (the lights' RSM texels about its own: "
+        "every lit surface; docs/technique.md)", NEAR_FIELDS,
     )  # fmt: skip
     visibility: str = setting(
         "none", "ism: imperfect shadow maps for every VPL (no light through walls; "

@@ -23,7 +23,7 @@ from .gather import InterleavedGather, InterleaveFilter, TiledGather
 from .gbuffer import GBufferStage
 from .glossy import GlossyGather
 from .ism import IsmStage, RasterIsmStage
-from .nearfield import PATTERN, NearField
+from .nearfield import PATTERN, NearField, RsmNearField
 from .resample import Downsample, Upsample
 from .rsm import ComputeRsmStage, RsmStage
 from .splat import QuadSplat, SphereSplat
@@ -344,6 +344,10 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     # The near field's taps are interleaved and filtered: with the VPLs' subsets when they
     # are interleaved, else alone, the filter adding the smooth VPL sum afterwards.
     near_inputs = {"gbuffer": target, "direct": "direct", **_same("vpls", "camera", "params")}
+    near_cls, near_options = NearField, {}
+    if config.near_field == "rsm":
+        near_cls, near_options = RsmNearField, {"kinds": _programs(config)}
+        near_inputs = {"gbuffer": target, **_same("vpls", "params", "rsm", "lights")}
     filter_inputs = {"raw": "irradiance-raw", "gbuffer": target, "camera": "camera", **packed}
     if interleaved:
         near_inputs["far"] = "irradiance-far"
@@ -352,13 +356,14 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     pattern = k if interleaved else PATTERN
     stages += [
         _spec(
-            NearField,
+            near_cls,
             "nearfield",
             near_inputs,
             {"irradiance": "irradiance-raw"},
             width=iw,
             height=ih,
             k=pattern,
+            **near_options,
         ),
         _spec(
             InterleaveFilter,

@@ -1,10 +1,12 @@
-"""Stage: the near field of the one bounce (compute, shaders/nearfield.glsl): what the
-VPLs' distance clamp leaves out, gathered in screen space from the direct image, added to
-their irradiance.
+"""Stage: the near field of the one bounce: what the VPLs' distance clamp leaves out,
+added to their irradiance. `NearField` gathers it in screen space from the direct image
+(shaders/nearfield.glsl), `RsmNearField` from the lights' RSM texels about each pixel's
+own (shaders/nearfield_rsm.glsl, one dispatch per light): every lit surface is in the
+RSM, so it also has the emitters that the camera does not see (--near-field).
 
-needs: gbuffer (at the indirect's resolution), direct, vpls, camera, params, and far (the
-VPLs' clamped irradiance, added) when the VPLs are interleaved too  ->  makes: irradiance
-(W/m²), for the interleave filter
+needs: gbuffer (at the indirect's resolution), direct, vpls, camera, params, [rsm, lights:
+RsmNearField], and far (the VPLs' clamped irradiance, added) when the VPLs are interleaved
+too  ->  makes: irradiance (W/m²), for the interleave filter
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from __future__ import annotations
 import moderngl
 
 from ..gpu import compute, set_uniforms
+from ..lights import LightKind, LightsSetup
 from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
 from .fullscreen import bind_textures, groups
 from .stage import Stage, StageSpec
@@ -58,5 +61,58 @@ class NearField(Stage):
         self.get(f, "vpls").bind()
         self.irradiance.bind_to_image(OUT_IMAGE, read=False, write=True)
         self.prog.run(*groups(self.size, IMAGE_GROUP))
+        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+        self.put(f, "irradiance", self.irradiance)
+
+
+class RsmNearField(NearField):
+    needs = ("gbuffer", "vpls", "params", "rsm", "lights")
+
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        spec: StageSpec,
+        width: int,
+        height: int,
+        k: int,
+        kinds: tuple[LightKind, ...],
+    ) -> None:
+        Stage.__init__(self, ctx, spec)
+        self.size, self.k = (width, height), k
+        self.progs = {kind: compute(ctx, (kind.module, "nearfield_rsm.glsl"), DEFINES)
+                      for kind in kinds}  # fmt: skip
+        self.irradiance = ctx.texture(self.size, 4, dtype="f4")
+
+    def execute(self, f) -> None:
+        gbuf, rsm = self.get(f, "gbuffer"), self.get(f, "rsm")
+        lights: LightsSetup = self.get(f, "lights")
+        textures = {
+            "u_position": gbuf.position,
+            "u_normal": gbuf.normal,
+            "u_rsm_position": rsm.position,
+            "u_rsm_normal": rsm.normal,
+            "u_rsm_flux": rsm.flux,
+        }
+        if self.has("far"):
+            textures["u_far"] = self.get(f, "far")
+        common = {
+            "u_add_far": self.has("far"),
+            "u_k": self.k,
+            "u_clamp2": f.clamp2,
+            "u_clamp_cap2": f.clamp_cap2,
+            "u_taps": TAPS,
+            "u_seed": self.get(f, "params").seed,
+        }
+        self.get(f, "vpls").bind()
+        self.irradiance.bind_to_image(OUT_IMAGE, read=True, write=True)
+        for i, light in enumerate(lights.lights):
+            prog = self.progs[light.kind]
+            bind_textures(prog, textures)
+            set_uniforms(prog, light.uniforms, optional=True)
+            uniforms = {**common, **lights.shadow_uniforms(light), "u_accumulate": i > 0}
+            set_uniforms(prog, uniforms)
+            prog.run(*groups(self.size, IMAGE_GROUP))
+            # The next light adds to what this one wrote.
+            self.ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         self.put(f, "irradiance", self.irradiance)
