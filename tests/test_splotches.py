@@ -108,3 +108,23 @@ def test02_the_rsm_near_field_keeps_the_corner_when_the_wall_is_off_screen(ctx, 
     assert floor.all() and p[..., 0].min() > 0.05  # only floor on screen, no wall
     expected = RHO_FLOOR / np.pi * exact_floor_irradiance(scene, p[floor])
     check_corner(ctx, scene, floor, p[floor], expected, vpl_sampling=sampler, near_field="rsm")
+
+
+@pytest.mark.parametrize(
+    "name, point_rsm",
+    [("room", "cube"), ("room", "paraboloid"), ("skylight", "cube")],  # point + spot, sun
+)
+def test03_the_rsm_near_field_adds_light_for_every_light_kind(ctx, name, point_rsm):
+    """Each light's dispatch (its own module) adds a near field ≥ 0 to the VPLs' sum, and
+    some: every one of these rooms has corners."""
+    from rsmgi.pipeline import read_texture
+    from rsmgi.scene import load
+
+    r = render(ctx, load(name), width=48, height=48, vpls=256, indirect="interleaved",
+               near_field="rsm", point_rsm=point_rsm)  # fmt: skip
+    far = read_texture(r.frame["irradiance-far"])
+    near = read_texture(r.frame["irradiance-raw"]) - far
+    r.release()
+    assert np.isfinite(near).all() and near.min() >= -1e-6 * far.max()
+    assert near.sum() > 1e-3 * far.sum()
+    assert ctx.error == "GL_NO_ERROR"

@@ -94,7 +94,7 @@ class RsmNearField(NearField):
             "u_rsm_flux": rsm.flux,
         }
         if self.has("far"):
-            textures["u_far"] = self.get(f, "far")
+            textures["u_far_irradiance"] = self.get(f, "far")
         common = {
             "u_add_far": self.has("far"),
             "u_k": self.k,

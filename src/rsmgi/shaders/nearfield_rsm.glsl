@@ -18,7 +18,7 @@
 #if defined COMPUTE_SHADER
 layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
 layout(rgba32f, binding = OUT_IMAGE) uniform image2D u_out;
-uniform sampler2D u_far;           // the VPLs' clamped irradiance (W/m²), if u_add_far
+uniform sampler2D u_far_irradiance;  // the VPLs' clamped irradiance (W/m²), if u_add_far
 uniform bool u_add_far;
 uniform bool u_accumulate;         // false for the first light
 uniform int u_k;                   // the interleave filter's pattern
@@ -76,7 +76,7 @@ void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, textureSize(u_position, 0)))) return;
     vec3 sum = u_accumulate ? imageLoad(u_out, px).rgb
-                            : (u_add_far ? texelFetch(u_far, px, 0).rgb : vec3(0.0));
+                            : (u_add_far ? texelFetch(u_far_irradiance, px, 0).rgb : vec3(0.0));
     vec4 x = texelFetch(u_position, px, 0);
     if (x.w != 0.0 && u_clamp2 <= 0.0)
         sum += near_field(x.xyz, texelFetch(u_normal, px, 0).xyz, px);
