@@ -23,8 +23,9 @@ TAPS = 12  # per pixel; docs/validation.md measures the choice
 PATTERN = 4  # K of the filter after the near field when the VPLs are not interleaved
 
 
-class NearField(Stage):
-    needs = ("gbuffer", "direct", "vpls", "camera", "params")
+class _NearFieldStage(Stage):
+    """What both near fields share: the output, the interleave pattern, the uniforms."""
+
     may_need = ("far",)  # added to the near field; without it the filter adds it later
     makes = ("irradiance",)
 
@@ -33,8 +34,31 @@ class NearField(Stage):
     ) -> None:
         super().__init__(ctx, spec)
         self.size, self.k = (width, height), k
-        self.prog = compute(ctx, "nearfield.glsl", DEFINES)
         self.irradiance = ctx.texture(self.size, 4, dtype="f4")
+
+    def common_uniforms(self, f) -> dict:
+        return {
+            "u_add_far": self.has("far"),
+            "u_k": self.k,
+            "u_clamp2": f.clamp2,
+            "u_clamp_cap2": f.clamp_cap2,
+            "u_taps": TAPS,
+            "u_seed": self.get(f, "params").seed,
+        }
+
+    def finish(self, f) -> None:
+        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+        self.put(f, "irradiance", self.irradiance)
+
+
+class NearField(_NearFieldStage):
+    needs = ("gbuffer", "direct", "vpls", "camera", "params")
+
+    def __init__(
+        self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, k: int
+    ) -> None:
+        super().__init__(ctx, spec, width, height, k)
+        self.prog = compute(ctx, "nearfield.glsl", DEFINES)
 
     def execute(self, f) -> None:
         gbuf, camera, direct = self.get(f, "gbuffer"), self.get(f, "camera"), self.get(f, "direct")
@@ -46,42 +70,27 @@ class NearField(Stage):
         set_uniforms(
             self.prog,
             {
+                **self.common_uniforms(f),
                 "u_direct_scale": scale,
-                "u_add_far": self.has("far"),
-                "u_k": self.k,
                 "u_eye": camera.eye,
                 "u_forward": -camera.view[2, :3],
                 "u_pixel_angle": 2.0 / (camera.proj[1, 1] * self.size[1]),
-                "u_clamp2": f.clamp2,
-                "u_clamp_cap2": f.clamp_cap2,
-                "u_taps": TAPS,
-                "u_seed": self.get(f, "params").seed,
             },
         )
         self.get(f, "vpls").bind()
         self.irradiance.bind_to_image(OUT_IMAGE, read=False, write=True)
         self.prog.run(*groups(self.size, IMAGE_GROUP))
-        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
-        self.put(f, "irradiance", self.irradiance)
+        self.finish(f)
 
 
-class RsmNearField(NearField):
+class RsmNearField(_NearFieldStage):
     needs = ("gbuffer", "vpls", "params", "rsm", "lights")
 
-    def __init__(
-        self,
-        ctx: moderngl.Context,
-        spec: StageSpec,
-        width: int,
-        height: int,
-        k: int,
-        kinds: tuple[LightKind, ...],
-    ) -> None:
-        Stage.__init__(self, ctx, spec)
-        self.size, self.k = (width, height), k
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, kinds: tuple[LightKind, ...],
+                 **size) -> None:  # fmt: skip
+        super().__init__(ctx, spec, **size)
         self.progs = {kind: compute(ctx, (kind.module, "nearfield_rsm.glsl"), DEFINES)
                       for kind in kinds}  # fmt: skip
-        self.irradiance = ctx.texture(self.size, 4, dtype="f4")
 
     def execute(self, f) -> None:
         gbuf, rsm = self.get(f, "gbuffer"), self.get(f, "rsm")
@@ -95,24 +104,15 @@ class RsmNearField(NearField):
         }
         if self.has("far"):
             textures["u_far_irradiance"] = self.get(f, "far")
-        common = {
-            "u_add_far": self.has("far"),
-            "u_k": self.k,
-            "u_clamp2": f.clamp2,
-            "u_clamp_cap2": f.clamp_cap2,
-            "u_taps": TAPS,
-            "u_seed": self.get(f, "params").seed,
-        }
         self.get(f, "vpls").bind()
         self.irradiance.bind_to_image(OUT_IMAGE, read=True, write=True)
         for i, light in enumerate(lights.lights):
             prog = self.progs[light.kind]
             bind_textures(prog, textures)
             set_uniforms(prog, light.uniforms, optional=True)
-            uniforms = {**common, **lights.shadow_uniforms(light), "u_accumulate": i > 0}
-            set_uniforms(prog, uniforms)
+            uniforms = {**self.common_uniforms(f), **lights.shadow_uniforms(light)}
+            set_uniforms(prog, {**uniforms, "u_accumulate": i > 0})
             prog.run(*groups(self.size, IMAGE_GROUP))
             # The next light adds to what this one wrote.
             self.ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
-        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
-        self.put(f, "irradiance", self.irradiance)
+        self.finish(f)
