@@ -15,10 +15,10 @@ bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
   echo "== $name"; grep -E "^(ism|gbuffer|rsm|compact|bounce|nearfield|vpls|indirect|filter|glossy|direct|frame|CPU submit|GPU pad)" "$out/$name.txt"
 }
 # The figures the open issues still lack, first (a run cut short keeps them):
-python3 -c "from rsmgi.gpu.context import gpu_devices, egl_pci_bus_ids
-from rsmgi.batch import egl_device_of_cuda
-print('EGL GPUs', gpu_devices(), 'PCI', egl_pci_bus_ids(), 'CUDA 0 -> EGL', egl_device_of_cuda(0))" \
-  > "$out/pci.txt" 2>&1; cat "$out/pci.txt"; nvidia-smi --query-gpu=index,pci.bus_id --format=csv >> "$out/pci.txt"
+# Which EGL device is which GPU, every way (the batch's Ray mapping), and that mapping
+{ python3 bench/egl_devices.py; python3 -c "from rsmgi.batch import egl_device_of_cuda
+print('nvidia-smi GPU 0 is EGL device', egl_device_of_cuda(0))"; } > "$out/pci.txt" 2>&1
+cat "$out/pci.txt"
 bench cornell-ism-b1 $B --indirect interleaved --visibility ism
 bench cornell-ism-fine $B --indirect interleaved --visibility ism --ism-quality fine
 # fine's maps with half its points: what the build costs with map size and with points
@@ -40,6 +40,7 @@ python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
   -- $B --indirect interleaved --visibility ism \
   -- $B --indirect interleaved --visibility ism --bounces 2 2>&1 | tail -4
 bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
+bench atrium-nf-rsm $R --scene atrium --indirect interleaved --visibility ism --near-field rsm
 [ -n "${QUICK:-}" ] && exit 0  # QUICK=1: the open issues' figures alone, about two minutes
 python3 bench/batch_scaling.py "$out/bs" --executors local --workers 1,2,4 --frames 48 \
   --size ${SIZE:-1920x1080} --vpls ${VPLS:-1024} 2>&1 | grep "^|"

@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
-from rsmgi.bench import run_bench
+from rsmgi.bench import PAD_MS, GpuPad, run_bench
 from rsmgi.cli import _settings, build_parser
 from rsmgi.gpu.context import is_software
 from rsmgi.gpu.window import OffscreenSurface
@@ -30,26 +30,44 @@ DT = 1.0 / 60.0
 
 
 def viewer_frames(viewer: Viewer, frames: int, warmup: int) -> dict:
+    """The viewer's passes and whole frames. On a GPU each timed frame follows a pad of
+    dummy GPU work that outlasts its submission (as `rsmgi bench` does), so the queries
+    measure the GPU's work and not its waits for Python's commands; the wall clock of
+    back-to-back frames is measured without it."""
     ctx = viewer.ctx
+    submit = []
     for _ in range(warmup):
+        ctx.finish()
+        t0 = time.perf_counter()
         viewer.draw(DT)
+        submit.append((time.perf_counter() - t0) * 1e3)
+    ctx.finish()
     viewer.keep_s = 1e9
     viewer.history.clear()
     viewer.frames = 0  # a software renderer times every 10th frame from here
     software = is_software(ctx)
+    pad = None if software else GpuPad(ctx, max([PAD_MS, *(2.0 * t for t in submit[1:])]))
     for _ in range(frames):
+        if pad:
+            pad.run()
         viewer.draw(DT)
     ctx.finish()
     viewer._collect_timings()
     viewer.renderer.timer.collect_late(0)
     passes = viewer.pass_history()
     out = {"passes_ms": {n: statistics.median(v.tolist()) for n, v in passes.items()}}
-    if not software:
+    out["submit_ms"] = statistics.median(submit[1:]) if len(submit) > 1 else None
+    if pad:
         qs = [ctx.query(time=True) for _ in range(frames)]
+        viewer.time_passes = False  # a frame's query cannot hold the passes' own
         for q in qs:
+            pad.run()
             with q:
                 viewer.draw(DT)
         ctx.finish()
+        viewer.time_passes = True
+        if (error := ctx.error) != "GL_NO_ERROR":
+            raise RuntimeError(f"{error} while timing whole viewer frames")
         out["frame_gpu_ms"] = statistics.median(q.elapsed / 1e6 for q in qs)
     ctx.finish()
     t0 = time.perf_counter()
@@ -109,7 +127,8 @@ def main() -> None:
     b, v = result["bench"], result["viewer"]
     print(f"bare frame: GPU {b['frame_gpu_ms'] and b['frame_gpu_ms']['median']} ms, "
           f"wall {b['frame_wall_ms']:.3f} ms; passes sum {b['passes_sum_ms']:.3f}")  # fmt: skip
-    print(f"viewer:     GPU {v.get('frame_gpu_ms')} ms, wall {v['frame_wall_ms']:.3f} ms")
+    print(f"viewer:     GPU {v.get('frame_gpu_ms')} ms, wall {v['frame_wall_ms']:.3f} ms, "
+          f"submit {v['submit_ms']} ms")  # fmt: skip
     print("viewer passes: " + ", ".join(f"{k} {x:.3f}" for k, x in v["passes_ms"].items()))
     for r in result["rebuild_ms"]:
         print(

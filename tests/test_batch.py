@@ -260,3 +260,50 @@ def test07_ctrl_c_stops_cleanly_and_a_rerun_renders_the_rest(tmp_path, executor,
     assert again.returncode == 0, again.stderr
     assert f"rendered {21 - len(lines)} frames" in again.stdout
     assert len(list(out.glob("*.png"))) == 21
+
+
+class _FakeEgl:
+    """Two EGL devices as NVIDIA's driver shows them in a container with no /dev/dri (the
+    GPU machine, 2026-12-21): no DRM file, but a UUID and a CUDA ordinal each; and one
+    llvmpipe device with neither."""
+
+    UUIDS = ("GPU-99eed6ab-48c5-42f4-d449-41db11a9d53e", "GPU-00000000-1111-2222-3333-444455556666")
+
+    def devices(self) -> list[int]:
+        return [0, 1, 2]
+
+    def query_string(self, device: int, name: int) -> None:
+        return None
+
+    def uuid(self, device: int) -> str | None:
+        return self.UUIDS[device] if device < 2 else None
+
+    def cuda_ordinal(self, device: int) -> int | None:
+        return device if device < 2 else None
+
+
+def test08_ray_gpu_ids_map_to_egl_devices_by_pci_bus_id(monkeypatch):
+    """Ray numbers GPUs as nvidia-smi does; EGL in its own order. nvidia-smi's rows are
+    listed in the other order than EGL's devices here, so matching by ordinal would give
+    each actor the other GPU. On the GPU machine (bench/egl_devices.py, 2026-12-21) EGL
+    device 0 had no DRM file, nvidia-smi's UUID, and CUDA ordinal 0 at 0000:00:06.0."""
+    import subprocess
+
+    from rsmgi.batch import egl_device_of_cuda
+    from rsmgi.errors import ContextError
+    from rsmgi.gpu import context
+
+    rows = (f"0, {_FakeEgl.UUIDS[1]}, 00000000:3B:00.0\n"
+            f"1, {_FakeEgl.UUIDS[0]}, 00000000:00:06.0\n")  # fmt: skip
+    monkeypatch.setattr(context, "_Egl", _FakeEgl)
+    monkeypatch.setattr(
+        subprocess, "run", lambda *a, **k: subprocess.CompletedProcess(a, 0, stdout=rows)
+    )
+    assert context.egl_pci_bus_ids() == ["00000000:00:06.0", "00000000:3b:00.0", None]
+    assert egl_device_of_cuda(0) == 1 and egl_device_of_cuda(1) == 0
+    with pytest.raises(ContextError, match="no GPU 2"):
+        egl_device_of_cuda(2)
+    # Without nvidia-smi's UUIDs, the CUDA ordinal and libcuda's PCI address of it.
+    monkeypatch.setattr(subprocess, "run", lambda *a, **k: subprocess.CompletedProcess(a, 0, ""))
+    monkeypatch.setattr(context, "cuda_pci_bus_id", lambda n: ["0000:00:06.0", "0000:3b:00.0"][n])
+    assert context.egl_pci_bus_ids() == ["0000:00:06.0", "0000:3b:00.0", None]

@@ -41,7 +41,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import InputError
+from .errors import ContextError, InputError
 from .settings import NAMES, BuildConfig, FrameParams, RenderSettings
 
 MANIFEST = "manifest.jsonl"
@@ -492,15 +492,11 @@ class RayWorker:
 def egl_device_of_cuda(index: int) -> int:
     """The EGL device of the GPU that nvidia-smi (and so Ray, which reads the same
     driver) numbers `index`, matched by PCI bus id: EGL's device order is its own."""
-    import subprocess
+    from .gpu.context import egl_device_of_pci, nvidia_smi_gpus
 
-    from .gpu.context import egl_device_of_pci
-
-    rows = subprocess.run(
-        ["nvidia-smi", "--query-gpu=index,pci.bus_id", "--format=csv,noheader"],
-        capture_output=True, text=True, check=True,
-    ).stdout  # fmt: skip
-    bus = dict(line.split(", ") for line in rows.strip().splitlines())
+    bus = {g["index"]: g["pci"] for g in nvidia_smi_gpus()}
+    if str(index) not in bus:
+        raise ContextError(f"nvidia-smi lists no GPU {index} (Ray's GPU id)")
     return egl_device_of_pci(bus[str(index)])
 
 

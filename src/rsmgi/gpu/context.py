@@ -49,42 +49,143 @@ def gpu_devices(limit: int = 16) -> list[int]:
 
 
 EGL_DRM_DEVICE_FILE_EXT = 0x3233
+EGL_CUDA_DEVICE_NV = 0x323A
+EGL_DEVICE_UUID_EXT = 0x335C
+
+
+class _Egl:
+    """The EGL device-query entry points, through ctypes (glcontext exposes none)."""
+
+    def __init__(self) -> None:
+        import ctypes
+
+        egl = ctypes.CDLL("libEGL.so.1")
+        get = egl.eglGetProcAddress
+        get.restype, get.argtypes = ctypes.c_void_p, [ctypes.c_char_p]
+        vp, i = ctypes.c_void_p, ctypes.c_int
+
+        def entry(name: bytes, *types):
+            address = get(name)
+            if not address:
+                raise AttributeError(name.decode())
+            return ctypes.CFUNCTYPE(*types)(address)
+
+        self.query_devices = entry(b"eglQueryDevicesEXT", ctypes.c_uint, i,
+                                   ctypes.POINTER(vp), ctypes.POINTER(i))  # fmt: skip
+        self.query_string = entry(b"eglQueryDeviceStringEXT", ctypes.c_char_p, vp, i)
+        self.query_attrib = entry(b"eglQueryDeviceAttribEXT", ctypes.c_uint, vp, i,
+                                  ctypes.POINTER(ctypes.c_ssize_t))  # fmt: skip
+        try:  # EGL_EXT_device_persistent_id (NVIDIA 470+)
+            self.query_binary = entry(b"eglQueryDeviceBinaryEXT", ctypes.c_uint, vp, i, i,
+                                      vp, ctypes.POINTER(i))  # fmt: skip
+        except AttributeError:
+            self.query_binary = None
+
+    def devices(self) -> list[int]:
+        import ctypes
+
+        count = ctypes.c_int(0)
+        found = (ctypes.c_void_p * 32)()
+        if not self.query_devices(32, found, ctypes.byref(count)):
+            return []
+        return list(found[: count.value])
+
+    def cuda_ordinal(self, device: int) -> int | None:
+        """EGL_NV_device_cuda's CUDA device of an NVIDIA EGL device, else None."""
+        import ctypes
+
+        value = ctypes.c_ssize_t(-1)
+        ok = self.query_attrib(device, EGL_CUDA_DEVICE_NV, ctypes.byref(value))
+        return value.value if ok and value.value >= 0 else None
+
+    def uuid(self, device: int) -> str | None:
+        """The device's UUID as nvidia-smi writes it ("GPU-6f1a…"), else None."""
+        import ctypes
+
+        if self.query_binary is None:
+            return None
+        raw, size = (ctypes.c_ubyte * 16)(), ctypes.c_int(0)
+        if not self.query_binary(device, EGL_DEVICE_UUID_EXT, 16, raw, ctypes.byref(size)):
+            return None
+        h = bytes(raw[: size.value]).hex()
+        if len(h) != 32:
+            return None
+        return f"GPU-{h[:8]}-{h[8:12]}-{h[12:16]}-{h[16:20]}-{h[20:]}"
+
+
+def _drm_pci_bus_id(egl: _Egl, device: int) -> str | None:
+    """The device's PCI address from its DRM device file in sysfs (Mesa, and NVIDIA
+    where /dev/dri is present)."""
+    import os
+
+    drm = egl.query_string(device, EGL_DRM_DEVICE_FILE_EXT)
+    if not drm:
+        return None
+    sysfs = f"/sys/class/drm/{os.path.basename(drm.decode())}/device"
+    return os.path.basename(os.path.realpath(sysfs)).lower() if os.path.exists(sysfs) else None
+
+
+def nvidia_smi_gpus() -> list[dict[str, str]]:
+    """nvidia-smi's rows (index, uuid, pci.bus_id), the numbering Ray uses; [] without it."""
+    import subprocess
+
+    try:
+        rows = subprocess.run(
+            ["nvidia-smi", "--query-gpu=index,uuid,pci.bus_id", "--format=csv,noheader"],
+            capture_output=True, text=True, check=True, timeout=30,
+        ).stdout  # fmt: skip
+    except (OSError, subprocess.SubprocessError):
+        return []
+    gpus = []
+    for row in rows.splitlines():
+        values = [v.strip() for v in row.split(",")]
+        if len(values) == 3:
+            gpus.append(dict(zip(("index", "uuid", "pci"), values, strict=True)))
+    return gpus
+
+
+def cuda_pci_bus_id(ordinal: int) -> str | None:
+    """The PCI address ("0000:3b:00.0") of CUDA device `ordinal`, from the driver's
+    libcuda (no CUDA toolkit needed); None where there is no CUDA driver."""
+    import ctypes
+
+    try:
+        cuda = ctypes.CDLL("libcuda.so.1")
+    except OSError:
+        return None
+    device = ctypes.c_int(0)
+    name = ctypes.create_string_buffer(32)
+    if cuda.cuInit(0) or cuda.cuDeviceGet(ctypes.byref(device), ordinal):
+        return None
+    if cuda.cuDeviceGetPCIBusId(name, len(name), device):
+        return None
+    return name.value.decode().lower()
 
 
 def egl_pci_bus_ids() -> list[str | None]:
     """The PCI bus id ("0000:3b:00.0") of each EGL device, in glcontext's device_index
-    order (eglQueryDevicesEXT's), from the DRM device file that EGL_EXT_device_drm names;
-    None for a device without one (llvmpipe). Empty where EGL lacks the extension."""
-    import ctypes
-    import os
+    order (eglQueryDevicesEXT's); None for a device without one (llvmpipe). Empty where
+    EGL lacks the device extensions.
 
+    From the DRM device file that EGL_EXT_device_drm names; else (NVIDIA in a container
+    without /dev/dri, as on the GPU machine on 2026-12-21) from the device's UUID
+    (EGL_EXT_device_persistent_id) and nvidia-smi's row of that UUID; else from
+    EGL_NV_device_cuda's CUDA ordinal and libcuda's cuDeviceGetPCIBusId, which agree only
+    where EGL and libcuda see the same CUDA_VISIBLE_DEVICES."""
     try:
-        egl = ctypes.CDLL("libEGL.so.1")
-        get = egl.eglGetProcAddress
-        get.restype, get.argtypes = ctypes.c_void_p, [ctypes.c_char_p]
-        query_devices = ctypes.CFUNCTYPE(
-            ctypes.c_uint, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p),
-            ctypes.POINTER(ctypes.c_int),
-        )(get(b"eglQueryDevicesEXT"))  # fmt: skip
-        query_string = ctypes.CFUNCTYPE(ctypes.c_char_p, ctypes.c_void_p, ctypes.c_int)(
-            get(b"eglQueryDeviceStringEXT")
-        )
-    except (OSError, TypeError, AttributeError):
+        egl = _Egl()
+    except (OSError, AttributeError):
         return []
-    count = ctypes.c_int(0)
-    devices = (ctypes.c_void_p * 32)()
-    if not query_devices(32, devices, ctypes.byref(count)):
-        return []
+    smi: list[dict[str, str]] | None = None
     ids: list[str | None] = []
-    for device in devices[: count.value]:
-        drm = query_string(device, EGL_DRM_DEVICE_FILE_EXT)
-        if not drm:
-            ids.append(None)
-            continue
-        sysfs = f"/sys/class/drm/{os.path.basename(drm.decode())}/device"
-        ids.append(
-            os.path.basename(os.path.realpath(sysfs)).lower() if os.path.exists(sysfs) else None
-        )
+    for device in egl.devices():
+        bus = _drm_pci_bus_id(egl, device)
+        if bus is None and (uuid := egl.uuid(device)) is not None:
+            smi = nvidia_smi_gpus() if smi is None else smi
+            bus = next((g["pci"].lower() for g in smi if g["uuid"].lower() == uuid.lower()), None)
+        if bus is None and (ordinal := egl.cuda_ordinal(device)) is not None:
+            bus = cuda_pci_bus_id(ordinal)
+        ids.append(bus)
     return ids
 
 

@@ -90,6 +90,9 @@ class Viewer:
         self.keep_s = GRAPH_S  # seconds of timings kept (the graph's; bench/viewer.py: all)
         self.fps = self.frame_ms = 0.0
         self.frames = 0
+        # Off while a caller times whole frames with its own GL_TIME_ELAPSED query, which
+        # cannot nest with the passes' (GL_INVALID_OPERATION; bench/viewer.py).
+        self.time_passes = True
         self._screenshots: list[Path] = []
         self._closing = False
         self._bad_sizes: set[tuple[int, int]] = set()  # window sizes that failed to build
@@ -97,6 +100,7 @@ class Viewer:
         self.renderer = Renderer(self.ctx, self.config, self.params, self.scene)  # draw() times it
         self.blit = compute(self.ctx, "window.glsl", DEFINES)
         self._window: tuple | None = None  # the image for the window and its framebuffer
+        self._source: tuple | None = None  # a display texture and a framebuffer on it
         self.panel = Panel(self)
         self.input = Input(self)
 
@@ -146,7 +150,9 @@ class Viewer:
         r = self.renderer
         # GPU timer queries cost nothing; a software renderer's wall-clock timing waits for
         # each pass (glFinish), which halves llvmpipe's frame rate: time every 10th frame.
-        r.timer.enabled = not r.timer.wall or self.frames % SOFTWARE_TIMING_EVERY == 0
+        r.timer.enabled = self.time_passes and (
+            not r.timer.wall or self.frames % SOFTWARE_TIMING_EVERY == 0
+        )
         try:
             r.render_frame(self.posed_scene(), self.frame_params())
         except InputError as exc:  # e.g. a pose the scene's checks refuse: say, don't quit
@@ -163,13 +169,17 @@ class Viewer:
         target = self.surface.target()
         timer = r.timer  # the viewer's own work is timed with the stages
         with timer.section("window"):
-            image, fbo = self._window_image()
-            bind_textures(self.blit, {"u_left": left, "u_right": right})
-            set_uniforms(self.blit, {"u_split": split})
-            image.bind_to_image(OUT_IMAGE, read=False, write=True)
-            self.blit.run(*groups(image.size, IMAGE_GROUP))
-            self.ctx.memory_barrier(moderngl.FRAMEBUFFER_BARRIER_BIT)
-            if image.size == self.size:
+            if split == 0.0:  # the display image as it is: blit it, with no copy first
+                size, fbo = right.size, self._framebuffer_of(right)
+            else:
+                image, fbo = self._window_image()
+                bind_textures(self.blit, {"u_left": left, "u_right": right})
+                set_uniforms(self.blit, {"u_split": split})
+                image.bind_to_image(OUT_IMAGE, read=False, write=True)
+                self.blit.run(*groups(image.size, IMAGE_GROUP))
+                self.ctx.memory_barrier(moderngl.FRAMEBUFFER_BARRIER_BIT)
+                size = image.size
+            if size == self.size:
                 self.ctx.copy_framebuffer(target, fbo)
         target.use()
         self.ctx.viewport = (0, 0, *self.size)
@@ -179,6 +189,14 @@ class Viewer:
         self._take_screenshots()
         self._collect_timings()
         self.frames += 1
+
+    def _framebuffer_of(self, texture: moderngl.Texture) -> moderngl.Framebuffer:
+        """A framebuffer on a display texture (RGBA8, alpha 1) to blit from; one kept, for
+        the texture shown last (a new view or a rebuild replaces it)."""
+        if self._source is None or self._source[0] is not texture:
+            release_all(self._source and self._source[1:])
+            self._source = (texture, self.ctx.framebuffer([texture]))
+        return self._source[1]
 
     def _window_image(self) -> tuple[moderngl.Texture, moderngl.Framebuffer]:
         """The viewer's RGBA8 image of the image size, and a framebuffer to blit it from."""
@@ -573,7 +591,7 @@ class Viewer:
         make_current(self.ctx)
         self.panel.release()
         self.renderer.release()
-        release_all([self.blit, self._window])
+        release_all([self.blit, self._window, self._source and self._source[1:]])
 
 
 def _load(source: str, allow_missing: bool):
