@@ -307,3 +307,19 @@ def test08_ray_gpu_ids_map_to_egl_devices_by_pci_bus_id(monkeypatch):
     monkeypatch.setattr(subprocess, "run", lambda *a, **k: subprocess.CompletedProcess(a, 0, ""))
     monkeypatch.setattr(context, "cuda_pci_bus_id", lambda n: ["0000:00:06.0", "0000:3b:00.0"][n])
     assert context.egl_pci_bus_ids() == ["0000:00:06.0", "0000:3b:00.0", None]
+
+
+def test09_ray_actors_beyond_the_gpus_share_them_and_all_fit():
+    """`--executor ray --workers N` with more actors than GPUs: each asks for an equal
+    share that fits, to Ray's 4 decimals (with whole GPUs the extra actors, and the frames
+    handed to them, would wait forever)."""
+    from rsmgi.batch import actor_gpu_share
+
+    assert actor_gpu_share(1, 1) == 1.0 and actor_gpu_share(8, 8) == 1.0
+    assert actor_gpu_share(4, 0) == 0.0
+    for actors in range(1, 17):
+        for gpus in (1, 2, 3, 8):
+            share = actor_gpu_share(actors, gpus)
+            per_gpu = int(1.0 / share + 1e-9)  # how many Ray places on one GPU
+            assert per_gpu * gpus >= actors and share == round(share, 4)
+    assert actor_gpu_share(4, 1) == 0.25 and actor_gpu_share(3, 1) == 0.3333

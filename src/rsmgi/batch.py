@@ -30,6 +30,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
+import math
 import os
 import re
 import signal
@@ -516,7 +517,8 @@ def _run_ray(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) ->
         gpus = int(resources.get("GPU", 0))
         count = (len(workers) if isinstance(workers, list) else workers) or gpus
         count = count or max(1, int(resources.get("CPU", 2)) // 2)
-        actor = ray.remote(num_gpus=1 if gpus else 0, num_cpus=0 if gpus else 1)(RayWorker)
+        share = actor_gpu_share(count, gpus)
+        actor = ray.remote(num_gpus=share, num_cpus=0 if gpus else 1)(RayWorker)
         queue = deque(todo)
         inflight = {}
 
@@ -540,6 +542,17 @@ def _run_ray(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) ->
     finally:
         if started:
             ray.shutdown()
+
+
+def actor_gpu_share(actors: int, gpus: int) -> float:
+    """The fraction of a GPU each Ray actor asks for: a whole one while there are enough,
+    else an equal share (`--workers 4` on one GPU: 0.25 each), so that every actor is
+    placed; with whole GPUs the actors past the GPU count would wait forever, and so
+    would the frames handed to them. Ray counts GPU fractions to 4 decimals: round down."""
+    if gpus <= 0:
+        return 0.0
+    per_gpu = -(-actors // gpus)
+    return 1.0 if per_gpu <= 1 else math.floor(1e4 / per_gpu) / 1e4
 
 
 def _drive_ray(inflight: dict, queue, feed, actor, ledger: _Ledger) -> None:

@@ -101,10 +101,11 @@ class BuildConfig:
         "for one light view, importance for several", VPL_SAMPLERS,
     )  # fmt: skip
     near_field: str = setting(
-        "screen", "where the near field (the light that each VPL's distance clamp leaves "
-        "out, in corners) is gathered from: screen (the pixels about each pixel: misses "
-        "emitters the camera does not see) or rsm (the lights' RSM texels about its own: "
-        "every lit surface; docs/technique.md)", NEAR_FIELDS,
+        "rsm", "where the near field (the light that each VPL's distance clamp leaves "
+        "out, in corners) is gathered from: rsm (the lights' RSM texels about each pixel's "
+        "own: every lit surface, seen or not; docs/technique.md) or screen (the pixels "
+        "about it: misses emitters the camera does not see, so corners change as the "
+        "camera turns)", NEAR_FIELDS,
     )  # fmt: skip
     visibility: str = setting(
         "none", "ism: imperfect shadow maps for every VPL (no light through walls; "
