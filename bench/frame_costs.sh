@@ -16,8 +16,8 @@ bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
 }
 # The figures the open issues still lack, first (a run cut short keeps them):
 # Which EGL device is which GPU, every way (the batch's Ray mapping), and that mapping
-{ python3 bench/egl_devices.py; python3 -c "from rsmgi.batch import egl_device_of_cuda
-print('nvidia-smi GPU 0 is EGL device', egl_device_of_cuda(0))"; } > "$out/pci.txt" 2>&1
+{ python3 bench/egl_devices.py; CUDA_VISIBLE_DEVICES=0 python3 -c "from rsmgi.batch import egl_device_of_ray_gpu
+print('a Ray actor given GPU 0 takes EGL device', egl_device_of_ray_gpu(0))"; } > "$out/pci.txt" 2>&1
 cat "$out/pci.txt"
 bench cornell-ism-b1 $B --indirect interleaved --visibility ism
 bench cornell-ism-fine $B --indirect interleaved --visibility ism --ism-quality fine

@@ -58,14 +58,18 @@ def viewer_frames(viewer: Viewer, frames: int, warmup: int) -> dict:
     out = {"passes_ms": {n: statistics.median(v.tolist()) for n, v in passes.items()}}
     out["submit_ms"] = statistics.median(submit[1:]) if len(submit) > 1 else None
     if pad:
+        if (error := ctx.error) != "GL_NO_ERROR":
+            raise RuntimeError(f"{error} while timing the viewer's passes")
         qs = [ctx.query(time=True) for _ in range(frames)]
         viewer.time_passes = False  # a frame's query cannot hold the passes' own
-        for q in qs:
-            pad.run()
-            with q:
-                viewer.draw(DT)
-        ctx.finish()
-        viewer.time_passes = True
+        try:
+            for q in qs:
+                pad.run()
+                with q:
+                    viewer.draw(DT)
+            ctx.finish()
+        finally:
+            viewer.time_passes = True
         if (error := ctx.error) != "GL_NO_ERROR":
             raise RuntimeError(f"{error} while timing whole viewer frames")
         out["frame_gpu_ms"] = statistics.median(q.elapsed / 1e6 for q in qs)

@@ -267,7 +267,7 @@ class _FakeEgl:
     GPU machine, 2026-12-21): no DRM file, but a UUID and a CUDA ordinal each; and one
     llvmpipe device with neither."""
 
-    UUIDS = ("GPU-99eed6ab-48c5-42f4-d449-41db11a9d53e", "GPU-00000000-1111-2222-3333-444455556666")
+    UUIDS = ("GPU-99eed6ab-48c5-42f4-d449-41db11a9d53e", "GPU-00000000-1111-2222-3333-44445555aaaa")
 
     def devices(self) -> list[int]:
         return [0, 1, 2]
@@ -282,31 +282,81 @@ class _FakeEgl:
         return device if device < 2 else None
 
 
-def test08_ray_gpu_ids_map_to_egl_devices_by_pci_bus_id(monkeypatch):
+def test08_ray_gpus_map_to_egl_devices_by_pci_bus_id(monkeypatch):
     """Ray numbers GPUs as nvidia-smi does; EGL in its own order. nvidia-smi's rows are
     listed in the other order than EGL's devices here, so matching by ordinal would give
     each actor the other GPU. On the GPU machine (bench/egl_devices.py, 2026-12-21) EGL
     device 0 had no DRM file, nvidia-smi's UUID, and CUDA ordinal 0 at 0000:00:06.0."""
     import subprocess
 
-    from rsmgi.batch import egl_device_of_cuda
+    from rsmgi.batch import egl_device_of_ray_gpu
     from rsmgi.errors import ContextError
     from rsmgi.gpu import context
 
-    rows = (f"0, {_FakeEgl.UUIDS[1]}, 00000000:3B:00.0\n"
+    # nvidia-smi's spelling: 8-digit domain, upper-case hex; EGL's UUID is lower-case.
+    rows = (f"0, {_FakeEgl.UUIDS[1].upper()}, 00000000:3B:00.0\n"
             f"1, {_FakeEgl.UUIDS[0]}, 00000000:00:06.0\n")  # fmt: skip
     monkeypatch.setattr(context, "_Egl", _FakeEgl)
     monkeypatch.setattr(
         subprocess, "run", lambda *a, **k: subprocess.CompletedProcess(a, 0, stdout=rows)
     )
+    monkeypatch.delenv("CUDA_VISIBLE_DEVICES", raising=False)
     assert context.egl_pci_bus_ids() == ["00000000:00:06.0", "00000000:3b:00.0", None]
-    assert egl_device_of_cuda(0) == 1 and egl_device_of_cuda(1) == 0
+    # In a Ray actor its GPU is libcuda's device 0 (4-digit domain, lower case).
+    for cuda_bus, egl in (("0000:3b:00.0", 1), ("0000:00:06.0", 0)):
+        monkeypatch.setattr(context, "cuda_pci_bus_id", lambda n, b=cuda_bus: b)
+        assert egl_device_of_ray_gpu(7) == egl  # Ray's id is not needed then
+    # Without libcuda: nvidia-smi's row of Ray's id, an index or a UUID.
+    monkeypatch.setattr(context, "cuda_pci_bus_id", lambda n: None)
+    assert egl_device_of_ray_gpu(0) == 1 and egl_device_of_ray_gpu(1) == 0
+    assert egl_device_of_ray_gpu(_FakeEgl.UUIDS[0]) == 0
     with pytest.raises(ContextError, match="no GPU 2"):
-        egl_device_of_cuda(2)
-    # Without nvidia-smi's UUIDs, the CUDA ordinal and libcuda's PCI address of it.
+        egl_device_of_ray_gpu(2)
+    # Without nvidia-smi's UUIDs: the CUDA ordinal and libcuda's PCI address of it, but
+    # not under CUDA_VISIBLE_DEVICES, where EGL's and libcuda's ordinals may differ.
     monkeypatch.setattr(subprocess, "run", lambda *a, **k: subprocess.CompletedProcess(a, 0, ""))
     monkeypatch.setattr(context, "cuda_pci_bus_id", lambda n: ["0000:00:06.0", "0000:3b:00.0"][n])
     assert context.egl_pci_bus_ids() == ["0000:00:06.0", "0000:3b:00.0", None]
+    monkeypatch.setenv("CUDA_VISIBLE_DEVICES", "1")
+    assert context.egl_pci_bus_ids() == [None, None, None]
+
+
+def test08b_pci_addresses_compare_by_domain_bus_device_and_function(monkeypatch):
+    """nvidia-smi's 8-digit domain against sysfs's 4-digit one; and VMs where every GPU
+    has its own domain at the same bus address (they must not all match the first)."""
+    from rsmgi.errors import ContextError
+    from rsmgi.gpu import context
+
+    ids = ["0001:00:00.0", "0002:00:00.0", None]
+    monkeypatch.setattr(context, "egl_pci_bus_ids", lambda: ids)
+    assert context.egl_device_of_pci("00000002:00:00.0") == 1
+    assert context.egl_device_of_pci("00000001:00:00.0") == 0
+    with pytest.raises(ContextError, match="no EGL device"):
+        context.egl_device_of_pci("00000003:00:00.0")
+    ids[1] = "0001:00:00.0"
+    with pytest.raises(ContextError, match="more than one"):
+        context.egl_device_of_pci("0001:00:00.0")
+
+
+def test08c_the_egl_uuid_is_written_as_nvidia_smi_writes_it():
+    """EGL_EXT_device_persistent_id gives 16 bytes; nvidia-smi writes GPU-8-4-4-4-12 hex."""
+    import ctypes
+
+    from rsmgi.gpu import context
+
+    raw = bytes.fromhex("99eed6ab48c542f4d44941db11a9d53e")
+
+    def query_binary(device, name, size, out, written):
+        assert name == context.EGL_DEVICE_UUID_EXT and size == 16
+        ctypes.memmove(out, raw, 16)
+        written._obj.value = 16
+        return 1
+
+    egl = context._Egl.__new__(context._Egl)
+    egl.query_binary = query_binary
+    assert egl.uuid(0) == "GPU-99eed6ab-48c5-42f4-d449-41db11a9d53e"
+    egl.query_binary = None
+    assert egl.uuid(0) is None
 
 
 def test09_ray_actors_beyond_the_gpus_share_them_and_all_fit():

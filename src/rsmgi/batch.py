@@ -475,13 +475,13 @@ def _finish_running(running: dict, ledger: _Ledger, pools: list) -> None:
 
 class RayWorker:
     """A Ray actor: one GL context on the GPU Ray gave it (its EGL device found by PCI
-    bus id: egl_device_of_cuda), and a live renderer per (source, config)."""
+    bus id: egl_device_of_ray_gpu), and a live renderer per (source, config)."""
 
     def __init__(self) -> None:
         import ray
 
         ids = ray.get_gpu_ids()
-        _worker_init(egl_device_of_cuda(int(ids[0])) if ids else None)
+        _worker_init(egl_device_of_ray_gpu(ids[0]) if ids else None)
 
     def render(self, frame: Frame, out: str) -> dict:
         return _render(frame, out)
@@ -490,15 +490,20 @@ class RayWorker:
         return os.getpid()
 
 
-def egl_device_of_cuda(index: int) -> int:
-    """The EGL device of the GPU that nvidia-smi (and so Ray, which reads the same
-    driver) numbers `index`, matched by PCI bus id: EGL's device order is its own."""
-    from .gpu.context import egl_device_of_pci, nvidia_smi_gpus
+def egl_device_of_ray_gpu(gpu: int | str) -> int:
+    """The EGL device of the GPU Ray gave this actor, matched by PCI bus id (EGL's
+    device order is its own). Ray sets CUDA_VISIBLE_DEVICES to that GPU alone, so it is
+    libcuda's device 0 here; without libcuda, nvidia-smi's row of Ray's id (an index, or
+    a UUID)."""
+    from .gpu.context import cuda_pci_bus_id, egl_device_of_pci, nvidia_smi_gpus
 
-    bus = {g["index"]: g["pci"] for g in nvidia_smi_gpus()}
-    if str(index) not in bus:
-        raise ContextError(f"nvidia-smi lists no GPU {index} (Ray's GPU id)")
-    return egl_device_of_pci(bus[str(index)])
+    bus = cuda_pci_bus_id(0)
+    if bus is None:
+        row = next((g for g in nvidia_smi_gpus() if str(gpu) in (g["index"], g["uuid"])), None)
+        if row is None:
+            raise ContextError(f"nvidia-smi lists no GPU {gpu} (Ray's GPU id)")
+        bus = row["pci"]
+    return egl_device_of_pci(bus)
 
 
 def _run_ray(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) -> None:

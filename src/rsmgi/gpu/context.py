@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import moderngl
 
 from ..errors import ContextError
@@ -116,8 +118,6 @@ class _Egl:
 def _drm_pci_bus_id(egl: _Egl, device: int) -> str | None:
     """The device's PCI address from its DRM device file in sysfs (Mesa, and NVIDIA
     where /dev/dri is present)."""
-    import os
-
     drm = egl.query_string(device, EGL_DRM_DEVICE_FILE_EXT)
     if not drm:
         return None
@@ -170,8 +170,8 @@ def egl_pci_bus_ids() -> list[str | None]:
     From the DRM device file that EGL_EXT_device_drm names; else (NVIDIA in a container
     without /dev/dri, as on the GPU machine on 2026-12-21) from the device's UUID
     (EGL_EXT_device_persistent_id) and nvidia-smi's row of that UUID; else from
-    EGL_NV_device_cuda's CUDA ordinal and libcuda's cuDeviceGetPCIBusId, which agree only
-    where EGL and libcuda see the same CUDA_VISIBLE_DEVICES."""
+    EGL_NV_device_cuda's CUDA ordinal and libcuda's cuDeviceGetPCIBusId, unless
+    CUDA_VISIBLE_DEVICES is set (then the two may number the GPUs differently)."""
     try:
         egl = _Egl()
     except (OSError, AttributeError):
@@ -183,20 +183,32 @@ def egl_pci_bus_ids() -> list[str | None]:
         if bus is None and (uuid := egl.uuid(device)) is not None:
             smi = nvidia_smi_gpus() if smi is None else smi
             bus = next((g["pci"].lower() for g in smi if g["uuid"].lower() == uuid.lower()), None)
-        if bus is None and (ordinal := egl.cuda_ordinal(device)) is not None:
+        # NVIDIA's EGL may list every GPU whatever CUDA_VISIBLE_DEVICES says, while
+        # libcuda renumbers the visible ones: under that variable the ordinals disagree.
+        cuda_ok = "CUDA_VISIBLE_DEVICES" not in os.environ
+        if bus is None and cuda_ok and (ordinal := egl.cuda_ordinal(device)) is not None:
             bus = cuda_pci_bus_id(ordinal)
         ids.append(bus)
     return ids
 
 
+def pci_address(bus_id: str) -> tuple[int, str]:
+    """A PCI address as (domain, "bus:dev.fn"): nvidia-smi writes "00000000:3B:00.0",
+    sysfs and libcuda "0000:3b:00.0". The domain is compared as a number: on some VMs
+    every GPU has its own domain at the same bus address."""
+    domain, rest = bus_id.strip().lower().split(":", 1)
+    return int(domain, 16), rest
+
+
 def egl_device_of_pci(bus_id: str) -> int:
-    """The EGL device index of the GPU at PCI `bus_id` (nvidia-smi's "00000000:3B:00.0" or
-    sysfs's "0000:3b:00.0")."""
-    want = bus_id.lower().split(":", 1)[-1]  # domain widths differ: compare bus:dev.fn
-    for index, found in enumerate(egl_pci_bus_ids()):
-        if found is not None and found.split(":", 1)[-1] == want:
-            return index
-    raise ContextError(f"no EGL device is the GPU at PCI {bus_id}")
+    """The EGL device index of the GPU at PCI `bus_id` (either spelling)."""
+    want = pci_address(bus_id)
+    found = [i for i, bus in enumerate(egl_pci_bus_ids()) if bus and pci_address(bus) == want]
+    if len(found) != 1:
+        raise ContextError(
+            f"{'no' if not found else 'more than one'} EGL device is the GPU at PCI {bus_id}"
+        )
+    return found[0]
 
 
 def is_software(ctx: moderngl.Context) -> bool:

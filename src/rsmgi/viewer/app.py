@@ -171,6 +171,9 @@ class Viewer:
         with timer.section("window"):
             if split == 0.0:  # the display image as it is: blit it, with no copy first
                 size, fbo = right.size, self._framebuffer_of(right)
+                # imageStore'd (compose, or present for other views): a blit reads it
+                # through a framebuffer, which GL orders only after this barrier.
+                self.ctx.memory_barrier(moderngl.FRAMEBUFFER_BARRIER_BIT)
             else:
                 image, fbo = self._window_image()
                 bind_textures(self.blit, {"u_left": left, "u_right": right})
