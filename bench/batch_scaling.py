@@ -6,7 +6,8 @@
 The job: one scene, --frames variants that differ in their seed (a dataset of
 independent frames), interleaved gather. Per run: wall seconds including start-up, the
 time to the first finished frame (process or actor start, context, shader compiles),
-frames/s after it, and the per-frame seconds the manifest records.
+frames/s after it, and the per-frame seconds the manifest records, with their medians
+split into set-up / render and read-back / display image / PNG encode and write.
 """
 
 from __future__ import annotations
@@ -14,10 +15,13 @@ from __future__ import annotations
 import argparse
 import json
 import shutil
+import statistics
 import time
 from pathlib import Path
 
 from rsmgi.batch import MANIFEST, load_jobs, run
+
+SPLIT = ("setup_s", "render_s", "display_s", "write_s")  # the manifest's timings
 
 
 def job(path: Path, a) -> Path:
@@ -54,12 +58,15 @@ def main() -> None:
             done = [p.stat().st_mtime for p in out.glob("*.png")]
             first = min(done) - t0
             rate = (len(done) - 1) / max(max(done) - min(done), 1e-9)
-            per = [json.loads(x)["seconds"] for x in (out / MANIFEST).read_text().splitlines()]
+            lines = [json.loads(x) for x in (out / MANIFEST).read_text().splitlines()]
+            split = {k: statistics.median(x["timings"][k] for x in lines) for k in SPLIT}
             rows.append({"executor": executor, "workers": n, "frames": s.rendered,
                          "wall_s": wall, "first_s": first, "frames_per_s": rate,
-                         "frame_s_median": sorted(per)[len(per) // 2]})  # fmt: skip
+                         "frame_s_median": statistics.median(x["seconds"] for x in lines),
+                         "split_s_median": split})  # fmt: skip
             print(f"| {executor} | {n} | {s.rendered} | {wall:.1f} | {first:.1f} | "
-                  f"{rate:.2f} | {rows[-1]['frame_s_median']:.3f} |", flush=True)  # fmt: skip
+                  f"{rate:.2f} | {rows[-1]['frame_s_median']:.3f} | "
+                  + " / ".join(f"{split[k]:.3f}" for k in SPLIT) + " |", flush=True)  # fmt: skip
     (a.out / "scaling.json").write_text(json.dumps(rows, indent=1))
 
 

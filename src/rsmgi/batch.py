@@ -20,7 +20,7 @@ A job file:
 Each frame has a stable id, `NAME-VARIANT-KKKKK` (`NAME-KKKKK` without variants), and
 becomes `DIR/ID.png`, written atomically (image_io). `DIR/manifest.jsonl` gets one line
 per finished frame: id, the inputs' content hash, settings, the output's SHA-256, the
-worker's GPU and its seconds. A re-run skips every frame whose file still matches its
+worker's GPU, its seconds and their split. A re-run skips every frame whose file still matches its
 manifest line. Frame k of a scene file is posed at start + k/fps, rendered as `rsmgi
 sequence` renders it, so both give the same bytes.
 """
@@ -232,10 +232,14 @@ def _render(frame: Frame, out: str) -> dict:
     renderer, scene, sf = _RENDERERS[key]
     if sf is not None:
         scene = sf.scene_at(sf.start if frame.time is None else frame.time)
+    t1 = time.perf_counter()
     renderer.render_frame(scene, settings.params)
-    check_finite(renderer.read("combined"))
+    check_finite(renderer.read("combined"))  # reads the frame back: waits for the GPU
+    t2 = time.perf_counter()
     path = Path(out) / frame.output
-    write_png(path, render_image(renderer, "combined", False, False))
+    image = render_image(renderer, "combined", False, False)
+    t3 = time.perf_counter()
+    write_png(path, image)
     return {
         "id": frame.id,
         "inputs": frame.inputs,
@@ -244,6 +248,15 @@ def _render(frame: Frame, out: str) -> dict:
         "sha256": sha256_file(path),
         "gpu": _gpu_name(),
         "seconds": round(time.perf_counter() - t0, 4),
+        # Where a frame's time goes (docs/scaling.md: PNG encoding binds a GPU worker):
+        # set-up (scene, first use: renderer and shaders), render and float read-back,
+        # the display image, and encoding + writing + checksum.
+        "timings": {
+            "setup_s": round(t1 - t0, 4),
+            "render_s": round(t2 - t1, 4),
+            "display_s": round(t3 - t2, 4),
+            "write_s": round(time.perf_counter() - t3, 4),
+        },
     }
 
 
