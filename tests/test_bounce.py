@@ -1,6 +1,7 @@
 """Further bounces (`--bounces`, passes/bounce.py): in a closed room every watt reflected
 lands on a wall, so each generation of VPLs carries ρ times the power of the one before
-(less what the distance clamp keeps back); each interleaving subset holds its share of
+(less what the distance clamp keeps back), and the generations share --vpls by that
+power; each interleaving subset holds its share of
 every generation; the candidates follow moving meshes; imperfect shadow maps stop a
 bounce through a wall; and the result matches Mitsuba at path depth 2 + bounces."""
 
@@ -12,7 +13,7 @@ import numpy as np
 import pytest
 
 from helpers import render
-from rsmgi.passes.bounce import mean_albedo
+from rsmgi.passes.albedo import mean_albedo
 from rsmgi.scene import load, translate
 
 SIZE = {"width": 48, "height": 36, "rsm_size": 64}
@@ -34,12 +35,33 @@ def test01_each_generation_carries_rho_times_the_one_before_in_a_closed_room(ctx
     assert rho == pytest.approx(0.8)
     r = render(ctx, scene, **SIZE, vpls=256, bounces=3, indirect=indirect)
     counts, power = generation_power(r)
-    # The budget follows the power: ρ̄ times the VPLs per subset, each generation.
+    # The budget follows the power: ρ̄ times the VPLs per subset, each generation, and
+    # the generations share --vpls: the first gets 1/(1 + ρ̄ + ρ̄²) of it.
     assert counts[1] == round(counts[0] * rho) and counts[2] == round(counts[1] * rho)
+    subsets = 1 if indirect == "tiled" else 16
+    assert counts[0] == int(256 / (1 + rho + rho**2)) // subsets
+    assert 256 - 3 * subsets <= r.frame["vpls"].count <= 256
     ratios = power[1:] / power[:-1]
     # The clamp keeps back what lands within a VPL's disc: 3–5% here (measured; with
     # --clamp-distance 0.02 about 3%); candidates and VPLs add noise of about 1%.
     assert ((ratios > 0.92 * rho) & (ratios < 1.02 * rho)).all(), ratios
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize("sampling", ["grid", "jitter"])
+def test01b_a_grid_s_share_of_the_budget_is_a_square_grid(ctx, sampling):
+    """The grids' first generation is side² VPLs with the side a multiple of K (each
+    interleaving subset a regular sub-grid): the nearest such to its share."""
+    scene = load("whiteroom")
+    r = render(ctx, scene, **SIZE, vpls=256, bounces=2, indirect="interleaved",
+               vpl_sampling=sampling)  # fmt: skip
+    v = r.frame["vpls"]
+    first = v.generations[0] * 16
+    side = int(np.sqrt(first))
+    assert side * side == first and side % 4 == 0
+    assert side == 4 * round(np.sqrt(256 / (1 + mean_albedo(scene))) / 4)  # 12: 144 VPLs
+    assert 240 <= v.count <= 272 and np.isfinite(r.read("combined")).all()
     r.release()
     assert ctx.error == "GL_NO_ERROR"
 

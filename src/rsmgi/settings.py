@@ -134,7 +134,8 @@ class BuildConfig:
     )  # fmt: skip
     bounces: int = setting(
         1, "diffuse bounces of indirect light: each after the first is a generation of VPLs "
-        "on the surfaces the previous one lights (docs/technique.md)", lo=1, hi=4,
+        "on the surfaces the previous one lights; the generations share --vpls by the power "
+        "they carry (docs/technique.md)", lo=1, hi=4,
     )  # fmt: skip
     glossy: str = setting(
         "auto", "glTF materials (metallic-roughness: GGX) shaded glossy, for direct light and "

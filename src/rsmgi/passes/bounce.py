@@ -13,7 +13,9 @@ the clamp.
 The budget: the new generation has ρ̄ times the previous one's VPLs per interleaving
 subset (at least one), where ρ̄ is the scene's area-weighted albedo luminance, computed
 on the CPU from the scene each frame. In a closed scene each generation carries about ρ̄
-times the power of the one before, so every VPL carries about the same power.
+times the power of the one before, so every VPL carries about the same power. The first
+generation got 1/(1 + ρ̄ + … + ρ̄^(B−1)) of --vpls (passes/vpl.py), so the generations
+together stay about --vpls.
 
 needs: scene, vpls (the generations so far), params, [ism: their shadow maps]
   ->  makes: vpls (one generation more)
@@ -21,15 +23,13 @@ needs: scene, vpls (the generations so far), params, [ism: their shadow maps]
 
 from __future__ import annotations
 
-import weakref
-
 import moderngl
 import numpy as np
 
 from ..gpu import compute, set_uniforms
 from ..gpu.resources import release_all
-from ..lights.base import LUMINANCE
 from ..scene import Scene
+from .albedo import mean_albedo, mesh_albedo
 from .defines import (
     BOUNCE_ALBEDO_BINDING,
     BOUNCE_CANDIDATES_BINDING,
@@ -48,33 +48,6 @@ from .vpl import VPL_BYTES, VplBuffer, cut_irradiance
 CANDIDATES_PER_VPL = 4  # candidates per VPL of the new generation's largest count
 MAX_CANDIDATES = 1 << 16
 POOL_SEED = 7
-
-
-def mean_albedo(scene: Scene) -> float:
-    """ρ̄: the area-weighted luminance of the meshes' albedo (texture means included)."""
-    areas = np.array([m.world_area() for m in scene.meshes])
-    albedo = np.array([mesh_albedo(m) for m in scene.meshes])
-    return float(np.dot(areas, albedo @ LUMINANCE) / areas.sum())
-
-
-_texture_means: dict[int, tuple[weakref.ref, np.ndarray]] = {}  # by id() of the texture
-
-
-def mesh_albedo(mesh) -> np.ndarray:
-    """The mesh's mean linear albedo: the factor times its texture's mean colour (each
-    texture's mean computed once)."""
-    a = np.asarray(mesh.material.shading_albedo(), np.float64)
-    t = mesh.material.texture
-    if t is None:
-        return a
-    entry = _texture_means.get(id(t))
-    if entry is None or entry[0]() is not t:
-        c = t[..., :3].reshape(-1, 3)
-        lut = np.arange(256) / 255.0  # the sRGB decode of every 8-bit value, once
-        lut = np.where(lut <= 0.04045, lut / 12.92, ((lut + 0.055) / 1.055) ** 2.4)
-        mean = np.array([np.bincount(c[:, i], minlength=256) @ lut for i in range(3)]) / len(c)
-        entry = _texture_means[id(t)] = (weakref.ref(t), mean)
-    return a * entry[1]
 
 
 class Bounce(Stage):

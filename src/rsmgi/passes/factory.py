@@ -300,11 +300,14 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
         _spec(
             VPL_SAMPLERS[config.vpl_sampling],
             "vpls",
-            _same("rsm", "lights", "params"),
+            # With further bounces the generations share --vpls by power: the first's
+            # share is the scene's albedo's.
+            _same("rsm", "lights", "params", *(("scene",) if config.bounces > 1 else ())),
             {"vpls": "vpls" if config.bounces == 1 else "vpls-1"},
             count=config.vpls,
             k=k,
             glossy=glossy(config),
+            bounces=config.bounces,
         )
     ]
     visibility = _generations(config, stages, k)

@@ -20,6 +20,7 @@ from ..gpu import compute, set_uniforms
 from ..gpu.allocation import guard
 from ..gpu.resources import release_all
 from ..lights import LightsSetup
+from .albedo import generation_shares, mean_albedo
 from .defines import (
     DEFINES,
     OUT_IMAGE,
@@ -151,15 +152,27 @@ class _Importance(_Sampler):
 
 
 class VplStage(Stage):
+    """The first generation of VPLs, from the RSM. `count` is the frame's budget: with
+    further bounces (`bounces` > 1, the scene as an input) this generation gets its share
+    by power, 1/(1 + ρ̄ + … + ρ̄^(bounces−1)) of it this frame, and each further bounce
+    ρ̄ times the one before (passes/bounce.py): the frame's VPLs stay about `count`."""
+
     needs = ("rsm", "lights", "params")
+    may_need = ("scene",)
     makes = ("vpls",)
     SAMPLERS: tuple[type[_Sampler], ...] = ()
 
     def __init__(
-        self, ctx: moderngl.Context, spec: StageSpec, count: int, k: int, glossy: bool = False
+        self,
+        ctx: moderngl.Context,
+        spec: StageSpec,
+        count: int,
+        k: int,
+        glossy: bool = False,
+        bounces: int = 1,
     ) -> None:
         super().__init__(ctx, spec)
-        self.count, self.k, self.grid = count, k, math.isqrt(count)
+        self.count, self.k, self.bounces = count, k, bounces
         self.samplers = [cls(ctx, glossy) for cls in self.SAMPLERS]
         self.out = VplBuffer(ctx.buffer(reserve=count * VPL_BYTES), count, k)
         self.stats_prog = compute(ctx, "vpl_stats.glsl", DEFINES)
@@ -167,11 +180,30 @@ class VplStage(Stage):
     def sampler(self, lights: LightsSetup) -> _Sampler:
         return self.samplers[0]
 
+    def first_count(self, f, sampler: _Sampler) -> int:
+        """This frame's first generation: the whole budget, or its share by power; a whole
+        number per interleaving subset, and for the grids a square of side a multiple of K
+        (so the frame's total may exceed the budget by a little there)."""
+        if self.bounces == 1:
+            return self.count
+        share = generation_shares(mean_albedo(self.get(f, "scene")), self.bounces)[0]
+        if isinstance(sampler, _Importance):
+            subsets = self.k * self.k
+            return max(1, int(self.count * share) // subsets) * subsets
+        # The nearest such side (the squares are coarse: flooring would leave up to a
+        # third of the budget unused), within the buffer.
+        side = max(1, round(math.sqrt(self.count * share) / self.k)) * self.k
+        while side > self.k and side * side > self.count:
+            side -= self.k
+        return side * side
+
     def execute(self, f) -> None:
         rsm: RsmAtlas = self.get(f, "rsm")
         lights: LightsSetup = self.get(f, "lights")
         params = self.get(f, "params")
         sampler = self.sampler(lights)
+        count = self.first_count(f, sampler)
+        self.out.count, self.out.generations = count, [count // (self.k * self.k)]
         textures, uniforms = sampler.inputs(rsm, lights)
         textures = {
             "u_rsm_position": rsm.position,
@@ -182,8 +214,8 @@ class VplStage(Stage):
         if rsm.incident is not None:
             textures.update(u_rsm_incident=rsm.incident, u_rsm_lobe=rsm.lobe)
         uniforms = {
-            "u_count": self.count,
-            "u_grid": self.grid,
+            "u_count": count,
+            "u_grid": math.isqrt(count),
             "u_k": self.k,
             "u_seed": params.seed,
             "u_e_cut": cut_irradiance(lights, f.sphere[1], params.splat_threshold, self.count),
@@ -194,9 +226,9 @@ class VplStage(Stage):
         # The grid has no seed, importance sampling no grid.
         set_uniforms(sampler.prog, uniforms, optional=("u_seed", "u_grid"))
         self.out.bind()
-        sampler.prog.run(group_x=(self.count + VPL_LOCAL_SIZE - 1) // VPL_LOCAL_SIZE)
+        sampler.prog.run(group_x=(count + VPL_LOCAL_SIZE - 1) // VPL_LOCAL_SIZE)
         self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
-        set_uniforms(self.stats_prog, {"u_count": self.count})
+        set_uniforms(self.stats_prog, {"u_count": count})
         self.stats_prog.run(1)
         self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
         self.put(f, "vpls", self.out)
