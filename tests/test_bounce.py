@@ -39,8 +39,8 @@ def test01_each_generation_carries_rho_times_the_one_before_in_a_closed_room(ctx
     # the generations share --vpls: the first gets 1/(1 + ρ̄ + ρ̄²) of it.
     assert counts[1] == round(counts[0] * rho) and counts[2] == round(counts[1] * rho)
     subsets = 1 if indirect == "tiled" else 16
-    assert counts[0] == int(256 / (1 + rho + rho**2)) // subsets
-    assert 256 - 3 * subsets <= r.frame["vpls"].count <= 256
+    assert counts[0] - int(256 / (1 + rho + rho**2)) // subsets in (0, 1)
+    assert abs(r.frame["vpls"].count - 256) <= subsets  # the nearest of the two
     ratios = power[1:] / power[:-1]
     # The clamp keeps back what lands within a VPL's disc: 3–5% here (measured; with
     # --clamp-distance 0.02 about 3%); candidates and VPLs add noise of about 1%.
@@ -52,16 +52,43 @@ def test01_each_generation_carries_rho_times_the_one_before_in_a_closed_room(ctx
 @pytest.mark.parametrize("sampling", ["grid", "jitter"])
 def test01b_a_grid_s_share_of_the_budget_is_a_square_grid(ctx, sampling):
     """The grids' first generation is side² VPLs with the side a multiple of K (each
-    interleaving subset a regular sub-grid): the nearest such to its share."""
+    interleaving subset a regular sub-grid), the side whose frame total is nearest the
+    budget: 12² + 112 = 256 here. It is the very grid of one bounce with 144 VPLs."""
     scene = load("whiteroom")
-    r = render(ctx, scene, **SIZE, vpls=256, bounces=2, indirect="interleaved",
+    flags = {**SIZE, "indirect": "interleaved", "vpl_sampling": sampling}
+    r = render(ctx, scene, vpls=256, bounces=2, **flags)
+    v = r.frame["vpls"]
+    assert [g * 16 for g in v.generations] == [144, 112] and v.count == 256
+    assert np.isfinite(r.read("combined")).all()
+    per = v.count // 16
+    mine = {k: x.reshape(16, per, -1)[:, : v.generations[0]] for k, x in v.read().items()
+            if k in ("position", "flux")}  # fmt: skip
+    one = render(ctx, scene, vpls=144, bounces=1, **flags)
+    theirs = {k: x.reshape(16, 9, -1) for k, x in one.frame["vpls"].read().items()
+              if k in ("position", "flux")}  # fmt: skip
+    for k in mine:
+        np.testing.assert_allclose(mine[k], theirs[k], rtol=1e-6, atol=1e-7, err_msg=k)
+    r.release()
+    one.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize("sampling", ["importance", "grid"])
+@pytest.mark.parametrize("bounces", [2, 3, 4])
+def test01c_the_frame_holds_about_the_budget(ctx, sampling, bounces):
+    """Whatever the bounces, the frame's VPLs stay near --vpls (the gather's cost) and
+    never above what the shadow maps are sized for (budget_capacity)."""
+    from rsmgi.passes.albedo import budget_capacity
+
+    scene = load("whiteroom")
+    r = render(ctx, scene, **SIZE, vpls=1024, bounces=bounces, indirect="interleaved",
                vpl_sampling=sampling)  # fmt: skip
     v = r.frame["vpls"]
-    first = v.generations[0] * 16
-    side = int(np.sqrt(first))
-    assert side * side == first and side % 4 == 0
-    assert side == 4 * round(np.sqrt(256 / (1 + mean_albedo(scene))) / 4)  # 12: 144 VPLs
-    assert 240 <= v.count <= 272 and np.isfinite(r.read("combined")).all()
+    assert len(v.generations) == bounces and sum(v.generations) * 16 == v.count
+    assert v.count <= budget_capacity(1024, bounces, 16)
+    # The grids' squares are coarse: with four bounces 20² VPLs in the first generation
+    # make 1184 in all, 16² 752.
+    assert abs(v.count - 1024) <= (0.02 if sampling == "importance" else 0.16) * 1024, v.count
     r.release()
     assert ctx.error == "GL_NO_ERROR"
 

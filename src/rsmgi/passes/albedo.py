@@ -4,6 +4,7 @@ each generation of VPLs gets from it."""
 
 from __future__ import annotations
 
+import math
 import weakref
 
 import numpy as np
@@ -15,6 +16,8 @@ from ..scene import Scene
 def mean_albedo(scene: Scene) -> float:
     """ρ̄: the area-weighted luminance of the meshes' albedo (texture means included)."""
     areas = np.array([m.world_area() for m in scene.meshes])
+    if not areas.sum() > 0.0:
+        return 0.0  # no surface (every mesh degenerate): nothing to bounce from
     albedo = np.array([mesh_albedo(m) for m in scene.meshes])
     return float(np.dot(areas, albedo @ LUMINANCE) / areas.sum())
 
@@ -37,6 +40,34 @@ def mesh_albedo(mesh) -> np.ndarray:
         mean = np.array([np.bincount(c[:, i], minlength=256) @ lut for i in range(3)]) / len(c)
         entry = _texture_means[id(t)] = (weakref.ref(t), mean)
     return a * entry[1]
+
+
+def next_generation(per: int, rho: float) -> int:
+    """VPLs per interleaving subset of the generation after one of `per`: ρ̄ times as many
+    (ρ̄ clipped to 1), at least one (passes/bounce.py)."""
+    return max(1, round(per * min(max(rho, 0.0), 1.0)))
+
+
+def frame_per_subset(first: int, rho: float, bounces: int) -> int:
+    """The VPLs per subset of every generation together, the first having `first`."""
+    total = per = first
+    for _ in range(bounces - 1):
+        per = next_generation(per, rho)
+        total += per
+    return total
+
+
+GRID_SLACK = 1.25  # the grids' squares are coarse: a frame may hold up to this × --vpls
+
+
+def budget_capacity(vpls: int, bounces: int, subsets: int) -> int:
+    """The most VPLs a frame holds with the generations sharing `vpls` (passes/vpl.py
+    keeps the frame within it): the grids' first generation is a square, and the
+    nearest total may lie above `vpls`; and each further generation may round up, by at
+    most one VPL per subset (ρ̄ = 0: the first has them all, each bounce one more)."""
+    if bounces == 1:
+        return vpls
+    return math.ceil(GRID_SLACK * vpls) + (bounces - 1) * subsets
 
 
 def generation_shares(rho: float, bounces: int) -> list[float]:

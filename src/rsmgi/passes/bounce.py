@@ -29,7 +29,7 @@ import numpy as np
 from ..gpu import compute, set_uniforms
 from ..gpu.resources import release_all
 from ..scene import Scene
-from .albedo import mean_albedo, mesh_albedo
+from .albedo import mean_albedo, mesh_albedo, next_generation
 from .defines import (
     BOUNCE_ALBEDO_BINDING,
     BOUNCE_CANDIDATES_BINDING,
@@ -45,7 +45,7 @@ from .points import SurfacePoints
 from .stage import Stage, StageSpec
 from .vpl import VPL_BYTES, VplBuffer, cut_irradiance
 
-CANDIDATES_PER_VPL = 4  # candidates per VPL of the new generation's largest count
+CANDIDATES_PER_VPL = 4  # candidates per VPL of the budget (--vpls)
 MAX_CANDIDATES = 1 << 16
 POOL_SEED = 7
 
@@ -56,9 +56,9 @@ class Bounce(Stage):
     makes = ("vpls",)
 
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, first: int, k: int) -> None:
-        """`first`: the first generation's VPL count (the largest a later one gets)."""
+        """`first`: the frame's VPL budget (--vpls), which the generations share."""
         super().__init__(ctx, spec)
-        self.k = k
+        self.k, self.budget = k, first
         self.candidates = min(CANDIDATES_PER_VPL * first, MAX_CANDIDATES)
         ism = {"ISM": int(self.has("ism"))}
         self.progs = {
@@ -86,7 +86,7 @@ class Bounce(Stage):
         albedo[:, :3] = [mesh_albedo(m) for m in scene.meshes]
         counts = self.pool.counts(len(scene.meshes))
         albedo[:, 3] = np.where(counts > 0, areas / np.maximum(counts, 1), 0.0)
-        new_per = max(1, round(gen_per * min(mean_albedo(scene), 1.0)))
+        new_per = next_generation(gen_per, mean_albedo(scene))
         per = prev_per + new_per
         if self.next is None or self.next.buffer.size < subsets * per * VPL_BYTES:
             release_all(self.next.buffer if self.next else None)
@@ -105,7 +105,11 @@ class Bounce(Stage):
             "u_new_per": new_per,
             "u_clamp2": f.clamp2,
             "u_clamp_cap2": f.clamp_cap2,
-            "u_e_cut": cut_irradiance(f["lights"], f.sphere[1], params.splat_threshold, out.count),
+            # Every generation's volumes cut as the first's: the frame holds about the
+            # budget's VPLs, and E_cut is for N of them (cut_irradiance).
+            "u_e_cut": cut_irradiance(
+                f["lights"], f.sphere[1], params.splat_threshold, self.budget
+            ),
             "u_radius_scale": params.radius_scale,
             "u_seed": params.seed,
         }

@@ -15,6 +15,7 @@ from ..lights import KINDS
 from ..lights.point import ParaboloidPoint
 from ..scene import PointLight
 from ..settings import BuildConfig
+from .albedo import budget_capacity
 from .bounce import Bounce
 from .compact import Compact
 from .compose import Compose, NoIndirect
@@ -444,9 +445,11 @@ def _generations(config: BuildConfig, stages: list[StageSpec], k: int) -> dict[s
     bounce's stage, each generation's shadow maps before the next is made from its light,
     and the visibility input of the indirect stage."""
     ism = config.visibility == "ism"
+    # The generations share the budget: a frame's VPLs, of any generations, fit this.
+    most = budget_capacity(config.vpls, config.bounces, k * k)
     for g in range(1, config.bounces):
         if ism:
-            stages.append(_ism(config, f"vpls-{g}", f"-{g}", g * config.vpls, g))
+            stages.append(_ism(config, f"vpls-{g}", f"-{g}", most, g))
         last = g == config.bounces - 1
         inputs = {"scene": "scene", "vpls": f"vpls-{g}", "params": "params"}
         if ism:
@@ -457,7 +460,7 @@ def _generations(config: BuildConfig, stages: list[StageSpec], k: int) -> dict[s
         )
     if not ism:
         return {}
-    stages.append(_ism(config, "vpls", "", config.bounces * config.vpls, config.bounces))
+    stages.append(_ism(config, "vpls", "", most, config.bounces))
     return {"ism": "ism"}
 
 

@@ -20,7 +20,7 @@ from ..gpu import compute, set_uniforms
 from ..gpu.allocation import guard
 from ..gpu.resources import release_all
 from ..lights import LightsSetup
-from .albedo import generation_shares, mean_albedo
+from .albedo import budget_capacity, frame_per_subset, generation_shares, mean_albedo
 from .defines import (
     DEFINES,
     OUT_IMAGE,
@@ -181,21 +181,29 @@ class VplStage(Stage):
         return self.samplers[0]
 
     def first_count(self, f, sampler: _Sampler) -> int:
-        """This frame's first generation: the whole budget, or its share by power; a whole
-        number per interleaving subset, and for the grids a square of side a multiple of K
-        (so the frame's total may exceed the budget by a little there)."""
+        """This frame's first generation: the whole budget, or its share by power, a whole
+        number per interleaving subset (for the grids a square whose side is a multiple
+        of K): of those near the share, the one that brings the frame's total nearest the
+        budget, within `budget_capacity`."""
         if self.bounces == 1:
             return self.count
-        share = generation_shares(mean_albedo(self.get(f, "scene")), self.bounces)[0]
+        rho = mean_albedo(self.get(f, "scene"))
+        share = generation_shares(rho, self.bounces)[0]
+        subsets = self.k * self.k
+        cap = budget_capacity(self.count, self.bounces, subsets) // subsets
         if isinstance(sampler, _Importance):
-            subsets = self.k * self.k
-            return max(1, int(self.count * share) // subsets) * subsets
-        # The nearest such side (the squares are coarse: flooring would leave up to a
-        # third of the budget unused), within the buffer.
-        side = max(1, round(math.sqrt(self.count * share) / self.k)) * self.k
-        while side > self.k and side * side > self.count:
-            side -= self.k
-        return side * side
+            per = max(1, int(self.count * share) // subsets)
+            options = [per, per + 1]  # per VPLs a subset
+        else:  # sides K, 2K, … up to the budget's square: the squares are coarse
+            sides = range(self.k, math.isqrt(self.count) + 1, self.k)
+            options = [(s * s) // subsets for s in sides] or [1]
+
+        def total(p: int) -> int:  # the frame's VPLs a subset, with p in the first
+            return frame_per_subset(p, rho, self.bounces)
+
+        fits = [p for p in options if p * subsets <= self.count and total(p) <= cap]
+        best = min(fits or options[:1], key=lambda p: abs(total(p) * subsets - self.count))
+        return best * subsets
 
     def execute(self, f) -> None:
         rsm: RsmAtlas = self.get(f, "rsm")
