@@ -29,8 +29,8 @@ bench cornell-ism-fine-half $B --indirect interleaved --visibility ism --ism-qua
   bench cornell-ism-staged $B --indirect interleaved --visibility ism
   bench cornell-ism-fine-staged $B --indirect interleaved --visibility ism --ism-quality fine )
 bench cornell-b1 $B --indirect interleaved
-bench cornell-nf-rsm $B --indirect interleaved --near-field rsm  # the near field from the RSM
-bench cornell-ism-nf-rsm $B --indirect interleaved --visibility ism --near-field rsm
+bench cornell-nf-screen $B --indirect interleaved --near-field screen  # the default until 2026-12-21
+bench cornell-ism-nf-screen $B --indirect interleaved --visibility ism --near-field screen
 bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
 bench glossyroom-on $R --scene glossyroom --indirect interleaved --glossy on
 bench glossyroom-off $R --scene glossyroom --indirect interleaved --glossy off
@@ -40,7 +40,7 @@ python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
   -- $B --indirect interleaved --visibility ism \
   -- $B --indirect interleaved --visibility ism --bounces 2 2>&1 | tail -4
 bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
-bench atrium-nf-rsm $R --scene atrium --indirect interleaved --visibility ism --near-field rsm
+bench atrium-nf-screen $R --scene atrium --indirect interleaved --visibility ism --near-field screen
 [ -n "${QUICK:-}" ] && exit 0  # QUICK=1: the open issues' figures alone, about two minutes
 python3 bench/batch_scaling.py "$out/bs" --executors local --workers 1,2,4 --frames 48 \
   --size ${SIZE:-1920x1080} --vpls ${VPLS:-1024} 2>&1 | grep "^|"
