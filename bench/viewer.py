@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
-from rsmgi.bench import PAD_MS, GpuPad, run_bench
+from rsmgi.bench import GpuPad, pad_ms_for, run_bench
 from rsmgi.cli import _settings, build_parser
 from rsmgi.gpu.context import is_software
 from rsmgi.gpu.window import OffscreenSurface
@@ -46,7 +46,7 @@ def viewer_frames(viewer: Viewer, frames: int, warmup: int) -> dict:
     viewer.history.clear()
     viewer.frames = 0  # a software renderer times every 10th frame from here
     software = is_software(ctx)
-    pad = None if software else GpuPad(ctx, max([PAD_MS, *(2.0 * t for t in submit[1:])]))
+    pad = None if software else GpuPad(ctx, pad_ms_for(submit))
     for _ in range(frames):
         if pad:
             pad.run()

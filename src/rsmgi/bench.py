@@ -53,6 +53,13 @@ class GpuPad:
         self.prog.run(132 * 16)
 
 
+def pad_ms_for(submit_ms: list[float]) -> float:
+    """A pad that outlasts the submission of a frame (else the GPU waits for commands
+    inside the query): twice the slowest warm-up frame's, the first left out (it
+    compiles)."""
+    return max([PAD_MS, *(2.0 * t for t in submit_ms[1:])])
+
+
 def run_bench(
     ctx: moderngl.Context, scene: Scene, settings: RenderSettings, frames: int, warmup: int
 ) -> dict:
@@ -67,7 +74,7 @@ def run_bench(
     ctx.finish()
     software = is_software(ctx)
     # The pad must outlast the submission, or the GPU waits for commands inside the query.
-    pad_ms = max([PAD_MS, *(2.0 * t for t in warm_submit[1:])])  # the first compiles
+    pad_ms = pad_ms_for(warm_submit)
     pad = None if software else GpuPad(ctx, pad_ms)
 
     # 1. Per-pass times.

@@ -177,15 +177,15 @@ def egl_pci_bus_ids() -> list[str | None]:
     except (OSError, AttributeError):
         return []
     smi: list[dict[str, str]] | None = None
+    # NVIDIA's EGL may list every GPU whatever CUDA_VISIBLE_DEVICES says, while libcuda
+    # renumbers the visible ones: under that variable the ordinals disagree.
+    cuda_ok = "CUDA_VISIBLE_DEVICES" not in os.environ
     ids: list[str | None] = []
     for device in egl.devices():
         bus = _drm_pci_bus_id(egl, device)
         if bus is None and (uuid := egl.uuid(device)) is not None:
             smi = nvidia_smi_gpus() if smi is None else smi
             bus = next((g["pci"].lower() for g in smi if g["uuid"].lower() == uuid.lower()), None)
-        # NVIDIA's EGL may list every GPU whatever CUDA_VISIBLE_DEVICES says, while
-        # libcuda renumbers the visible ones: under that variable the ordinals disagree.
-        cuda_ok = "CUDA_VISIBLE_DEVICES" not in os.environ
         if bus is None and cuda_ok and (ordinal := egl.cuda_ordinal(device)) is not None:
             bus = cuda_pci_bus_id(ordinal)
         ids.append(bus)

@@ -171,17 +171,16 @@ class Viewer:
         with timer.section("window"):
             if split == 0.0:  # the display image as it is: blit it, with no copy first
                 size, fbo = right.size, self._framebuffer_of(right)
-                # imageStore'd (compose, or present for other views): a blit reads it
-                # through a framebuffer, which GL orders only after this barrier.
-                self.ctx.memory_barrier(moderngl.FRAMEBUFFER_BARRIER_BIT)
             else:
                 image, fbo = self._window_image()
                 bind_textures(self.blit, {"u_left": left, "u_right": right})
                 set_uniforms(self.blit, {"u_split": split})
                 image.bind_to_image(OUT_IMAGE, read=False, write=True)
                 self.blit.run(*groups(image.size, IMAGE_GROUP))
-                self.ctx.memory_barrier(moderngl.FRAMEBUFFER_BARRIER_BIT)
                 size = image.size
+            # Either image was imageStore'd (compose, present, or the copy above): a
+            # blit reads it through a framebuffer, which GL orders only after this.
+            self.ctx.memory_barrier(moderngl.FRAMEBUFFER_BARRIER_BIT)
             if size == self.size:
                 self.ctx.copy_framebuffer(target, fbo)
         target.use()
