@@ -28,11 +28,12 @@ uniform sampler2D u_normal;
 #include "gather_uniforms.glsl"
 
 const int THREADS = TILE_X * TILE_Y;
-// Staged VPL: (p, 1/d_min²), (n, n·p), (Φ, index), with p relative to u_origin.
+// Staged VPL: (p, 1/d_min²), (n, 0), (Φ, index), with p relative to u_origin.
 shared vec4 s_a[THREADS];
 shared vec4 s_b[THREADS];
 shared vec4 s_c[THREADS];
 shared uint s_count;
+#include "tile_box.glsl"
 
 void main() {
     int sx = int(gl_WorkGroupID.z) % u_k, sy = int(gl_WorkGroupID.z) / u_k;
@@ -66,21 +67,7 @@ void main() {
             hi = max(hi, p);
         }
     }
-    // The tile's bounding box by a tree reduction in shared memory (contended atomics on
-    // six words cost more than the whole gather of an interleaved subset).
-    s_a[tid] = vec4(lo, 0.0);
-    s_b[tid] = vec4(hi, 0.0);
-    barrier();
-    for (uint stride = uint(THREADS) / 2u; stride > 0u; stride >>= 1) {
-        if (tid < stride) {
-            s_a[tid] = min(s_a[tid], s_a[tid + stride]);
-            s_b[tid] = max(s_b[tid], s_b[tid + stride]);
-        }
-        barrier();
-    }
-    lo = s_a[0].xyz;
-    hi = s_b[0].xyz;
-    barrier();  // everyone has read the box before the VPL batches overwrite s_a, s_b
+    tile_box(tid, lo, hi);
     if (lo.x > hi.x) {  // background only (uniform across the group)
         for (int q = 0; q < PIXELS; ++q)
             if (inside[q]) imageStore(u_out, px[q], vec4(0.0));
@@ -96,13 +83,11 @@ void main() {
         if (idx < per_subset) {
             Vpl v = vpls[first + idx];
             vec3 p = v.position.xyz - u_origin;
-            float k_np = dot(v.normal.xyz, p);
-            // max over the box of n_vpl·(x − y) > 0 is needed for cosθ_vpl > 0 anywhere.
-            float reach = dot(v.normal.xyz, centre) + dot(abs(v.normal.xyz), half_extent) - k_np;
-            if (reach > 0.0 && any(greaterThan(v.flux.rgb, vec3(0.0)))) {
+            bool faces = vpl_faces_box(p, v.normal.xyz, centre, half_extent);
+            if (faces && any(greaterThan(v.flux.rgb, vec3(0.0)))) {
                 uint slot = atomicAdd(s_count, 1u);
                 s_a[slot] = vec4(p, vpl_inv_clamp2(v, u_clamp2, u_clamp_cap2));
-                s_b[slot] = vec4(v.normal.xyz, k_np);
+                s_b[slot] = vec4(v.normal.xyz, 0.0);
                 s_c[slot] = vec4(v.flux.rgb, float(first + idx));  // w: index, for its ISM
             }
         }
