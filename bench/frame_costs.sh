@@ -19,6 +19,10 @@ bench() {  # NAME FLAGS...: one rsmgi bench run of this tree, JSON in OUT
 { python3 bench/egl_devices.py; CUDA_VISIBLE_DEVICES=0 python3 -c "from rsmgi.batch import egl_device_of_ray_gpu
 print('a Ray actor given GPU 0 takes EGL device', egl_device_of_ray_gpu(0))"; } > "$out/pci.txt" 2>&1
 cat "$out/pci.txt"
+# BEFORE_SRC against this tree, alternating on the same card (the glossy gather's rewrite)
+G="--scene glossyroom $R --indirect interleaved --glossy on"
+python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
+  -- $G -- $G --visibility ism -- $B --indirect interleaved --visibility ism 2>&1 | tail -6
 bench cornell-ism-b1 $B --indirect interleaved --visibility ism
 bench cornell-ism-fine $B --indirect interleaved --visibility ism --ism-quality fine
 # fine's maps with half its points: what the build costs with map size and with points
@@ -36,9 +40,6 @@ bench glossyroom-on $R --scene glossyroom --indirect interleaved --glossy on
 bench glossyroom-off $R --scene glossyroom --indirect interleaved --glossy off
 python3 bench/viewer.py "$out/viewer.json" --size ${SIZE:-1920x1080} --frames 60 --panel on \
   --scene cornell --vpls ${VPLS:-1024} --indirect interleaved 2>&1 | tail -9
-python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
-  -- $B --indirect interleaved --visibility ism \
-  -- $B --indirect interleaved --visibility ism --bounces 2 2>&1 | tail -4
 bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
 bench atrium-nf-screen $R --scene atrium --indirect interleaved --visibility ism --near-field screen
 [ -n "${QUICK:-}" ] && exit 0  # QUICK=1: the open issues' figures alone, about two minutes

@@ -406,3 +406,25 @@ def test09_one_image_as_base_colour_and_metallic_roughness_is_decoded_for_each(c
         np.testing.assert_allclose(lobe[0], 0.8 * 128 / 255, atol=2e-3, err_msg=str(path))
         np.testing.assert_allclose(lobe[1], 0.5 * 64 / 255, atol=2e-3, err_msg=str(path))
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test10_one_filter_for_both_signals_is_two_filters(ctx):
+    """Interleaved at full resolution, the irradiance's filter also filters the glossy
+    radiance (InterleaveFilterPair): each of its two outputs is, to the bit, the plain
+    filter of that signal alone."""
+    from helpers import run_stage
+    from rsmgi.passes.gather import InterleaveFilter
+
+    r = render(ctx, load("glossyroom"), indirect="interleaved", glossy="on", **SMALL)
+    assert "glossy-filter" not in [s.name for s in r.stages]
+    f = r.frame
+    w, h = SMALL["width"], SMALL["height"]
+    for raw, fused in (("irradiance-raw", "irradiance"), ("glossy-raw", "glossy")):
+        inputs = {"raw": f[raw], "gbuffer": f.gbuffer, "camera": f["camera"]}
+        alone, _ = run_stage(ctx, InterleaveFilter, inputs, ("irradiance",),
+                                 width=w, height=h, k=4)  # fmt: skip
+        expect = raw_texture(alone["irradiance"])
+        assert np.abs(expect[..., :3]).max() > 0, raw
+        np.testing.assert_array_equal(raw_texture(f[fused]), expect, err_msg=raw)
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"

@@ -20,7 +20,7 @@ from .bounce import Bounce
 from .compact import Compact
 from .compose import Compose, NoIndirect
 from .direct import DirectStage
-from .gather import InterleavedGather, InterleaveFilter, TiledGather
+from .gather import InterleavedGather, InterleaveFilter, InterleaveFilterPair, TiledGather
 from .gbuffer import GBufferStage
 from .glossy import GlossyGather
 from .ism import IsmStage, RasterIsmStage
@@ -358,6 +358,15 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     else:
         filter_inputs["add"] = "irradiance-far"
     pattern = k if interleaved else PATTERN
+    # The glossy radiance is interleaved with the same K at full resolution: then one filter
+    # takes both signals (the weights and the G-buffer's taps shared).
+    fuse = glossy(config) and interleaved and not half
+    filter_cls, filter_outputs = InterleaveFilter, {"irradiance": out}
+    if glossy(config):
+        stages += _glossy_stages(config, k, visibility, filtered=not fuse)
+    if fuse:
+        filter_cls, filter_inputs["raw2"] = InterleaveFilterPair, "glossy-raw"
+        filter_outputs["radiance"] = "glossy"
     stages += [
         _spec(
             near_cls,
@@ -370,17 +379,15 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
             **near_options,
         ),
         _spec(
-            InterleaveFilter,
+            filter_cls,
             "filter",
             filter_inputs,
-            {"irradiance": out},
+            filter_outputs,
             width=iw,
             height=ih,
             k=pattern,
         ),
     ]
-    if glossy(config):
-        stages += _glossy_stages(config, k, visibility)
     if half:
         stages.append(
             _spec(
@@ -400,15 +407,18 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     return stages
 
 
-def _glossy_stages(config: BuildConfig, k: int, visibility: dict) -> list[StageSpec]:
-    """The glossy part at full resolution, interleaved with the VPLs' subsets and filtered
-    where they are (K > 1)."""
+def _glossy_stages(
+    config: BuildConfig, k: int, visibility: dict, filtered: bool
+) -> list[StageSpec]:
+    """The glossy part at full resolution, interleaved with the VPLs' subsets and, where
+    they are (K > 1), filtered: by its own filter, or with `filtered` False by the
+    irradiance's (InterleaveFilterPair)."""
     size = {"width": config.width, "height": config.height}
     k = k if _interleaved(config) else 1
     inputs = {**_same("gbuffer", "vpls", "camera"), **visibility}
     out = "glossy-raw" if k > 1 else "glossy"
     stages = [_spec(GlossyGather, "glossy", inputs, {"radiance": out}, k=k, **size)]
-    if k > 1:
+    if k > 1 and filtered:
         stages.append(
             _spec(
                 InterleaveFilter,

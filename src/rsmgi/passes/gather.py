@@ -16,7 +16,7 @@ import moderngl
 
 from ..gpu import compute, set_uniforms
 from . import compact
-from .defines import DEFINES, FILTER_LONG, FILTER_SHORT, OUT_IMAGE
+from .defines import DEFINES, FILTER_LONG, FILTER_SHORT, OUT_IMAGE, OUT_IMAGE_2
 from .fullscreen import bind_textures
 from .stage import Stage, StageSpec
 
@@ -117,6 +117,7 @@ class InterleaveFilter(Stage):
     # compact G-buffer, read instead of position and normal
     may_need = ("add", "compact")
     makes = ("irradiance",)
+    second = False  # InterleaveFilterPair: a second signal with the same weights
 
     def __init__(
         self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, k: int
@@ -125,25 +126,24 @@ class InterleaveFilter(Stage):
         self.size = (width, height)
         self.k = k
         packed = compact.defines(k) if "compact" in spec.inputs else {}
+        add = int("add" in spec.inputs)
+        base = {**DEFINES, "K": k, "SECOND": int(self.second), **packed}
         # The horizontal pass writes half floats for the vertical one, which writes floats.
         self.progs = [
-            compute(
-                ctx,
-                "gather_filter.glsl",
-                {**DEFINES, "K": k, "HORIZONTAL": h, "OUT_FORMAT": fmt, "ADD": add, **packed},
-            )
-            for h, fmt, add in ((1, "rgba16f", 0), (0, "rgba32f", int("add" in spec.inputs)))
+            compute(ctx, "gather_filter.glsl", {**base, "HORIZONTAL": h, "OUT_FORMAT": f, "ADD": a})
+            for h, f, a in ((1, "rgba16f", 0), (0, "rgba32f", add))
         ]
-        self.half = ctx.texture(self.size, 4, dtype="f2")
-        self.irradiance = ctx.texture(self.size, 4, dtype="f4")
+        n = 2 if self.second else 1
+        self.half = [ctx.texture(self.size, 4, dtype="f2") for _ in range(n)]
+        self.out = [ctx.texture(self.size, 4, dtype="f4") for _ in range(n)]
 
     def execute(self, f) -> None:
-        raw, camera = self.get(f, "raw"), self.get(f, "camera")
+        raw, camera = self._raw(f), self.get(f, "camera")
         w, h = self.size
         # Horizontal strips of 64×4 pixels, then vertical strips of 4×64.
         passes = (
             (raw, self.half, (_groups(w, FILTER_LONG), _groups(h, FILTER_SHORT))),
-            (self.half, self.irradiance, (_groups(w, FILTER_SHORT), _groups(h, FILTER_LONG))),
+            (self.half, self.out, (_groups(w, FILTER_SHORT), _groups(h, FILTER_LONG))),
         )
         for prog, (src, dst, grid) in zip(self.progs, passes, strict=True):
             set_uniforms(
@@ -154,11 +154,37 @@ class InterleaveFilter(Stage):
                     "u_normal_cos": FILTER_NORMAL_COS,
                 },
             )
-            textures = {"u_irradiance": src, **_gbuffer_textures(self, f, prog)}
-            if dst is self.irradiance and self.has("add"):
+            textures = {"u_irradiance": src[0], **_gbuffer_textures(self, f, prog)}
+            if self.second:
+                textures["u_second"] = src[1]
+                dst[1].bind_to_image(OUT_IMAGE_2, read=False, write=True)
+            if dst is self.out and self.has("add"):
                 textures["u_add"] = self.get(f, "add")
             bind_textures(prog, textures)
-            dst.bind_to_image(OUT_IMAGE, read=False, write=True)
+            dst[0].bind_to_image(OUT_IMAGE, read=False, write=True)
             prog.run(*grid)
             self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
-        self.put(f, "irradiance", self.irradiance)
+        self._put(f)
+
+    def _raw(self, f) -> list:
+        return [self.get(f, "raw")]
+
+    def _put(self, f) -> None:
+        self.put(f, "irradiance", self.out[0])
+
+
+class InterleaveFilterPair(InterleaveFilter):
+    """The filter of two interleaved signals of the same pixels, in one pass each way
+    (the diffuse irradiance and the glossy radiance): the weights and the G-buffer's
+    taps are shared.  needs: raw, raw2, gbuffer, camera  ->  makes: irradiance, radiance"""
+
+    needs = ("raw", "raw2", "gbuffer", "camera")
+    makes = ("irradiance", "radiance")
+    second = True
+
+    def _raw(self, f) -> list:
+        return [self.get(f, "raw"), self.get(f, "raw2")]
+
+    def _put(self, f) -> None:
+        super()._put(f)
+        self.put(f, "radiance", self.out[1])

@@ -5,7 +5,9 @@
 // pixel and, measured, leaves 2–3× the error). A neighbour counts only if it lies on this
 // pixel's surface: close to its tangent plane (relative to the distance from the camera)
 // and with a similar normal. Each group stages its strip of pixels, with an apron of K−1
-// on both sides, in shared memory, so every pixel is fetched once per pass.
+// on both sides, in shared memory, so every pixel is fetched once per pass. With SECOND,
+// a second signal of the same pixels (the glossy radiance) is filtered with the same
+// weights in the same pass: the G-buffer's taps, most of the bytes, are read once.
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
@@ -33,6 +35,11 @@ uniform float u_normal_cos;       // smallest accepted n_i · n_j
 #if ADD
 uniform sampler2D u_add;          // added after filtering (the vertical pass)
 #endif
+#if SECOND
+layout(OUT_FORMAT, binding = OUT_IMAGE_2) writeonly uniform image2D u_out_2;
+uniform sampler2D u_second;
+shared vec4 s_sec[ACROSS * ROW];
+#endif
 
 shared vec4 s_pos[ACROSS * ROW];
 shared vec4 s_nrm[ACROSS * ROW];
@@ -58,16 +65,25 @@ void main() {
 #endif
         s_pos[b * ROW + t] = ok ? pos : vec4(0.0);
         s_irr[b * ROW + t] = texelFetch(u_irradiance, c, 0);
+#if SECOND
+        s_sec[b * ROW + t] = texelFetch(u_second, c, 0);
+#endif
     }
     barrier();
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(p, size))) return;
     int centre = b * ROW + a + APRON;
     vec4 x = s_pos[centre];
-    if (x.w == 0.0) { imageStore(u_out, p, vec4(0.0)); return; }  // no light, nothing to add
+    if (x.w == 0.0) {  // no light, nothing to add
+        imageStore(u_out, p, vec4(0.0));
+#if SECOND
+        imageStore(u_out_2, p, vec4(0.0));
+#endif
+        return;
+    }
     vec3 n = s_nrm[centre].xyz;
     float tol = u_plane_tolerance * distance(x.xyz, u_eye);
-    vec3 sum = vec3(0.0);
+    vec3 sum = vec3(0.0), sum_2 = vec3(0.0);
     float weight = 0.0;
     for (int t = 1 - K; t < K; ++t) {
         vec4 y = s_pos[centre + t];
@@ -75,6 +91,9 @@ void main() {
         if (y.w != 0.0 && abs(dot(n, y.xyz - x.xyz)) <= tol && dot(n, m) >= u_normal_cos) {
             float w = float(K - abs(t));
             sum += w * s_irr[centre + t].rgb;
+#if SECOND
+            sum_2 += w * s_sec[centre + t].rgb;
+#endif
             weight += w;
         }
     }
@@ -83,5 +102,8 @@ void main() {
     filtered += texelFetch(u_add, p, 0).rgb;
 #endif
     imageStore(u_out, p, vec4(filtered, 0.0));
+#if SECOND
+    imageStore(u_out_2, p, vec4(sum_2 / max(weight, 1.0), 0.0));
+#endif
 }
 #endif
