@@ -177,6 +177,7 @@ void main() {
             float g = c_x * c_y * inv * min(inv, a.w);  // vpl_geometry_pi
             float dist = d2 * rd;
 #if ISM
+            // (the map's frame not staged: 6 vec4s a VPL already, at GL's 32 KB minimum)
             g *= ism_visibility(int(s_c[j].w), -d, dist, b.xyz, n);
             if (g <= 0.0) continue;
 #endif

@@ -7,12 +7,14 @@ uniform float u_ism_bias_rel;   // relative depth bias
 uniform float u_ism_bias_abs;   // absolute depth bias (m), about the point spacing
 uniform bool u_ism_receiver_plane;  // compare at the texel's centre (--ism-quality fine)
 
-// d: from the VPL to x, of length dist.
-float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
-    vec3 t, b;
-    ism_basis(n, t, b);
-    vec3 local = vec3(dot(d, t), dot(d, b), dot(d, n)) / dist;
-    ivec2 texel = ism_texel(index, local, u_ism_map_size, u_ism_tiles_x);
+// d: from the VPL to x, of length dist; (t, b, n) the VPL's frame (ism_basis), which the
+// gathers stage once per VPL: per pair this takes one reciprocal (the paraboloid's
+// uv = (d·t, d·b) / (|d| + d·n), paraboloid_encode of d/|d| without the normalisation).
+float ism_visibility_in(int index, vec3 d, float dist, vec3 n, vec3 t, vec3 b, vec3 nx) {
+    vec2 uv = vec2(dot(d, t), dot(d, b)) / (dist + max(dot(d, n), 0.0));
+    ivec2 tile = ism_tile(index, u_ism_map_size, u_ism_tiles_x);
+    ivec2 q = ivec2((uv * 0.5 + 0.5) * float(u_ism_map_size));
+    ivec2 texel = tile + clamp(q, ivec2(0), ivec2(u_ism_map_size - 1));
     float stored = texelFetch(u_ism, texel, 0).r;
     if (stored < 0.0) return 1.0;
     float depth = dist;
@@ -24,10 +26,15 @@ float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
         // compare that depth instead (adaptive depth bias, Dou et al. 2014): a surface
         // no longer shadows itself, and the biases can be small enough for thin occluders.
         // Where the plane meets it farther, x's own distance is kept, so this only lights.
-        ivec2 tile = ism_tile(index, u_ism_map_size, u_ism_tiles_x);
         vec3 c = ism_texel_direction(texel, tile, u_ism_map_size);
         float along_x = dot(nx, d), along_c = dot(nx, c.x * t + c.y * b + c.z * n) * dist;
         if (along_x * along_c > 0.0) depth = min(dist, dist * along_x / along_c);
     }
     return depth <= stored * (1.0 + u_ism_bias_rel) + u_ism_bias_abs ? 1.0 : 0.0;
+}
+
+float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
+    vec3 t, b;
+    ism_basis(n, t, b);
+    return ism_visibility_in(index, d, dist, n, t, b, nx);
 }
