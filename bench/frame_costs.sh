@@ -25,24 +25,24 @@ python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
   -- $G -- $G --visibility ism -- $B --indirect interleaved --visibility ism 2>&1 | tail -6
 bench cornell-ism-b1 $B --indirect interleaved --visibility ism
 bench cornell-ism-fine $B --indirect interleaved --visibility ism --ism-quality fine
-# fine's maps with half its points: what the build costs with map size and with points
-bench cornell-ism-fine-half $B --indirect interleaved --visibility ism --ism-quality fine --ism-points 131072
 # STAGED=DIR: an experiment's src, timed beside cornell-ism-b1 and cornell-ism-fine (same
 # run, same card); bench/experiments/README.md lists them
 [ -n "${STAGED:-}" ] && ( export PYTHONPATH="$STAGED:${PYTHONPATH:-}"
   bench cornell-ism-staged $B --indirect interleaved --visibility ism
   bench cornell-ism-fine-staged $B --indirect interleaved --visibility ism --ism-quality fine )
 bench cornell-b1 $B --indirect interleaved
-bench cornell-nf-screen $B --indirect interleaved --near-field screen  # the default until 2026-12-21
-bench cornell-ism-nf-screen $B --indirect interleaved --visibility ism --near-field screen
 bench cornell-ism-b2 $B --indirect interleaved --visibility ism --bounces 2
 bench glossyroom-on $R --scene glossyroom --indirect interleaved --glossy on
 bench glossyroom-off $R --scene glossyroom --indirect interleaved --glossy off
 python3 bench/viewer.py "$out/viewer.json" --size ${SIZE:-1920x1080} --frames 60 --panel on \
   --scene cornell --vpls ${VPLS:-1024} --indirect interleaved 2>&1 | tail -9
 bench atrium-compute-ism $R --scene atrium --indirect interleaved --visibility ism --raster compute
-bench atrium-nf-screen $R --scene atrium --indirect interleaved --visibility ism --near-field screen
 [ -n "${QUICK:-}" ] && exit 0  # QUICK=1: the open issues' figures alone, about two minutes
+# fine's maps with half its points: what the build costs with map size and with points
+bench cornell-ism-fine-half $B --indirect interleaved --visibility ism --ism-quality fine --ism-points 131072
+bench cornell-nf-screen $B --indirect interleaved --near-field screen  # the default until 2026-12-21
+bench cornell-ism-nf-screen $B --indirect interleaved --visibility ism --near-field screen
+bench atrium-nf-screen $R --scene atrium --indirect interleaved --visibility ism --near-field screen
 python3 bench/batch_scaling.py "$out/bs" --executors local --workers 1,2,4 --frames 48 \
   --size ${SIZE:-1920x1080} --vpls ${VPLS:-1024} 2>&1 | grep "^|"
 bench cornell-ism-b3 $B --indirect interleaved --visibility ism --bounces 3
