@@ -7,9 +7,7 @@
 // savings, neither changing the result:
 //  * a VPL whose plane has the whole tile's bounding box behind it (cosθ_vpl ≤ 0 for every
 //    pixel) or that carries no flux is dropped for the tile before the pixel loop;
-//  * per pair, no square root: vpl_geometry_pi (vpl.glsl) needs one reciprocal; with
-//    shadow maps one reciprocal square root, and the lookup one reciprocal more (the
-//    VPL's map frame is staged with it).
+//  * per pair, no square root: vpl_geometry_pi (vpl.glsl) needs one reciprocal.
 // Positions are taken relative to u_origin (the scene's centre).
 #include "common.glsl"
 #include "vpl.glsl"
@@ -30,15 +28,10 @@ uniform sampler2D u_normal;
 #include "gather_uniforms.glsl"
 
 const int THREADS = TILE_X * TILE_Y;
-// Staged VPL: (p, 1/d_min²), (n, 0), (Φ, index), with p relative to u_origin; with ISM
-// also its map's frame.
+// Staged VPL: (p, 1/d_min²), (n, 0), (Φ, index), with p relative to u_origin.
 shared vec4 s_a[THREADS];
 shared vec4 s_b[THREADS];
 shared vec4 s_c[THREADS];
-#if ISM
-shared vec4 s_t[THREADS];   // the VPL's frame for its map (ism_basis): tangent,
-shared vec4 s_tb[THREADS];  // bitangent
-#endif
 shared uint s_count;
 #include "tile_box.glsl"
 
@@ -96,12 +89,6 @@ void main() {
                 s_a[slot] = vec4(p, vpl_inv_clamp2(v, u_clamp2, u_clamp_cap2));
                 s_b[slot] = vec4(v.normal.xyz, 0.0);
                 s_c[slot] = vec4(v.flux.rgb, float(first + idx));  // w: index, for its ISM
-#if ISM
-                vec3 t, tb;
-                ism_basis(v.normal.xyz, t, tb);
-                s_t[slot] = vec4(t, 0.0);
-                s_tb[slot] = vec4(tb, 0.0);
-#endif
             }
         }
         barrier();
@@ -109,18 +96,13 @@ void main() {
         for (uint j = 0u; j < count; ++j) {
             vec4 a = s_a[j], b = s_b[j];
             vec3 flux = s_c[j].rgb;
-#if ISM
-            vec3 t = s_t[j].xyz, tb = s_tb[j].xyz;
-#endif
             for (int q = 0; q < PIXELS; ++q) {
                 vec3 d = a.xyz - pos[q];
-#if ISM
-                float dist;
-                float w = vpl_geometry_pi_dist(d, n[q], b.xyz, a.w, dist);  // 1/π at the end
-                if (w > 0.0)  // only pairs that carry light pay for the lookup
-                    w *= ism_visibility_in(int(s_c[j].w), -d, dist, b.xyz, t, tb, n[q]);
-#else
                 float w = vpl_geometry_pi(d, n[q], b.xyz, a.w);  // 1/π at the end
+#if ISM
+                if (w > 0.0) {  // only pairs that carry light pay for the lookup
+                    w *= ism_visibility(int(s_c[j].w), -d, length(d), b.xyz, n[q]);
+                }
 #endif
                 acc[q] += flux * w;
             }

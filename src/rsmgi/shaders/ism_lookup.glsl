@@ -7,10 +7,11 @@ uniform float u_ism_bias_rel;   // relative depth bias
 uniform float u_ism_bias_abs;   // absolute depth bias (m), about the point spacing
 uniform bool u_ism_receiver_plane;  // compare at the texel's centre (--ism-quality fine)
 
-// d: from the VPL to x, of length dist; (t, b, n) the VPL's frame (ism_basis), which the
-// gathers stage once per VPL: per pair this takes one reciprocal (the paraboloid's
-// uv = (d·t, d·b) / (|d| + d·n), paraboloid_encode of d/|d| without the normalisation).
-float ism_visibility_in(int index, vec3 d, float dist, vec3 n, vec3 t, vec3 b, vec3 nx) {
+// d: from the VPL to x, of length dist. The paraboloid's uv = (d·t, d·b) / (|d| + d·n) is
+// paraboloid_encode of d/|d|, with one reciprocal and no normalisation.
+float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
+    vec3 t, b;
+    ism_basis(n, t, b);
     vec2 uv = vec2(dot(d, t), dot(d, b)) / (dist + max(dot(d, n), 0.0));
     ivec2 tile = ism_tile(index, u_ism_map_size, u_ism_tiles_x);
     ivec2 q = ivec2((uv * 0.5 + 0.5) * float(u_ism_map_size));
@@ -31,10 +32,4 @@ float ism_visibility_in(int index, vec3 d, float dist, vec3 n, vec3 t, vec3 b, v
         if (along_x * along_c > 0.0) depth = min(dist, dist * along_x / along_c);
     }
     return depth <= stored * (1.0 + u_ism_bias_rel) + u_ism_bias_abs ? 1.0 : 0.0;
-}
-
-float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
-    vec3 t, b;
-    ism_basis(n, t, b);
-    return ism_visibility_in(index, d, dist, n, t, b, nx);
 }

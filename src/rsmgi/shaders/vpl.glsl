@@ -31,13 +31,6 @@ float vpl_geometry_pi(vec3 d, vec3 n_x, vec3 n_y, float inv_clamp2) {
     return max(dot(n_x, d), 0.0) * max(-dot(n_y, d), 0.0) * inv * min(inv, inv_clamp2);
 }
 
-// The same, and |d| from one reciprocal square root (for the shadow maps' lookup).
-float vpl_geometry_pi_dist(vec3 d, vec3 n_x, vec3 n_y, float inv_clamp2, out float dist) {
-    float d2 = max(dot(d, d), 1e-12), r = inversesqrt(d2), inv = r * r;
-    dist = d2 * r;
-    return max(dot(n_x, d), 0.0) * max(-dot(n_y, d), 0.0) * inv * min(inv, inv_clamp2);
-}
-
 // The distance clamp, split with the near field (docs/technique.md): a VPL stands for a
 // patch of lit surface of area A = Φ/M (flux over exitance), and no point receives more
 // from it than from a disc of that area, so its 1/d² is clamped at a multiple of the

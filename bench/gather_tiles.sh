@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The interleaved gather's work-group shape on the card (RSMGI_GATHER_TILE="x,y,pixels"),
+# with and without ISM, and the glossy gather before/after against BEFORE_SRC:
+#   bash bench/gather_tiles.sh OUT_DIR BEFORE_SRC
+set -u
+out=$1; before=$2
+mkdir -p "$out"
+R="--width 1920 --height 1080 --vpls 1024 --indirect interleaved --frames ${FRAMES:-10}"
+G="--scene glossyroom $R --glossy on"
+python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
+  -- $G -- $G --visibility ism 2>&1 | grep "^|"
+for tile in 16,16,1 16,8,2 8,8,4 16,16,2 32,8,1 16,8,1 32,4,2 16,4,4; do
+  for vis in none ism; do
+    RSMGI_GATHER_TILE=$tile python3 -m rsmgi bench --scene cornell $R --visibility $vis \
+      > "$out/tile-$tile-$vis.txt" 2>&1
+    echo "$tile $vis $(grep -E '^(indirect|frame GPU)' "$out/tile-$tile-$vis.txt" | tr -s ' ' | tr '\n' ' ')"
+  done
+done
