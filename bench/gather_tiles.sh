@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The interleaved gather's work-group shape on the card (RSMGI_GATHER_TILE="x,y,pixels"),
-# with and without ISM, and the glossy gather before/after against BEFORE_SRC:
+# with and without ISM, the glossy gather before/after against BEFORE_SRC, and its shape
+# (RSMGI_GLOSSY_TILE):
 #   bash bench/gather_tiles.sh OUT_DIR BEFORE_SRC
 set -u
 out=$1; before=$2
@@ -14,5 +15,13 @@ for tile in 16,16,1 16,8,2 8,8,4 16,16,2 32,8,1 16,8,1 32,4,2 16,4,4; do
     RSMGI_GATHER_TILE=$tile python3 -m rsmgi bench --scene cornell $R --visibility $vis \
       > "$out/tile-$tile-$vis.txt" 2>&1
     echo "$tile $vis $(grep -E '^(indirect|frame GPU)' "$out/tile-$tile-$vis.txt" | tr -s ' ' | tr '\n' ' ')"
+  done
+done
+# The glossy gather's shape (RSMGI_GLOSSY_TILE), glossyroom with glossy on
+for tile in 16,16,1 16,8,2 8,8,4 16,4,4 8,4,8; do
+  for vis in none ism; do
+    RSMGI_GLOSSY_TILE=$tile python3 -m rsmgi bench $G --visibility $vis \
+      > "$out/glossy-$tile-$vis.txt" 2>&1
+    echo "glossy $tile $vis $(grep -E '^(glossy|frame GPU)' "$out/glossy-$tile-$vis.txt" | tr -s ' ' | tr '\n' ' ')"
   done
 done

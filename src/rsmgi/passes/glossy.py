@@ -9,12 +9,19 @@ needs: gbuffer, vpls, camera, [ism]  ->  makes: radiance (W/(m² sr), signed)
 
 from __future__ import annotations
 
+import os
+
 import moderngl
 
 from ..gpu import compute, set_uniforms
-from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
+from .defines import DEFINES, OUT_IMAGE
 from .gather import bind_vpl_sum
 from .stage import Stage, StageSpec
+
+# Work-group shape: TILE_X × TILE_Y threads, PIXELS pixels each (as gather.py's);
+# RSMGI_GLOSSY_TILE="x,y,p" overrides it for tuning (bench/gather_tiles.sh).
+_OVERRIDE = os.environ.get("RSMGI_GLOSSY_TILE")
+GLOSSY_TILE = tuple(int(v) for v in _OVERRIDE.split(",")) if _OVERRIDE else (16, 16, 1)
 
 
 def _groups(n: int, size: int) -> int:
@@ -31,10 +38,12 @@ class GlossyGather(Stage):
     ) -> None:
         super().__init__(ctx, spec)
         self.size, self.k = (width, height), k
+        self.tile = tx, ty, px = GLOSSY_TILE
         defines = {
             **DEFINES,
-            "TILE_X": IMAGE_GROUP,
-            "TILE_Y": IMAGE_GROUP,
+            "TILE_X": tx,
+            "TILE_Y": ty,
+            "PIXELS": px,
             "OUT_FORMAT": "rgba16f" if k > 1 else "rgba32f",  # K > 1: read by the filter alone
             "ISM": int(self.has("ism")),
         }
@@ -48,8 +57,7 @@ class GlossyGather(Stage):
         set_uniforms(self.prog, {"u_eye": self.get(f, "camera").eye})
         self.radiance.bind_to_image(OUT_IMAGE, read=False, write=True)
         w, h, k = *self.size, self.k
-        self.prog.run(
-            _groups(_groups(w, k), IMAGE_GROUP), _groups(_groups(h, k), IMAGE_GROUP), k * k
-        )
+        tx, ty, px = self.tile
+        self.prog.run(_groups(_groups(w, k), tx), _groups(_groups(h, k), ty * px), k * k)
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         self.put(f, "radiance", self.radiance)

@@ -64,24 +64,43 @@ void main() {
         s_glossy = 0u;
     }
     barrier();
-    ivec2 px = ivec2(gl_GlobalInvocationID.xy) * u_k + ivec2(sx, sy);
-    bool inside = all(lessThan(px, u_image_size));
-    ivec2 at = min(px, u_image_size - 1);
-    vec4 p4 = texelFetch(u_position, at, 0);
-    vec4 n4 = texelFetch(u_normal, at, 0);
-    vec4 a4 = texelFetch(u_albedo, at, 0);
-    bool live = inside && p4.w != 0.0;
-    bool glossy = live && n4.w >= 0.0;
-    if (glossy) atomicAdd(s_glossy, 1u);
-    vec3 x = p4.xyz - u_origin, n = n4.xyz, base = a4.rgb;
-    vec3 v = normalize(u_eye - p4.xyz);
-    vec3 lambert = diffuse_brdf(base);
-    vec3 acc = vec3(0.0);
-    vec3 lo = live ? x : vec3(1e30), hi = live ? x : vec3(-1e30);
+    // This thread's PIXELS pixels: rows PIXELS apart within the tile, as in gather.glsl, so
+    // that each staged VPL read from shared memory (what binds this loop) serves several.
+    vec3 x[PIXELS], n[PIXELS], v[PIXELS], base[PIXELS], acc[PIXELS];
+    vec2 lobe[PIXELS];  // (roughness, metallic)
+    ivec2 px[PIXELS];
+    bool inside[PIXELS], live[PIXELS], glossy[PIXELS];
+    bool any_glossy = false;
+    vec3 lo = vec3(1e30), hi = vec3(-1e30);
+    for (int q = 0; q < PIXELS; ++q) {
+        ivec2 sub = ivec2(gl_WorkGroupID.x * TILE_X + gl_LocalInvocationID.x,
+                          (gl_WorkGroupID.y * TILE_Y + gl_LocalInvocationID.y) * PIXELS + q);
+        px[q] = sub * u_k + ivec2(sx, sy);
+        inside[q] = all(lessThan(px[q], u_image_size));
+        ivec2 at = min(px[q], u_image_size - 1);
+        vec4 p4 = texelFetch(u_position, at, 0);
+        vec4 n4 = texelFetch(u_normal, at, 0);
+        vec4 a4 = texelFetch(u_albedo, at, 0);
+        live[q] = inside[q] && p4.w != 0.0;
+        glossy[q] = live[q] && n4.w >= 0.0;
+        any_glossy = any_glossy || glossy[q];
+        x[q] = p4.xyz - u_origin;
+        n[q] = n4.xyz;
+        base[q] = a4.rgb;
+        lobe[q] = vec2(n4.w, a4.a);
+        v[q] = normalize(u_eye - p4.xyz);
+        acc[q] = vec3(0.0);
+        if (live[q]) {
+            lo = min(lo, x[q]);
+            hi = max(hi, x[q]);
+        }
+    }
+    if (any_glossy) atomicAdd(s_glossy, 1u);
     tile_box(tid, lo, hi);  // its barriers also publish s_glossy
     bool tile_glossy = s_glossy != 0u;
     if (lo.x > hi.x) {  // background only (uniform across the group)
-        if (inside) imageStore(u_out, px, vec4(0.0));
+        for (int q = 0; q < PIXELS; ++q)
+            if (inside[q]) imageStore(u_out, px[q], vec4(0.0));
         return;
     }
     vec3 centre = 0.5 * (lo + hi), half_extent = 0.5 * (hi - lo);
@@ -105,25 +124,31 @@ void main() {
         }
         barrier();
         uint count = s_count;
-        for (uint j = 0u; live && j < count; ++j) {
+        for (uint j = 0u; j < count; ++j) {
             vec4 a = s_a[j], b = s_b[j];
-            if (!glossy && b.w < 0.0) continue;  // both diffuse: the other stages have it
-            vec3 d = a.xyz - x;
-            float g = vpl_geometry_pi(d, n, b.xyz, a.w);
-            if (g <= 0.0) continue;
-            float dist = length(d);
+            for (int q = 0; q < PIXELS; ++q) {
+                if (!live[q] || (!glossy[q] && b.w < 0.0)) continue;  // both diffuse: not ours
+                vec3 d = a.xyz - x[q];
+                float g = vpl_geometry_pi(d, n[q], b.xyz, a.w);
+                if (g <= 0.0) continue;
+                float dist = length(d);
 #if ISM
-            g *= ism_visibility(int(s_c[j].w), -d, dist, b.xyz, n);
-            if (g <= 0.0) continue;
+                g *= ism_visibility(int(s_c[j].w), -d, dist, b.xyz, n[q]);
+                if (g <= 0.0) continue;
 #endif
-            vec3 l = d / dist;
-            vec3 f = glossy ? gltf_brdf(base, a4.a, n4.w, VPL_ROUGHNESS_MIN, n, l, v) : lambert;
-            acc += g * (f * vpl_emission(b, s_c[j], s_d[j], -l) - lambert * (s_c[j].rgb / PI));
+                vec3 l = d / dist;
+                vec3 lambert = diffuse_brdf(base[q]);
+                vec3 f = glossy[q] ? gltf_brdf(base[q], lobe[q].y, lobe[q].x, VPL_ROUGHNESS_MIN,
+                                               n[q], l, v[q]) : lambert;
+                vec4 c = s_c[j];
+                acc[q] += g * (f * vpl_emission(b, c, s_d[j], -l) - lambert * (c.rgb / PI));
+            }
         }
         barrier();
         if (tid == 0u) s_count = 0u;
         barrier();
     }
-    if (inside) imageStore(u_out, px, vec4(acc * float(u_k * u_k), 0.0));
+    for (int q = 0; q < PIXELS; ++q)
+        if (inside[q]) imageStore(u_out, px[q], vec4(acc[q] * float(u_k * u_k), 0.0));
 }
 #endif
