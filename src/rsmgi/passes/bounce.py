@@ -124,8 +124,7 @@ class Bounce(Stage):
         if self.has("ism"):
             ism = self.get(f, "ism")
             prog = self.progs["BOUNCE_CANDIDATES"]
-            bind_textures(prog, {"u_ism": ism.texture})
-            set_uniforms(prog, ism.uniforms())
+            bind_textures(prog, ism.bind(prog))
         self._run("BOUNCE_CANDIDATES", uniforms, min(self.candidates, MAX_GROUPS_X))
         self._run("BOUNCE_SCAN", uniforms, 1)
         self._run("BOUNCE_EMIT", uniforms, -(-out.count // VPL_LOCAL_SIZE))

@@ -49,8 +49,7 @@ def bind_vpl_sum(stage: Stage, f, prog, textures: dict, size: tuple[int, int], k
     stage's imperfect shadow maps where it has them, the VPLs and their uniforms."""
     if stage.has("ism"):
         ism = stage.get(f, "ism")
-        textures = {**textures, "u_ism": ism.texture}
-        set_uniforms(prog, ism.uniforms())
+        textures = {**textures, **ism.bind(prog)}
     bind_textures(prog, textures)
     vpls = stage.get(f, "vpls")
     set_uniforms(

@@ -25,7 +25,9 @@ from ..gpu import compute, max_image_size, program, set_uniforms
 from ..scene import Scene
 from .defines import (
     DEFINES,
+    ISM_BUFFER,
     ISM_BUILD_MAX_SIZE,
+    ISM_DEPTHS_BINDING,
     ISM_POINT_RADIUS,
     ISM_WORLD_POINTS_BINDING,
     MAX_GROUPS_X,
@@ -65,6 +67,7 @@ LOOKUPS = {"fast": IsmLookup(0.25, 3.0, False), "fine": IsmLookup(0.05, 1.5, Tru
 @dataclass
 class IsmAtlas:
     texture: moderngl.Texture  # filled depths (distance from the VPL), -1 = nothing seen
+    buffer: moderngl.Buffer  # the same, row by row, for the lookups (ism_lookup.glsl)
     map_size: int
     tiles_x: int
     bias_rel: float
@@ -79,6 +82,16 @@ class IsmAtlas:
             "u_ism_bias_abs": self.bias_abs,
             "u_ism_receiver_plane": self.receiver_plane,
         }
+
+    def bind(self, prog) -> dict:
+        """Set a looking-up program's uniforms and bind the depths; returns the textures
+        it must bind as well."""
+        set_uniforms(prog, self.uniforms())
+        if not ISM_BUFFER:
+            return {"u_ism": self.texture}
+        set_uniforms(prog, {"u_ism_atlas_width": self.texture.width})
+        self.buffer.bind_to_storage_buffer(ISM_DEPTHS_BINDING)
+        return {}
 
 
 def _coprime_stride(n: int) -> int:
@@ -122,6 +135,7 @@ class IsmStage(Stage):
         self.depth = ctx.texture(size, 1, dtype="f4")
         self.depth.build_mipmaps(0, self.levels - 1)
         self.depth.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
+        self.depth_buffer = ctx.buffer(reserve=size[0] * size[1] * 4)
         # stored in the order of the stride, so that each VPL's subset is contiguous
         self.pool = SurfacePoints(ctx, points, POOL_SEED, stride=_coprime_stride(points))
         self.prog_splat = compute(ctx, "ism_splat.glsl", DEFINES)
@@ -169,9 +183,11 @@ class IsmStage(Stage):
         else:
             self._splat(uniforms, per_vpl, vpls.count)
             self._pull_push()  # 3. pull-push
+        if ISM_BUFFER:  # a copy on the GPU (a pixel pack), ordered after the build's barrier
+            self.depth.read_into(self.depth_buffer, alignment=4)
         lookup = self.lookup
-        atlas = IsmAtlas(self.depth, self.map_size, self.tiles_x, lookup.bias_rel, self.bias_abs,
-                         lookup.receiver_plane)  # fmt: skip
+        atlas = IsmAtlas(self.depth, self.depth_buffer, self.map_size, self.tiles_x,
+                         lookup.bias_rel, self.bias_abs, lookup.receiver_plane)  # fmt: skip
         self.put(f, "ism", atlas)
         self.put(f, "ism-maps", self.depth)
 
@@ -195,7 +211,9 @@ class IsmStage(Stage):
             set_uniforms(self.prog_build, {"u_first_vpl": first})
             self.prog_build.run(min(MAX_GROUPS_X, count - first))
         self.ctx.memory_barrier(
-            moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
+            moderngl.TEXTURE_FETCH_BARRIER_BIT
+            | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
+            | moderngl.TEXTURE_UPDATE_BARRIER_BIT  # the copy into the lookups' buffer
         )
 
     def _splat(self, uniforms: dict, per_vpl: int, count: int) -> None:
@@ -231,7 +249,9 @@ class IsmStage(Stage):
         g = PYRAMID_GROUP
         self.prog_pull.run((n[0] + g - 1) // g, (n[1] + g - 1) // g)
         self.ctx.memory_barrier(
-            moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
+            moderngl.TEXTURE_FETCH_BARRIER_BIT
+            | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
+            | moderngl.TEXTURE_UPDATE_BARRIER_BIT  # the copy into the lookups' buffer
         )
 
 

@@ -139,8 +139,7 @@ class SphereSplat(Stage):
         textures = {"u_position": gbuf.position, "u_normal": gbuf.normal}
         if self.has("ism"):
             ism = self.get(f, "ism")
-            textures["u_ism"] = ism.texture
-            set_uniforms(self.prog, ism.uniforms())
+            textures.update(ism.bind(self.prog))
         bind_textures(self.prog, textures)
         vpls.bind()
         self._draw(vpls.count)
