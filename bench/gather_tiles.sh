@@ -10,7 +10,17 @@ R="--width 1920 --height 1080 --vpls 1024 --indirect interleaved --frames ${FRAM
 G="--scene glossyroom $R --glossy on"
 python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
   -- $G -- $G --visibility ism 2>&1 | grep "^|"
-for tile in 16,16,1 16,8,2 8,8,4 16,16,2 32,8,1 16,8,1 32,4,2 16,4,4; do
+# The shadow maps' lookups from a storage buffer against texelFetch (RSMGI_ISM_LOOKUP)
+for lookup in buffer texture; do
+  for scene in cornell atrium; do
+    RSMGI_ISM_LOOKUP=$lookup python3 -m rsmgi bench --scene $scene $R --visibility ism \
+      > "$out/lookup-$lookup-$scene.txt" 2>&1
+    echo "lookup $lookup $scene $(grep -E '^(ism|indirect|frame GPU)' "$out/lookup-$lookup-$scene.txt" | tr -s ' ' | tr '\n' ' ')"
+  done
+done
+RSMGI_ISM_LOOKUP=texture python3 -m rsmgi bench $G --visibility ism > "$out/lookup-texture-glossy.txt" 2>&1
+echo "lookup texture glossy $(grep -E '^(glossy|indirect|frame GPU)' "$out/lookup-texture-glossy.txt" | tr -s ' ' | tr '\n' ' ')"
+for tile in 16,16,1 16,8,2 8,8,4 16,16,2 32,8,1 16,4,4; do
   for vis in none ism; do
     RSMGI_GATHER_TILE=$tile python3 -m rsmgi bench --scene cornell $R --visibility $vis \
       > "$out/tile-$tile-$vis.txt" 2>&1
