@@ -20,7 +20,7 @@ for lookup in buffer texture; do
 done
 RSMGI_ISM_LOOKUP=texture python3 -m rsmgi bench $G --visibility ism > "$out/lookup-texture-glossy.txt" 2>&1
 echo "lookup texture glossy $(grep -E '^(glossy|indirect|frame GPU)' "$out/lookup-texture-glossy.txt" | tr -s ' ' | tr '\n' ' ')"
-for tile in 16,16,1 16,8,2 8,8,4 16,16,2 32,8,1 16,4,4; do
+for tile in ${TILES:-16,16,1 16,8,2 8,8,4}; do
   for vis in none ism; do
     RSMGI_GATHER_TILE=$tile python3 -m rsmgi bench --scene cornell $R --visibility $vis \
       > "$out/tile-$tile-$vis.txt" 2>&1
@@ -28,7 +28,7 @@ for tile in 16,16,1 16,8,2 8,8,4 16,16,2 32,8,1 16,4,4; do
   done
 done
 # The glossy gather's shape (RSMGI_GLOSSY_TILE), glossyroom with glossy on
-for tile in 16,16,1 16,8,2 8,8,4 16,4,4 8,4,8; do
+for tile in ${GLOSSY_TILES:-16,8,2 8,8,4}; do
   for vis in none ism; do
     RSMGI_GLOSSY_TILE=$tile python3 -m rsmgi bench $G --visibility $vis \
       > "$out/glossy-$tile-$vis.txt" 2>&1
