@@ -125,7 +125,8 @@ void main() {
         barrier();
         uint count = s_count;
         for (uint j = 0u; j < count; ++j) {
-            vec4 a = s_a[j], b = s_b[j];
+            // read once for the thread's pixels: these reads are what the loop costs
+            vec4 a = s_a[j], b = s_b[j], c = s_c[j], e = s_d[j];
             for (int q = 0; q < PIXELS; ++q) {
                 if (!live[q] || (!glossy[q] && b.w < 0.0)) continue;  // both diffuse: not ours
                 vec3 d = a.xyz - x[q];
@@ -133,15 +134,14 @@ void main() {
                 if (g <= 0.0) continue;
                 float dist = length(d);
 #if ISM
-                g *= ism_visibility(int(s_c[j].w), -d, dist, b.xyz, n[q]);
+                g *= ism_visibility(int(c.w), -d, dist, b.xyz, n[q]);
                 if (g <= 0.0) continue;
 #endif
                 vec3 l = d / dist;
                 vec3 lambert = diffuse_brdf(base[q]);
                 vec3 f = glossy[q] ? gltf_brdf(base[q], lobe[q].y, lobe[q].x, VPL_ROUGHNESS_MIN,
                                                n[q], l, v[q]) : lambert;
-                vec4 c = s_c[j];
-                acc[q] += g * (f * vpl_emission(b, c, s_d[j], -l) - lambert * (c.rgb / PI));
+                acc[q] += g * (f * vpl_emission(b, c, e, -l) - lambert * (c.rgb / PI));
             }
         }
         barrier();
