@@ -8,11 +8,11 @@ out=$1; before=$2
 mkdir -p "$out"
 R="--width 1920 --height 1080 --vpls 1024 --indirect interleaved --frames ${FRAMES:-10}"
 G="--scene glossyroom $R --glossy on"
-python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
-  -- $G -- $G --visibility ism 2>&1 | grep "^|"
+if [ -n "${QUICK:-}" ]; then BA=(-- $G); else BA=(-- $G -- $G --visibility ism); fi
+python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} "${BA[@]}" 2>&1 | grep "^|"
 # The shadow maps' lookups from a storage buffer against texelFetch (RSMGI_ISM_LOOKUP)
 for lookup in buffer texture; do
-  for scene in cornell atrium; do
+  for scene in ${LOOKUP_SCENES:-cornell atrium}; do
     RSMGI_ISM_LOOKUP=$lookup python3 -m rsmgi bench --scene $scene $R --visibility ism \
       > "$out/lookup-$lookup-$scene.txt" 2>&1
     echo "lookup $lookup $scene $(grep -E '^(ism|indirect|frame GPU)' "$out/lookup-$lookup-$scene.txt" | tr -s ' ' | tr '\n' ' ')"
