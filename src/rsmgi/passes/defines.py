@@ -12,9 +12,10 @@ ISM_WORLD_POINTS_BINDING = 2  # storage buffer: ISM points in world space
 # The shadow maps' depths for the lookups (ism_lookup.glsl), at the object points' binding
 # point, which no pass that looks up binds.
 ISM_DEPTHS_BINDING = 1
-# The lookups read the maps from a storage buffer (1) or their texture (0); the card's
-# comparison (bench/gather_tiles.sh, RSMGI_ISM_LOOKUP=buffer|texture) picks the default.
-ISM_BUFFER = int(os.environ.get("RSMGI_ISM_LOOKUP", "buffer") == "buffer")
+# The lookups read the maps from their texture (0) or a storage buffer (1, a copy): an
+# experiment for the card (bench/gather_tiles.sh, RSMGI_ISM_LOOKUP=buffer|texture), not
+# yet measured there; the texture is the measured path.
+ISM_BUFFER = int(os.environ.get("RSMGI_ISM_LOOKUP", "texture") == "buffer")
 VPL_STATS_BINDING = 3  # storage buffer: one vec4 of statistics over the VPLs (vpl.glsl)
 REBUILD_MESHES_BINDING = 4  # storage buffers of the visibility buffer's rebuild: meshes,
 REBUILD_VERTICES_BINDING = 5  # every mesh's vertices and
