@@ -70,7 +70,7 @@ void main() {
     vec2 lobe[PIXELS];  // (roughness, metallic)
     ivec2 px[PIXELS];
     bool inside[PIXELS], live[PIXELS], glossy[PIXELS];
-    bool any_glossy = false;
+    bool any_glossy = false, any_live = false;
     vec3 lo = vec3(1e30), hi = vec3(-1e30);
     for (int q = 0; q < PIXELS; ++q) {
         ivec2 sub = ivec2(gl_WorkGroupID.x * TILE_X + gl_LocalInvocationID.x,
@@ -84,6 +84,7 @@ void main() {
         live[q] = inside[q] && p4.w != 0.0;
         glossy[q] = live[q] && n4.w >= 0.0;
         any_glossy = any_glossy || glossy[q];
+        any_live = any_live || live[q];
         x[q] = p4.xyz - u_origin;
         n[q] = n4.xyz;
         base[q] = a4.rgb;
@@ -124,9 +125,10 @@ void main() {
         }
         barrier();
         uint count = s_count;
-        for (uint j = 0u; j < count; ++j) {
-            // read once for the thread's pixels: these reads are what the loop costs
-            vec4 a = s_a[j], b = s_b[j], c = s_c[j], e = s_d[j];
+        for (uint j = 0u; any_live && j < count; ++j) {
+            // The flux and the lobe's incident light are read only for pairs that carry
+            // light: the loop's cost is its shared-memory reads (docs/benchmarks.md).
+            vec4 a = s_a[j], b = s_b[j];
             for (int q = 0; q < PIXELS; ++q) {
                 if (!live[q] || (!glossy[q] && b.w < 0.0)) continue;  // both diffuse: not ours
                 vec3 d = a.xyz - x[q];
@@ -134,14 +136,15 @@ void main() {
                 if (g <= 0.0) continue;
                 float dist = length(d);
 #if ISM
-                g *= ism_visibility(int(c.w), -d, dist, b.xyz, n[q]);
+                g *= ism_visibility(int(s_c[j].w), -d, dist, b.xyz, n[q]);
                 if (g <= 0.0) continue;
 #endif
                 vec3 l = d / dist;
                 vec3 lambert = diffuse_brdf(base[q]);
                 vec3 f = glossy[q] ? gltf_brdf(base[q], lobe[q].y, lobe[q].x, VPL_ROUGHNESS_MIN,
                                                n[q], l, v[q]) : lambert;
-                acc[q] += g * (f * vpl_emission(b, c, e, -l) - lambert * (c.rgb / PI));
+                vec4 c = s_c[j];
+                acc[q] += g * (f * vpl_emission(b, c, s_d[j], -l) - lambert * (c.rgb / PI));
             }
         }
         barrier();
