@@ -14,16 +14,19 @@ python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} "${BA[@
 for lookup in buffer texture; do
   for scene in ${LOOKUP_SCENES:-cornell atrium}; do
     RSMGI_ISM_LOOKUP=$lookup python3 -m rsmgi bench --scene $scene $R --visibility ism \
-      > "$out/lookup-$lookup-$scene.txt" 2>&1
+      > "$out/lookup-$lookup-$scene.txt" 2>&1 || echo "FAILED: $out/lookup-$lookup-$scene.txt"
     echo "lookup $lookup $scene $(grep -E '^(ism|indirect|frame GPU)' "$out/lookup-$lookup-$scene.txt" | tr -s ' ' | tr '\n' ' ')"
   done
 done
-RSMGI_ISM_LOOKUP=texture python3 -m rsmgi bench $G --visibility ism > "$out/lookup-texture-glossy.txt" 2>&1
-echo "lookup texture glossy $(grep -E '^(glossy|indirect|frame GPU)' "$out/lookup-texture-glossy.txt" | tr -s ' ' | tr '\n' ' ')"
+for lookup in buffer texture; do
+  RSMGI_ISM_LOOKUP=$lookup python3 -m rsmgi bench $G --visibility ism \
+    > "$out/lookup-$lookup-glossy.txt" 2>&1 || echo "FAILED: $out/lookup-$lookup-glossy.txt"
+  echo "lookup $lookup glossy $(grep -E '^(glossy|indirect|frame GPU)' "$out/lookup-$lookup-glossy.txt" | tr -s ' ' | tr '\n' ' ')"
+done
 for tile in ${TILES:-16,16,1 16,8,2 8,8,4}; do
   for vis in none ism; do
     RSMGI_GATHER_TILE=$tile python3 -m rsmgi bench --scene cornell $R --visibility $vis \
-      > "$out/tile-$tile-$vis.txt" 2>&1
+      > "$out/tile-$tile-$vis.txt" 2>&1 || echo "FAILED: $out/tile-$tile-$vis.txt"
     echo "$tile $vis $(grep -E '^(indirect|frame GPU)' "$out/tile-$tile-$vis.txt" | tr -s ' ' | tr '\n' ' ')"
   done
 done
@@ -31,7 +34,7 @@ done
 for tile in ${GLOSSY_TILES:-16,8,2 8,8,4}; do
   for vis in none ism; do
     RSMGI_GLOSSY_TILE=$tile python3 -m rsmgi bench $G --visibility $vis \
-      > "$out/glossy-$tile-$vis.txt" 2>&1
+      > "$out/glossy-$tile-$vis.txt" 2>&1 || echo "FAILED: $out/glossy-$tile-$vis.txt"
     echo "glossy $tile $vis $(grep -E '^(glossy|frame GPU)' "$out/glossy-$tile-$vis.txt" | tr -s ' ' | tr '\n' ' ')"
   done
 done

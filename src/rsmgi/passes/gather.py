@@ -20,11 +20,25 @@ from .defines import DEFINES, FILTER_LONG, FILTER_SHORT, OUT_IMAGE, OUT_IMAGE_2
 from .fullscreen import bind_textures
 from .stage import Stage, StageSpec
 
+
+def tile_override(variable: str) -> tuple[int, int, int] | None:
+    """A work-group shape "x,y,pixels" from the environment, for tuning. tile_box.glsl's
+    tree reduction needs x·y a power of two: another shape would shrink the tile's box,
+    and the cull would then drop VPLs that light it."""
+    text = os.environ.get(variable)
+    if not text:
+        return None
+    tile = tuple(int(v) for v in text.split(","))
+    threads = tile[0] * tile[1] if len(tile) == 3 else 0
+    if threads <= 0 or threads & (threads - 1) or tile[2] < 1:
+        raise ValueError(f"{variable}={text}: want x,y,pixels with x·y a power of two")
+    return tile
+
+
 # Work-group shape: TILE_X × TILE_Y threads, PIXELS pixels each (a column of PIXELS rows),
 # per variant, as measured fastest on an H100 (docs/benchmarks.md). RSMGI_GATHER_TILE=
-# "x,y,p" overrides both for tuning (bench/sweep.py --tiles).
-_OVERRIDE = os.environ.get("RSMGI_GATHER_TILE")
-_TILE_OVERRIDE = tuple(int(v) for v in _OVERRIDE.split(",")) if _OVERRIDE else None
+# "x,y,p" overrides both for tuning (bench/sweep.py --tiles, bench/gather_tiles.sh).
+_TILE_OVERRIDE = tile_override("RSMGI_GATHER_TILE")
 FILTER_PLANE_TOLERANCE = 0.02  # neighbour's distance to this pixel's plane / camera distance
 FILTER_NORMAL_COS = 0.9
 

@@ -9,19 +9,16 @@ needs: gbuffer, vpls, camera, [ism]  ->  makes: radiance (W/(m² sr), signed)
 
 from __future__ import annotations
 
-import os
-
 import moderngl
 
 from ..gpu import compute, set_uniforms
 from .defines import DEFINES, OUT_IMAGE
-from .gather import bind_vpl_sum
+from .gather import bind_vpl_sum, tile_override
 from .stage import Stage, StageSpec
 
 # Work-group shape: TILE_X × TILE_Y threads, PIXELS pixels each (as gather.py's);
 # RSMGI_GLOSSY_TILE="x,y,p" overrides it for tuning (bench/gather_tiles.sh).
-_OVERRIDE = os.environ.get("RSMGI_GLOSSY_TILE")
-GLOSSY_TILE = tuple(int(v) for v in _OVERRIDE.split(",")) if _OVERRIDE else (16, 16, 1)
+GLOSSY_TILE = tile_override("RSMGI_GLOSSY_TILE") or (16, 16, 1)
 
 
 def _groups(n: int, size: int) -> int:

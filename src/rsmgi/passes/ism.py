@@ -67,7 +67,7 @@ LOOKUPS = {"fast": IsmLookup(0.25, 3.0, False), "fine": IsmLookup(0.05, 1.5, Tru
 @dataclass
 class IsmAtlas:
     texture: moderngl.Texture  # filled depths (distance from the VPL), -1 = nothing seen
-    buffer: moderngl.Buffer  # the same, row by row, for the lookups (ism_lookup.glsl)
+    buffer: moderngl.Buffer | None  # the same, row by row (RSMGI_ISM_LOOKUP=buffer)
     map_size: int
     tiles_x: int
     bias_rel: float
@@ -135,7 +135,7 @@ class IsmStage(Stage):
         self.depth = ctx.texture(size, 1, dtype="f4")
         self.depth.build_mipmaps(0, self.levels - 1)
         self.depth.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
-        self.depth_buffer = ctx.buffer(reserve=size[0] * size[1] * 4)
+        self.depth_buffer = self._depth_buffer(ctx, size) if ISM_BUFFER else None
         # stored in the order of the stride, so that each VPL's subset is contiguous
         self.pool = SurfacePoints(ctx, points, POOL_SEED, stride=_coprime_stride(points))
         self.prog_splat = compute(ctx, "ism_splat.glsl", DEFINES)
@@ -150,6 +150,17 @@ class IsmStage(Stage):
         else:  # the multi-pass build splats into this, then pull-pushes into `depth`
             self.atlas = ctx.texture(size, 1, dtype="u4")
         self.bias_abs = self.point_radius = 0.0
+
+    @staticmethod
+    def _depth_buffer(ctx: moderngl.Context, size: tuple[int, int]) -> moderngl.Buffer:
+        """The lookups' copy of the atlas (RSMGI_ISM_LOOKUP=buffer), within GL's limit."""
+        nbytes, limit = size[0] * size[1] * 4, int(ctx.info["GL_MAX_SHADER_STORAGE_BLOCK_SIZE"])
+        if nbytes > limit:
+            raise InputError(
+                f"RSMGI_ISM_LOOKUP=buffer: the {size[0]}×{size[1]} atlas needs {nbytes} bytes, "
+                f"above this GL's storage-block limit of {limit}; unset it or use fewer --vpls"
+            )
+        return ctx.buffer(reserve=nbytes)
 
     def _sample(self, scene: Scene) -> None:
         """Draw the point pool once for this set of meshes, and size the splats for it."""
@@ -213,7 +224,7 @@ class IsmStage(Stage):
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT
             | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
-            | moderngl.TEXTURE_UPDATE_BARRIER_BIT  # the copy into the lookups' buffer
+            | moderngl.TEXTURE_UPDATE_BARRIER_BIT  # the copy into the lookups' buffer, if any
         )
 
     def _splat(self, uniforms: dict, per_vpl: int, count: int) -> None:
@@ -251,7 +262,7 @@ class IsmStage(Stage):
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT
             | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
-            | moderngl.TEXTURE_UPDATE_BARRIER_BIT  # the copy into the lookups' buffer
+            | moderngl.TEXTURE_UPDATE_BARRIER_BIT  # the copy into the lookups' buffer, if any
         )
 
 

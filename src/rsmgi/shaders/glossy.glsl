@@ -13,11 +13,11 @@
 // dropped as in gather.glsl. Interleaved like gather.glsl (subset per sub-image, scaled
 // by K²), filtered by the same filter; positions relative to u_origin.
 //
-// On the H200 the pair loop is bound by its reads of the staged VPLs from shared memory,
-// not by arithmetic: evaluating each surface's half of the BRDF once (F0, α², Smith's
-// root) and staging it, which cut the square roots and reciprocals of a pair from 17 to
-// 7, made this pass slower (0.652 → 0.810 ms at 1080p, 2026-12-22), for the two vec4s
-// more that each pair then read. So a VPL stays four vec4s, its lobe unpacked per pair.
+// On the H200 the pair loop is not bound by arithmetic: evaluating each surface's half of
+// the BRDF once (F0, α², Smith's root) and staging it, which cut the square roots and
+// reciprocals of a pair from 17 to 7, made this pass slower (0.652 → 0.810 ms at 1080p,
+// 2026-12-22), most likely for the two vec4s more that each pair then read from shared
+// memory. So a VPL stays four vec4s, its lobe unpacked per pair.
 #include "common.glsl"
 #include "vpl.glsl"
 #include "brdf.glsl"
