@@ -130,7 +130,6 @@ class InterleaveFilter(Stage):
     # compact G-buffer, read instead of position and normal
     may_need = ("add", "compact")
     makes = ("irradiance",)
-    second = False  # InterleaveFilterPair: a second signal with the same weights
 
     def __init__(
         self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, k: int
@@ -140,18 +139,21 @@ class InterleaveFilter(Stage):
         self.k = k
         packed = compact.defines(k) if "compact" in spec.inputs else {}
         add = int("add" in spec.inputs)
+        # InterleaveFilterPair: a second signal ("raw2" -> "radiance") with the same weights
+        self.second = len(self.makes) == 2
         base = {**DEFINES, "K": k, "SECOND": int(self.second), **packed}
         # The horizontal pass writes half floats for the vertical one, which writes floats.
         self.progs = [
             compute(ctx, "gather_filter.glsl", {**base, "HORIZONTAL": h, "OUT_FORMAT": f, "ADD": a})
             for h, f, a in ((1, "rgba16f", 0), (0, "rgba32f", add))
         ]
-        n = 2 if self.second else 1
+        n = len(self.makes)
         self.half = [ctx.texture(self.size, 4, dtype="f2") for _ in range(n)]
         self.out = [ctx.texture(self.size, 4, dtype="f4") for _ in range(n)]
 
     def execute(self, f) -> None:
-        raw, camera = self._raw(f), self.get(f, "camera")
+        raw = [self.get(f, role) for role in ("raw", "raw2")[: len(self.makes)]]
+        camera = self.get(f, "camera")
         w, h = self.size
         # Horizontal strips of 64×4 pixels, then vertical strips of 4×64.
         passes = (
@@ -177,13 +179,8 @@ class InterleaveFilter(Stage):
             dst[0].bind_to_image(OUT_IMAGE, read=False, write=True)
             prog.run(*grid)
             self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
-        self._put(f)
-
-    def _raw(self, f) -> list:
-        return [self.get(f, "raw")]
-
-    def _put(self, f) -> None:
-        self.put(f, "irradiance", self.out[0])
+        for role, texture in zip(self.makes, self.out, strict=True):
+            self.put(f, role, texture)
 
 
 class InterleaveFilterPair(InterleaveFilter):
@@ -193,11 +190,3 @@ class InterleaveFilterPair(InterleaveFilter):
 
     needs = ("raw", "raw2", "gbuffer", "camera")
     makes = ("irradiance", "radiance")
-    second = True
-
-    def _raw(self, f) -> list:
-        return [self.get(f, "raw"), self.get(f, "raw2")]
-
-    def _put(self, f) -> None:
-        super()._put(f)
-        self.put(f, "radiance", self.out[1])

@@ -101,6 +101,14 @@ def _coprime_stride(n: int) -> int:
     return stride
 
 
+# After a pass that writes the maps: the next samples them, or writes them again, and
+# with the lookups' buffer the copy into it (a pixel pack) reads them.
+_MAPS_WRITTEN = (
+    moderngl.TEXTURE_FETCH_BARRIER_BIT
+    | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
+    | (moderngl.TEXTURE_UPDATE_BARRIER_BIT if ISM_BUFFER else 0)
+)
+
 POOL_SEED = 0  # the point pool is drawn once per set of meshes, always the same way
 
 
@@ -221,11 +229,7 @@ class IsmStage(Stage):
         for first in range(0, count, MAX_GROUPS_X):
             set_uniforms(self.prog_build, {"u_first_vpl": first})
             self.prog_build.run(min(MAX_GROUPS_X, count - first))
-        self.ctx.memory_barrier(
-            moderngl.TEXTURE_FETCH_BARRIER_BIT
-            | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
-            | moderngl.TEXTURE_UPDATE_BARRIER_BIT  # the copy into the lookups' buffer, if any
-        )
+        self.ctx.memory_barrier(_MAPS_WRITTEN)
 
     def _splat(self, uniforms: dict, per_vpl: int, count: int) -> None:
         self._run_stage(3, 0)  # all bits set = empty (binds images only)
@@ -259,11 +263,7 @@ class IsmStage(Stage):
         self.atlas.bind_to_image(OUT_IMAGE_2, read=True, write=True)
         g = PYRAMID_GROUP
         self.prog_pull.run((n[0] + g - 1) // g, (n[1] + g - 1) // g)
-        self.ctx.memory_barrier(
-            moderngl.TEXTURE_FETCH_BARRIER_BIT
-            | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
-            | moderngl.TEXTURE_UPDATE_BARRIER_BIT  # the copy into the lookups' buffer, if any
-        )
+        self.ctx.memory_barrier(_MAPS_WRITTEN)
 
 
 class RasterIsmStage(IsmStage):

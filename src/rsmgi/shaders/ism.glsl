@@ -35,9 +35,14 @@ vec3 ism_texel_direction(ivec2 q, ivec2 tile, int map_size) {
     return paraboloid_decode((vec2(q - tile) + 0.5) / float(map_size));
 }
 
+// The texel of VPL `index`'s map at map coordinates st ([0, 1]², paraboloid_encode's).
+ivec2 ism_texel_at(int index, vec2 st, int map_size, int tiles_x) {
+    ivec2 tile = ism_tile(index, map_size, tiles_x);
+    ivec2 t = ivec2(st * float(map_size));
+    return tile + clamp(t, ivec2(0), ivec2(map_size - 1));
+}
+
 // The texel of VPL `index`'s map that direction `local` falls into.
 ivec2 ism_texel(int index, vec3 local, int map_size, int tiles_x) {
-    ivec2 tile = ism_tile(index, map_size, tiles_x);
-    ivec2 t = ivec2(paraboloid_encode(local) * float(map_size));
-    return tile + clamp(t, ivec2(0), ivec2(map_size - 1));
+    return ism_texel_at(index, paraboloid_encode(local), map_size, tiles_x);
 }

@@ -20,9 +20,7 @@ float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
     vec3 t, b;
     ism_basis(n, t, b);
     vec2 uv = vec2(dot(d, t), dot(d, b)) / (dist + max(dot(d, n), 0.0));
-    ivec2 tile = ism_tile(index, u_ism_map_size, u_ism_tiles_x);
-    ivec2 q = ivec2((uv * 0.5 + 0.5) * float(u_ism_map_size));
-    ivec2 texel = tile + clamp(q, ivec2(0), ivec2(u_ism_map_size - 1));
+    ivec2 texel = ism_texel_at(index, uv * 0.5 + 0.5, u_ism_map_size, u_ism_tiles_x);
 #if ISM_BUFFER
     float stored = ism_depths[texel.y * u_ism_atlas_width + texel.x];
 #else
@@ -38,6 +36,7 @@ float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
         // compare that depth instead (adaptive depth bias, Dou et al. 2014): a surface
         // no longer shadows itself, and the biases can be small enough for thin occluders.
         // Where the plane meets it farther, x's own distance is kept, so this only lights.
+        ivec2 tile = ism_tile(index, u_ism_map_size, u_ism_tiles_x);
         vec3 c = ism_texel_direction(texel, tile, u_ism_map_size);
         float along_x = dot(nx, d), along_c = dot(nx, c.x * t + c.y * b + c.z * n) * dist;
         if (along_x * along_c > 0.0) depth = min(dist, dist * along_x / along_c);
