@@ -3,6 +3,8 @@ VPL samplers, against brute force and statistics."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -229,19 +231,34 @@ def _energy(r: Renderer, scene: Scene, seed: int | None = None) -> float:
     return float(r.read("indirect").sum())
 
 
+def _reseeded_energy(r: Renderer, seed: int) -> float:
+    """The indirect light's sum with the last frame's VPLs drawn again from `seed`: the
+    stages from the sampler on run again (the RSM and G-buffer before it read no seed)."""
+    f = r.frame
+    f.params = f.resources["params"] = replace(f.params, seed=seed)
+    rerun_after(r, "direct")
+    return float(r.read("indirect").sum())
+
+
+# Seeds per sampler for a standard error of about 0.1% (the spread of one seed's energy,
+# measured at this size: 1.8% for importance, 5.8% for jitter).
+SEEDS = {"importance": 300, "jitter": 900}
+
+
 @pytest.mark.parametrize("sampler", ["importance", "jitter"])
 def test06_stochastic_samplers_are_unbiased_over_seeds(ctx, sampler):
-    # 1000 seeds of 256 VPLs: the standard error of the mean is about 0.3%.
     scene = load("spheres")
-    common = {"width": 48, "height": 36, "rsm_size": 64, "indirect": "tiled"}
+    common = {"width": 32, "height": 24, "rsm_size": 64, "indirect": "tiled"}
     dense = _energy(Renderer(ctx, RenderSettings(vpls=4096, **common)), scene)  # every texel
     r = Renderer(ctx, RenderSettings(vpls=256, vpl_sampling=sampler, **common))
-    energies = []
-    for seed in range(1000):
-        energies.append(_energy(r, scene, seed))
+    # Drawing again from a seed is the frame of that seed, to the bit.
+    first = _energy(r, scene, seed=SEEDS[sampler])
+    energies = [_reseeded_energy(r, seed) for seed in range(SEEDS[sampler])]
+    assert _reseeded_energy(r, SEEDS[sampler]) == first
     mean, sem = np.mean(energies), np.std(energies) / np.sqrt(len(energies))
     # Unbiased: the mean over seeds matches the dense grid within 1%, and within 4 standard
     # errors of the mean (a real bias would show as a shift beyond that).
+    assert sem < 0.0025 * dense  # 1% is at least 4 standard errors
     assert abs(mean / dense - 1) < 0.01
     assert abs(mean - dense) < 4 * sem
     assert np.std(energies) > 0  # the seed does change the VPLs

@@ -34,21 +34,33 @@ def corner() -> Scene:
 def exact_floor_irradiance(scene: Scene, points: np.ndarray) -> np.ndarray:
     """E(x) = ∫_wall ρ/π E_spot(y) cosθ_x cosθ_y / d² dA at floor points, in polar
     coordinates (r, φ) about each point's foot on the wall, geometric in r: fine where
-    the integrand peaks (wall points about as far from the foot as x is from the wall)."""
+    the integrand peaks (wall points about as far from the foot as x is from the wall).
+    Written out by component (the wall is x = 0, the floor y = 0): the same sums as
+    SpotLight.irradiance_at's at a tenth of its time."""
     r = np.geomspace(1e-4, 4.0, 96)
     phi = (np.arange(64) + 0.5) / 64 * np.pi
     rr, pp = (a.ravel() for a in np.meshgrid(r, phi, indexing="ij"))
     dA = rr * np.repeat(np.gradient(r), len(phi)) * (np.pi / len(phi))
+    light = scene.light
+    lx, ly, lz = light.position
+    axis = np.asarray(light.direction, float) / np.linalg.norm(light.direction)
+    wall_y, wall_dz = rr * np.sin(pp), rr * np.cos(pp)  # y − x on the wall: (−x₀, y, dz)
     out = np.zeros(len(points))
-    for s in range(0, len(points), 64):
-        x = points[s : s + 64, None, :]  # (P, 1, 3) against (1, S, ·)
-        y = np.stack(np.broadcast_arrays(0.0, rr * np.sin(pp), x[..., 2] + rr * np.cos(pp)), -1)
-        inside = (y[..., 1] <= WALL_H) & (np.abs(y[..., 2]) <= HALF_Z)
-        e_wall = scene.light.irradiance_at(y.reshape(-1, 3), [[1.0, 0.0, 0.0]])[:, 0]
-        d2 = ((y - x) ** 2).sum(-1)
-        cos_x, cos_y = y[..., 1] / np.sqrt(d2), x[..., 0] / np.sqrt(d2)  # normals +y, +x
-        term = e_wall.reshape(d2.shape) * cos_x * cos_y / d2 * dA * inside
-        out[s : s + 64] = RHO_WALL / np.pi * term.sum(-1)
+    for s in range(0, len(points), 256):
+        x0, z = points[s : s + 256, 0, None], points[s : s + 256, 2, None]
+        wall_z = z + wall_dz
+        inside = (wall_y <= WALL_H) & (np.abs(wall_z) <= HALF_Z)
+        # The spot's irradiance on the wall (normal +x): I f(angle) cos / d².
+        tx, ty, tz = lx, ly - wall_y, lz - wall_z  # wall point to the light
+        d2_light = tx * tx + ty * ty + tz * tz
+        d_light = np.sqrt(d2_light)
+        cos_axis = -(tx * axis[0] + ty * axis[1] + tz * axis[2]) / d_light
+        cos_wall = np.maximum(tx / d_light, 0)
+        e_wall = light.intensity[0] * light.falloff(cos_axis) * cos_wall / d2_light
+        # cosθ_x = y / d (floor normal +y), cosθ_y = x₀ / d (wall normal +x), d² = x₀² + r².
+        d2 = x0 * x0 + rr * rr
+        term = e_wall * wall_y * x0 / (d2 * d2) * dA * inside
+        out[s : s + 256] = RHO_WALL / np.pi * term.sum(-1)
     return out
 
 
@@ -100,14 +112,24 @@ def test01_no_splotches_and_no_dark_corner_where_a_floor_meets_a_lit_wall(
 # The screen's near field has no emitters here: 0.68× (grid) and 0.80× (importance) in
 # the 15 cm beside the wall (docs/validation.md).
 @pytest.mark.parametrize("sampler", ["grid", "importance"])
-def test02_the_rsm_near_field_keeps_the_corner_when_the_wall_is_off_screen(ctx, sampler):
+def test02_the_rsm_near_field_keeps_the_corner_when_the_wall_is_off_screen(
+    ctx, exact_off_screen, sampler
+):
+    scene, floor, points = exact_off_screen[:3]
+    assert floor.all() and points[:, 0].min() > 0.05  # only floor on screen, no wall
+    check_corner(ctx, scene, *exact_off_screen[1:], vpl_sampling=sampler, near_field="rsm")
+
+
+@pytest.fixture(scope="module")
+def exact_off_screen(gl_context):
+    """test02's scene (the camera above the floor, the wall out of view), its floor pixels
+    and their exact indirect radiance, once for both samplers."""
     scene = corner()
     scene.camera = Camera(eye=(0.7, 1.1, 0.0), target=(0.7, 0.0, 0.0), up=(1.0, 0.0, 0.0),
                           fov_y=60.0)  # fmt: skip
-    floor, p = floor_pixels(ctx, scene)
-    assert floor.all() and p[..., 0].min() > 0.05  # only floor on screen, no wall
+    floor, p = floor_pixels(gl_context, scene)
     expected = RHO_FLOOR / np.pi * exact_floor_irradiance(scene, p[floor])
-    check_corner(ctx, scene, floor, p[floor], expected, vpl_sampling=sampler, near_field="rsm")
+    return scene, floor, p[floor], expected
 
 
 @pytest.mark.parametrize(

@@ -243,7 +243,7 @@ screenshot = "after.png"
 
 
 def test04_fifty_rebuilds_leak_no_gpu_objects(display_env, tmp_path):
-    counts = [64, 256, 16, 1024]
+    counts = [4, 64, 16, 36]  # few VPLs: the rebuilds, not the frames, take the time
     steps = "".join(f"[[step]]\nset = {{ vpls = {counts[i % 4]} }}\n" for i in range(4))
     steps += '[[step]]\nstate = "first.json"\n'
     steps += "".join(f"[[step]]\nset = {{ vpls = {counts[i % 4]} }}\n" for i in range(4, 48))
@@ -254,7 +254,7 @@ def test04_fifty_rebuilds_leak_no_gpu_objects(display_env, tmp_path):
     assert done.returncode == 0, done.stderr
     first = json.loads((tmp_path / "first.json").read_text())
     last = json.loads((tmp_path / "last.json").read_text())
-    assert last["config"]["vpls"] == first["config"]["vpls"] == 1024
+    assert last["config"]["vpls"] == first["config"]["vpls"] == 36
     assert last["gl_objects"] == first["gl_objects"]
     assert last["compiles"] > first["compiles"]  # each rebuild really built new stages
 
@@ -318,10 +318,14 @@ def wait_for(path: Path, proc: subprocess.Popen, timeout: float = 120.0) -> None
 
 
 def test06_the_readme_screenshot_script_shows_the_panel(display_env, tmp_path):
-    """docs/viewer.toml makes docs/img/viewer.png (`make docs-img`): the same session here."""
-    script = Path(__file__).parents[1] / "docs" / "viewer.toml"
+    """docs/viewer.toml makes docs/img/viewer.png (`make docs-img`): the same session
+    here, but for its wait (24 frames fill the timing graphs and the fps average; after 4
+    every widget, timings included, is drawn)."""
+    text = (Path(__file__).parents[1] / "docs" / "viewer.toml").read_text()
+    assert "wait = 24" in text, "docs/viewer.toml changed: update this test's wait"
+    (tmp_path / "viewer.toml").write_text(text.replace("wait = 24", "wait = 4"))
     done = subprocess.run(
-        [sys.executable, "-m", "rsmgi", "view", "room", "--script", str(script), "--size",
+        [sys.executable, "-m", "rsmgi", "view", "room", "--script", "viewer.toml", "--size",
          "480x300", "--vpls", "64", "--screenshot", "viewer.png"],
         cwd=tmp_path, env=display_env, capture_output=True, text=True, timeout=300,
     )  # fmt: skip
@@ -557,36 +561,37 @@ screenshot = "viewer.png"
 )
 def test14_every_widget_of_the_panel_draws(display_env, tmp_path, config):
     """Every section open, on an animated scene with lights of every kind: each widget
-    is drawn for some frames (a wrong ImGui call fails the session)."""
+    is drawn for some frames (a wrong ImGui call fails the session). The panel scrolls
+    in this small window: ImGui clips what is off screen, but every widget's call runs."""
     (tmp_path / "anim.toml").write_text(ANIMATED)
     sets = ", ".join(f"{k} = {json.dumps(v)}" for k, v in config.items())
     steps = f"""
 [[step]]
-set = {{ panel_open = true, add_light = "directional" }}
+set = {{ panel_open = true, add_light = "directional", vpls = 16 }}
 [[step]]
 set = {{ add_light = "point" }}
 [[step]]
 set = {{ {sets} }}
 [[step]]
-wait = 4
+wait = 3
 [[step]]
 set = {{ light = 0, object = 1 }}
 [[step]]
-wait = 3
+wait = 1
 [[step]]
 screenshot = "panel.png"
 [[step]]
 key = "P"
 [[step]]
-set = {{ split = true, vpls = 16 }}
+set = {{ split = true, vpls = 4 }}
 [[step]]
 screenshot = "split.png"
 [[step]]
 state = "state.json"
 """
-    done = view(display_env, tmp_path, steps, "--size", "480x900", source="anim.toml")
+    done = view(display_env, tmp_path, steps, "--size", "360x540", source="anim.toml")
     assert done.returncode == 0, done.stderr
-    assert png(tmp_path / "panel.png").shape == (900, 480, 3)
+    assert png(tmp_path / "panel.png").shape == (540, 360, 3)
     # Screenshots, a rebuild after them and the split view leave no GL error behind.
     assert json.loads((tmp_path / "state.json").read_text())["gl_error"] == "GL_NO_ERROR"
 
