@@ -30,8 +30,8 @@ for tile in ${TILES:-16,16,1 16,8,2 8,8,4}; do
     echo "$tile $vis $(grep -E '^(indirect|frame GPU)' "$out/tile-$tile-$vis.txt" | tr -s ' ' | tr '\n' ' ')"
   done
 done
-# The glossy gather's shape (RSMGI_GLOSSY_TILE), glossyroom with glossy on
-for tile in ${GLOSSY_TILES:-16,8,2 8,8,4}; do
+# The glossy gather's shape (RSMGI_GLOSSY_TILE), glossyroom with glossy on; 16,16,1 is the default
+for tile in ${GLOSSY_TILES:-16,16,1 16,8,2 8,8,4}; do
   for vis in none ism; do
     RSMGI_GLOSSY_TILE=$tile python3 -m rsmgi bench $G --visibility $vis \
       > "$out/glossy-$tile-$vis.txt" 2>&1 || echo "FAILED: $out/glossy-$tile-$vis.txt"
