@@ -93,9 +93,13 @@ class Panel:
         imgui.new_frame()
         if v.options.panel:
             imgui.set_next_window_pos(imgui.ImVec2(8, 8), imgui.Cond_.first_use_ever.value)
-            imgui.set_next_window_size(
-                imgui.ImVec2(WIDTH, v.size[1] - 16), imgui.Cond_.first_use_ever.value
+            # As tall as its contents (0: fit), up to the window (then it scrolls), as wide
+            # as last frame (the user may drag its edge): the panel's pixels are drawn
+            # blended over the image, and on the GPU they cost by their number.
+            imgui.set_next_window_size_constraints(
+                imgui.ImVec2(0, 0), imgui.ImVec2(float("inf"), max(v.size[1] - 16, 1))
             )
+            imgui.set_next_window_size(imgui.ImVec2(self.rect[2] or WIDTH, 0))
             imgui.begin("rsmgi")
             pos, size = imgui.get_window_pos(), imgui.get_window_size()
             self.rect = (pos.x, pos.y, size.x, size.y)
