@@ -240,9 +240,11 @@ def _reseeded_energy(r: Renderer, seed: int) -> float:
     return float(r.read("indirect").sum())
 
 
-# Seeds per sampler for a standard error of about 0.1% (the spread of one seed's energy,
-# measured at this size: 1.8% for importance, 5.8% for jitter).
-SEEDS = {"importance": 300, "jitter": 900}
+# Seeds per sampler (the spread of one seed's energy, measured at this size: 1.8% for
+# importance, 5.8% for jitter), for standard errors of 0.06% and 0.19%. The dense grid's
+# clamps are likely not those of 256 VPLs (a VPL's disc grows with its share of the RSM):
+# importance sampling reads about 0.2% low, 3 standard errors, inside both bounds.
+SEEDS = {"importance": 1000, "jitter": 900}
 
 
 @pytest.mark.parametrize("sampler", ["importance", "jitter"])

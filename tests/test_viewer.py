@@ -243,18 +243,22 @@ screenshot = "after.png"
 
 
 def test04_fifty_rebuilds_leak_no_gpu_objects(display_env, tmp_path):
-    counts = [4, 64, 16, 36]  # few VPLs: the rebuilds, not the frames, take the time
+    # Few VPLs (the rebuilds, not the frames, take the time), each grid's side divisible
+    # by the interleaving's K = 4 but for 36's.
+    counts = [4, 64, 36, 16]
     steps = "".join(f"[[step]]\nset = {{ vpls = {counts[i % 4]} }}\n" for i in range(4))
     steps += '[[step]]\nstate = "first.json"\n'
     steps += "".join(f"[[step]]\nset = {{ vpls = {counts[i % 4]} }}\n" for i in range(4, 48))
     steps += '[[step]]\nset = { visibility = "ism", indirect = "interleaved" }\n'
+    steps += '[[step]]\nstate = "ism.json"\n'
     steps += '[[step]]\nset = { visibility = "none", indirect = "tiled" }\n'  # 50 rebuilds
     steps += '[[step]]\nstate = "last.json"\n'
     done = view(display_env, tmp_path, steps)
     assert done.returncode == 0, done.stderr
-    first = json.loads((tmp_path / "first.json").read_text())
-    last = json.loads((tmp_path / "last.json").read_text())
-    assert last["config"]["vpls"] == first["config"]["vpls"] == 36
+    first, ism, last = (json.loads((tmp_path / f"{n}.json").read_text())
+                        for n in ("first", "ism", "last"))  # fmt: skip
+    assert (ism["config"]["indirect"], ism["config"]["visibility"]) == ("interleaved", "ism")
+    assert last["config"]["vpls"] == first["config"]["vpls"] == 16
     assert last["gl_objects"] == first["gl_objects"]
     assert last["compiles"] > first["compiles"]  # each rebuild really built new stages
 
@@ -583,7 +587,7 @@ screenshot = "panel.png"
 [[step]]
 key = "P"
 [[step]]
-set = {{ split = true, vpls = 4 }}
+set = {{ split = true, vpls = 64 }}
 [[step]]
 screenshot = "split.png"
 [[step]]
@@ -593,7 +597,9 @@ state = "state.json"
     assert done.returncode == 0, done.stderr
     assert png(tmp_path / "panel.png").shape == (540, 360, 3)
     # Screenshots, a rebuild after them and the split view leave no GL error behind.
-    assert json.loads((tmp_path / "state.json").read_text())["gl_error"] == "GL_NO_ERROR"
+    state = json.loads((tmp_path / "state.json").read_text())
+    assert state["config"]["vpls"] == 64 and state["options"]["split"]  # the rebuild ran
+    assert state["gl_error"] == "GL_NO_ERROR"
 
 
 def random_session(seed: int, steps: int = 30) -> str:

@@ -42,6 +42,7 @@ class Panel:
         imgui.get_io().set_ini_filename("")  # no imgui.ini next to the user's files
         self.renderer = ModernGLRenderer(ctx=viewer.ctx, display_size=viewer.size)
         self.rect = (0.0, 0.0, 0.0, 0.0)  # the panel's window last frame: x, y, w, h
+        self.fit = 0.0  # the height its contents took last frame (0: not drawn yet)
         self.mouse = (-1.0, -1.0)  # the cursor, in window pixels
 
     # ---- input (window pixels) --------------------------------------------------------
@@ -93,17 +94,24 @@ class Panel:
         imgui.new_frame()
         if v.options.panel:
             imgui.set_next_window_pos(imgui.ImVec2(8, 8), imgui.Cond_.first_use_ever.value)
-            # As tall as its contents (0: fit), up to the window (then it scrolls), as wide
-            # as last frame (the user may drag its edge): the panel's pixels are drawn
-            # blended over the image, and on the GPU they cost by their number.
-            imgui.set_next_window_size_constraints(
-                imgui.ImVec2(0, 0), imgui.ImVec2(float("inf"), max(v.size[1] - 16, 1))
+            tallest = max(v.size[1] - 16, 1)
+            imgui.set_next_window_size(
+                imgui.ImVec2(WIDTH, tallest), imgui.Cond_.first_use_ever.value
             )
-            imgui.set_next_window_size(imgui.ImVec2(self.rect[2] or WIDTH, 0))
-            imgui.begin("rsmgi")
+            # As tall as its contents were last frame, up to the window (then it scrolls);
+            # its width is the user's to drag. The panel's pixels are drawn blended over
+            # the image, and on data-centre GPUs raster output costs by the pixel.
+            height = min(self.fit or tallest, tallest)
+            imgui.set_next_window_size_constraints(
+                imgui.ImVec2(0, height), imgui.ImVec2(float("inf"), height)
+            )
+            expanded, _ = imgui.begin("rsmgi")
             pos, size = imgui.get_window_pos(), imgui.get_window_size()
             self.rect = (pos.x, pos.y, size.x, size.y)
             self._contents()
+            if expanded:  # the contents' height (from the window's top, scroll included)
+                style = imgui.get_style()
+                self.fit = imgui.get_cursor_pos().y + style.window_padding.y - style.item_spacing.y
             imgui.end()
         if v.options.panel:
             self._markers()
