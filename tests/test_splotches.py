@@ -36,7 +36,7 @@ def exact_floor_irradiance(scene: Scene, points: np.ndarray) -> np.ndarray:
     coordinates (r, φ) about each point's foot on the wall, geometric in r: fine where
     the integrand peaks (wall points about as far from the foot as x is from the wall).
     Written out by component (the wall is x = 0, the floor y = 0): the same sums as
-    SpotLight.irradiance_at's at a tenth of its time."""
+    SpotLight.irradiance_at's in a quarter of its time."""
     r = np.geomspace(1e-4, 4.0, 96)
     phi = (np.arange(64) + 0.5) / 64 * np.pi
     rr, pp = (a.ravel() for a in np.meshgrid(r, phi, indexing="ij"))
@@ -115,9 +115,9 @@ def test01_no_splotches_and_no_dark_corner_where_a_floor_meets_a_lit_wall(
 def test02_the_rsm_near_field_keeps_the_corner_when_the_wall_is_off_screen(
     ctx, exact_off_screen, sampler
 ):
-    scene, floor, points = exact_off_screen[:3]
+    scene, floor, points, expected = exact_off_screen
     assert floor.all() and points[:, 0].min() > 0.05  # only floor on screen, no wall
-    check_corner(ctx, scene, *exact_off_screen[1:], vpl_sampling=sampler, near_field="rsm")
+    check_corner(ctx, scene, floor, points, expected, vpl_sampling=sampler, near_field="rsm")
 
 
 @pytest.fixture(scope="module")
