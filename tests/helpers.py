@@ -152,16 +152,23 @@ def render(ctx, scene: Scene, **settings) -> Renderer:
 
 
 def run_stage(
-    ctx, cls, inputs: dict, outputs: tuple[str, ...], sphere=None, params=None, **options
+    ctx, cls, inputs: dict, outputs: tuple[str, ...] | dict, sphere=None, params=None, **options
 ):
     """Build one stage of class `cls` on its own and run it on injected inputs (roles named
-    like the resources); returns the frame's table with its outputs."""
+    like the resources); returns the frame's table with its outputs (roles named like
+    the resources, or `outputs` maps each role to its resource)."""
     from rsmgi.passes.factory import CATALOGUE
     from rsmgi.passes.stage import FrameState, StageSpec
     from rsmgi.settings import FrameParams
 
     spec = StageSpec(
-        cls, cls.__name__, {r: r for r in inputs}, {r: CATALOGUE[r] for r in outputs}, options
+        cls,
+        cls.__name__,
+        {r: r for r in inputs},
+        {r: CATALOGUE[r] for r in outputs}
+        if not isinstance(outputs, dict)
+        else {role: CATALOGUE[r] for role, r in outputs.items()},
+        options,
     )
     stage = cls(ctx, spec, **options)
     f = FrameState(params or FrameParams(), sphere or (np.zeros(3), 1.0), dict(inputs))

@@ -224,7 +224,7 @@ def test03_the_glossy_stage_is_the_brute_force_sum(ctx):
 
 def test04_lambertian_scenes_are_unchanged_by_glossy_shading(ctx):
     """`cornell` has no glTF material: --glossy on renders it exactly as off (the glossy
-    part is exactly 0), and auto with the scene builds no glossy stage."""
+    part is exactly 0), and auto with the scene makes no glossy part."""
     from rsmgi import Renderer, RenderSettings
 
     scene = load("cornell")
@@ -235,9 +235,9 @@ def test04_lambertian_scenes_are_unchanged_by_glossy_shading(ctx):
         r.release()
     np.testing.assert_array_equal(images["on"], images["off"])
     with Renderer(ctx, RenderSettings(**SMALL), scene=scene) as r:
-        assert r.config.glossy == "off" and "glossy" not in [s.name for s in r.stages]
+        assert r.config.glossy == "off" and "glossy" not in r.views()
     with Renderer(ctx, RenderSettings(**SMALL), scene=load("glossyroom")) as r:
-        assert r.config.glossy == "on" and "glossy" in [s.name for s in r.stages]
+        assert r.config.glossy == "on" and "glossy" in r.views()
 
 
 def test05_glossy_materials_reach_the_gbuffer_and_the_vpls(ctx):
@@ -426,5 +426,47 @@ def test10_one_filter_for_both_signals_is_two_filters(ctx):
         expect = raw_texture(alone["irradiance"])
         assert np.abs(expect[..., :3]).max() > 0, raw
         np.testing.assert_array_equal(raw_texture(f[fused]), expect, err_msg=raw)
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize(
+    ("indirect", "visibility"), [("interleaved", "ism"), ("tiled", "none"), ("interleaved", "none")]
+)
+def test11_the_one_pass_gather_is_the_two_gathers(ctx, indirect, visibility):
+    """At full resolution the gather makes the glossy part in the same pass
+    (GlossyDiffuseGather): its irradiance is the plain gather's and its radiance the
+    glossy gather's, each run alone on the same frame, to float rounding (the VPLs are
+    summed in another order)."""
+    from helpers import run_stage
+    from rsmgi.passes.gather import InterleavedGather, TiledGather
+    from rsmgi.passes.glossy import GlossyGather
+
+    r = render(ctx, load("glossyroom"), indirect=indirect, glossy="on", visibility=visibility,
+               **SMALL)  # fmt: skip
+    names = [s.name for s in r.stages]
+    assert "glossy" not in names and type(r.stages[names.index("indirect")]).__name__ == (
+        "GlossyDiffuseGather"
+    )
+    f, k = r.frame, (4 if indirect == "interleaved" else 1)
+    inputs = {"gbuffer": f.gbuffer, "vpls": f.vpls, "camera": f["camera"]}
+    if visibility == "ism":
+        inputs["ism"] = f["ism"]
+    size = {"width": SMALL["width"], "height": SMALL["height"], "k": k}
+    gather = InterleavedGather if k > 1 else TiledGather
+    ism = {"ism": inputs["ism"]} if "ism" in inputs else {}
+    plain = {"gbuffer": f.gbuffer, "vpls": f.vpls, **ism}
+    runs = (
+        (gather, plain, "irradiance", "irradiance-far"),
+        (GlossyGather, inputs, "radiance", "glossy-raw" if k > 1 else "glossy"),
+    )
+    for cls, given, role, name in runs:
+        alone, _ = run_stage(ctx, cls, given, {role: name}, sphere=f.sphere, params=f.params,
+                             **size)  # fmt: skip
+        expect = raw_texture(alone[name])[..., :3]
+        ours = raw_texture(f[name])[..., :3]
+        scale = np.abs(expect).max()
+        assert scale > 0, name
+        np.testing.assert_allclose(ours, expect, rtol=2e-3, atol=1e-4 * scale, err_msg=name)
     r.release()
     assert ctx.error == "GL_NO_ERROR"

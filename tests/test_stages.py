@@ -58,7 +58,7 @@ def test01_every_plan_is_checked_and_every_output_is_a_view_or_data(name):
 def test02_an_input_without_producer_is_refused_with_a_clear_message():
     frame, views = factory.plan(BuildConfig(**TINY))
     gather = next(s for s in frame if s.name == "indirect")
-    broken = StageSpec(TiledGather, "indirect", {**gather.inputs, "ism": "ism"}, gather.outputs)
+    broken = StageSpec(gather.cls, "indirect", {**gather.inputs, "ism": "ism"}, gather.outputs)
     plan = [s if s is not gather else broken for s in frame]
     with pytest.raises(factory.GraphError, match="needs 'ism' as its ism, which no earlier stage"):
         factory.check(plan, views)

@@ -22,7 +22,7 @@ from .compose import Compose, NoIndirect
 from .direct import DirectStage
 from .gather import InterleavedGather, InterleaveFilter, InterleaveFilterPair, TiledGather
 from .gbuffer import GBufferStage
-from .glossy import GlossyGather
+from .glossy import GlossyDiffuseGather, GlossyGather
 from .ism import IsmStage, RasterIsmStage
 from .nearfield import PATTERN, NearField, RsmNearField
 from .resample import Downsample, Upsample
@@ -340,11 +340,18 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
         inputs.update(packed)
     cls = INDIRECT[mode]
     options = {"width": iw, "height": ih}
+    outputs = {"irradiance": "irradiance-far"}
     if cls in (TiledGather, InterleavedGather):
         options["k"] = k
     if cls in (SphereSplat, QuadSplat):
         inputs["camera"] = "camera"
-    stages.append(_spec(cls, "indirect", inputs, {"irradiance": "irradiance-far"}, **options))
+    # A gather at full resolution makes the glossy part in its own pass (GlossyDiffuseGather):
+    # one geometry term and shadow-map lookup a pair for both.
+    one_pass = glossy(config) and cls in (TiledGather, InterleavedGather) and not half
+    if one_pass:
+        cls, inputs = GlossyDiffuseGather, {**_same("gbuffer", "vpls", "camera"), **visibility}
+        outputs["radiance"] = "glossy-raw" if k > 1 else "glossy"
+    stages.append(_spec(cls, "indirect", inputs, outputs, **options))
     # The near field's taps are interleaved and filtered: with the VPLs' subsets when they
     # are interleaved, else alone, the filter adding the smooth VPL sum afterwards.
     near_inputs = {"gbuffer": target, "direct": "direct", **_same("vpls", "camera", "params")}
@@ -362,7 +369,7 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     # takes both signals (the weights and the G-buffer's taps shared).
     fuse = glossy(config) and interleaved and not half
     filter_cls, filter_outputs = InterleaveFilter, {"irradiance": out}
-    if glossy(config):
+    if glossy(config) and not one_pass:
         stages += _glossy_stages(config, k, visibility, filtered=not fuse)
     if fuse:
         filter_cls, filter_inputs["raw2"] = InterleaveFilterPair, "glossy-raw"

@@ -5,6 +5,12 @@ interleaved with the VPLs' subsets (K = 1: every VPL at every pixel), then filte
 interleave filter when K > 1. Compose adds it to the indirect radiance.
 
 needs: gbuffer, vpls, camera, [ism]  ->  makes: radiance (W/(m² sr), signed)
+
+GlossyDiffuseGather: the same pass making the diffuse irradiance of the gathers
+(gather.py) as well, for the gathers at full resolution: one loop over the pairs, each
+pair's geometry term and shadow-map lookup computed once for both.
+
+needs: gbuffer, vpls, camera, [ism]  ->  makes: irradiance (W/m²), radiance
 """
 
 from __future__ import annotations
@@ -12,7 +18,7 @@ from __future__ import annotations
 import moderngl
 
 from ..gpu import compute, set_uniforms
-from .defines import DEFINES, OUT_IMAGE
+from .defines import DEFINES, OUT_IMAGE, OUT_IMAGE_2
 from .gather import bind_vpl_sum, tile_override
 from .stage import Stage, StageSpec
 
@@ -43,18 +49,28 @@ class GlossyGather(Stage):
             "PIXELS": px,
             "OUT_FORMAT": "rgba16f" if k > 1 else "rgba32f",  # K > 1: read by the filter alone
             "ISM": int(self.has("ism")),
+            "DIFFUSE": int("irradiance" in self.makes),
         }
         self.prog = compute(ctx, "glossy.glsl", defines)
-        self.radiance = ctx.texture(self.size, 4, dtype="f2" if k > 1 else "f4")
+        # as gather.py's: K > 1 feeds the filter alone, in half floats
+        self.images = {role: ctx.texture(self.size, 4, dtype="f2" if k > 1 else "f4")
+                       for role in self.makes}  # fmt: skip
 
     def execute(self, f) -> None:
         gbuf = self.get(f, "gbuffer")
         textures = {"u_position": gbuf.position, "u_normal": gbuf.normal, "u_albedo": gbuf.albedo}
         bind_vpl_sum(self, f, self.prog, textures, self.size, self.k)
         set_uniforms(self.prog, {"u_eye": self.get(f, "camera").eye})
-        self.radiance.bind_to_image(OUT_IMAGE, read=False, write=True)
+        units = {"radiance": OUT_IMAGE, "irradiance": OUT_IMAGE_2}
+        for role, image in self.images.items():
+            image.bind_to_image(units[role], read=False, write=True)
         w, h, k = *self.size, self.k
         tx, ty, px = self.tile
         self.prog.run(_groups(_groups(w, k), tx), _groups(_groups(h, k), ty * px), k * k)
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
-        self.put(f, "radiance", self.radiance)
+        for role, image in self.images.items():
+            self.put(f, role, image)
+
+
+class GlossyDiffuseGather(GlossyGather):
+    makes = ("irradiance", "radiance")

@@ -13,6 +13,11 @@
 // dropped as in gather.glsl. Interleaved like gather.glsl (subset per sub-image, scaled
 // by K²), filtered by the same filter; positions relative to u_origin.
 //
+// With DIFFUSE (passes/glossy.py GlossyDiffuseGather) the same pass also makes the diffuse
+// irradiance of gather.glsl (into u_out_diffuse): every VPL is staged then, and each
+// pair's geometry term and shadow-map lookup serve both sums, where the two passes apart
+// computed them twice.
+//
 // On the H200 the pair loop is not bound by arithmetic: evaluating each surface's half of
 // the BRDF once (F0, α², Smith's root) and staging it, which cut the square roots and
 // reciprocals of a pair from 17 to 7, made this pass slower (0.652 → 0.810 ms at 1080p,
@@ -29,6 +34,9 @@
 layout(local_size_x = TILE_X, local_size_y = TILE_Y) in;
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
 layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
+#if DIFFUSE
+layout(OUT_FORMAT, binding = OUT_IMAGE_2) writeonly uniform image2D u_out_diffuse;
+#endif
 uniform sampler2D u_position;
 uniform sampler2D u_normal;    // w: roughness (< 0: Lambertian)
 uniform sampler2D u_albedo;    // a: metallic
@@ -66,7 +74,7 @@ void main() {
     barrier();
     // This thread's PIXELS pixels: rows PIXELS apart within the tile, as in gather.glsl, so
     // that each staged VPL read from shared memory (what binds this loop) serves several.
-    vec3 x[PIXELS], n[PIXELS], v[PIXELS], base[PIXELS], acc[PIXELS];
+    vec3 x[PIXELS], n[PIXELS], v[PIXELS], base[PIXELS], acc[PIXELS], acc_d[PIXELS];
     vec2 lobe[PIXELS];  // (roughness, metallic)
     ivec2 px[PIXELS];
     bool inside[PIXELS], live[PIXELS], glossy[PIXELS];
@@ -90,7 +98,7 @@ void main() {
         base[q] = a4.rgb;
         lobe[q] = vec2(n4.w, a4.a);
         v[q] = normalize(u_eye - p4.xyz);
-        acc[q] = vec3(0.0);
+        acc[q] = acc_d[q] = vec3(0.0);
         if (live[q]) {
             lo = min(lo, x[q]);
             hi = max(hi, x[q]);
@@ -100,8 +108,13 @@ void main() {
     tile_box(tid, lo, hi);  // its barriers also publish s_glossy
     bool tile_glossy = s_glossy != 0u;
     if (lo.x > hi.x) {  // background only (uniform across the group)
-        for (int q = 0; q < PIXELS; ++q)
-            if (inside[q]) imageStore(u_out, px[q], vec4(0.0));
+        for (int q = 0; q < PIXELS; ++q) {
+            if (!inside[q]) continue;
+            imageStore(u_out, px[q], vec4(0.0));
+#if DIFFUSE
+            imageStore(u_out_diffuse, px[q], vec4(0.0));
+#endif
+        }
         return;
     }
     vec3 centre = 0.5 * (lo + hi), half_extent = 0.5 * (hi - lo);
@@ -114,7 +127,7 @@ void main() {
             Vpl w = vpls[first + idx];
             vec3 p = w.position.xyz - u_origin;
             bool lit = any(greaterThan(w.flux.rgb + w.incident.rgb, vec3(0.0)));
-            bool wanted = tile_glossy || w.normal.w >= 0.0;
+            bool wanted = DIFFUSE != 0 || tile_glossy || w.normal.w >= 0.0;
             if (lit && wanted && vpl_faces_box(p, w.normal.xyz, centre, half_extent)) {
                 uint slot = atomicAdd(s_count, 1u);
                 s_a[slot] = vec4(p, vpl_inv_clamp2(w, u_clamp2, u_clamp_cap2));
@@ -130,7 +143,8 @@ void main() {
             // light: the loop's cost is its shared-memory reads (docs/benchmarks.md).
             vec4 a = s_a[j], b = s_b[j];
             for (int q = 0; q < PIXELS; ++q) {
-                if (!live[q] || (!glossy[q] && b.w < 0.0)) continue;  // both diffuse: not ours
+                bool ours = glossy[q] || b.w >= 0.0;  // both diffuse: the glossy part is 0
+                if (!live[q] || (DIFFUSE == 0 && !ours)) continue;
                 vec3 d = a.xyz - x[q];
                 float g = vpl_geometry_pi(d, n[q], b.xyz, a.w);
                 if (g <= 0.0) continue;
@@ -138,6 +152,10 @@ void main() {
 #if ISM
                 g *= ism_visibility(int(s_c[j].w), -d, dist, b.xyz, n[q]);
                 if (g <= 0.0) continue;
+#endif
+#if DIFFUSE
+                acc_d[q] += s_c[j].rgb * g;
+                if (!ours) continue;
 #endif
                 vec3 l = d / dist;
                 vec3 lambert = diffuse_brdf(base[q]);
@@ -151,7 +169,12 @@ void main() {
         if (tid == 0u) s_count = 0u;
         barrier();
     }
-    for (int q = 0; q < PIXELS; ++q)
-        if (inside[q]) imageStore(u_out, px[q], vec4(acc[q] * float(u_k * u_k), 0.0));
+    for (int q = 0; q < PIXELS; ++q) {
+        if (!inside[q]) continue;
+        imageStore(u_out, px[q], vec4(acc[q] * float(u_k * u_k), 0.0));
+#if DIFFUSE  // as gather.glsl: the subset's sum scaled by K², and its 1/π
+        imageStore(u_out_diffuse, px[q], vec4(acc_d[q] * (float(u_k * u_k) / PI), 0.0));
+#endif
+    }
 }
 #endif
