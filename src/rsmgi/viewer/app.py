@@ -22,11 +22,11 @@ import moderngl
 import numpy as np
 
 from ..errors import InputError
-from ..gpu import compute, set_uniforms, shaders
+from ..gpu import program, set_uniforms, shaders
 from ..gpu.resources import release_all
 from ..image_io import write_exr, write_png, write_text
-from ..passes.defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
-from ..passes.fullscreen import bind_textures, groups
+from ..passes.defines import DEFINES
+from ..passes.fullscreen import bind_textures
 from ..pipeline import Renderer, make_current
 from ..scene import load
 from ..settings import (
@@ -100,9 +100,9 @@ class Viewer:
         self._bad_sizes: set[tuple[int, int]] = set()  # window sizes that failed to build
         make_current(self.ctx)
         self.renderer = Renderer(self.ctx, self.config, self.params, self.scene)  # draw() times it
-        self.blit = compute(self.ctx, "window.glsl", DEFINES)
-        self._window: tuple | None = None  # the image for the window and its framebuffer
-        self._source: tuple | None = None  # a display texture and a framebuffer on it
+        self.window_prog = program(self.ctx, "window.glsl", defines=DEFINES)
+        self.window_vao = self.ctx.vertex_array(self.window_prog, [])
+        self._window: tuple | None = None  # a scratch image of the window and its framebuffer
         self.panel = Panel(self)
         self.input = Input(self)
 
@@ -191,36 +191,20 @@ class Viewer:
             left = right = r.display_texture(view)
             split = 0.0
         target = self.surface.target()
-        with r.timer.section("window"):  # the viewer's own work is timed with the stages
-            if split == 0.0:  # the display image as it is: blit it, with no copy first
-                size, fbo = right.size, self._framebuffer_of(right)
-            else:
-                image, fbo = self._window_image()
-                bind_textures(self.blit, {"u_left": left, "u_right": right})
-                set_uniforms(self.blit, {"u_split": split})
-                image.bind_to_image(OUT_IMAGE, read=False, write=True)
-                self.blit.run(*groups(image.size, IMAGE_GROUP))
-                size = image.size
-            # Either image was imageStore'd (compose, present, or the copy above): a
-            # blit reads it through a framebuffer, which GL orders only after this.
-            self.ctx.memory_barrier(moderngl.FRAMEBUFFER_BARRIER_BIT)
-            if size == self.size:
-                for rect in uncovered(self.size, cover):  # a blit obeys the scissor
-                    target.scissor = rect
-                    target.use()
-                    self.ctx.copy_framebuffer(target, fbo)
-        target.scissor = None
         target.use()
         self.ctx.viewport = (0, 0, *self.size)
         self.ctx.enable_only(moderngl.NOTHING)
-
-    def _framebuffer_of(self, texture: moderngl.Texture) -> moderngl.Framebuffer:
-        """A framebuffer on a display texture (RGBA8, alpha 1) to blit from; one kept, for
-        the texture shown last (a new view or a rebuild replaces it)."""
-        if self._source is None or self._source[0] is not texture:
-            release_all(self._source and self._source[1:])
-            self._source = (texture, self.ctx.framebuffer([texture]))
-        return self._source[1]
+        with r.timer.section("window"):  # the viewer's own work is timed with the stages
+            # compose and present imageStore'd the images: GL orders texel fetches after
+            # that only with this
+            self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+            if right.size == self.size:
+                rects = uncovered(self.size, cover)
+                padded = [tuple(map(float, r)) for r in rects] + [(0.0,) * 4] * (4 - len(rects))
+                prog = self.window_prog
+                bind_textures(prog, {"u_left": left, "u_right": right})
+                set_uniforms(prog, {"u_split": split, "u_window": self.size, "u_rects": padded})
+                self.window_vao.render(moderngl.TRIANGLES, vertices=6 * len(rects))
 
     def _window_image(self) -> tuple[moderngl.Texture, moderngl.Framebuffer]:
         """The viewer's RGBA8 image of the image size, and a framebuffer to blit it from."""
@@ -616,7 +600,7 @@ class Viewer:
         make_current(self.ctx)
         self.panel.release()
         self.renderer.release()
-        release_all([self.blit, self._window, self._source and self._source[1:]])
+        release_all([self.window_vao, self.window_prog, self._window])
 
 
 def uncovered(size: tuple[int, int], cover) -> list[tuple[int, int, int, int]]:
