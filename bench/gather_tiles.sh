@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The interleaved gather's work-group shape on the card (RSMGI_GATHER_TILE="x,y,pixels"),
 # with and without ISM, the glossy gather before/after against BEFORE_SRC, and its shape
-# (RSMGI_GLOSSY_TILE):
+# (RSMGI_GLOSSY_TILE). The ISM lookups from a storage buffer were timed here too until
+# 2026-12-22 (H100: no faster, and the copy doubled the ISM stage; removed):
 #   bash bench/gather_tiles.sh OUT_DIR [BEFORE_SRC]
 # Without BEFORE_SRC no before/after. The shortest run (about 2 minutes), for a device
-# session with little time left: VIS=none LOOKUP_SCENES=cornell TILES="16,16,1 16,8,2"
+# session with little time left: VIS=none TILES="16,16,1 16,8,2"
 # bash bench/gather_tiles.sh OUT_DIR. RES="--width 64 --height 48": a dry run on a CPU.
 set -u
 out=$1; before=${2:-}
@@ -14,19 +15,6 @@ G="--scene glossyroom $R --glossy on"
 if [ -n "${QUICK:-}" ]; then BA=(-- $G); else BA=(-- $G -- $G --visibility ism); fi
 [ -n "$before" ] && python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-10} \
   "${BA[@]}" 2>&1 | grep "^|"
-# The shadow maps' lookups from a storage buffer against texelFetch (RSMGI_ISM_LOOKUP)
-for lookup in buffer texture; do
-  for scene in ${LOOKUP_SCENES:-cornell atrium}; do
-    RSMGI_ISM_LOOKUP=$lookup python3 -m rsmgi bench --scene $scene $R --visibility ism \
-      > "$out/lookup-$lookup-$scene.txt" 2>&1 || echo "FAILED: $out/lookup-$lookup-$scene.txt"
-    echo "lookup $lookup $scene $(grep -E '^(ism|indirect|frame GPU)' "$out/lookup-$lookup-$scene.txt" | tr -s ' ' | tr '\n' ' ')"
-  done
-done
-for lookup in buffer texture; do
-  RSMGI_ISM_LOOKUP=$lookup python3 -m rsmgi bench $G --visibility ism \
-    > "$out/lookup-$lookup-glossy.txt" 2>&1 || echo "FAILED: $out/lookup-$lookup-glossy.txt"
-  echo "lookup $lookup glossy $(grep -E '^(glossy|indirect|frame GPU)' "$out/lookup-$lookup-glossy.txt" | tr -s ' ' | tr '\n' ' ')"
-done
 for tile in ${TILES:-16,16,1 16,8,2 8,8,4}; do
   for vis in ${VIS:-none ism}; do
     RSMGI_GATHER_TILE=$tile python3 -m rsmgi bench --scene cornell $R --visibility $vis \
@@ -34,7 +22,7 @@ for tile in ${TILES:-16,16,1 16,8,2 8,8,4}; do
     echo "$tile $vis $(grep -E '^(indirect|frame GPU)' "$out/tile-$tile-$vis.txt" | tr -s ' ' | tr '\n' ' ')"
   done
 done
-# The glossy gather's shape (RSMGI_GLOSSY_TILE), glossyroom with glossy on; 16,16,1 is the default
+# The glossy gather's shape (RSMGI_GLOSSY_TILE), glossyroom with glossy on; 16,8,2 is the default
 for tile in ${GLOSSY_TILES:-16,16,1 16,8,2 8,8,4}; do
   for vis in ${VIS:-none ism}; do
     RSMGI_GLOSSY_TILE=$tile python3 -m rsmgi bench $G --visibility $vis \

@@ -410,25 +410,3 @@ def test14_every_lookup_site_takes_the_receiver_plane_test(ctx, monkeypatch):
     assert images[True].mean() >= images[False].mean()  # it only ever lights
     assert images[True].mean() < 1.1 * images[False].mean()  # measured: 1.025
     assert ctx.error == "GL_NO_ERROR"
-
-
-def test15_lookups_from_the_storage_buffer_are_the_texture_lookups(ctx, monkeypatch):
-    # RSMGI_ISM_LOOKUP=buffer (an experiment for the card): the maps copied into a storage
-    # buffer and read there give every lookup site (gathers, glossy, bounce, splats) the
-    # same depths as texelFetch, so the same image to the bit.
-    from rsmgi.passes import defines, ism
-
-    images = {}
-    for buffer in (0, 1):
-        monkeypatch.setitem(defines.DEFINES, "ISM_BUFFER", buffer)
-        monkeypatch.setattr(ism, "ISM_BUFFER", buffer)
-        for indirect in ("interleaved", "splat"):
-            settings = RenderSettings(width=48, height=48, vpls=64, visibility="ism",
-                                      glossy="on", bounces=2, indirect=indirect)  # fmt: skip
-            with Renderer(ctx, settings) as r:
-                r.render_frame(load("glossyroom"))
-                images[buffer, indirect] = r.read("indirect")
-    for indirect in ("interleaved", "splat"):
-        assert images[0, indirect].mean() > 0
-        np.testing.assert_array_equal(images[1, indirect], images[0, indirect])
-    assert ctx.error == "GL_NO_ERROR"

@@ -1,21 +1,12 @@
 """Numbers that Python and the shaders share. They reach GLSL only as #defines from here
 (tests/test_shaders.py checks that no shader types a work-group size or binding itself)."""
 
-import os
-
 from ..lights import MAX_VIEWS
 from ..scene.material import DIELECTRIC_F0, LAMBERT_ROUGHNESS, ROUGHNESS_MIN, VPL_ROUGHNESS_MIN
 
 VPL_BINDING = 0  # storage buffer: the VPLs
 ISM_OBJECT_POINTS_BINDING = 1  # storage buffer: ISM points in object space
 ISM_WORLD_POINTS_BINDING = 2  # storage buffer: ISM points in world space
-# The shadow maps' depths for the lookups (ism_lookup.glsl), at the object points' binding
-# point, which no pass that looks up binds.
-ISM_DEPTHS_BINDING = 1
-# The lookups read the maps from their texture (0) or a storage buffer (1, a copy): an
-# experiment for the card (bench/gather_tiles.sh, RSMGI_ISM_LOOKUP=buffer|texture), not
-# yet measured there; the texture is the measured path.
-ISM_BUFFER = int(os.environ.get("RSMGI_ISM_LOOKUP", "texture") == "buffer")
 VPL_STATS_BINDING = 3  # storage buffer: one vec4 of statistics over the VPLs (vpl.glsl)
 REBUILD_MESHES_BINDING = 4  # storage buffers of the visibility buffer's rebuild: meshes,
 REBUILD_VERTICES_BINDING = 5  # every mesh's vertices and
@@ -88,8 +79,6 @@ DEFINES: dict[str, int | float | str] = {
     "VPL_BINDING": VPL_BINDING,
     "ISM_OBJECT_POINTS_BINDING": ISM_OBJECT_POINTS_BINDING,
     "ISM_WORLD_POINTS_BINDING": ISM_WORLD_POINTS_BINDING,
-    "ISM_DEPTHS_BINDING": ISM_DEPTHS_BINDING,
-    "ISM_BUFFER": ISM_BUFFER,
     "VPL_STATS_BINDING": VPL_STATS_BINDING,
     "PAD_BINDING": PAD_BINDING,
     "REBUILD_MESHES_BINDING": REBUILD_MESHES_BINDING,

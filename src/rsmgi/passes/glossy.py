@@ -22,9 +22,11 @@ from .defines import DEFINES, OUT_IMAGE, OUT_IMAGE_2
 from .gather import bind_vpl_sum, tile_override
 from .stage import Stage, StageSpec
 
-# Work-group shape: TILE_X × TILE_Y threads, PIXELS pixels each (as gather.py's);
-# RSMGI_GLOSSY_TILE="x,y,p" overrides it for tuning (bench/gather_tiles.sh).
-GLOSSY_TILE = tile_override("RSMGI_GLOSSY_TILE") or (16, 16, 1)
+# Work-group shape: TILE_X × TILE_Y threads, PIXELS pixels each (as gather.py's), as
+# measured fastest on the H100 (glossyroom, 1080p, 1024 VPLs, interleaved, the one-pass
+# gather: 16×8 threads of 2 pixels 1.202 ms with ISM, 16×16 of 1 1.289, 32×8 of 1 1.349;
+# docs/benchmarks.md). RSMGI_GLOSSY_TILE="x,y,p" overrides it (bench/gather_tiles.sh).
+GLOSSY_TILE = tile_override("RSMGI_GLOSSY_TILE") or (16, 8, 2)
 
 
 def _groups(n: int, size: int) -> int:

@@ -25,9 +25,7 @@ from ..gpu import compute, max_image_size, program, set_uniforms
 from ..scene import Scene
 from .defines import (
     DEFINES,
-    ISM_BUFFER,
     ISM_BUILD_MAX_SIZE,
-    ISM_DEPTHS_BINDING,
     ISM_POINT_RADIUS,
     ISM_WORLD_POINTS_BINDING,
     MAX_GROUPS_X,
@@ -67,7 +65,6 @@ LOOKUPS = {"fast": IsmLookup(0.25, 3.0, False), "fine": IsmLookup(0.05, 1.5, Tru
 @dataclass
 class IsmAtlas:
     texture: moderngl.Texture  # filled depths (distance from the VPL), -1 = nothing seen
-    buffer: moderngl.Buffer | None  # the same, row by row (RSMGI_ISM_LOOKUP=buffer)
     map_size: int
     tiles_x: int
     bias_rel: float
@@ -87,11 +84,7 @@ class IsmAtlas:
         """Set a looking-up program's uniforms and bind the depths; returns the textures
         it must bind as well."""
         set_uniforms(prog, self.uniforms())
-        if not ISM_BUFFER:
-            return {"u_ism": self.texture}
-        set_uniforms(prog, {"u_ism_atlas_width": self.texture.width})
-        self.buffer.bind_to_storage_buffer(ISM_DEPTHS_BINDING)
-        return {}
+        return {"u_ism": self.texture}
 
 
 def _coprime_stride(n: int) -> int:
@@ -101,13 +94,8 @@ def _coprime_stride(n: int) -> int:
     return stride
 
 
-# After a pass that writes the maps: the next samples them, or writes them again, and
-# with the lookups' buffer the copy into it (a pixel pack) reads them.
-_MAPS_WRITTEN = (
-    moderngl.TEXTURE_FETCH_BARRIER_BIT
-    | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
-    | (moderngl.TEXTURE_UPDATE_BARRIER_BIT if ISM_BUFFER else 0)
-)
+# After a pass that writes the maps: the next samples them, or writes them again.
+_MAPS_WRITTEN = moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
 
 POOL_SEED = 0  # the point pool is drawn once per set of meshes, always the same way
 
@@ -143,7 +131,6 @@ class IsmStage(Stage):
         self.depth = ctx.texture(size, 1, dtype="f4")
         self.depth.build_mipmaps(0, self.levels - 1)
         self.depth.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
-        self.depth_buffer = self._depth_buffer(ctx, size) if ISM_BUFFER else None
         # stored in the order of the stride, so that each VPL's subset is contiguous
         self.pool = SurfacePoints(ctx, points, POOL_SEED, stride=_coprime_stride(points))
         self.prog_splat = compute(ctx, "ism_splat.glsl", DEFINES)
@@ -158,17 +145,6 @@ class IsmStage(Stage):
         else:  # the multi-pass build splats into this, then pull-pushes into `depth`
             self.atlas = ctx.texture(size, 1, dtype="u4")
         self.bias_abs = self.point_radius = 0.0
-
-    @staticmethod
-    def _depth_buffer(ctx: moderngl.Context, size: tuple[int, int]) -> moderngl.Buffer:
-        """The lookups' copy of the atlas (RSMGI_ISM_LOOKUP=buffer), within GL's limit."""
-        nbytes, limit = size[0] * size[1] * 4, int(ctx.info["GL_MAX_SHADER_STORAGE_BLOCK_SIZE"])
-        if nbytes > limit:
-            raise InputError(
-                f"RSMGI_ISM_LOOKUP=buffer: the {size[0]}×{size[1]} atlas needs {nbytes} bytes, "
-                f"above this GL's storage-block limit of {limit}; unset it or use fewer --vpls"
-            )
-        return ctx.buffer(reserve=nbytes)
 
     def _sample(self, scene: Scene) -> None:
         """Draw the point pool once for this set of meshes, and size the splats for it."""
@@ -202,10 +178,8 @@ class IsmStage(Stage):
         else:
             self._splat(uniforms, per_vpl, vpls.count)
             self._pull_push()  # 3. pull-push
-        if ISM_BUFFER:  # a copy on the GPU (a pixel pack), ordered after the build's barrier
-            self.depth.read_into(self.depth_buffer, alignment=4)
         lookup = self.lookup
-        atlas = IsmAtlas(self.depth, self.depth_buffer, self.map_size, self.tiles_x,
+        atlas = IsmAtlas(self.depth, self.map_size, self.tiles_x,
                          lookup.bias_rel, self.bias_abs, lookup.receiver_plane)  # fmt: skip
         self.put(f, "ism", atlas)
         self.put(f, "ism-maps", self.depth)

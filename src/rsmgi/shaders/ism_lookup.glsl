@@ -1,13 +1,6 @@
 // Visibility of point x (normal nx) from VPL `index` at y with normal n, from its imperfect
 // shadow map: 1 if x is no farther than the map's depth in that direction (with a bias).
-#if ISM_BUFFER
-// The atlas's texels row by row (passes/ism.py copies them from its texture): loads
-// through the cache rather than the texture units.
-layout(std430, binding = ISM_DEPTHS_BINDING) readonly buffer IsmDepths { float ism_depths[]; };
-uniform int u_ism_atlas_width;
-#else
 uniform sampler2D u_ism;
-#endif
 uniform int u_ism_map_size;
 uniform int u_ism_tiles_x;
 uniform float u_ism_bias_rel;   // relative depth bias
@@ -21,11 +14,7 @@ float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
     ism_basis(n, t, b);
     vec2 uv = vec2(dot(d, t), dot(d, b)) / (dist + max(dot(d, n), 0.0));
     ivec2 texel = ism_texel_at(index, uv * 0.5 + 0.5, u_ism_map_size, u_ism_tiles_x);
-#if ISM_BUFFER
-    float stored = ism_depths[texel.y * u_ism_atlas_width + texel.x];
-#else
     float stored = texelFetch(u_ism, texel, 0).r;
-#endif
     if (stored < 0.0) return 1.0;
     float depth = dist;
     if (u_ism_receiver_plane) {
