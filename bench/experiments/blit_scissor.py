@@ -1,6 +1,8 @@
 """Does a scissored blit cost by the pixels it writes? (the viewer's copy around its
-panel, 2026-12-22). Times a 1920×1080 RGBA8 blit into another framebuffer, whole and
-scissored to a quarter, and a textured fullscreen draw the same two ways.
+panel, 2026-12-22). Times a 1920×1080 RGBA8 copy into another framebuffer, whole and
+scissored, by a blit and by a textured fullscreen draw; into a texture or a renderbuffer
+(the viewer's offscreen window), from an uploaded texture or one a compute shader wrote
+(the viewer's display image), with a memory barrier before it or not.
 
     python3 bench/experiments/blit_scissor.py
 """
@@ -10,8 +12,18 @@ import numpy as np
 
 ctx = moderngl.create_standalone_context(backend="egl", require=430)
 W, H = 1920, 1080
-src = ctx.framebuffer([ctx.texture((W, H), 4, data=np.random.bytes(W * H * 4))])
-dst = ctx.framebuffer([ctx.texture((W, H), 4)])
+uploaded = ctx.texture((W, H), 4, data=np.random.bytes(W * H * 4))
+written = ctx.texture((W, H), 4)
+fill = ctx.compute_shader("""#version 430
+layout(local_size_x = 16, local_size_y = 16) in;
+layout(rgba8, binding = 0) writeonly uniform image2D u_out;
+void main() { imageStore(u_out, ivec2(gl_GlobalInvocationID.xy),
+                         vec4(vec2(gl_GlobalInvocationID.xy) / 2048.0, 0.5, 1.0)); }""")
+written.bind_to_image(0, read=False, write=True)
+fill.run(W // 16 + 1, H // 16 + 1)
+ctx.memory_barrier()
+targets = {"texture": ctx.framebuffer([ctx.texture((W, H), 4)]),
+           "renderbuffer": ctx.framebuffer([ctx.renderbuffer((W, H), 4)])}  # fmt: skip
 prog = ctx.program(
     vertex_shader="""#version 430
     void main() { vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
@@ -21,24 +33,33 @@ prog = ctx.program(
     void main() { colour = texelFetch(u_image, ivec2(gl_FragCoord.xy), 0); }""",
 )
 vao = ctx.vertex_array(prog, [])
-src.color_attachments[0].use(0)
 
 
-def timed(work, scissor) -> float:
+def timed(work, dst, scissor, barrier) -> float:
     times = []
     for _ in range(50):
         dst.scissor = scissor
         dst.use()
         q = ctx.query(time=True)
         with q:
-            work()
+            if barrier:
+                ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+            work(dst)
         ctx.finish()
         times.append(q.elapsed / 1e6)
     dst.scissor = None
     return float(np.median(times[10:]))
 
 
-for name, work in (("blit", lambda: ctx.copy_framebuffer(dst, src)),
-                   ("draw", lambda: vao.render(moderngl.TRIANGLES, vertices=3))):  # fmt: skip
-    for scissor in (None, (0, 0, W // 2, H // 2), (0, 0, 16, 16)):
-        print(f"{name} scissor {scissor}: {timed(work, scissor):.4f} ms")
+for src_name, src in (("uploaded", uploaded), ("compute-written", written)):
+    src.use(0)
+    src_fbo = ctx.framebuffer([src])
+    works = {"blit": lambda d, s=src_fbo: ctx.copy_framebuffer(d, s),
+             "draw": lambda d: vao.render(moderngl.TRIANGLES, vertices=3)}  # fmt: skip
+    for dst_name, dst in targets.items():
+        for name, work in works.items():
+            for barrier in (False, True):
+                for scissor in (None, (0, 0, W // 2, H // 2), (0, 0, 16, 16)):
+                    ms = timed(work, dst, scissor, barrier)
+                    print(f"{name} {src_name} -> {dst_name} barrier {int(barrier)} "
+                          f"scissor {scissor}: {ms:.4f} ms")  # fmt: skip
