@@ -20,7 +20,6 @@ import pytest
 from PIL import Image
 
 from rsmgi.image_io import read_exr
-from rsmgi.viewer.app import uncovered
 
 MEAN_LIMIT, P995_LIMIT = 0.5, 6.0  # test_golden.py's tolerance (8-bit sRGB levels)
 SIZE = (160, 120)
@@ -328,8 +327,7 @@ def test06_the_readme_screenshot_script_shows_the_panel(display_env, tmp_path):
     every widget, timings included, is drawn)."""
     text = (Path(__file__).parents[1] / "docs" / "viewer.toml").read_text()
     assert "wait = 24" in text, "docs/viewer.toml changed: update this test's wait"
-    steps = text.replace("wait = 24", "wait = 4") + '[[step]]\nstate = "state.json"\n'
-    (tmp_path / "viewer.toml").write_text(steps)
+    (tmp_path / "viewer.toml").write_text(text.replace("wait = 24", "wait = 4"))
     done = subprocess.run(
         [sys.executable, "-m", "rsmgi", "view", "room", "--script", "viewer.toml", "--size",
          "480x300", "--vpls", "64", "--screenshot", "viewer.png"],
@@ -340,30 +338,6 @@ def test06_the_readme_screenshot_script_shows_the_panel(display_env, tmp_path):
     assert image.shape == (300, 480, 3)
     panel, scene = image[20:200, 20:150], image[20:200, 350:470]
     assert panel.std() > 20 and scene.std() > 5  # text and widgets; a lit room
-    # The image is not copied where the panel is: ImGui's window fills it, opaque. Its
-    # background (0.06 grey) is then its most common colour, exactly, over the lit room;
-    # at ImGui's own 94% the room would show through.
-    x, y, w, h = (
-        round(v) for v in json.loads((tmp_path / "state.json").read_text())["panel_cover"]
-    )
-    inside = image[y : y + h, x : x + w].reshape(-1, 3)
-    colours, counts = np.unique(inside, axis=0, return_counts=True)
-    assert tuple(colours[counts.argmax()]) == (15, 15, 15), colours[counts.argmax()]
-    outside = image[:, x + w + 1 :]  # the room right of the panel: the display image
-    assert outside.std() > 5
-
-
-def test17_the_window_is_copied_but_where_the_panel_covers_it():
-    """uncovered(): the window less the panel's cover (shrunk a pixel a side), in at most
-    four rectangles that tile it exactly once."""
-    size = (64, 48)
-    cases = [(None, 0), ((8.0, 8.0, 20.0, 30.0), 18 * 28), ((-5, -5, 20, 100), 14 * 48),
-             ((60.5, 2.2, 30.0, 10.0), 2 * 7), ((10, 10, 1.5, 1.5), 0)]  # fmt: skip
-    for cover, hidden in cases:
-        covered = np.zeros(size[::-1], np.int32)
-        for x, y, w, h in uncovered(size, cover):
-            covered[y : y + h, x : x + w] += 1
-        assert covered.max() == 1 and (covered == 0).sum() == hidden, cover
 
 
 @pytest.mark.parametrize(

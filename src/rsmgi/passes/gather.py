@@ -39,9 +39,6 @@ def tile_override(variable: str) -> tuple[int, int, int] | None:
 # per variant, as measured fastest on an H100 (docs/benchmarks.md). RSMGI_GATHER_TILE=
 # "x,y,p" overrides both for tuning (bench/sweep.py --tiles, bench/gather_tiles.sh).
 _TILE_OVERRIDE = tile_override("RSMGI_GATHER_TILE")
-# A staged VPL in two vec4s, its normal packed (gather.glsl PACKED_VPL), or three: an
-# experiment for the card, RSMGI_GATHER_PACKED=1 (bench/gather_tiles.sh).
-PACKED_VPL = int(os.environ.get("RSMGI_GATHER_PACKED", "0") == "1")
 FILTER_PLANE_TOLERANCE = 0.02  # neighbour's distance to this pixel's plane / camera distance
 FILTER_NORMAL_COS = 0.9
 
@@ -103,7 +100,6 @@ class TiledGather(Stage):
             "PIXELS": px,
             "OUT_FORMAT": "rgba16f" if k > 1 else "rgba32f",
             "ISM": int(self.has("ism")),  # visibility: one fact, the stage's `ism` input
-            "PACKED_VPL": PACKED_VPL,
             **(compact.defines(k) if self.has("compact") else {}),
         }
         self.prog = compute(ctx, "gather.glsl", defines)

@@ -28,23 +28,10 @@ uniform sampler2D u_normal;
 #include "gather_uniforms.glsl"
 
 const int THREADS = TILE_X * TILE_Y;
-#if PACKED_VPL
-// Staged VPL: (p, the normal packed by pack_unit), (Φ, 1/d_min²), with p relative to
-// u_origin: two vec4 reads a pair instead of three (the reads bind this loop,
-// docs/benchmarks.md), the normal unpacked per pair. With ISM, (n, index) as well, read
-// only by the pairs that carry light: the lookup needs the normal that the maps were
-// built with, since ism_basis flips its frame where n.z changes sign (walls, n.z = 0).
-shared vec4 s_a[THREADS];
-shared vec4 s_b[THREADS];
-#if ISM
-shared vec4 s_c[THREADS];
-#endif
-#else
 // Staged VPL: (p, 1/d_min²), (n, 0), (Φ, index), with p relative to u_origin.
 shared vec4 s_a[THREADS];
 shared vec4 s_b[THREADS];
 shared vec4 s_c[THREADS];
-#endif
 shared uint s_count;
 #include "tile_box.glsl"
 
@@ -99,38 +86,22 @@ void main() {
             bool faces = vpl_faces_box(p, v.normal.xyz, centre, half_extent);
             if (faces && any(greaterThan(v.flux.rgb, vec3(0.0)))) {
                 uint slot = atomicAdd(s_count, 1u);
-#if PACKED_VPL
-                s_a[slot] = vec4(p, pack_unit(v.normal.xyz));
-                s_b[slot] = vec4(v.flux.rgb, vpl_inv_clamp2(v, u_clamp2, u_clamp_cap2));
-#if ISM
-                s_c[slot] = vec4(v.normal.xyz, float(first + idx));
-#endif
-#else
                 s_a[slot] = vec4(p, vpl_inv_clamp2(v, u_clamp2, u_clamp_cap2));
                 s_b[slot] = vec4(v.normal.xyz, 0.0);
                 s_c[slot] = vec4(v.flux.rgb, float(first + idx));  // w: index, for its ISM
-#endif
             }
         }
         barrier();
         uint count = s_count;
         for (uint j = 0u; j < count; ++j) {
-#if PACKED_VPL
             vec4 a = s_a[j], b = s_b[j];
-            vec3 vn = unpack_unit(a.w), flux = b.rgb;
-            float inv_clamp2 = b.w;
-#else
-            vec4 a = s_a[j], b = s_b[j];
-            vec3 vn = b.xyz, flux = s_c[j].rgb;
-            float inv_clamp2 = a.w;
-#endif
+            vec3 flux = s_c[j].rgb;
             for (int q = 0; q < PIXELS; ++q) {
                 vec3 d = a.xyz - pos[q];
-                float w = vpl_geometry_pi(d, n[q], vn, inv_clamp2);  // 1/π at the end
+                float w = vpl_geometry_pi(d, n[q], b.xyz, a.w);  // 1/π at the end
 #if ISM
                 if (w > 0.0) {  // only pairs that carry light pay for the lookup
-                    vec4 c = s_c[j];  // packed: the exact normal; else as b
-                    w *= ism_visibility(int(c.w), -d, length(d), PACKED_VPL != 0 ? c.xyz : vn, n[q]);
+                    w *= ism_visibility(int(s_c[j].w), -d, length(d), b.xyz, n[q]);
                 }
 #endif
                 acc[q] += flux * w;

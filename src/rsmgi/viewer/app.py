@@ -3,15 +3,13 @@
 the panel, the GPU time graph and the screenshot, reload and script tools.
 
 A frame of the viewer: pose the scene (timeline, dragged objects, edited lights, the
-camera), render it, run the panel's widgets, copy the display image to the window (or two
-of them, split) where the panel will not cover it, draw the panel, and read the GPU timer
-queries of two frames ago.
+camera), render it, copy the display image to the window (or two of them, split), draw
+the panel, and read the GPU timer queries of two frames ago.
 """
 
 from __future__ import annotations
 
 import json
-import math
 import sys
 import time
 from collections import deque
@@ -22,11 +20,11 @@ import moderngl
 import numpy as np
 
 from ..errors import InputError
-from ..gpu import program, set_uniforms, shaders
+from ..gpu import compute, set_uniforms, shaders
 from ..gpu.resources import release_all
 from ..image_io import write_exr, write_png, write_text
-from ..passes.defines import DEFINES
-from ..passes.fullscreen import bind_textures
+from ..passes.defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
+from ..passes.fullscreen import bind_textures, groups
 from ..pipeline import Renderer, make_current
 from ..scene import load
 from ..settings import (
@@ -100,9 +98,9 @@ class Viewer:
         self._bad_sizes: set[tuple[int, int]] = set()  # window sizes that failed to build
         make_current(self.ctx)
         self.renderer = Renderer(self.ctx, self.config, self.params, self.scene)  # draw() times it
-        self.window_prog = program(self.ctx, "window.glsl", defines=DEFINES)
-        self.window_vao = self.ctx.vertex_array(self.window_prog, [])
-        self._window: tuple | None = None  # a scratch image of the window and its framebuffer
+        self.blit = compute(self.ctx, "window.glsl", DEFINES)
+        self._window: tuple | None = None  # the image for the window and its framebuffer
+        self._source: tuple | None = None  # a display texture and a framebuffer on it
         self.panel = Panel(self)
         self.input = Input(self)
 
@@ -149,21 +147,6 @@ class Viewer:
             span = max(self.sf.end - self.sf.start, 1e-9)
             self.time = self.sf.start + (self.time - self.sf.start + dt) % span
         self.input.fly(dt)
-        if not self._render():
-            return
-        r = self.renderer
-        self.panel.build(dt)  # its widgets act here: a build-time setting rebuilds at once
-        if self.renderer is not r and not self._render():  # then this frame is the new one's
-            return
-        self._to_window(self.panel.cover)
-        with self.renderer.timer.section("panel"):
-            self.panel.render()
-        self._take_screenshots()
-        self._collect_timings()
-        self.frames += 1
-
-    def _render(self) -> bool:
-        """This frame by the stages; False (said in the panel) if the scene refuses it."""
         r = self.renderer
         # GPU timer queries cost nothing; a software renderer's wall-clock timing waits for
         # each pass (glFinish), which halves llvmpipe's frame rate: time every 10th frame.
@@ -175,14 +158,7 @@ class Viewer:
         except InputError as exc:  # e.g. a pose the scene's checks refuse: say, don't quit
             self.say(str(exc))
             self.playing = False
-            return False
-        return True
-
-    def _to_window(self, cover: tuple[float, float, float, float] | None) -> None:
-        """The display image (or two, split) into the window, but where `cover` (the
-        panel's opaque window) will hide it: on data-centre GPUs raster output costs by
-        the pixel, and this copy is most of the viewer's cost over a bare frame."""
-        r = self.renderer
+            return
         if self.options.split:
             # direct through the present pass's texture, combined from compose's own
             left, right, split = r.display_texture("direct"), r.frame["display"], 0.5
@@ -191,20 +167,38 @@ class Viewer:
             left = right = r.display_texture(view)
             split = 0.0
         target = self.surface.target()
+        timer = r.timer  # the viewer's own work is timed with the stages
+        with timer.section("window"):
+            if split == 0.0:  # the display image as it is: blit it, with no copy first
+                size, fbo = right.size, self._framebuffer_of(right)
+            else:
+                image, fbo = self._window_image()
+                bind_textures(self.blit, {"u_left": left, "u_right": right})
+                set_uniforms(self.blit, {"u_split": split})
+                image.bind_to_image(OUT_IMAGE, read=False, write=True)
+                self.blit.run(*groups(image.size, IMAGE_GROUP))
+                size = image.size
+            # Either image was imageStore'd (compose, present, or the copy above): a
+            # blit reads it through a framebuffer, which GL orders only after this.
+            self.ctx.memory_barrier(moderngl.FRAMEBUFFER_BARRIER_BIT)
+            if size == self.size:
+                self.ctx.copy_framebuffer(target, fbo)
         target.use()
         self.ctx.viewport = (0, 0, *self.size)
         self.ctx.enable_only(moderngl.NOTHING)
-        with r.timer.section("window"):  # the viewer's own work is timed with the stages
-            # compose and present imageStore'd the images: GL orders texel fetches after
-            # that only with this
-            self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
-            if right.size == self.size:
-                rects = uncovered(self.size, cover)
-                padded = [tuple(map(float, r)) for r in rects] + [(0.0,) * 4] * (4 - len(rects))
-                prog = self.window_prog
-                bind_textures(prog, {"u_left": left, "u_right": right})
-                set_uniforms(prog, {"u_split": split, "u_window": self.size, "u_rects": padded})
-                self.window_vao.render(moderngl.TRIANGLES, vertices=6 * len(rects))
+        with timer.section("panel"):
+            self.panel.draw(dt)
+        self._take_screenshots()
+        self._collect_timings()
+        self.frames += 1
+
+    def _framebuffer_of(self, texture: moderngl.Texture) -> moderngl.Framebuffer:
+        """A framebuffer on a display texture (RGBA8, alpha 1) to blit from; one kept, for
+        the texture shown last (a new view or a rebuild replaces it)."""
+        if self._source is None or self._source[0] is not texture:
+            release_all(self._source and self._source[1:])
+            self._source = (texture, self.ctx.framebuffer([texture]))
+        return self._source[1]
 
     def _window_image(self) -> tuple[moderngl.Texture, moderngl.Framebuffer]:
         """The viewer's RGBA8 image of the image size, and a framebuffer to blit it from."""
@@ -589,7 +583,6 @@ class Viewer:
             "compiles": Compiles.count,
             "gl_objects": live_gl_objects(1 << 13),
             "frames": self.frames,
-            "panel_cover": self.panel.cover,  # where the image was not copied
             "gl_error": self.ctx.error,  # what the session left behind (GL_NO_ERROR)
         }
 
@@ -600,24 +593,7 @@ class Viewer:
         make_current(self.ctx)
         self.panel.release()
         self.renderer.release()
-        release_all([self.window_vao, self.window_prog, self._window])
-
-
-def uncovered(size: tuple[int, int], cover) -> list[tuple[int, int, int, int]]:
-    """The window (w, h) less `cover` (x, y, w, h from the top left, or None) as at most
-    four GL rectangles (x, y, w, h from the bottom left). The cover is shrunk to whole
-    pixels and by one more on each side, which ImGui's border and rounding may leave
-    partly see-through."""
-    w, h = size
-    if cover is None:
-        return [(0, 0, w, h)]
-    x0, y0 = max(math.ceil(cover[0]) + 1, 0), max(math.ceil(cover[1]) + 1, 0)
-    x1 = min(math.floor(cover[0] + cover[2]) - 1, w)
-    y1 = min(math.floor(cover[1] + cover[3]) - 1, h)
-    if x0 >= x1 or y0 >= y1:
-        return [(0, 0, w, h)]
-    rects = [(0, 0, x0, h), (x1, 0, w - x1, h), (x0, 0, x1 - x0, h - y1), (x0, h - y0, x1 - x0, y0)]
-    return [r for r in rects if r[2] > 0 and r[3] > 0]
+        release_all([self.blit, self._window, self._source and self._source[1:]])
 
 
 def _load(source: str, allow_missing: bool):

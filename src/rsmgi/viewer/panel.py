@@ -29,9 +29,6 @@ ISM_POINTS = (16384, 65536, 262144, 1048576)
 BUTTON_INDEX = {"left": 0, "right": 1, "middle": 2}
 GRAPH_S = 2.0  # seconds of per-pass GPU times in the graph
 RED = (1.0, 0.45, 0.4, 1.0)
-# The panel's colours that fill its whole window, made opaque (ImGui's are 94% and 51%),
-# so that the image under it need not be drawn.
-OPAQUE = ("window_bg", "title_bg", "title_bg_active", "title_bg_collapsed")
 
 
 class Panel:
@@ -47,8 +44,6 @@ class Panel:
         self.rect = (0.0, 0.0, 0.0, 0.0)  # the panel's window last frame: x, y, w, h
         self.fit = 0.0  # the height its contents took last frame (0: not drawn yet)
         self.mouse = (-1.0, -1.0)  # the cursor, in window pixels
-        # Where this frame's panel is opaque (x, y, w, h from the top left), None: nowhere
-        self.cover: tuple[float, float, float, float] | None = None
 
     # ---- input (window pixels) --------------------------------------------------------
     def _over(self) -> bool:
@@ -90,51 +85,38 @@ class Panel:
         return self.viewer.options.panel and self.imgui.get_io().want_text_input
 
     # ---- drawing ----------------------------------------------------------------------
-    def build(self, dt: float) -> None:
-        """This frame's widgets (their changes happen here); `render` draws them."""
+    def draw(self, dt: float) -> None:
         imgui, v = self.imgui, self.viewer
         imgui.set_current_context(self.context)
         io = imgui.get_io()
         io.display_size = v.size
         io.delta_time = max(dt, 1e-4)
         imgui.new_frame()
-        self.cover = None
         if v.options.panel:
-            self._window()
+            imgui.set_next_window_pos(imgui.ImVec2(8, 8), imgui.Cond_.first_use_ever.value)
+            tallest = max(v.size[1] - 16, 1)
+            imgui.set_next_window_size(
+                imgui.ImVec2(WIDTH, tallest), imgui.Cond_.first_use_ever.value
+            )
+            # As tall as its contents were last frame, up to the window (then it scrolls);
+            # its width is the user's to drag. The panel's pixels are drawn blended over
+            # the image, and on data-centre GPUs raster output costs by the pixel.
+            height = min(self.fit or tallest, tallest)
+            imgui.set_next_window_size_constraints(
+                imgui.ImVec2(0, height), imgui.ImVec2(float("inf"), height)
+            )
+            expanded, _ = imgui.begin("rsmgi")
+            pos, size = imgui.get_window_pos(), imgui.get_window_size()
+            self.rect = (pos.x, pos.y, size.x, size.y)
+            self._contents()
+            if expanded:  # the contents' height (from the window's top, scroll included)
+                style = imgui.get_style()
+                self.fit = imgui.get_cursor_pos().y + style.window_padding.y - style.item_spacing.y
+            imgui.end()
+        if v.options.panel:
             self._markers()
         imgui.render()
-
-    def render(self) -> None:
-        self.imgui.set_current_context(self.context)
-        self.renderer.render(self.imgui.get_draw_data())
-
-    def _window(self) -> None:
-        imgui, v = self.imgui, self.viewer
-        imgui.set_next_window_pos(imgui.ImVec2(8, 8), imgui.Cond_.first_use_ever.value)
-        tallest = max(v.size[1] - 16, 1)
-        imgui.set_next_window_size(imgui.ImVec2(WIDTH, tallest), imgui.Cond_.first_use_ever.value)
-        # As tall as its contents were last frame, up to the window (then it scrolls); its
-        # width is the user's to drag. On data-centre GPUs raster output costs by the
-        # pixel, and the panel's are drawn blended: fewer of them, and (opaque) none of the
-        # image's under them (`cover`, which the viewer's blit leaves out).
-        height = min(self.fit or tallest, tallest)
-        imgui.set_next_window_size_constraints(
-            imgui.ImVec2(0, height), imgui.ImVec2(float("inf"), height)
-        )
-        for name in OPAQUE:
-            colour = getattr(imgui.Col_, name)
-            c = imgui.get_style().color_(colour)
-            imgui.push_style_color(colour, imgui.ImVec4(c.x, c.y, c.z, 1.0))
-        expanded, _ = imgui.begin("rsmgi")
-        pos, size = imgui.get_window_pos(), imgui.get_window_size()
-        self.rect = (pos.x, pos.y, size.x, size.y)
-        self.cover = self.rect
-        self._contents()
-        if expanded:  # the contents' height (from the window's top, scroll included)
-            style = imgui.get_style()
-            self.fit = imgui.get_cursor_pos().y + style.window_padding.y - style.item_spacing.y
-        imgui.end()
-        imgui.pop_style_color(len(OPAQUE))
+        self.renderer.render(imgui.get_draw_data())
 
     def _markers(self) -> None:
         """Spot and point lights as circles in the view (the selected one filled), spots
