@@ -4,6 +4,7 @@ shadow maps, and with --glossy off (every surface Lambertian) to show what the g
 shading changes; Mitsuba renders the glTF materials with `principled` (reference/brdf.py).
 
     python3 bench/glossy.py [--size 128x96] [--spp 1024] [--vpls 1024] [--out DIR]
+                            [--indirect-scale 0.5]
 
 Per row: direct and indirect mean ratio (luminance), their relative L1 against the
 reference's own noise, where the brightest 1% of the combined image's pixels lie (the
@@ -122,6 +123,7 @@ def main() -> None:
     p.add_argument("--vpls", type=int, default=1024)
     p.add_argument("--scene", default="glossyroom")
     p.add_argument("--out", type=Path)
+    p.add_argument("--indirect-scale", type=float, default=1.0, help="rsmgi's --indirect-scale")
     a = p.parse_args()
     w, h = (int(v) for v in a.size.split("x"))
     scene = load(a.scene)
@@ -132,8 +134,8 @@ def main() -> None:
           "highlights | > 2× | > 2× (5×5 σ) | > 2×, 4×4 a pixel | the same, 5×5 σ |\n"
           "|---|---|---|---|---|---|---|---|---|---|")  # fmt: skip
     for glossy, visibility in CASES:
-        s = RenderSettings(width=w, height=h, vpls=a.vpls, glossy=glossy,
-                           visibility=visibility, indirect="interleaved")  # fmt: skip
+        s = RenderSettings(width=w, height=h, vpls=a.vpls, glossy=glossy, visibility=visibility,
+                           indirect="interleaved", indirect_scale=a.indirect_scale)  # fmt: skip
         with Renderer(ctx, s, scene=scene) as r:
             result = compare(r, scene, ref)
             r_gbuffer = {n: read_texture(getattr(r.frame.gbuffer, n), 4).astype(np.float64)

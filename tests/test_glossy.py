@@ -431,34 +431,45 @@ def test10_one_filter_for_both_signals_is_two_filters(ctx):
 
 
 @pytest.mark.parametrize(
-    ("indirect", "visibility"), [("interleaved", "ism"), ("tiled", "none"), ("interleaved", "none")]
-)
-def test11_the_one_pass_gather_is_the_two_gathers(ctx, indirect, visibility):
-    """At full resolution the gather makes the glossy part in the same pass
-    (GlossyDiffuseGather): its irradiance is the plain gather's and its radiance the
-    glossy gather's, each run alone on the same frame, to float rounding (the VPLs are
-    summed in another order)."""
+    ("indirect", "visibility", "scale"),
+    [("interleaved", "ism", 1.0), ("tiled", "none", 1.0), ("interleaved", "none", 1.0),
+     ("interleaved", "ism", 0.5), ("tiled", "none", 0.5)],
+)  # fmt: skip
+def test11_the_one_pass_gather_is_the_two_gathers(ctx, indirect, visibility, scale):
+    """A gather makes the glossy part in the same pass (GlossyDiffuseGather), at full or
+    (--indirect-scale 0.5) half resolution: its irradiance is the plain gather's and its
+    radiance the glossy gather's, each run alone on the same frame's G-buffer, to float
+    rounding (the VPLs are summed in another order). At half resolution that G-buffer is
+    the half one, which then carries the albedo: its texels are the full one's."""
     from helpers import run_stage
     from rsmgi.passes.gather import InterleavedGather, TiledGather
     from rsmgi.passes.glossy import GlossyGather
 
     r = render(ctx, load("glossyroom"), indirect=indirect, glossy="on", visibility=visibility,
-               **SMALL)  # fmt: skip
+               indirect_scale=scale, **SMALL)  # fmt: skip
     names = [s.name for s in r.stages]
     assert "glossy" not in names and type(r.stages[names.index("indirect")]).__name__ == (
         "GlossyDiffuseGather"
     )
     f, k = r.frame, (4 if indirect == "interleaved" else 1)
-    inputs = {"gbuffer": f.gbuffer, "vpls": f.vpls, "camera": f["camera"]}
+    gbuf = f["gbuffer-half"] if scale < 1 else f.gbuffer
+    if scale < 1:
+        full = raw_texture(f.gbuffer.albedo)[::-1]  # rows bottom first, as GL's
+        np.testing.assert_array_equal(raw_texture(gbuf.albedo)[::-1], full[::2, ::2])
+    inputs = {"gbuffer": gbuf, "vpls": f.vpls, "camera": f["camera"]}
     if visibility == "ism":
         inputs["ism"] = f["ism"]
-    size = {"width": SMALL["width"], "height": SMALL["height"], "k": k}
+    w, h = SMALL["width"], SMALL["height"]
+    if scale < 1:
+        w, h = (w + 1) // 2, (h + 1) // 2
+    size = {"width": w, "height": h, "k": k}
     gather = InterleavedGather if k > 1 else TiledGather
     ism = {"ism": inputs["ism"]} if "ism" in inputs else {}
-    plain = {"gbuffer": f.gbuffer, "vpls": f.vpls, **ism}
+    plain = {"gbuffer": gbuf, "vpls": f.vpls, **ism}
+    glossy = "glossy-raw" if k > 1 else ("glossy-half" if scale < 1 else "glossy")
     runs = (
         (gather, plain, "irradiance", "irradiance-far"),
-        (GlossyGather, inputs, "radiance", "glossy-raw" if k > 1 else "glossy"),
+        (GlossyGather, inputs, "radiance", glossy),
     )
     for cls, given, role, name in runs:
         alone, _ = run_stage(ctx, cls, given, {role: name}, sphere=f.sphere, params=f.params,
@@ -468,5 +479,28 @@ def test11_the_one_pass_gather_is_the_two_gathers(ctx, indirect, visibility):
         scale = np.abs(expect).max()
         assert scale > 0, name
         np.testing.assert_allclose(ours, expect, rtol=2e-3, atol=1e-4 * scale, err_msg=name)
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test12_one_upsample_for_both_signals_is_two_upsamples(ctx):
+    """At half resolution the irradiance's upsample also upsamples the glossy radiance
+    (UpsamplePair): each of its two outputs is, to the bit, the plain upsample of that
+    signal alone."""
+    from helpers import run_stage
+    from rsmgi.passes.resample import Upsample
+
+    r = render(ctx, load("glossyroom"), indirect="interleaved", glossy="on",
+               indirect_scale=0.5, **SMALL)  # fmt: skip
+    assert type(r.stages[-2]).__name__ == "UpsamplePair", [type(s).__name__ for s in r.stages]
+    f = r.frame
+    for low, full in (("irradiance-half", "irradiance"), ("glossy-half", "glossy")):
+        inputs = {"low": f[low], "gbuffer-half": f["gbuffer-half"], "gbuffer": f.gbuffer,
+                  "camera": f["camera"]}  # fmt: skip
+        alone, _ = run_stage(ctx, Upsample, inputs, {"irradiance": full},
+                             width=SMALL["width"], height=SMALL["height"])  # fmt: skip
+        expect = raw_texture(alone[full])
+        assert np.abs(expect[..., :3]).max() > 0, low
+        np.testing.assert_array_equal(raw_texture(f[full]), expect, err_msg=low)
     r.release()
     assert ctx.error == "GL_NO_ERROR"

@@ -25,7 +25,7 @@ from .gbuffer import GBufferStage
 from .glossy import GlossyDiffuseGather, GlossyGather
 from .ism import IsmStage, RasterIsmStage
 from .nearfield import PATTERN, NearField, RsmNearField
-from .resample import Downsample, Upsample
+from .resample import Downsample, Upsample, UpsamplePair
 from .rsm import ComputeRsmStage, RsmStage
 from .splat import QuadSplat, SphereSplat
 from .stage import FRAME_INPUTS, Output, Stage, StageSpec, color, data, gray, normal, radiance
@@ -190,6 +190,7 @@ CATALOGUE: dict[str, Output] = {
         color("irradiance-half", "indirect irradiance at half resolution (W/m²)"),
         color("irradiance", "indirect irradiance (W/m²)"),
         radiance("glossy-raw", "the glossy part of the indirect radiance, before the filter"),
+        radiance("glossy-half", "the glossy part of the indirect radiance at half resolution"),
         radiance(
             "glossy",
             "the glossy part of the indirect radiance: what glossy receivers and VPLs add to "
@@ -314,6 +315,7 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     visibility = _generations(config, stages, k)
     w, h = config.width, config.height
     half = config.indirect_scale < 1
+    gathers = INDIRECT[mode] in (TiledGather, InterleavedGather)
     target, iw, ih = "gbuffer", w, h
     if half:
         stages.append(
@@ -324,6 +326,7 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
                 {"gbuffer-half": "gbuffer-half"},
                 width=w,
                 height=h,
+                albedo=glossy(config) and gathers,  # the glossy part follows the irradiance
             )
         )
         target, iw, ih = "gbuffer-half", (w + 1) // 2, (h + 1) // 2
@@ -345,12 +348,14 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
         options["k"] = k
     if cls in (SphereSplat, QuadSplat):
         inputs["camera"] = "camera"
-    # A gather at full resolution makes the glossy part in its own pass (GlossyDiffuseGather):
-    # one geometry term and shadow-map lookup a pair for both.
-    one_pass = glossy(config) and cls in (TiledGather, InterleavedGather) and not half
+    # A gather makes the glossy part in its own pass (GlossyDiffuseGather), at its
+    # resolution: one geometry term and shadow-map lookup a pair for both.
+    one_pass = glossy(config) and gathers
+    glossy_out = "glossy-half" if half else "glossy"
     if one_pass:
-        cls, inputs = GlossyDiffuseGather, {**_same("gbuffer", "vpls", "camera"), **visibility}
-        outputs["radiance"] = "glossy-raw" if k > 1 else "glossy"
+        cls = GlossyDiffuseGather
+        inputs = {"gbuffer": target, **_same("vpls", "camera"), **visibility}
+        outputs["radiance"] = "glossy-raw" if k > 1 else glossy_out
     stages.append(_spec(cls, "indirect", inputs, outputs, **options))
     # The near field's taps are interleaved and filtered: with the VPLs' subsets when they
     # are interleaved, else alone, the filter adding the smooth VPL sum afterwards.
@@ -365,15 +370,15 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     else:
         filter_inputs["add"] = "irradiance-far"
     pattern = k if interleaved else PATTERN
-    # The glossy radiance is interleaved with the same K at full resolution: then one filter
-    # takes both signals (the weights and the G-buffer's taps shared).
-    fuse = glossy(config) and interleaved and not half
+    # The glossy radiance is interleaved with the same K at the irradiance's resolution:
+    # then one filter takes both signals (the weights and the G-buffer's taps shared).
+    fuse = glossy(config) and interleaved and (one_pass or not half)
     filter_cls, filter_outputs = InterleaveFilter, {"irradiance": out}
     if glossy(config) and not one_pass:
         stages += _glossy_stages(config, k, visibility, filtered=not fuse)
     if fuse:
         filter_cls, filter_inputs["raw2"] = InterleaveFilterPair, "glossy-raw"
-        filter_outputs["radiance"] = "glossy"
+        filter_outputs["radiance"] = glossy_out if one_pass else "glossy"
     stages += [
         _spec(
             near_cls,
@@ -396,21 +401,11 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
         ),
     ]
     if half:
-        stages.append(
-            _spec(
-                Upsample,
-                "upsample",
-                {
-                    "low": out,
-                    "gbuffer-half": "gbuffer-half",
-                    "gbuffer": "gbuffer",
-                    "camera": "camera",
-                },
-                {"irradiance": "irradiance"},
-                width=w,
-                height=h,
-            )
-        )
+        up_cls, up_inputs, up_outputs = Upsample, {"low": out}, {"irradiance": "irradiance"}
+        if one_pass:  # the glossy part at half resolution too, the same weights
+            up_cls, up_inputs["low2"], up_outputs["radiance"] = UpsamplePair, glossy_out, "glossy"
+        up_inputs.update(_same("gbuffer-half", "gbuffer", "camera"))
+        stages.append(_spec(up_cls, "upsample", up_inputs, up_outputs, width=w, height=h))
     return stages
 
 

@@ -1,7 +1,9 @@
 """Stages for `--indirect-scale 0.5`: indirect light at half resolution.
 
-Downsample: gbuffer -> gbuffer-half (position, normal, depth; point-sampled, never averaged)
+Downsample: gbuffer -> gbuffer-half (position, normal, depth, and with `albedo` the albedo
+            for the glossy part; point-sampled, never averaged)
 Upsample:   irradiance-half, gbuffer-half, gbuffer, camera -> irradiance, depth/normal aware
+UpsamplePair: the same for the irradiance and the glossy radiance, with the same weights
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ from dataclasses import dataclass
 import moderngl
 
 from ..gpu import compute, program, set_uniforms
-from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
+from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE, OUT_IMAGE_2
 from .fullscreen import bind_textures, draw_fullscreen, fullscreen_vao, groups
 from .stage import Stage, StageSpec
 
@@ -22,24 +24,28 @@ NORMAL_COS = 0.9
 @dataclass
 class HalfGBuffer:
     position: moderngl.Texture
-    normal: moderngl.Texture
+    normal: moderngl.Texture  # w: roughness, as the G-buffer's
     depth: moderngl.Texture
+    albedo: moderngl.Texture | None = None  # a: metallic; for the glossy part only
 
 
 class Downsample(Stage):
     needs = ("gbuffer",)
     makes = ("gbuffer-half",)
 
-    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+    def __init__(
+        self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, albedo: bool = False
+    ) -> None:
         super().__init__(ctx, spec)
         size = ((width + 1) // 2, (height + 1) // 2)
-        self.prog = program(ctx, "downsample.glsl", defines=DEFINES)
+        self.albedo = albedo
+        self.prog = program(ctx, "downsample.glsl", defines={**DEFINES, "ALBEDO": int(albedo)})
         self.vao = fullscreen_vao(ctx, self.prog)
-        color = [ctx.texture(size, 4, dtype=d) for d in ("f4", "f2")]
+        color = [ctx.texture(size, 4, dtype=d) for d in ("f4", "f2", "f2")[: 2 + albedo]]
         for t in color:
             t.filter = (moderngl.NEAREST, moderngl.NEAREST)
         depth = ctx.depth_texture(size)
-        self.out = HalfGBuffer(*color, depth)
+        self.out = HalfGBuffer(color[0], color[1], depth, color[2] if albedo else None)
         self.fbo = ctx.framebuffer(color, depth)
 
     def execute(self, f) -> None:
@@ -48,9 +54,10 @@ class Downsample(Stage):
         self.fbo.use()
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "1"  # always: write every texel's depth
-        bind_textures(
-            self.prog, {"u_position": gbuf.position, "u_normal": gbuf.normal, "u_depth": depth}
-        )
+        textures = {"u_position": gbuf.position, "u_normal": gbuf.normal, "u_depth": depth}
+        if self.albedo:
+            textures["u_albedo"] = gbuf.albedo
+        bind_textures(self.prog, textures)
         draw_fullscreen(self.vao)
         self.ctx.depth_func = "<"
         self.ctx.enable_only(moderngl.NOTHING)
@@ -64,27 +71,38 @@ class Upsample(Stage):
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
-        self.prog = compute(ctx, "upsample.glsl", DEFINES)
-        self.irradiance = ctx.texture(self.size, 4, dtype="f4")
+        second = int("low2" in self.needs)
+        self.prog = compute(ctx, "upsample.glsl", {**DEFINES, "SECOND": second})
+        self.images = [ctx.texture(self.size, 4, dtype="f4") for _ in self.makes]
 
     def execute(self, f) -> None:
-        low, half = self.get(f, "low"), self.get(f, "gbuffer-half")
+        half = self.get(f, "gbuffer-half")
         gbuf, camera = self.get(f, "gbuffer"), self.get(f, "camera")
-        bind_textures(
-            self.prog,
-            {
-                "u_low_irradiance": low,
-                "u_low_position": half.position,
-                "u_low_normal": half.normal,
-                "u_position": gbuf.position,
-                "u_normal": gbuf.normal,
-            },
-        )
+        textures = {
+            "u_low_irradiance": self.get(f, "low"),
+            "u_low_position": half.position,
+            "u_low_normal": half.normal,
+            "u_position": gbuf.position,
+            "u_normal": gbuf.normal,
+        }
+        if len(self.makes) == 2:
+            textures["u_low_second"] = self.get(f, "low2")
+        bind_textures(self.prog, textures)
         set_uniforms(
             self.prog,
             {"u_eye": camera.eye, "u_plane_tolerance": PLANE_TOLERANCE, "u_normal_cos": NORMAL_COS},
         )
-        self.irradiance.bind_to_image(OUT_IMAGE, read=False, write=True)
+        for unit, image in zip((OUT_IMAGE, OUT_IMAGE_2), self.images, strict=False):
+            image.bind_to_image(unit, read=False, write=True)
         self.prog.run(*groups(self.size, IMAGE_GROUP))
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
-        self.put(f, "irradiance", self.irradiance)
+        for role, image in zip(self.makes, self.images, strict=True):
+            self.put(f, role, image)
+
+
+class UpsamplePair(Upsample):
+    """The irradiance and the glossy radiance, each pixel's weights computed once.
+    needs: low, low2, gbuffer-half, gbuffer, camera  ->  makes: irradiance, radiance"""
+
+    needs = ("low", "low2", "gbuffer-half", "gbuffer", "camera")
+    makes = ("irradiance", "radiance")

@@ -7,6 +7,10 @@
 layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
 layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform sampler2D u_low_irradiance;
+#if SECOND  // a second signal of the same pixels (the glossy radiance), the same weights
+layout(rgba32f, binding = OUT_IMAGE_2) writeonly uniform image2D u_out_2;
+uniform sampler2D u_low_second;
+#endif
 uniform sampler2D u_low_position;
 uniform sampler2D u_low_normal;
 uniform sampler2D u_position;
@@ -20,7 +24,13 @@ void main() {
     ivec2 size = textureSize(u_position, 0);
     if (any(greaterThanEqual(p, size))) return;
     vec4 x = texelFetch(u_position, p, 0);
-    if (x.w == 0.0) { imageStore(u_out, p, vec4(0.0)); return; }
+    if (x.w == 0.0) {
+        imageStore(u_out, p, vec4(0.0));
+#if SECOND
+        imageStore(u_out_2, p, vec4(0.0));
+#endif
+        return;
+    }
     vec3 n = texelFetch(u_normal, p, 0).xyz;
     float tol = u_plane_tolerance * distance(x.xyz, u_eye);
     ivec2 low_size = textureSize(u_low_position, 0);
@@ -28,9 +38,9 @@ void main() {
     vec2 f = vec2(p) * 0.5;
     ivec2 base = ivec2(floor(f));
     vec2 t = f - vec2(base);
-    vec3 sum = vec3(0.0);
+    vec3 sum = vec3(0.0), sum2 = vec3(0.0);
     float weight = 0.0, best = 1e30;
-    vec3 fallback = vec3(0.0);
+    vec3 fallback = vec3(0.0), fallback2 = vec3(0.0);
     for (int j = 0; j < 4; ++j) {
         ivec2 o = ivec2(j & 1, j >> 1);
         ivec2 q = min(base + o, low_size - 1);
@@ -39,14 +49,23 @@ void main() {
         vec3 m = texelFetch(u_low_normal, q, 0).xyz;
         float plane = abs(dot(n, y.xyz - x.xyz));
         vec3 e = texelFetch(u_low_irradiance, q, 0).rgb;
+#if SECOND
+        vec3 e2 = texelFetch(u_low_second, q, 0).rgb;
+#else
+        vec3 e2 = vec3(0.0);
+#endif
         float bilinear = (o.x == 1 ? t.x : 1.0 - t.x) * (o.y == 1 ? t.y : 1.0 - t.y);
         if (plane <= tol && dot(n, m) >= u_normal_cos) {
             sum += (bilinear + 1e-3) * e;
+            sum2 += (bilinear + 1e-3) * e2;
             weight += bilinear + 1e-3;
         }
         float score = plane + (1.0 - dot(n, m)) * tol;
-        if (score < best) { best = score; fallback = e; }
+        if (score < best) { best = score; fallback = e; fallback2 = e2; }
     }
     imageStore(u_out, p, vec4(weight > 0.0 ? sum / weight : fallback, 0.0));
+#if SECOND
+    imageStore(u_out_2, p, vec4(weight > 0.0 ? sum2 / weight : fallback2, 0.0));
+#endif
 }
 #endif
