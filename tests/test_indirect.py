@@ -160,3 +160,29 @@ def test08_moving_an_object_updates_direct_and_indirect_in_the_same_renderer(ctx
     r.render_frame(scene)
     for view, old in before.items():
         assert np.abs(r.read(view) - old).max() > 1e-2, view
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test09_the_compute_downsample_writes_the_drawn_texels(ctx):
+    """--indirect-scale 0.5: the gathers' half G-buffer is written by a compute pass, the
+    splats' (which need its depth) by a draw. Both take the same texels of the full one,
+    albedo included (the glossy part's), at an odd size too."""
+    from helpers import raw_texture, run_stage
+    from rsmgi.passes.resample import Downsample
+
+    r = render(ctx, load("glossyroom"), width=37, height=26, vpls=16, glossy="on")
+    size = {"width": 37, "height": 26, "albedo": True}
+    halves = []
+    for depth in (True, False):
+        f, _ = run_stage(ctx, Downsample, {"gbuffer": r.frame.gbuffer}, ("gbuffer-half",),
+                         depth=depth, **size)  # fmt: skip
+        half = f["gbuffer-half"]
+        assert (half.depth is not None) == depth
+        halves.append([raw_texture(t) for t in (half.position, half.normal, half.albedo)])
+    full = raw_texture(r.frame.gbuffer.position)[::-1]  # rows bottom first, as GL's
+    np.testing.assert_array_equal(halves[0][0][::-1], full[::2, ::2])
+    assert (halves[0][0][..., 3] > 0).mean() > 0.5  # mostly surfaces, not background
+    for drawn, computed in zip(*halves, strict=True):
+        np.testing.assert_array_equal(computed, drawn)
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"

@@ -327,6 +327,7 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
                 width=w,
                 height=h,
                 albedo=glossy(config) and gathers,  # the glossy part follows the irradiance
+                depth=not gathers,  # for the splats' depth test
             )
         )
         target, iw, ih = "gbuffer-half", (w + 1) // 2, (h + 1) // 2

@@ -1,7 +1,8 @@
 """Stages for `--indirect-scale 0.5`: indirect light at half resolution.
 
-Downsample: gbuffer -> gbuffer-half (position, normal, depth, and with `albedo` the albedo
-            for the glossy part; point-sampled, never averaged)
+Downsample: gbuffer -> gbuffer-half (position, normal, and with `albedo` the albedo for the
+            glossy part, with `depth` the depth for the splats' depth test;
+            point-sampled, never averaged)
 Upsample:   irradiance-half, gbuffer-half, gbuffer, camera -> irradiance, depth/normal aware
 UpsamplePair: the same for the irradiance and the glossy radiance, with the same weights
 """
@@ -13,7 +14,7 @@ from dataclasses import dataclass
 import moderngl
 
 from ..gpu import compute, program, set_uniforms
-from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE, OUT_IMAGE_2
+from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3
 from .fullscreen import bind_textures, draw_fullscreen, fullscreen_vao, groups
 from .stage import Stage, StageSpec
 
@@ -25,7 +26,7 @@ NORMAL_COS = 0.9
 class HalfGBuffer:
     position: moderngl.Texture
     normal: moderngl.Texture  # w: roughness, as the G-buffer's
-    depth: moderngl.Texture
+    depth: moderngl.Texture | None  # for the splats only
     albedo: moderngl.Texture | None = None  # a: metallic; for the glossy part only
 
 
@@ -34,33 +35,54 @@ class Downsample(Stage):
     makes = ("gbuffer-half",)
 
     def __init__(
-        self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, albedo: bool = False
+        self,
+        ctx: moderngl.Context,
+        spec: StageSpec,
+        width: int,
+        height: int,
+        albedo: bool = False,
+        depth: bool = True,
     ) -> None:
         super().__init__(ctx, spec)
-        size = ((width + 1) // 2, (height + 1) // 2)
-        self.albedo = albedo
-        self.prog = program(ctx, "downsample.glsl", defines={**DEFINES, "ALBEDO": int(albedo)})
-        self.vao = fullscreen_vao(ctx, self.prog)
+        self.size = size = ((width + 1) // 2, (height + 1) // 2)
+        self.albedo, self.depth = albedo, depth
+        defines = {**DEFINES, "ALBEDO": int(albedo)}
         color = [ctx.texture(size, 4, dtype=d) for d in ("f4", "f2", "f2")[: 2 + albedo]]
         for t in color:
             t.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        depth = ctx.depth_texture(size)
-        self.out = HalfGBuffer(color[0], color[1], depth, color[2] if albedo else None)
-        self.fbo = ctx.framebuffer(color, depth)
+        # The splats' depth test needs a depth texture, which only a draw can write. The
+        # gathers need none, and a compute pass writes the rest: on the data-centre GPUs
+        # a draw's raster output costs by the byte (H100, 1080p: 0.43 ms drawn).
+        if depth:
+            self.prog = program(ctx, "downsample.glsl", defines=defines)
+            self.vao = fullscreen_vao(ctx, self.prog)
+            z = ctx.depth_texture(size)
+            self.fbo = ctx.framebuffer(color, z)
+        else:
+            self.prog, z = compute(ctx, "downsample.glsl", defines), None
+        self.color = color
+        self.out = HalfGBuffer(color[0], color[1], z, color[2] if albedo else None)
 
     def execute(self, f) -> None:
         gbuf = self.get(f, "gbuffer")
-        depth = gbuf.depth  # first: reading it may draw it (GBuffer.depth)
-        self.fbo.use()
-        self.ctx.enable_only(moderngl.DEPTH_TEST)
-        self.ctx.depth_func = "1"  # always: write every texel's depth
-        textures = {"u_position": gbuf.position, "u_normal": gbuf.normal, "u_depth": depth}
+        textures = {"u_position": gbuf.position, "u_normal": gbuf.normal}
         if self.albedo:
             textures["u_albedo"] = gbuf.albedo
-        bind_textures(self.prog, textures)
-        draw_fullscreen(self.vao)
-        self.ctx.depth_func = "<"
-        self.ctx.enable_only(moderngl.NOTHING)
+        if self.depth:
+            textures["u_depth"] = gbuf.depth  # first: reading it may draw it (GBuffer.depth)
+            self.fbo.use()
+            self.ctx.enable_only(moderngl.DEPTH_TEST)
+            self.ctx.depth_func = "1"  # always: write every texel's depth
+            bind_textures(self.prog, textures)
+            draw_fullscreen(self.vao)
+            self.ctx.depth_func = "<"
+            self.ctx.enable_only(moderngl.NOTHING)
+        else:
+            bind_textures(self.prog, textures)
+            for unit, image in zip((OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3), self.color, strict=False):
+                image.bind_to_image(unit, read=False, write=True)
+            self.prog.run(*groups(self.size, IMAGE_GROUP))
+            self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         self.put(f, "gbuffer-half", self.out)
 
 

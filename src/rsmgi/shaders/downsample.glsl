@@ -1,7 +1,31 @@
 // Half-resolution G-buffer for `--indirect-scale 0.5`: each half-res pixel takes the
-// top-left full-res pixel of its 2×2 block (a real surface point, never an average),
-// with its depth so that the splat modes keep their depth test.
+// full-res pixel 2j of its 2×2 block j (a real surface point, never an average),
+// drawn with its depth so that the splat modes keep their depth test, or (the gathers,
+// which need no depth) by a compute pass: the same texels.
 #include "common.glsl"
+
+#if defined COMPUTE_SHADER
+layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
+uniform sampler2D u_position;
+uniform sampler2D u_normal;
+layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_out_position;
+layout(rgba16f, binding = OUT_IMAGE_2) writeonly uniform image2D u_out_normal;
+#if ALBEDO
+uniform sampler2D u_albedo;
+layout(rgba16f, binding = OUT_IMAGE_3) writeonly uniform image2D u_out_albedo;
+#endif
+void main() {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(p, imageSize(u_out_position)))) return;
+    ivec2 src = p * 2;
+    imageStore(u_out_position, p, texelFetch(u_position, src, 0));
+    imageStore(u_out_normal, p, texelFetch(u_normal, src, 0));
+#if ALBEDO
+    imageStore(u_out_albedo, p, texelFetch(u_albedo, src, 0));
+#endif
+}
+#endif
+
 #include "fullscreen.glsl"
 
 #if defined FRAGMENT_SHADER
