@@ -49,6 +49,18 @@ def arg(args: list[str], name: str, default: int) -> int:
     return int(args[args.index(name) + 1]) if name in args else default
 
 
+def _value(text: str):
+    """A KEY=VALUE value as the setting's type: a number where it reads as one."""
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
 def main() -> None:
     out = Path(sys.argv[1])
     args = sys.argv[2:]
@@ -56,7 +68,7 @@ def main() -> None:
     values = {args[i + 1] for i, a in enumerate(args) if a.startswith("--")}
     free = [a for a in args if not a.startswith("--") and a not in values]
     pairs = [a.split("=", 1) for a in free if "=" in a]
-    variants = [dict(zip([k for k, _ in pairs], combo, strict=True))
+    variants = [dict(zip([k for k, _ in pairs], map(_value, combo), strict=True))
                 for combo in itertools.product(*(v.split(",") for _, v in pairs))]  # fmt: skip
     names = [a for a in free if "=" not in a] or list(SCENES)
     ctx = create_context()
