@@ -687,3 +687,42 @@ save = "saved.toml"
     assert saved["render"]["exposure"] == 2.0 and saved["render"]["gi_intensity"] == 0.0
     assert (saved["render"]["width"], saved["render"]["vpls"]) == (SIZE[0], 64)
     render_cli(tmp_path, "saved.toml", "--out", "r.png", same=False)  # its own [render]
+
+
+def test17_offscreen_the_viewer_shows_what_a_window_shows_without_a_copy(display_env, tmp_path):
+    """`--offscreen` (the GPU machine's timings) draws the panel over the display image
+    itself instead of a copy of it: its screenshots, panel and split view included, are
+    the window's, and a screenshot after the panel is hidden is `rsmgi render`'s image."""
+    steps = """
+[[step]]
+screenshot = "panel.png"
+[[step]]
+key = "X"
+[[step]]
+screenshot = "split.png"
+[[step]]
+key = "X"
+[[step]]
+key = "TAB"
+[[step]]
+screenshot = "bare.png"
+[[step]]
+state = "state.json"
+"""
+    shots = ("panel.png", "split.png", "bare.png")
+    for where, args in (("window", ()), ("offscreen", ("--offscreen",))):
+        (tmp_path / where).mkdir()
+        done = view(display_env, tmp_path / where, steps, *args)
+        assert done.returncode == 0, done.stderr
+        state = json.loads((tmp_path / where / "state.json").read_text())
+        assert state["gl_error"] == "GL_NO_ERROR"
+    for name in shots:
+        window, offscreen = png(tmp_path / "window" / name), png(tmp_path / "offscreen" / name)
+        assert_close(offscreen, window, f"offscreen-{name[:-4]}", tmp_path)
+    panel, bare = (
+        png(tmp_path / "offscreen" / "panel.png"),
+        png(tmp_path / "offscreen" / "bare.png"),
+    )
+    assert np.abs(panel - bare).mean() > 5  # the panel was drawn, and hidden again
+    render_cli(tmp_path, "offscreen/scene.toml", "--out", "render.png")
+    assert_close(bare, png(tmp_path / "render.png"), "offscreen-render", tmp_path)

@@ -179,10 +179,10 @@ class Viewer:
                 self.blit.run(*groups(image.size, IMAGE_GROUP))
                 size = image.size
             # Either image was imageStore'd (compose, present, or the copy above): a
-            # blit reads it through a framebuffer, which GL orders only after this.
+            # blit reads it through a framebuffer, or the panel draws over it, which GL
+            # orders only after this.
             self.ctx.memory_barrier(moderngl.FRAMEBUFFER_BARRIER_BIT)
-            if size == self.size:
-                self.ctx.copy_framebuffer(target, fbo)
+            target = self._present(fbo if size == self.size else None, target)
         target.use()
         self.ctx.viewport = (0, 0, *self.size)
         self.ctx.enable_only(moderngl.NOTHING)
@@ -191,6 +191,18 @@ class Viewer:
         self._take_screenshots()
         self._collect_timings()
         self.frames += 1
+
+    def _present(self, fbo: moderngl.Framebuffer | None, target) -> object:
+        """Show `fbo` (None: a failed resize, the last image stays); the window's framebuffer
+        that the panel draws into. Offscreen, the image itself becomes the window: it is
+        remade every frame, and nothing reads it after the panel (read_window reads the
+        window). A window of a display gets a copy."""
+        if self.surface.offscreen:
+            self.surface.show(fbo)
+            return self.surface.target()
+        if fbo is not None:
+            self.ctx.copy_framebuffer(target, fbo)
+        return target
 
     def _framebuffer_of(self, texture: moderngl.Texture) -> moderngl.Framebuffer:
         """A framebuffer on a display texture (RGBA8, alpha 1) to blit from; one kept, for
@@ -550,6 +562,9 @@ class Viewer:
     def read_window(self) -> np.ndarray:
         """The window's pixels as 8-bit RGB, top row first."""
         w, h = self.size
+        if self.surface.offscreen:  # a framebuffer of ours, read as it is
+            data = self.surface.target().read((0, 0, w, h), components=3)
+            return np.flipud(np.frombuffer(data, np.uint8).reshape(h, w, 3)).copy()
         # Through the viewer's own framebuffer: moderngl's read of a window's default
         # framebuffer selects a colour attachment it does not have (GL_INVALID_OPERATION).
         image, fbo = self._window_image()
