@@ -296,7 +296,8 @@ def _depth(tex) -> np.ndarray:
 
 def test08_every_frame_draws_the_depth_for_the_stages_that_read_it(ctx):
     """The half-resolution G-buffer's depth and the VPL overlay's, frame after frame, as
-    with the hardware's depth (the camera moves between frames)."""
+    with the hardware's depth (the camera moves between frames). Only the splats' half
+    G-buffer has a depth (their depth test reads it; a gather's is written in compute)."""
     from rsmgi.scene import load
 
     scene = load("cornell")
@@ -304,7 +305,7 @@ def test08_every_frame_draws_the_depth_for_the_stages_that_read_it(ctx):
     moved.camera.eye = (0.4, 1.2, 3.0)
     out = {}
     for name, path in (("hw", HW), ("compute", COMPUTE)):
-        r = render(ctx, scene, **SIZE, **path, indirect_scale=0.5)
+        r = render(ctx, scene, **SIZE, **path, indirect="splat", indirect_scale=0.5)
         r.render_frame(moved)
         half = r.frame["gbuffer-half"].depth
         half.compare_func = ""
