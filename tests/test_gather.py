@@ -390,3 +390,67 @@ def test10_the_compact_gbuffer_gives_the_same_picture(ctx, visibility):
     assert images[0].std() > 10
     assert d.mean() <= 0.5 and np.percentile(d, 99.5) <= 6  # test_golden.py's tolerance
     assert ctx.error == "GL_NO_ERROR"
+
+
+def interleave_filter_reference(raw, pos, nrm, eye, k):
+    """The geometry-aware tent (gather_filter.glsl) in numpy: rows first, each pixel
+    summing the neighbours on its surface, the row sums rounded to half floats, then
+    columns. Arrays (H, W, C), top row first."""
+    from rsmgi.passes.gather import FILTER_NORMAL_COS, FILTER_PLANE_TOLERANCE
+
+    valid = pos[..., 3] != 0
+    tol = FILTER_PLANE_TOLERANCE * np.linalg.norm(pos[..., :3] - eye, axis=-1)
+
+    def shifted(a, t, axis, fill=0.0):
+        out = np.full_like(a, fill)
+        n = a.shape[axis]
+        src = [slice(None)] * a.ndim
+        dst = [slice(None)] * a.ndim
+        src[axis], dst[axis] = slice(max(t, 0), n + min(t, 0)), slice(max(-t, 0), n - max(t, 0))
+        out[tuple(dst)] = a[tuple(src)]
+        return out
+
+    def sums(signal, axis):
+        total, weight = np.zeros_like(signal), np.zeros(valid.shape)
+        for t in range(1 - k, k):
+            y, m = shifted(pos, t, axis), shifted(nrm, t, axis)
+            plane = np.abs((nrm * (y[..., :3] - pos[..., :3])).sum(-1)) <= tol
+            ok = valid & (y[..., 3] != 0) & plane & ((nrm * m).sum(-1) >= FILTER_NORMAL_COS)
+            w = (k - abs(t)) * ok
+            total += w[..., None] * shifted(signal, t, axis)
+            weight += w
+        out = total / np.maximum(weight, 1.0)[..., None]
+        out[~valid] = 0.0
+        return out
+
+    rows = sums(raw, 1).astype(np.float16).astype(np.float64)
+    return sums(rows, 0)
+
+
+@pytest.mark.parametrize("k", [2, 4, 7])
+def test11_the_interleave_filter_is_its_separable_tent(ctx, k):
+    """The filter (two passes over strips staged in shared memory) is the geometry-aware
+    tent, rows then columns, on a frame's G-buffer and a random signal, at a size that
+    no strip divides, for K whose aprons span one to six pixels."""
+    from helpers import raw_texture
+    from rsmgi.passes.gather import InterleaveFilter
+
+    w, h = 83, 61
+    r = render(ctx, load("cornell"), width=w, height=h, vpls=16, indirect="interleaved")
+    f = r.frame
+    rng = np.random.default_rng(k)
+    raw = np.concatenate([rng.uniform(0, 4, (h, w, 3)), np.zeros((h, w, 1))], -1)
+    texture = ctx.texture((w, h), 4, np.flipud(raw).astype("f2").tobytes(), dtype="f2")
+    inputs = {"raw": texture, "gbuffer": f.gbuffer, "camera": f["camera"]}
+    out, _ = run_stage(ctx, InterleaveFilter, inputs, ("irradiance",), width=w, height=h, k=k)
+    got = raw_texture(out["irradiance"])[..., :3]
+    pos, nrm = raw_texture(f.gbuffer.position), raw_texture(f.gbuffer.normal)[..., :3]
+    expect = interleave_filter_reference(raw[..., :3].astype(np.float16), pos, nrm,
+                                         np.asarray(f["camera"].eye, np.float64), k)  # fmt: skip
+    # Where a neighbour sits on the plane tolerance's edge float32 and float64 may differ.
+    close = np.isclose(got, expect, rtol=2e-3, atol=1e-4).all(-1)
+    assert close.mean() > 0.995, f"{(~close).sum()} of {close.size} pixels differ"
+    assert np.abs(got - raw[..., :3]).mean() > 0.1  # the filter smoothed the signal
+    texture.release()
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"
