@@ -50,6 +50,9 @@ ISM_BUILD_MAX_SIZE = 64
 # Near splats (several texels each) that the build queues per VPL to splat them together
 # after the far ones (ism_build.glsl); more than this are splatted where they were found.
 ISM_NEAR_QUEUE = 1024
+# A map's place in the ISM atlas as one float, tx + ISM_TILE_CODE·ty (ism_lookup.glsl):
+# exact while both are below it, i.e. for any VPL count up to MAX_VPLS.
+ISM_TILE_CODE = 4096
 # The compute rasterizer (raster.glsl): its kernels and atomic schemes, tiles of
 # RASTER_TILE² pixels (a work group each), and the bounding-box area in pixels up to which
 # one thread rasterizes a triangle alone.
@@ -117,6 +120,7 @@ DEFINES: dict[str, int | float | str] = {
     "POINT_GROUP": POINT_GROUP,
     "ISM_BUILD_GROUP": ISM_BUILD_GROUP,
     "ISM_NEAR_QUEUE": ISM_NEAR_QUEUE,
+    "ISM_TILE_CODE": ISM_TILE_CODE,
     "FILTER_LONG": FILTER_LONG,
     "FILTER_SHORT": FILTER_SHORT,
     "OUT_IMAGE": OUT_IMAGE,

@@ -13,6 +13,9 @@
 #include "vpl.glsl"
 #if ISM
 #include "ism.glsl"
+#define ISM_TILE_OF(i) ism_tile_code(i)
+#else
+#define ISM_TILE_OF(i) 0.0
 #endif
 
 #if defined COMPUTE_SHADER
@@ -88,7 +91,7 @@ void main() {
                 uint slot = atomicAdd(s_count, 1u);
                 s_a[slot] = vec4(p, vpl_inv_clamp2(v, u_clamp2, u_clamp_cap2));
                 s_b[slot] = vec4(v.normal.xyz, 0.0);
-                s_c[slot] = vec4(v.flux.rgb, float(first + idx));  // w: index, for its ISM
+                s_c[slot] = vec4(v.flux.rgb, ISM_TILE_OF(first + idx));  // w: its ISM's tile
             }
         }
         barrier();
@@ -101,7 +104,7 @@ void main() {
                 float w = vpl_geometry_pi(d, n[q], b.xyz, a.w);  // 1/π at the end
 #if ISM
                 if (w > 0.0) {  // only pairs that carry light pay for the lookup
-                    w *= ism_visibility(int(s_c[j].w), -d, length(d), b.xyz, n[q]);
+                    w *= ism_visibility_at(s_c[j].w, -d, length(d), b.xyz, n[q]);
                 }
 #endif
                 acc[q] += flux * w;

@@ -28,6 +28,9 @@
 #include "brdf.glsl"
 #if ISM
 #include "ism.glsl"
+#define ISM_TILE_OF(i) ism_tile_code(i)
+#else
+#define ISM_TILE_OF(i) 0.0
 #endif
 
 #if defined COMPUTE_SHADER
@@ -132,7 +135,7 @@ void main() {
                 uint slot = atomicAdd(s_count, 1u);
                 s_a[slot] = vec4(p, vpl_inv_clamp2(w, u_clamp2, u_clamp_cap2));
                 s_b[slot] = w.normal;
-                s_c[slot] = vec4(w.flux.rgb, float(first + idx));  // w: index, for its ISM
+                s_c[slot] = vec4(w.flux.rgb, ISM_TILE_OF(first + idx));  // w: its ISM's tile
                 s_d[slot] = w.incident;
             }
         }
@@ -150,7 +153,7 @@ void main() {
                 if (g <= 0.0) continue;
                 float dist = length(d);
 #if ISM
-                g *= ism_visibility(int(s_c[j].w), -d, dist, b.xyz, n[q]);
+                g *= ism_visibility_at(s_c[j].w, -d, dist, b.xyz, n[q]);
                 if (g <= 0.0) continue;
 #endif
 #if DIFFUSE

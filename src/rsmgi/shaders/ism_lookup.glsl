@@ -7,13 +7,23 @@ uniform float u_ism_bias_rel;   // relative depth bias
 uniform float u_ism_bias_abs;   // absolute depth bias (m), about the point spacing
 uniform bool u_ism_receiver_plane;  // compare at the texel's centre (--ism-quality fine)
 
+// The origin of VPL `index`'s map in the atlas, as a float that the gathers stage with
+// the VPL (tiles as tx + 4096·ty, exact below 2^24): the two integer divisions that find
+// it then run once per staged VPL instead of once a pair.
+float ism_tile_code(int index) {
+    return float(index % u_ism_tiles_x + (index / u_ism_tiles_x) * ISM_TILE_CODE);
+}
+
 // d: from the VPL to x, of length dist. The paraboloid's uv = (d·t, d·b) / (|d| + d·n) is
 // paraboloid_encode of d/|d|, with one reciprocal and no normalisation.
-float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
+float ism_visibility_at(float tile_code, vec3 d, float dist, vec3 n, vec3 nx) {
+    int code = int(tile_code);
+    ivec2 tile = ivec2(code % ISM_TILE_CODE, code / ISM_TILE_CODE) * u_ism_map_size;
     vec3 t, b;
     ism_basis(n, t, b);
     vec2 uv = vec2(dot(d, t), dot(d, b)) / (dist + max(dot(d, n), 0.0));
-    ivec2 texel = ism_texel_at(index, uv * 0.5 + 0.5, u_ism_map_size, u_ism_tiles_x);
+    ivec2 st = ivec2((uv * 0.5 + 0.5) * float(u_ism_map_size));
+    ivec2 texel = tile + clamp(st, ivec2(0), ivec2(u_ism_map_size - 1));
     float stored = texelFetch(u_ism, texel, 0).r;
     if (stored < 0.0) return 1.0;
     float depth = dist;
@@ -25,10 +35,13 @@ float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
         // compare that depth instead (adaptive depth bias, Dou et al. 2014): a surface
         // no longer shadows itself, and the biases can be small enough for thin occluders.
         // Where the plane meets it farther, x's own distance is kept, so this only lights.
-        ivec2 tile = ism_tile(index, u_ism_map_size, u_ism_tiles_x);
         vec3 c = ism_texel_direction(texel, tile, u_ism_map_size);
         float along_x = dot(nx, d), along_c = dot(nx, c.x * t + c.y * b + c.z * n) * dist;
         if (along_x * along_c > 0.0) depth = min(dist, dist * along_x / along_c);
     }
     return depth <= stored * (1.0 + u_ism_bias_rel) + u_ism_bias_abs ? 1.0 : 0.0;
+}
+
+float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
+    return ism_visibility_at(ism_tile_code(index), d, dist, n, nx);
 }
