@@ -146,7 +146,10 @@ def direct_and_exact(ctx, scene: Scene, w: int, h: int, rsm: int = 512):
 
 
 def render(ctx, scene: Scene, **settings) -> Renderer:
-    r = Renderer(ctx, RenderSettings.from_kwargs(**settings))
+    """A renderer built for `scene`, as the CLI builds it (`--glossy auto` settled by the
+    scene's materials: a scene without glTF materials runs the plain gathers), after one
+    frame of it."""
+    r = Renderer(ctx, RenderSettings.from_kwargs(**settings), scene=scene)
     r.render_frame(scene)
     return r
 

@@ -384,6 +384,9 @@ def test10_the_compact_gbuffer_gives_the_same_picture(ctx, visibility):
         r = render(ctx, load("cornell"), width=96, height=72, vpls=256, indirect="interleaved",
                    visibility=visibility, compact=compact)  # fmt: skip
         assert ("compact" in [s.spec.name for s in r.stages]) == (compact == "on")
+        gather = r.stage("indirect")  # the plain gather, which reads it (cornell: no gloss)
+        assert type(gather).__name__ == "InterleavedGather"
+        assert ("compact" in gather.spec.inputs) == (compact == "on")
         images.append(r.read_display().astype(np.float64))
         r.release()
     d = np.abs(images[0] - images[1])
@@ -454,3 +457,17 @@ def test11_the_interleave_filter_is_its_separable_tent(ctx, k):
     texture.release()
     r.release()
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test12_the_compact_measurement_times_the_gather_that_reads_it(ctx):
+    """`--compact auto` times the gather and filter with the compact G-buffer against
+    without: in its config the gather itself reads it (the one-pass glossy gather, which
+    `--glossy auto` plans without a scene, does not)."""
+    from rsmgi.passes.autotune import compact_config
+    from rsmgi.passes.factory import plan
+
+    for compact in ("on", "off"):
+        frame, _ = plan(compact_config(320, 180, compact))
+        gather = next(s for s in frame if s.name == "indirect")
+        assert gather.cls.__name__ == "InterleavedGather"
+        assert ("compact" in gather.inputs) == (compact == "on")

@@ -230,7 +230,9 @@ def test04_lambertian_scenes_are_unchanged_by_glossy_shading(ctx):
     scene = load("cornell")
     images = {}
     for mode in ("on", "off"):
-        r = render(ctx, scene, indirect="interleaved", glossy=mode, **SMALL)
+        # compact off: the plain gather would read the compact G-buffer where `auto` chose
+        # it by timing, and the one-pass glossy gather never does (a flaky test before)
+        r = render(ctx, scene, indirect="interleaved", glossy=mode, compact="off", **SMALL)
         images[mode] = r.read("combined")
         r.release()
     np.testing.assert_array_equal(images["on"], images["off"])
@@ -476,9 +478,9 @@ def test11_the_one_pass_gather_is_the_two_gathers(ctx, indirect, visibility, sca
                              **size)  # fmt: skip
         expect = raw_texture(alone[name])[..., :3]
         ours = raw_texture(f[name])[..., :3]
-        scale = np.abs(expect).max()
-        assert scale > 0, name
-        np.testing.assert_allclose(ours, expect, rtol=2e-3, atol=1e-4 * scale, err_msg=name)
+        peak = np.abs(expect).max()
+        assert peak > 0, name
+        np.testing.assert_allclose(ours, expect, rtol=2e-3, atol=1e-4 * peak, err_msg=name)
     r.release()
     assert ctx.error == "GL_NO_ERROR"
 

@@ -726,3 +726,42 @@ state = "state.json"
     assert np.abs(panel - bare).mean() > 5  # the panel was drawn, and hidden again
     render_cli(tmp_path, "offscreen/scene.toml", "--out", "render.png")
     assert_close(bare, png(tmp_path / "render.png"), "offscreen-render", tmp_path)
+
+
+def test18_offscreen_a_rebuild_from_the_panel_puts_the_screenshot_off_a_frame(tmp_path):
+    """A panel widget that rebuilds the stages (a build-time setting, "reload shaders")
+    releases the display image that is the offscreen window mid-frame: that frame's
+    screenshot is taken the next frame, of a whole picture, and no GL call touches the
+    released image."""
+    from rsmgi.gpu.window import OffscreenSurface
+    from rsmgi.settings import RenderSettings
+    from rsmgi.viewer.app import Viewer
+
+    (tmp_path / "scene.toml").write_text(SCENE_TOML)
+    surface = OffscreenSurface(SIZE)
+    settings = RenderSettings.from_kwargs(vpls=64, rsm_size=256)
+    viewer = Viewer(surface, str(tmp_path / "scene.toml"), settings)
+    try:
+        viewer.options.panel = False  # its timings change from frame to frame
+        viewer.draw(1 / 60)
+        viewer.request_screenshot(tmp_path / "before.png")
+        viewer.draw(1 / 60)
+        panel_draw = viewer.panel.draw
+
+        def rebuilding(dt: float) -> None:
+            assert viewer.rebuild(viewer.config)
+            panel_draw(dt)
+
+        viewer.panel.draw = rebuilding
+        viewer.request_screenshot(tmp_path / "rebuilt.png")
+        viewer.draw(1 / 60)
+        assert not (tmp_path / "rebuilt.png").exists()
+        viewer.panel.draw = panel_draw
+        viewer.draw(1 / 60)
+        assert viewer.ctx.error == "GL_NO_ERROR"
+        before, rebuilt = png(tmp_path / "before.png"), png(tmp_path / "rebuilt.png")
+        assert before.std() > 5
+        assert_close(rebuilt, before, "offscreen-rebuilt", tmp_path)
+    finally:
+        viewer.release()
+        surface.destroy()

@@ -188,19 +188,26 @@ def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
     return times, failed
 
 
+def compact_config(width: int, height: int, compact: str):
+    """What measure_compact times: the interleaved gather on the full G-buffer, 64 VPLs,
+    glossy off (the one-pass glossy gather reads the full G-buffer, not the compact one)."""
+    from ..settings import BuildConfig
+
+    return BuildConfig(width=width, height=height, vpls=64, rsm_size=64, gbuffer="full",
+                       indirect="interleaved", compact=compact, glossy="off")  # fmt: skip
+
+
 def measure_compact(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
     """Median time (ms) of the interleaved gather, its filter and the compact pass with
     the compact G-buffer on and off: `cornell` at `_setup`'s size, 64 VPLs, the full G-buffer."""
     from ..pipeline import Renderer
     from ..scene import load
-    from ..settings import BuildConfig
 
     scene = load("cornell")
     times, failed = {}, {}
     (width, height), frames = _setup(ctx)
     for compact in ("on", "off"):
-        config = BuildConfig(width=width, height=height, vpls=64, rsm_size=64,
-                             gbuffer="full", indirect="interleaved", compact=compact)  # fmt: skip
+        config = compact_config(width, height, compact)
         try:
             with Renderer(ctx, config) as r:
                 r.render_frame(scene)

@@ -112,8 +112,10 @@ def resolve(ctx: moderngl.Context, config: BuildConfig, scene=None) -> BuildConf
 
 
 def _compact_applies(config: BuildConfig) -> bool:
-    """Only the interleaved gather at full resolution reads the compact G-buffer (the
-    half-resolution one is point-sampled off the pixels' centres, whose rays it lacks)."""
+    """Only the interleaved gather and its filter at full resolution read the compact
+    G-buffer (the half-resolution one is point-sampled off the pixels' centres, whose rays
+    it lacks). With glossy shading only the filter does: the one-pass glossy gather needs
+    the albedo and lobe of the full G-buffer."""
     return _interleaved(config) and config.indirect_scale == 1
 
 
@@ -413,8 +415,9 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
 def _glossy_stages(
     config: BuildConfig, k: int, visibility: dict, filtered: bool
 ) -> list[StageSpec]:
-    """The glossy part at full resolution, interleaved with the VPLs' subsets and, where
-    they are (K > 1), filtered: by its own filter, or with `filtered` False by the
+    """The glossy part in a pass of its own, at full resolution (with the splats: a gather
+    makes it in its own pass, GlossyDiffuseGather), interleaved with the VPLs' subsets and,
+    where they are (K > 1), filtered: by its own filter, or with `filtered` False by the
     irradiance's (InterleaveFilterPair)."""
     size = {"width": config.width, "height": config.height}
     k = k if _interleaved(config) else 1

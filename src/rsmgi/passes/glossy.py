@@ -7,8 +7,8 @@ interleave filter when K > 1. Compose adds it to the indirect radiance.
 needs: gbuffer, vpls, camera, [ism]  ->  makes: radiance (W/(m² sr), signed)
 
 GlossyDiffuseGather: the same pass making the diffuse irradiance of the gathers
-(gather.py) as well, for the gathers at full resolution: one loop over the pairs, each
-pair's geometry term and shadow-map lookup computed once for both.
+(gather.py) as well, wherever a gather runs (full or half resolution): one loop over the
+pairs, each pair's geometry term and shadow-map lookup computed once for both.
 
 needs: gbuffer, vpls, camera, [ism]  ->  makes: irradiance (W/m²), radiance
 """

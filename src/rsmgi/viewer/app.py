@@ -94,6 +94,7 @@ class Viewer:
         # cannot nest with the passes' (GL_INVALID_OPERATION; bench/viewer.py).
         self.time_passes = True
         self._screenshots: list[Path] = []
+        self._rebuilt_in_frame = False  # a panel widget rebuilt the stages mid-frame
         self._closing = False
         self._bad_sizes: set[tuple[int, int]] = set()  # window sizes that failed to build
         make_current(self.ctx)
@@ -184,6 +185,7 @@ class Viewer:
             self.ctx.memory_barrier(moderngl.FRAMEBUFFER_BARRIER_BIT)
             target = self._present(fbo if size == self.size else None, target)
         target.use()
+        self._rebuilt_in_frame = False  # from here a rebuild (a panel widget) cuts the frame
         self.ctx.viewport = (0, 0, *self.size)
         self.ctx.enable_only(moderngl.NOTHING)
         with timer.section("panel"):
@@ -246,7 +248,10 @@ class Viewer:
                 if done and self.frames >= frames:
                     if screenshot is not None:
                         self.request_screenshot(screenshot)
-                        self.draw(SCRIPT_DT)
+                        for _ in range(3):  # a frame that rebuilt puts it off to the next
+                            self.draw(SCRIPT_DT)
+                            if not self._screenshots:
+                                break
                     break
             now = time.perf_counter()
             dt = SCRIPT_DT if script is not None else min(now - last, 0.25)
@@ -378,8 +383,12 @@ class Viewer:
             self.shader_error = str(exc).strip()
             self.say("shader error: " + self.shader_error.splitlines()[0])
             return False
-        self.renderer.release()
+        self.renderer.release()  # its display image too, which may be the offscreen window
         self.renderer, self.config = new, config
+        if self.surface.offscreen:
+            self.surface.show(None)
+        self.surface.target().use()  # the rest of a panel that rebuilt draws there
+        self._rebuilt_in_frame = True
         if self.options.view not in new.views():
             self.say(f"view {self.options.view!r} is not made by these stages: showing combined")
             self.options.view = "combined"
@@ -545,6 +554,8 @@ class Viewer:
         self.request_screenshot(Path(f"{stem}.exr"))
 
     def _take_screenshots(self) -> None:
+        if self._rebuilt_in_frame:  # the window holds half a frame: take them next frame
+            return
         for path in self._screenshots:
             try:
                 if path.suffix.lower() == ".exr":  # the linear values of the view shown
