@@ -92,6 +92,61 @@ void main() {
     assert (got[~front] > 0).all() and np.isfinite(got).all()
 
 
+def test01b_a_glossy_vpls_emission_is_its_incident_power_times_the_brdf(ctx):
+    """brdf.glsl's gltf_reflected, which the glossy gather evaluates from a VPL's flux
+    Φ = Φ_in ⊙ base instead of its base colour, equals Φ_in ⊙ reference/brdf.py's
+    gltf_brdf at 256 random directions and materials: dielectric, metal and between."""
+    rng = np.random.default_rng(4)
+    count = 256
+
+    def unit(m):
+        v = rng.normal(size=(m, 3))
+        return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+    n, wl, v = unit(count), unit(count), unit(count)
+    wl *= np.sign((wl * n).sum(1))[:, None]
+    v *= np.sign((v * n).sum(1))[:, None]
+    base, incident = rng.uniform(0, 1, (count, 3)), rng.uniform(0, 2, (count, 3))
+    incident[::16, 1] = 0.0  # no light in one channel: flux 0 there too
+    metallic = rng.choice([0.0, 1.0, 0.3, 0.7], count)
+    rough = rng.uniform(0, 1, count)
+    code = (
+        source(("common.glsl", "brdf.glsl"), "COMPUTE_SHADER", DEFINES)
+        + """
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) buffer Data { vec4 data[]; };
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    vec4 e = data[6 * i + 3], f = data[6 * i + 4], m = data[6 * i + 5];
+    data[6 * i] = vec4(gltf_reflected(e.rgb, f.rgb, m.x, m.y, VPL_ROUGHNESS_MIN,
+                                      data[6 * i].xyz, data[6 * i + 1].xyz,
+                                      data[6 * i + 2].xyz), 0.0);
+}
+"""
+    )
+    data = np.zeros((count, 6, 4), np.float32)
+    data[:, 0, :3], data[:, 1, :3], data[:, 2, :3] = n, wl, v
+    data[:, 3, :3], data[:, 4, :3] = incident, incident * base
+    data[:, 5, 0], data[:, 5, 1] = metallic, rough
+    buf = ctx.buffer(data.tobytes())
+    prog = ctx.compute_shader(code)
+    buf.bind_to_storage_buffer(0)
+    prog.run(count // 64)
+    got = np.frombuffer(buf.read(), np.float32).reshape(count, 6, 4)[:, 0, :3]
+    buf.release()
+    prog.release()
+    frames = _frame(n)
+    expect = np.array([
+        incident[i] * gltf_brdf(base[i], metallic[i], rough[i], frames[i] @ wl[i],
+                                frames[i] @ v[i], floor=VPL_ROUGHNESS_MIN)
+        for i in range(count)
+    ])  # fmt: skip
+    front = (v * n).sum(1) > 1e-3
+    scale = np.maximum(np.abs(expect).max(1, keepdims=True), 1e-6)
+    np.testing.assert_allclose((got / scale)[front], (expect / scale)[front], atol=2e-4)
+    assert ctx.error == "GL_NO_ERROR"
+
+
 def _glossy_plane(roughness: float, metallic: float) -> Scene:
     m = Material((0.6, 0.4, 0.2), name="plane", roughness=roughness, metallic=metallic,
                  brdf="gltf")  # fmt: skip
@@ -128,11 +183,12 @@ def test02_direct_light_on_a_glossy_plane_is_f_times_irradiance(ctx, roughness, 
         assert np.isfinite(ours).all() and expect.max() > 20 * np.median(expect)
 
 
-def _glossy_box() -> Scene:
+def _glossy_box(back_metallic: float = 0.0) -> Scene:
     """A glossy floor, a glossy back wall and a gold sphere under a spot, seen by the
     camera: glossy receivers, glossy VPLs and diffuse ones (the white side wall)."""
     floor = Material((0.5, 0.4, 0.3), name="floor", roughness=0.3, brdf="gltf")
-    back = Material((0.2, 0.5, 0.3), name="back", roughness=0.6, metallic=0.0, brdf="gltf")
+    back = Material((0.2, 0.5, 0.3), name="back", roughness=0.6, metallic=back_metallic,
+                    brdf="gltf")  # fmt: skip
     gold = Material((1.0, 0.77, 0.34), name="gold", metallic=1.0, roughness=0.4, brdf="gltf")
     white = Material((0.8, 0.8, 0.8), name="white")
     sphere = uv_sphere(0.3, gold, 24, 12, "sphere")
@@ -183,13 +239,15 @@ def _receiver_brdf(gb: dict, wl: np.ndarray, v: np.ndarray) -> np.ndarray:
     return f
 
 
-def test03_the_glossy_stage_is_the_brute_force_sum(ctx):
+@pytest.mark.parametrize("back_metallic", [0.0, 0.5])
+def test03_the_glossy_stage_is_the_brute_force_sum(ctx, back_metallic):
     """Every pixel's glossy radiance (tiled: every VPL at every pixel) equals the numpy sum
     over the frame's VPLs of G·(f_x ⊙ e_v − base/π ⊙ Φ/π), with each VPL's clamp, the
     receivers' BRDF from the G-buffer: within 1% of the image's largest value or 3% of
     the pixel's own (the packed light direction and float32 arithmetic), at pixels seen
-    at n·v > 0.01 (below, n·v is clamped)."""
-    scene = _glossy_box()
+    at n·v > 0.01 (below, n·v is clamped). Dielectrics, metals and (back_metallic 0.5)
+    a surface between, whose VPLs' emission alone needs their base colour."""
+    scene = _glossy_box(back_metallic)
     r = render(ctx, scene, indirect="tiled", glossy="on", **SMALL)
     names = ("position", "normal", "albedo")
     full = {name: raw_texture(getattr(r.frame.gbuffer, name)) for name in names}

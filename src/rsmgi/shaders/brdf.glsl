@@ -35,6 +35,34 @@ vec3 gltf_brdf(vec3 base, float metallic, float roughness, float floor_roughness
          + fresnel * (ggx_d(n_h, a2) * smith_v(n_l, n_v, a2));
 }
 
+// What a surface that received power Φ_in from direction l sends toward v: Φ_in ⊙ f(l, v),
+// from Φ = Φ_in ⊙ base (a VPL's flux) rather than base, which only Φ / Φ_in gives (three
+// reciprocals a pair in the glossy gather). With F0 = 0.04(1 − m) + m·base and
+// F = F0(1 − s⁵) + s⁵ (s = 1 − v·h):
+//   Φ_in ⊙ F = (1 − s⁵)(0.04(1 − m)Φ_in + mΦ) + s⁵Φ_in,
+//   Φ_in ⊙ (1 − F) ⊙ base = Φ − (1 − s⁵) F0⊙Φ − s⁵Φ, F0⊙Φ = 0.04(1 − m)Φ + mΦ⊙Φ/Φ_in,
+// and the last term counts only for 0 < m < 1, where the diffuse part's (1 − m) is not 0.
+vec3 gltf_reflected(vec3 incident, vec3 flux, float metallic, float roughness,
+                    float floor_roughness, vec3 n, vec3 l, vec3 v) {
+    float n_l = dot(n, l);
+    if (n_l <= 0.0) return vec3(0.0);
+    float n_v = clamp(dot(n, v), 1e-4, 1.0);
+    vec3 h = normalize(l + v);
+    float n_h = clamp(dot(n, h), 0.0, 1.0), v_h = clamp(dot(v, h), 0.0, 1.0);
+    float r = max(roughness, floor_roughness), a2 = r * r * r * r, m = metallic;
+    float s = 1.0 - v_h, s2 = s * s, s5 = s2 * s2 * s;
+    vec3 specular = (1.0 - s5) * (DIELECTRIC_F0 * (1.0 - m) * incident + m * flux) + s5 * incident;
+    vec3 reflected = specular * (ggx_d(n_h, a2) * smith_v(n_l, n_v, a2));
+    if (m < 1.0) {  // the diffuse part, Φ_in ⊙ (1 − F) ⊙ base (1 − m)/π
+        vec3 f0_flux = DIELECTRIC_F0 * (1.0 - m) * flux;
+        if (m > 0.0)
+            f0_flux += m * mix(vec3(0.0), flux * flux / max(incident, vec3(1e-30)),
+                               greaterThan(incident, vec3(0.0)));
+        reflected += (flux - (1.0 - s5) * f0_flux - s5 * flux) * ((1.0 - m) / PI);
+    }
+    return reflected;
+}
+
 // The BRDF of a G-buffer or VPL surface: Lambertian where roughness < 0.
 vec3 surface_brdf(vec3 base, float metallic, float roughness, float floor_roughness, vec3 n,
                   vec3 l, vec3 v) {

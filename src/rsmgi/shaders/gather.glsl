@@ -14,8 +14,10 @@
 #if ISM
 #include "ism.glsl"
 #define ISM_TILE_OF(i) ism_tile_code(i)
+#define ISM_BASIS_OF(n) ism_basis_scale(n)
 #else
 #define ISM_TILE_OF(i) 0.0
+#define ISM_BASIS_OF(n) 0.0
 #endif
 
 #if defined COMPUTE_SHADER
@@ -90,7 +92,7 @@ void main() {
             if (faces && any(greaterThan(v.flux.rgb, vec3(0.0)))) {
                 uint slot = atomicAdd(s_count, 1u);
                 s_a[slot] = vec4(p, vpl_inv_clamp2(v, u_clamp2, u_clamp_cap2));
-                s_b[slot] = vec4(v.normal.xyz, 0.0);
+                s_b[slot] = vec4(v.normal.xyz, ISM_BASIS_OF(v.normal.xyz));  // w: its ISM basis
                 s_c[slot] = vec4(v.flux.rgb, ISM_TILE_OF(first + idx));  // w: its ISM's tile
             }
         }
@@ -104,7 +106,7 @@ void main() {
                 float w = vpl_geometry_pi(d, n[q], b.xyz, a.w);  // 1/π at the end
 #if ISM
                 if (w > 0.0) {  // only pairs that carry light pay for the lookup
-                    w *= ism_visibility_at(s_c[j].w, -d, length(d), b.xyz, n[q]);
+                    w *= ism_visibility_at(s_c[j].w, b.w, -d, length(d), b.xyz, n[q]);
                 }
 #endif
                 acc[q] += flux * w;

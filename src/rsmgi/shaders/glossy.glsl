@@ -56,15 +56,13 @@ shared uint s_count;
 shared uint s_glossy;  // pixels of this tile with a glossy surface
 #include "tile_box.glsl"
 
-// What a glossy VPL sends toward direction w per unit G: Φ_in ⊙ f_v(ω_in, w).
+// What a glossy VPL sends toward direction w per unit G: Φ_in ⊙ f_v(ω_in, w)
+// (brdf.glsl's gltf_reflected, without the base colour's three reciprocals a pair).
 vec3 vpl_emission(vec4 b, vec4 c, vec4 d, vec3 w) {
     if (b.w < 0.0) return c.rgb / PI;
     vec2 lobe = unpack_lobe(b.w);  // (roughness, metallic)
-    vec3 incident = d.rgb;
-    // flux = Φ_in ⊙ base: the base colour back, where any light arrived.
-    vec3 base = mix(vec3(0.0), c.rgb / max(incident, vec3(1e-30)), greaterThan(incident, vec3(0.0)));
-    return incident * gltf_brdf(base, lobe.y, lobe.x, VPL_ROUGHNESS_MIN, b.xyz,
-                                unpack_unit(d.a), w);
+    return gltf_reflected(d.rgb, c.rgb, lobe.y, lobe.x, VPL_ROUGHNESS_MIN, b.xyz,
+                          unpack_unit(d.a), w);
 }
 
 void main() {
@@ -153,7 +151,7 @@ void main() {
                 if (g <= 0.0) continue;
                 float dist = length(d);
 #if ISM
-                g *= ism_visibility_at(s_c[j].w, -d, dist, b.xyz, n[q]);
+                g *= ism_visibility_at(s_c[j].w, ism_basis_scale(b.xyz), -d, dist, b.xyz, n[q]);
                 if (g <= 0.0) continue;
 #endif
 #if DIFFUSE

@@ -5,13 +5,17 @@
 // nearest point in that direction.
 
 // Orthonormal basis from a unit normal (Duff et al. 2017), the same in every pass.
-void ism_basis(vec3 n, out vec3 t, out vec3 b) {
+// ism_basis_scale(n) is its one reciprocal, which the gathers stage with each VPL.
+float ism_basis_scale(vec3 n) { return -1.0 / ((n.z >= 0.0 ? 1.0 : -1.0) + n.z); }
+
+void ism_basis_scaled(vec3 n, float a, out vec3 t, out vec3 b) {
     float s = n.z >= 0.0 ? 1.0 : -1.0;
-    float a = -1.0 / (s + n.z);
     float c = n.x * n.y * a;
     t = vec3(1.0 + s * n.x * n.x * a, s * c, -s * n.x);
     b = vec3(c, s + n.y * n.y * a, -n.y);
 }
+
+void ism_basis(vec3 n, out vec3 t, out vec3 b) { ism_basis_scaled(n, ism_basis_scale(n), t, b); }
 
 // Unit direction (in the VPL's frame, z along its normal, z ≥ 0) -> [0, 1]² map coordinates.
 vec2 paraboloid_encode(vec3 local) {

@@ -16,11 +16,13 @@ float ism_tile_code(int index) {
 
 // d: from the VPL to x, of length dist. The paraboloid's uv = (d·t, d·b) / (|d| + d·n) is
 // paraboloid_encode of d/|d|, with one reciprocal and no normalisation.
-float ism_visibility_at(float tile_code, vec3 d, float dist, vec3 n, vec3 nx) {
-    int code = int(tile_code);
-    ivec2 tile = ivec2(code % ISM_TILE_CODE, code / ISM_TILE_CODE) * u_ism_map_size;
+// basis_scale: ism_basis_scale(n), which a gather stages with the VPL.
+float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, vec3 n,
+                        vec3 nx) {
+    uint code = uint(tile_code);
+    ivec2 tile = ivec2(code % uint(ISM_TILE_CODE), code / uint(ISM_TILE_CODE)) * u_ism_map_size;
     vec3 t, b;
-    ism_basis(n, t, b);
+    ism_basis_scaled(n, basis_scale, t, b);
     vec2 uv = vec2(dot(d, t), dot(d, b)) / (dist + max(dot(d, n), 0.0));
     ivec2 st = ivec2((uv * 0.5 + 0.5) * float(u_ism_map_size));
     ivec2 texel = tile + clamp(st, ivec2(0), ivec2(u_ism_map_size - 1));
@@ -43,5 +45,5 @@ float ism_visibility_at(float tile_code, vec3 d, float dist, vec3 n, vec3 nx) {
 }
 
 float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
-    return ism_visibility_at(ism_tile_code(index), d, dist, n, nx);
+    return ism_visibility_at(ism_tile_code(index), ism_basis_scale(n), d, dist, n, nx);
 }
