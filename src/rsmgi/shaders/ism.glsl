@@ -39,11 +39,15 @@ vec3 ism_texel_direction(ivec2 q, ivec2 tile, int map_size) {
     return paraboloid_decode((vec2(q - tile) + 0.5) / float(map_size));
 }
 
-// The texel of VPL `index`'s map at map coordinates st ([0, 1]², paraboloid_encode's).
-ivec2 ism_texel_at(int index, vec2 st, int map_size, int tiles_x) {
-    ivec2 tile = ism_tile(index, map_size, tiles_x);
+// The texel at map coordinates st ([0, 1]²) of the map whose first texel is `tile`.
+ivec2 ism_texel_in(ivec2 tile, vec2 st, int map_size) {
     ivec2 t = ivec2(st * float(map_size));
     return tile + clamp(t, ivec2(0), ivec2(map_size - 1));
+}
+
+// The texel of VPL `index`'s map at map coordinates st ([0, 1]², paraboloid_encode's).
+ivec2 ism_texel_at(int index, vec2 st, int map_size, int tiles_x) {
+    return ism_texel_in(ism_tile(index, map_size, tiles_x), st, map_size);
 }
 
 // The texel of VPL `index`'s map that direction `local` falls into.

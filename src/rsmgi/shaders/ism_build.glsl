@@ -93,7 +93,7 @@ void main() {
         int f;
         float dist, cos_reach;
         vec3 local;
-        if (!ism_splat_target(v, i, j, centre, f, dist, local, cos_reach)) continue;
+        if (!ism_splat_target(v, j, centre, f, dist, local, cos_reach)) continue;
         uint bits = floatBitsToUint(dist);
         ivec2 c = centre - tile;
         if (f == 0) {

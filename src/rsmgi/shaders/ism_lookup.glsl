@@ -24,8 +24,7 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
     vec3 t, b;
     ism_basis_scaled(n, basis_scale, t, b);
     vec2 uv = vec2(dot(d, t), dot(d, b)) / (dist + max(dot(d, n), 0.0));
-    ivec2 st = ivec2((uv * 0.5 + 0.5) * float(u_ism_map_size));
-    ivec2 texel = tile + clamp(st, ivec2(0), ivec2(u_ism_map_size - 1));
+    ivec2 texel = ism_texel_in(tile, uv * 0.5 + 0.5, u_ism_map_size);
     float stored = texelFetch(u_ism, texel, 0).r;
     if (stored < 0.0) return 1.0;
     float depth = dist;

@@ -25,7 +25,7 @@ void main() {
     int f;
     float dist, cos_reach;
     vec3 local;
-    if (!ism_splat_target(ism_vpl(i), i, j, centre, f, dist, local, cos_reach)) return;
+    if (!ism_splat_target(ism_vpl(i), j, centre, f, dist, local, cos_reach)) return;
     ivec2 tile = ism_tile(i, u_map_size, u_tiles_x);
     uint bits = floatBitsToUint(dist);
     for (int dy = -f; dy <= f; ++dy)

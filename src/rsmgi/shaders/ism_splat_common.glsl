@@ -15,6 +15,7 @@ uint ism_hash(uint v) {
 struct IsmVpl {
     vec3 position, n, t, b;  // the VPL and its frame (z along its normal)
     uint first;              // its subset of the pool: points first, first + 1, ... (wrapped)
+    ivec2 tile;              // its map's first texel in the atlas (no division a point)
     bool lit;                // an empty VPL lights nothing and splats nothing
 };
 
@@ -28,6 +29,7 @@ IsmVpl ism_vpl(int i) {
     s.n = v.normal.xyz;
     ism_basis(s.n, s.t, s.b);
     s.first = ism_hash(uint(i)) % uint(u_pool);
+    s.tile = ism_tile(i, u_map_size, u_tiles_x);
     s.lit = v.flux.r + v.flux.g + v.flux.b > 0.0;
     return s;
 }
@@ -38,7 +40,7 @@ IsmVpl ism_vpl(int i) {
 // radius u_point_radius; its angular radius α = r/dist maps to α·size/(2(1 + cosθ))
 // texels of the paraboloid, shrunk by |cos| of the disc's tilt (a floor seen from the
 // floor is a sliver).
-bool ism_splat_target(IsmVpl v, int i, int j, out ivec2 centre, out int f, out float dist,
+bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float dist,
                       out vec3 local, out float cos_reach) {
     centre = ivec2(0);
     f = 0;
@@ -57,7 +59,7 @@ bool ism_splat_target(IsmVpl v, int i, int j, out ivec2 centre, out int f, out f
     float facing = abs(dot(point_normal, d)) / dist;
     float texels = facing * u_point_radius / dist * float(u_map_size) * 0.5 / (1.0 + local.z);
     f = min(int(texels + 0.5), MAX_FOOTPRINT);
-    centre = ism_texel(i, local, u_map_size, u_tiles_x);
+    centre = ism_texel_in(v.tile, paraboloid_encode(local), u_map_size);
     // A point whose disc is smaller than a texel (a far one) marks its texel only if the
     // disc, widened to ISM_COVER_RADIUS spacings, reaches the texel's centre, as a rasterizer
     // samples pixel centres: marking the whole texel dilated every far silhouette by half

@@ -23,7 +23,7 @@ void main() {
     int f;
     vec3 local;
     float cos_reach;
-    bool hit = ism_splat_target(ism_vpl(i), i, gl_VertexID, centre, f, v_dist, local, cos_reach);
+    bool hit = ism_splat_target(ism_vpl(i), gl_VertexID, centre, f, v_dist, local, cos_reach);
     v_disc = vec4(local, cos_reach);
     if (!hit) {
         gl_PointSize = 1.0;
