@@ -12,6 +12,7 @@
 #include "common.glsl"
 #include "vpl.glsl"
 #include "random.glsl"
+#include "nearfield_taps.glsl"
 
 #if defined COMPUTE_SHADER
 layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
@@ -52,10 +53,11 @@ void main() {
         int cell = px.x % u_k + u_k * (px.y % u_k), cells = u_k * u_k;
         vec2 shift = random2(0x85ebca6bu, u_seed);  // the same for every pixel of a frame
         vec2 u0 = fract(vec2((float(cell) + 0.5) / float(cells), float(cell) * 0.618034) + shift);
+        TapWalk walk = tap_walk(u0, r_min, span, u_taps);
         for (int k = 0; k < u_taps; ++k) {
-            float r = r_min * exp((float(k) + u0.x) / float(u_taps) * span);
-            float phi = 2.0 * PI * fract(u0.y + float(k) * 0.618034);
-            ivec2 q = px + ivec2(round(r * vec2(cos(phi), sin(phi))));
+            float r = walk.r;
+            ivec2 q = px + ivec2(round(r * walk.dir));
+            tap_next(walk);
             if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size)) || q == px) continue;
             // The tests that need only y's position first: most taps that fail do so
             // before their direct light and normal are fetched.

@@ -14,6 +14,7 @@
 #include "common.glsl"
 #include "vpl.glsl"
 #include "random.glsl"
+#include "nearfield_taps.glsl"
 
 #if defined COMPUTE_SHADER
 layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
@@ -49,10 +50,11 @@ vec3 near_field(vec3 x, vec3 n_x, ivec2 px) {
     vec2 u0 = fract(vec2((float(cell) + 0.5) / float(cells), float(cell) * 0.618034) + shift);
     ivec2 tile = ivec2(u_tile_origin[view]);
     vec3 near = vec3(0.0);
+    TapWalk walk = tap_walk(u0, r_min, span, u_taps);
     for (int k = 0; k < u_taps; ++k) {
-        float r = r_min * exp((float(k) + u0.x) / float(u_taps) * span);
-        float phi = 2.0 * PI * fract(u0.y + float(k) * 0.618034);
-        vec2 t = st + r * vec2(cos(phi), sin(phi));
+        float r = walk.r;
+        vec2 t = st + r * walk.dir;
+        tap_next(walk);
         if (any(lessThan(t, vec2(0.0))) || any(greaterThanEqual(t, vec2(u_rsm_size)))) continue;
         ivec2 q = tile + ivec2(t);
         vec4 y = texelFetch(u_rsm_position, q, 0);
