@@ -241,18 +241,20 @@ def _receiver_brdf(gb: dict, wl: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize("back_metallic", [0.0, 0.5])
 def test03_the_glossy_stage_is_the_brute_force_sum(ctx, back_metallic):
-    """Every pixel's glossy radiance (tiled: every VPL at every pixel) equals the numpy sum
-    over the frame's VPLs of G·(f_x ⊙ e_v − base/π ⊙ Φ/π), with each VPL's clamp, the
-    receivers' BRDF from the G-buffer: within 1% of the image's largest value or 3% of
-    the pixel's own (the packed light direction and float32 arithmetic), at pixels seen
-    at n·v > 0.01 (below, n·v is clamped). Dielectrics, metals and (back_metallic 0.5)
-    a surface between, whose VPLs' emission alone needs their base colour."""
+    """Every pixel's indirect radiance from the VPLs (tiled: every VPL at every pixel), the
+    one-pass gather's base/π ⊙ irradiance + glossy radiance, equals the numpy sum over the
+    frame's VPLs of G·f_x ⊙ e_v, with each VPL's clamp, the receivers' BRDF from the
+    G-buffer: within 1% of the image's largest value or 3% of the pixel's own (the packed
+    light direction and float32 arithmetic), at pixels seen at n·v > 0.01 (below, n·v is
+    clamped). Dielectrics, metals and (back_metallic 0.5) a surface between, whose VPLs'
+    emission alone needs their base colour."""
     scene = _glossy_box(back_metallic)
     r = render(ctx, scene, indirect="tiled", glossy="on", **SMALL)
     names = ("position", "normal", "albedo")
     full = {name: raw_texture(getattr(r.frame.gbuffer, name)) for name in names}
     vpl = r.frame.vpls.read()
-    ours = raw_texture(r.frame["glossy"])[..., :3]
+    irradiance = raw_texture(r.frame["irradiance-far"])[..., :3]  # the VPLs' sum alone
+    ours = full["albedo"][..., :3] / np.pi * irradiance + raw_texture(r.frame["glossy"])[..., :3]
     cap = CLAMP_CAP * r.frame.sphere[1]
     r.release()
     live = full["position"][..., 3] > 0
@@ -263,7 +265,6 @@ def test03_the_glossy_stage_is_the_brute_force_sum(ctx, back_metallic):
     assert (gb["normal"][:, 3] >= 0).any() and (gb["normal"][:, 3] < 0).any()
     assert (vpl["lobe"] >= 0).any() and (vpl["lobe"] < 0).any()
     clamp2 = vpl_clamp2(vpl, cap=cap)
-    lambert = gb["albedo"][:, :3] / np.pi
     expect = np.zeros_like(x)
     for i in np.flatnonzero((vpl["flux"] > 0).any(1)):
         d = vpl["position"][i] - x
@@ -271,8 +272,7 @@ def test03_the_glossy_stage_is_the_brute_force_sum(ctx, back_metallic):
         wl = d / np.sqrt(d2)[:, None]
         g = np.maximum((n * d).sum(1), 0) * np.maximum(-(vpl["normal"][i] * d).sum(1), 0)
         g /= d2 * np.maximum(d2, clamp2[i])
-        f = _receiver_brdf(gb, wl, v)
-        expect += g[:, None] * (f * _emission(vpl, i, -wl) - lambert * vpl["flux"][i] / np.pi)
+        expect += g[:, None] * _receiver_brdf(gb, wl, v) * _emission(vpl, i, -wl)
     seen = (n * v).sum(1) > 0.01
     scale = np.abs(expect).max()
     assert scale > 0 and seen.mean() > 0.9
@@ -497,10 +497,11 @@ def test10_one_filter_for_both_signals_is_two_filters(ctx):
 )  # fmt: skip
 def test11_the_one_pass_gather_is_the_two_gathers(ctx, indirect, visibility, scale):
     """A gather makes the glossy part in the same pass (GlossyDiffuseGather), at full or
-    (--indirect-scale 0.5) half resolution: its irradiance is the plain gather's and its
-    radiance the glossy gather's, each run alone on the same frame's G-buffer, to float
-    rounding (the VPLs are summed in another order). At half resolution that G-buffer is
-    the half one, which then carries the albedo: its texels are the full one's."""
+    (--indirect-scale 0.5) half resolution, its two outputs demodulated by the base colour:
+    base/π ⊙ its irradiance + its radiance is base/π ⊙ the plain gather's irradiance + the
+    glossy gather's radiance, each run alone on the same frame's G-buffer, to float
+    rounding, and both of its outputs are non-negative. At half resolution that G-buffer
+    is the half one, which then carries the albedo: its texels are the full one's."""
     from helpers import run_stage
     from rsmgi.passes.gather import InterleavedGather, TiledGather
     from rsmgi.passes.glossy import GlossyGather
@@ -527,18 +528,21 @@ def test11_the_one_pass_gather_is_the_two_gathers(ctx, indirect, visibility, sca
     ism = {"ism": inputs["ism"]} if "ism" in inputs else {}
     plain = {"gbuffer": gbuf, "vpls": f.vpls, **ism}
     glossy = "glossy-raw" if k > 1 else ("glossy-half" if scale < 1 else "glossy")
-    runs = (
+    parts = {}
+    for cls, given, role, name in (
         (gather, plain, "irradiance", "irradiance-far"),
         (GlossyGather, inputs, "radiance", glossy),
-    )
-    for cls, given, role, name in runs:
+    ):
         alone, _ = run_stage(ctx, cls, given, {role: name}, sphere=f.sphere, params=f.params,
                              **size)  # fmt: skip
-        expect = raw_texture(alone[name])[..., :3]
-        ours = raw_texture(f[name])[..., :3]
-        peak = np.abs(expect).max()
-        assert peak > 0, name
-        np.testing.assert_allclose(ours, expect, rtol=2e-3, atol=1e-4 * peak, err_msg=name)
+        parts[name] = (raw_texture(alone[name])[..., :3], raw_texture(f[name])[..., :3])
+    base = raw_texture(gbuf.albedo)[..., :3] / np.pi
+    (plain_e, ours_e), (alone_s, ours_s) = parts["irradiance-far"], parts[glossy]
+    expect, ours = base * plain_e + alone_s, base * ours_e + ours_s
+    peak = np.abs(expect).max()
+    assert peak > 0 and np.abs(alone_s).max() > 0.01 * peak
+    np.testing.assert_allclose(ours, expect, rtol=2e-3, atol=1e-4 * peak)
+    assert ours_e.min() >= -1e-6 * peak and ours_s.min() >= -1e-6 * peak
     r.release()
     assert ctx.error == "GL_NO_ERROR"
 
@@ -563,4 +567,57 @@ def test12_one_upsample_for_both_signals_is_two_upsamples(ctx):
         assert np.abs(expect[..., :3]).max() > 0, low
         np.testing.assert_array_equal(raw_texture(f[full]), expect, err_msg=low)
     r.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def _checker_room(textured: bool) -> Scene:
+    """A rough metal floor (a black-and-white checker base colour, or its mean grey) in a
+    corner of two plaster walls, under a spot."""
+    checker = None
+    if textured:
+        yy, xx = np.mgrid[0:64, 0:64]
+        checker = np.where(((xx // 8 + yy // 8) % 2 == 0)[..., None], 255, 20).astype(np.uint8)
+        checker = np.repeat(checker, 3, axis=2)
+    floor = Material((1.0, 1.0, 1.0) if textured else (0.5, 0.5, 0.5), name="floor",
+                     texture=checker, metallic=1.0, roughness=0.4, brdf="gltf")  # fmt: skip
+    wall = Material((0.8, 0.6, 0.4), name="wall")
+    return Scene(
+        [
+            quad((-2, 0, 2), (4, 0, 0), (0, 0, -4), floor, "floor"),
+            quad((-2, 0, -2), (4, 0, 0), (0, 2.5, 0), wall, "back"),
+            quad((-2, 0, 2), (0, 0, -4), (0, 2.5, 0), wall, "left"),
+        ],
+        Camera(eye=(0.5, 1.4, 2.2), target=(0.0, 0.3, -1.0), fov_y=60.0),
+        SpotLight(
+            position=(0.5, 2.0, 1.0),
+            direction=(-0.3, -1.0, -1.2),
+            intensity=(8.0, 8.0, 8.0),
+            beam_width=40,
+            cutoff=55,
+        ),
+        name="checker-room",
+    )
+
+
+def test13_a_textured_metal_is_filtered_like_an_untextured_one(ctx):
+    """The interleave filter and the half-resolution upsample mix neighbouring pixels of a
+    textured glossy surface: its light is filtered demodulated by the base colour, so a
+    checkered metal floor's indirect light never goes negative, and against the gather of
+    every VPL at every pixel it is as close as a grey floor's. (Before the one-pass
+    gather's outputs were demodulated, 2% of the checker's pixels were negative and its
+    error was 0.28 against the grey's 0.25.)"""
+    errors = {}
+    for textured in (False, True):
+        scene = _checker_room(textured)
+        images = {}
+        for mode, scale in (("tiled", 1.0), ("interleaved", 1.0), ("interleaved", 0.5)):
+            r = render(ctx, scene, width=128, height=96, vpls=256, indirect=mode,
+                       indirect_scale=scale)  # fmt: skip
+            images[mode, scale] = r.read("indirect")
+            r.release()
+        exact = images["tiled", 1.0]
+        for key, image in images.items():
+            assert image.min() >= -1e-6 * exact.max(), (textured, key)
+        errors[textured] = np.abs(images["interleaved", 1.0] - exact).mean() / exact.mean()
+    assert errors[True] <= errors[False] + 0.01, errors
     assert ctx.error == "GL_NO_ERROR"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from helpers import gbuffer_arrays, rerun_after
+from helpers import gbuffer_arrays, rerun_after, vpl_data
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import shaders
 from rsmgi.pipeline import read_texture
@@ -78,7 +78,7 @@ def one_vpl_irradiance(
     """Irradiance (mean of RGB) from one unit VPL at `position` facing `normal` (by default
     1 m above the floor, facing down)."""
     r.render_frame(scene)
-    data = np.zeros((1, 3, 4), np.float32)
+    data = vpl_data(1)  # a diffuse VPL (a zero lobe would be a glossy one, lit from nowhere)
     data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = position, normal, 1.0
     data[0, 2, 3] = 20.0  # its light volume's radius, for the splats: the whole scene
     r.frame.vpls.buffer.write(data.tobytes())
@@ -130,7 +130,7 @@ def test03_pull_push_closes_a_sparsely_sampled_plane(ctx, monkeypatch):
     )
     r.render_frame(scene)
     f = r.frame
-    data = np.zeros((1, 3, 4), np.float32)
+    data = vpl_data(1)
     data[0, 0, :3], data[0, 1, :3], data[0, 2, :3] = (0.0, 1.0, 0.0), (0, -1, 0), 1.0
     f.vpls.buffer.write(data.tobytes())
     rerun_after(r, "vpls")

@@ -190,13 +190,18 @@ CATALOGUE: dict[str, Output] = {
         ),
         color("irradiance-raw", "interleaved irradiance before the filter (W/m²)"),
         color("irradiance-half", "indirect irradiance at half resolution (W/m²)"),
-        color("irradiance", "indirect irradiance (W/m²)"),
+        color(
+            "irradiance",
+            "indirect irradiance (W/m²); with --glossy and a gather, glossy receivers' is "
+            "demodulated by the base colour (docs/technique.md)",
+        ),
         radiance("glossy-raw", "the glossy part of the indirect radiance, before the filter"),
         radiance("glossy-half", "the glossy part of the indirect radiance at half resolution"),
         radiance(
             "glossy",
             "the glossy part of the indirect radiance: what glossy receivers and VPLs add to "
-            "albedo/π · irradiance (signed)",
+            "albedo/π · irradiance (signed with the splats; with a gather the part that does "
+            "not depend on the base colour)",
         ),
         radiance("combined", "direct + indirect radiance"),
         radiance("indirect", "indirect radiance: gi-intensity · albedo/π · irradiance"),

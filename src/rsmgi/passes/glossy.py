@@ -8,7 +8,9 @@ needs: gbuffer, vpls, camera, [ism]  ->  makes: radiance (W/(m² sr), signed)
 
 GlossyDiffuseGather: the same pass making the diffuse irradiance of the gathers
 (gather.py) as well, wherever a gather runs (full or half resolution): one loop over the
-pairs, each pair's geometry term and shadow-map lookup computed once for both.
+pairs, each pair's geometry term and shadow-map lookup computed once for both. Its two
+outputs are demodulated by the receiver's base colour (glossy.glsl), as the filter and
+the upsample that follow need: compose's albedo/π · irradiance + radiance is the sum.
 
 needs: gbuffer, vpls, camera, [ism]  ->  makes: irradiance (W/m²), radiance
 """

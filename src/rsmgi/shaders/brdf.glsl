@@ -16,34 +16,15 @@ float smith_v(float n_l, float n_v, float a2) {
     return 0.5 / max(gv + gl, 1e-30);
 }
 
-// f(l, v) for unit world vectors toward the light (l) and the viewer (v) at normal n.
+// f(l, v) for unit world vectors toward the light (l) and the viewer (v) at normal n, as
+// f = c.x + base·c.y − base²·c.z with scalars c: what does not, what does linearly and
+// what does quadratically depend on the base colour (F = a + b·base with
+// a = 0.04(1 − m)(1 − s⁵) + s⁵, b = m(1 − s⁵), s = 1 − v·h; c.z ≠ 0 only for 0 < m < 1).
+// A filter can then smooth light demodulated by the base colour (glossy.glsl).
 // n·v is clamped to a small positive value rather than cut: interpolated normals turn
 // away from the camera at silhouettes, where a cut would leave black pixels.
-vec3 gltf_brdf(vec3 base, float metallic, float roughness, float floor_roughness, vec3 n,
-               vec3 l, vec3 v) {
-    float n_l = dot(n, l);
-    if (n_l <= 0.0) return vec3(0.0);
-    float n_v = clamp(dot(n, v), 1e-4, 1.0);
-    vec3 h = normalize(l + v);
-    float n_h = clamp(dot(n, h), 0.0, 1.0), v_h = clamp(dot(v, h), 0.0, 1.0);
-    float r = max(roughness, floor_roughness);
-    float a2 = r * r * r * r;
-    vec3 f0 = mix(vec3(DIELECTRIC_F0), base, metallic);
-    float s = 1.0 - v_h, s2 = s * s;
-    vec3 fresnel = f0 + (1.0 - f0) * (s2 * s2 * s);
-    return (1.0 - fresnel) * base * ((1.0 - metallic) / PI)
-         + fresnel * (ggx_d(n_h, a2) * smith_v(n_l, n_v, a2));
-}
-
-// What a surface that received power Φ_in from direction l sends toward v: Φ_in ⊙ f(l, v),
-// from Φ = Φ_in ⊙ base (a VPL's flux) rather than base, which only Φ / Φ_in gives (three
-// reciprocals a pair in the glossy gather). With F0 = 0.04(1 − m) + m·base and
-// F = F0(1 − s⁵) + s⁵ (s = 1 − v·h):
-//   Φ_in ⊙ F = (1 − s⁵)(0.04(1 − m)Φ_in + mΦ) + s⁵Φ_in,
-//   Φ_in ⊙ (1 − F) ⊙ base = Φ − (1 − s⁵) F0⊙Φ − s⁵Φ, F0⊙Φ = 0.04(1 − m)Φ + mΦ⊙Φ/Φ_in,
-// and the last term counts only for 0 < m < 1, where the diffuse part's (1 − m) is not 0.
-vec3 gltf_reflected(vec3 incident, vec3 flux, float metallic, float roughness,
-                    float floor_roughness, vec3 n, vec3 l, vec3 v) {
+vec3 gltf_split(float metallic, float roughness, float floor_roughness, vec3 n, vec3 l,
+                vec3 v) {
     float n_l = dot(n, l);
     if (n_l <= 0.0) return vec3(0.0);
     float n_v = clamp(dot(n, v), 1e-4, 1.0);
@@ -51,15 +32,28 @@ vec3 gltf_reflected(vec3 incident, vec3 flux, float metallic, float roughness,
     float n_h = clamp(dot(n, h), 0.0, 1.0), v_h = clamp(dot(v, h), 0.0, 1.0);
     float r = max(roughness, floor_roughness), a2 = r * r * r * r, m = metallic;
     float s = 1.0 - v_h, s2 = s * s, s5 = s2 * s2 * s;
-    vec3 specular = (1.0 - s5) * (DIELECTRIC_F0 * (1.0 - m) * incident + m * flux) + s5 * incident;
-    vec3 reflected = specular * (ggx_d(n_h, a2) * smith_v(n_l, n_v, a2));
-    if (m < 1.0) {  // the diffuse part, Φ_in ⊙ (1 − F) ⊙ base (1 − m)/π
-        vec3 f0_flux = DIELECTRIC_F0 * (1.0 - m) * flux;
-        if (m > 0.0)
-            f0_flux += m * mix(vec3(0.0), flux * flux / max(incident, vec3(1e-30)),
+    float dv = ggx_d(n_h, a2) * smith_v(n_l, n_v, a2);
+    float a = DIELECTRIC_F0 * (1.0 - m) * (1.0 - s5) + s5, b = m * (1.0 - s5);
+    return vec3(a * dv, (1.0 - a) * (1.0 - m) / PI + b * dv, b * (1.0 - m) / PI);
+}
+
+vec3 gltf_brdf(vec3 base, float metallic, float roughness, float floor_roughness, vec3 n,
+               vec3 l, vec3 v) {
+    vec3 c = gltf_split(metallic, roughness, floor_roughness, n, l, v);
+    return c.x + base * c.y - base * base * c.z;
+}
+
+// What a surface that received power Φ_in from direction l sends toward v: Φ_in ⊙ f(l, v),
+// from Φ = Φ_in ⊙ base (a VPL's flux) rather than base, which only Φ / Φ_in gives (three
+// reciprocals a pair in the glossy gather): Φ_in·c.x + Φ·c.y − Φ⊙Φ/Φ_in·c.z, the last
+// only for 0 < m < 1.
+vec3 gltf_reflected(vec3 incident, vec3 flux, float metallic, float roughness,
+                    float floor_roughness, vec3 n, vec3 l, vec3 v) {
+    vec3 c = gltf_split(metallic, roughness, floor_roughness, n, l, v);
+    vec3 reflected = incident * c.x + flux * c.y;
+    if (metallic > 0.0 && metallic < 1.0)
+        reflected -= c.z * mix(vec3(0.0), flux * flux / max(incident, vec3(1e-30)),
                                greaterThan(incident, vec3(0.0)));
-        reflected += (flux - (1.0 - s5) * f0_flux - s5 * flux) * ((1.0 - m) / PI);
-    }
     return reflected;
 }
 

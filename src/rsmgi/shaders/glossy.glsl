@@ -16,7 +16,16 @@
 // With DIFFUSE (passes/glossy.py GlossyDiffuseGather) the same pass also makes the diffuse
 // irradiance of gather.glsl (into u_out_diffuse): every VPL is staged then, and each
 // pair's geometry term and shadow-map lookup serve both sums, where the two passes apart
-// computed them twice.
+// computed them twice. Both outputs are then demodulated by the receiver's base colour,
+// since the interleave filter and the half-resolution upsample mix neighbouring pixels,
+// and compose multiplies the irradiance by each pixel's own base (textures included):
+// with f_x = k.x + base·k.y − base²·k.z (brdf.glsl gltf_split), the irradiance output
+// takes π²·G·(k.y − base·k.z)·e_v for pairs with a glossy end (G·Φ for the rest, as
+// gather.glsl) and the radiance output G·k.x·e_v, so that compose's base/π ⊙ irradiance +
+// radiance is Σ G f_x ⊙ e_v again. Both are non-negative: subtracting the Lambertian
+// estimate in the radiance, as the pass alone does, left the base colour inside a signal
+// that the filter smoothed, and a textured metal's indirect light went negative at its
+// texture's edges (28% mean error against the unfiltered gather on a checker).
 //
 // On the H200 the pair loop is not bound by arithmetic: evaluating each surface's half of
 // the BRDF once (F0, α², Smith's root) and staging it, which cut the square roots and
@@ -154,16 +163,27 @@ void main() {
                 g *= ism_visibility_at(s_c[j].w, ism_basis_scale(b.xyz), -d, dist, b.xyz, n[q]);
                 if (g <= 0.0) continue;
 #endif
+                vec4 c = s_c[j];
 #if DIFFUSE
-                acc_d[q] += s_c[j].rgb * g;
-                if (!ours) continue;
+                if (!ours) {  // as gather.glsl
+                    acc_d[q] += c.rgb * g;
+                    continue;
+                }
 #endif
                 vec3 l = d / dist;
+                vec3 e = vpl_emission(b, c, s_d[j], -l);
+#if DIFFUSE
+                // Demodulated by the base colour (see the top): f = k.x + base·k.y − base²·k.z
+                vec3 k = glossy[q] ? gltf_split(lobe[q].y, lobe[q].x, VPL_ROUGHNESS_MIN, n[q], l,
+                                                v[q]) : vec3(0.0, 1.0 / PI, 0.0);
+                acc_d[q] += (g * PI * PI) * (k.y - base[q] * k.z) * e;
+                acc[q] += (g * k.x) * e;
+#else
                 vec3 lambert = diffuse_brdf(base[q]);
                 vec3 f = glossy[q] ? gltf_brdf(base[q], lobe[q].y, lobe[q].x, VPL_ROUGHNESS_MIN,
                                                n[q], l, v[q]) : lambert;
-                vec4 c = s_c[j];
-                acc[q] += g * (f * vpl_emission(b, c, s_d[j], -l) - lambert * (c.rgb / PI));
+                acc[q] += g * (f * e - lambert * (c.rgb / PI));
+#endif
             }
         }
         barrier();
