@@ -35,7 +35,7 @@ def main() -> None:
             ref = render_references(scene, w, h, a.spp, bounces)
             s = RenderSettings(width=w, height=h, vpls=a.vpls, bounces=bounces,
                                visibility=visibility, indirect="interleaved")  # fmt: skip
-            with Renderer(ctx, s) as r:
+            with Renderer(ctx, s, scene=scene) as r:
                 c = compare(r, scene, ref)["components"]
             i, t = c["indirect"], c["combined"]
             print(f"| {name} | {visibility} | {bounces} | {2 + bounces} | "

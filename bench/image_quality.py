@@ -85,8 +85,9 @@ def main() -> None:
             settings = RenderSettings(
                 width=size, height=size, vpls=vpls, visibility=visibility, **extra
             )
-            with Renderer(ctx, settings) as r:
-                result = compare(r, load(name), reference)
+            scene = load(name)
+            with Renderer(ctx, settings, scene=scene) as r:
+                result = compare(r, scene, reference)
             ours, _ = result["images"]["indirect"]
             shares = above_twice(ours, *reference.component("indirect"), result["mask"])
             d, i = result["components"]["direct"], result["components"]["indirect"]

@@ -37,7 +37,7 @@ def main() -> None:
     for _label, quality, lookup in PANELS:
         ism_pass.LOOKUPS[quality] = lookup
         r = Renderer(ctx, RenderSettings(width=size, height=size, vpls=n, visibility="ism",
-                                         ism_quality=quality))  # fmt: skip
+                                         ism_quality=quality), scene=scene)  # fmt: skip
         r.render_frame(scene)
         images.append(read_texture(r.frame["irradiance-far"]))
         if len(images) == 1:

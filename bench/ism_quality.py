@@ -83,7 +83,8 @@ def exact_far(renderer: Renderer, scene) -> tuple[np.ndarray, dict]:
 
 def measure(ctx, name: str, size: int, n: int, **ism) -> dict:
     scene = load(name)
-    r = Renderer(ctx, RenderSettings(width=size, height=size, vpls=n, visibility="ism", **ism))
+    settings = RenderSettings(width=size, height=size, vpls=n, visibility="ism", **ism)
+    r = Renderer(ctx, settings, scene=scene)
     r.render_frame(scene)
     ours = read_texture(r.frame["irradiance-far"]) @ LUM
     exact, gb = exact_far(r, scene)

@@ -27,7 +27,7 @@ def scenes() -> dict:
 
 def frame(ctx, scene, size, **settings) -> dict:
     s = RenderSettings(width=size[0], height=size[1], vpls=256, rsm_size=256, **settings)
-    with Renderer(ctx, s) as r:
+    with Renderer(ctx, s, scene=scene) as r:
         r.render_frame(scene)
         image = r.read_display().astype(np.float64)
         stage = r.stage("gbuffer")

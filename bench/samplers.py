@@ -21,7 +21,7 @@ from rsmgi.scene import SCENES, load
 
 
 def indirect(ctx, scene, size: int, **settings) -> np.ndarray:
-    with Renderer(ctx, RenderSettings(width=size, height=size, **settings)) as r:
+    with Renderer(ctx, RenderSettings(width=size, height=size, **settings), scene=scene) as r:
         r.render_frame(scene)
         return r.read("indirect") @ LUM
 

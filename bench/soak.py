@@ -42,7 +42,7 @@ def main() -> int:
     )
     rows = []
     t0 = time.perf_counter()
-    with Renderer(ctx, settings) as renderer:
+    with Renderer(ctx, settings, scene=load(args.scene)) as renderer:
         for frame in range(1, args.frames + 1):
             scene = load(args.scene)  # new meshes every frame
             scene.meshes[-1].transform = translate((0.001 * (frame % 100), 0.4, 0.35))

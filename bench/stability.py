@@ -38,7 +38,7 @@ def sequence(ctx, name: str, frames: int, size: int, **settings) -> list[np.ndar
     scene = load(name)
     base = scene.light.direction
     out = []
-    with Renderer(ctx, RenderSettings(width=size, height=size, **settings)) as r:
+    with Renderer(ctx, RenderSettings(width=size, height=size, **settings), scene=scene) as r:
         for t in range(frames):
             scene.lights = [replace(scene.light, direction=turned(base, 0.5 * t))]
             r.render_frame(scene)

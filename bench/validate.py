@@ -67,7 +67,8 @@ def main() -> None:
         runs += [("rsm", f"RSM {s}²", {"rsm_size": s}) for s in (128, 512, 2048)]
         for table, label, kwargs in runs:
             settings = RenderSettings.from_kwargs(width=size, height=size, **kwargs)
-            result = compare(Renderer(ctx, settings), load(name), reference)
+            scene = load(name)
+            result = compare(Renderer(ctx, settings, scene=scene), scene, reference)
             tables[table].append(row(name, label, result))
             records.append(
                 {

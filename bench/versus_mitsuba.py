@@ -122,7 +122,7 @@ def main() -> None:
         ours = {}
         for label, extra in SETTINGS.items():
             s = RenderSettings(width=size[0], height=size[1], **extra)
-            with Renderer(ctx, s) as r:
+            with Renderer(ctx, s, scene=scene) as r:
                 r.render_frame(scene)
                 error = rel_l1(r.read("combined"), ref, mask)
             b = run_bench(ctx, scene, s, frames=20, warmup=3)

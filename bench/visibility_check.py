@@ -84,7 +84,7 @@ def main() -> None:
         scene = load(name)
         ref = render_references(scene, size, size, spp).component("indirect")
         ref = 0.5 * (ref[0] + ref[1])
-        r = Renderer(ctx, RenderSettings(width=size, height=size, vpls=n))
+        r = Renderer(ctx, RenderSettings(width=size, height=size, vpls=n), scene=scene)
         r.render_frame(scene)
         gb, vpls = gbuffer_arrays(r), r.frame.vpls.read()
         clamp = 0.02 * scene.bounding_sphere()[1]

@@ -396,17 +396,22 @@ def test14_every_lookup_site_takes_the_receiver_plane_test(ctx, monkeypatch):
     # The gathers, the glossy gather and the bounce stage each pass their receivers'
     # normals to ism_visibility; with `fine` every one of them compiles, binds the
     # test's uniform and gives finite light within a few % of the plain test.
-    images = {}
-    for plane in (True, False):
-        fine_with_plane(monkeypatch, plane)
-        settings = RenderSettings(
-            width=48, height=48, vpls=64, visibility="ism", ism_quality="fine",
-            glossy="on", bounces=2,
-        )  # fmt: skip
-        with Renderer(ctx, settings) as r:
-            r.render_frame(load("glossyroom"))
-            images[plane] = r.read("indirect")
-    assert np.isfinite(images[True]).all() and images[True].mean() > 0
-    assert images[True].mean() >= images[False].mean()  # it only ever lights
-    assert images[True].mean() < 1.1 * images[False].mean()  # measured: 1.025
+    # glossyroom: the glossy one-pass gather and the bounce stage; cornell (no glTF
+    # material): gather.glsl.
+    for name, gather in (("glossyroom", "GlossyDiffuseGather"), ("cornell", "TiledGather")):
+        images = {}
+        for plane in (True, False):
+            fine_with_plane(monkeypatch, plane)
+            settings = RenderSettings(
+                width=48, height=48, vpls=64, visibility="ism", ism_quality="fine",
+                bounces=2, indirect="tiled",
+            )  # fmt: skip
+            scene = load(name)
+            with Renderer(ctx, settings, scene=scene) as r:
+                assert type(r.stage("indirect")).__name__ == gather
+                r.render_frame(scene)
+                images[plane] = r.read("indirect")
+        assert np.isfinite(images[True]).all() and images[True].mean() > 0
+        assert images[True].mean() >= images[False].mean(), name  # it only ever lights
+        assert images[True].mean() < 1.1 * images[False].mean(), name  # measured: 1.025
     assert ctx.error == "GL_NO_ERROR"

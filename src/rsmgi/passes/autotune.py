@@ -42,10 +42,15 @@ PATHS = {name: settings for name, (settings, _) in GBUFFER_PATHS.items()}  # (gb
 _measured_here: dict[str, dict] = {}  # this process's entries, by device
 
 
+# What the measurements are: a new one measures again (2: the compact G-buffer timed with
+# the plain gather, not the one-pass glossy gather that ignores it).
+SCHEMA = 2
+
+
 def device_key(ctx: moderngl.Context) -> str:
-    """The GPU, its driver and this rsmgi: a new version of either measures again."""
+    """The GPU, its driver, this rsmgi and SCHEMA: a change of any measures again."""
     info = describe(ctx)
-    return f"{info['renderer']} | {info['version']} | rsmgi {__version__}"
+    return f"{info['renderer']} | {info['version']} | rsmgi {__version__} | autotune {SCHEMA}"
 
 
 def _path():

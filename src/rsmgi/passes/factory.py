@@ -186,17 +186,18 @@ CATALOGUE: dict[str, Output] = {
         data("gbuffer-compact", "ray distance and packed normal, de-interleaved (compact.glsl)"),
         color(
             "irradiance-far",
-            "the VPLs' irradiance, each clamped at its disc, before the near field (W/m²)",
+            "the VPLs' irradiance, each clamped at its disc, before the near field (W/m²; "
+            "demodulated at glossy pixels, as irradiance)",
         ),
-        color("irradiance-raw", "interleaved irradiance before the filter (W/m²)"),
-        color("irradiance-half", "indirect irradiance at half resolution (W/m²)"),
+        color("irradiance-raw", "interleaved irradiance before the filter (W/m²; as irradiance)"),
+        color("irradiance-half", "indirect irradiance at half resolution (W/m²; as irradiance)"),
         color(
             "irradiance",
             "indirect irradiance (W/m²); with --glossy and a gather, glossy receivers' is "
             "demodulated by the base colour (docs/technique.md)",
         ),
-        radiance("glossy-raw", "the glossy part of the indirect radiance, before the filter"),
-        radiance("glossy-half", "the glossy part of the indirect radiance at half resolution"),
+        radiance("glossy-raw", "glossy before the filter"),
+        radiance("glossy-half", "glossy at half resolution"),
         radiance(
             "glossy",
             "the glossy part of the indirect radiance: what glossy receivers and VPLs add to "

@@ -52,6 +52,8 @@ class GlossyGather(Stage):
             "TILE_Y": ty,
             "PIXELS": px,
             "OUT_FORMAT": "rgba16f" if k > 1 else "rgba32f",  # K > 1: read by the filter alone
+            # the largest value written: half floats overflow to infinity above 65504
+            "OUT_MAX": "65504.0" if k > 1 else "3.0e38",
             "ISM": int(self.has("ism")),
             "DIFFUSE": int("irradiance" in self.makes),
         }

@@ -52,7 +52,7 @@ vec3 gltf_reflected(vec3 incident, vec3 flux, float metallic, float roughness,
     vec3 c = gltf_split(metallic, roughness, floor_roughness, n, l, v);
     vec3 reflected = incident * c.x + flux * c.y;
     if (metallic > 0.0 && metallic < 1.0)
-        reflected -= c.z * mix(vec3(0.0), flux * flux / max(incident, vec3(1e-30)),
+        reflected -= c.z * mix(vec3(0.0), flux * (flux / max(incident, vec3(1e-30))),
                                greaterThan(incident, vec3(0.0)));
     return reflected;
 }

@@ -192,9 +192,12 @@ void main() {
     }
     for (int q = 0; q < PIXELS; ++q) {
         if (!inside[q]) continue;
-        imageStore(u_out, px[q], vec4(acc[q] * float(u_k * u_k), 0.0));
+        // Clamped to what the output format holds (OUT_MAX): the demodulated irradiance
+        // of a glossy pixel is π times its specular radiance, nearer half floats' limit.
+        imageStore(u_out, px[q], vec4(min(acc[q] * float(u_k * u_k), OUT_MAX), 0.0));
 #if DIFFUSE  // as gather.glsl: the subset's sum scaled by K², and its 1/π
-        imageStore(u_out_diffuse, px[q], vec4(acc_d[q] * (float(u_k * u_k) / PI), 0.0));
+        vec3 diffuse = acc_d[q] * (float(u_k * u_k) / PI);
+        imageStore(u_out_diffuse, px[q], vec4(min(diffuse, OUT_MAX), 0.0));
 #endif
     }
 }

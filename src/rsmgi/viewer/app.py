@@ -195,10 +195,11 @@ class Viewer:
         self.frames += 1
 
     def _present(self, fbo: moderngl.Framebuffer | None, target) -> object:
-        """Show `fbo` (None: a failed resize, the last image stays); the window's framebuffer
-        that the panel draws into. Offscreen, the image itself becomes the window: it is
-        remade every frame, and nothing reads it after the panel (read_window reads the
-        window). A window of a display gets a copy."""
+        """Show `fbo`; the window's framebuffer that the panel draws into. Offscreen, the
+        image itself becomes the window: it is remade every frame, and nothing reads it
+        after the panel (read_window reads the window). A window of a display gets a copy.
+        None (an image of another size than the window's, after a resize that failed): a
+        window keeps its last picture, an offscreen one shows its own framebuffer."""
         if self.surface.offscreen:
             self.surface.show(fbo)
             return self.surface.target()
@@ -252,6 +253,11 @@ class Viewer:
                             self.draw(SCRIPT_DT)
                             if not self._screenshots:
                                 break
+                        if self._screenshots:
+                            raise InputError(
+                                f"--screenshot: {screenshot} was not taken: "
+                                "the last frames of the script did not finish"
+                            )
                     break
             now = time.perf_counter()
             dt = SCRIPT_DT if script is not None else min(now - last, 0.25)
