@@ -149,6 +149,35 @@ def test07_config_flags_are_generated_from_the_declarations(capsys):
             assert (f"--{name}" in text) or (f"--no-{name}" in text), name
 
 
+def test08b_square_arrays_go_to_matrices_and_to_arrays_of_vectors_as_declared(ctx):
+    """A (4, 4) array is a mat4 (row-major here, column-major in GL) for a mat4 uniform and
+    four vec4s, as they are, for a vec4[4] one; a (3, 3) array is a mat3."""
+    prog = ctx.compute_shader("""#version 430
+layout(local_size_x = 1) in;
+layout(std430, binding = 0) buffer Out { vec4 o[]; };
+uniform vec4 u_v[4];
+uniform mat4 u_m;
+uniform mat3 u_m3;
+void main() {
+    for (int i = 0; i < 4; ++i) o[i] = u_v[i];
+    for (int i = 0; i < 4; ++i) o[4 + i] = u_m * vec4(i == 0, i == 1, i == 2, i == 3);
+    o[8] = vec4(u_m3 * vec3(1.0, 2.0, 3.0), 0.0);
+}""")
+    a = np.arange(16, dtype=np.float32).reshape(4, 4)
+    m3 = np.arange(9, dtype=np.float32).reshape(3, 3)
+    set_uniforms(prog, {"u_v": a, "u_m": a + 100, "u_m3": m3})
+    buf = ctx.buffer(reserve=9 * 16)
+    buf.bind_to_storage_buffer(0)
+    prog.run(1)
+    out = np.frombuffer(buf.read(), np.float32).reshape(9, 4)
+    np.testing.assert_array_equal(out[:4], a)  # the vectors as given
+    np.testing.assert_array_equal(out[4:8], (a + 100).T)  # column j of the matrix is M e_j
+    np.testing.assert_array_equal(out[8, :3], m3 @ np.array([1.0, 2.0, 3.0]))
+    buf.release()
+    prog.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
 def test08_a_uniform_the_program_lacks_is_an_error_unless_optional(ctx):
     prog = compute(ctx, "lum_pyramid.glsl", DEFINES)
     set_uniforms(prog, {"u_src_level": 0})

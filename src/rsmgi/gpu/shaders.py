@@ -157,8 +157,10 @@ def set_uniforms(
     `optional` (True: all of them optional, for a light's uniforms shared by programs).
 
     numpy matrices are row-major here and go to GL column-major; a 3-D array is an array
-    of matrices. A value equal to the one last written to the program is not written
-    again: GL keeps it, and most uniforms are the same frame after frame.
+    of matrices, and a 2-D one a matrix where the uniform is one (its size is the
+    matrix's), else an array of vectors (a (4, 4) array for a vec4[4] is not transposed).
+    A value equal to the one last written to the program is not written again: GL keeps
+    it, and most uniforms are the same frame after frame.
     """
     for name, value in values.items():
         member = _member(prog, name, optional)
@@ -167,7 +169,7 @@ def set_uniforms(
         if isinstance(value, np.ndarray) and value.ndim == 3:
             data = np.ascontiguousarray(value.transpose(0, 2, 1), dtype=np.float32)
             write_uniform(prog, name, member, data[: member.array_length].tobytes())
-        elif isinstance(value, np.ndarray) and value.ndim == 2 and value.shape[0] == value.shape[1]:
+        elif isinstance(value, np.ndarray) and value.ndim == 2 and _is_matrix(member, value):
             data = np.ascontiguousarray(value.T, dtype=np.float32)
             write_uniform(prog, name, member, data.tobytes())
         elif isinstance(value, np.ndarray) and value.ndim == 2:  # an array of vectors
@@ -177,6 +179,12 @@ def set_uniforms(
             write_uniform(prog, name, member, tuple(float(x) for x in value))
         else:
             write_uniform(prog, name, member, value)
+
+
+def _is_matrix(member, value: np.ndarray) -> bool:
+    """Whether the uniform is one square matrix of value's size (mat3, mat4, ...)."""
+    rows, cols = value.shape
+    return rows == cols and member.array_length == 1 and member.dimension == value.size
 
 
 def write_uniform(prog, name: str, member, value) -> None:
