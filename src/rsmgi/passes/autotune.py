@@ -42,8 +42,9 @@ PATHS = {name: settings for name, (settings, _) in GBUFFER_PATHS.items()}  # (gb
 _measured_here: dict[str, dict] = {}  # this process's entries, by device
 
 
-# What the measurements are: a new one measures again (2: the compact G-buffer timed with
-# the plain gather, not the one-pass glossy gather that ignores it).
+# What the measurements are: a new one measures again (2: cornell as the CLI renders it,
+# glossy off; the compact G-buffer was timed with the one-pass glossy gather, which
+# ignores it, and the G-buffer paths with the glossy targets).
 SCHEMA = 2
 
 
@@ -175,8 +176,9 @@ def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
     (width, height), frames = _setup(ctx)
     for path, (gbuffer, raster) in PATHS.items():
         # The default RSM size: the RSM follows the G-buffer's rasterizer (factory.py).
+        # glossy off, as `--glossy auto` settles it for cornell (no extra lobe targets)
         config = BuildConfig(width=width, height=height, vpls=16, rsm_size=512, gi=False,
-                             gbuffer=gbuffer, raster=raster)  # fmt: skip
+                             gbuffer=gbuffer, raster=raster, glossy="off")  # fmt: skip
         try:
             with Renderer(ctx, config) as r:
                 r.render_frame(scene)  # first-use costs out of the way
