@@ -56,10 +56,11 @@ class IsmLookup:
 # bounds (docs/technique.md). `fine` (64², 262144 points: texels of 3°, spacings of half
 # the size) compares at the texel's centre, which frees the biases of the receiver's own
 # slope: a 3 cm shelf board 4% in front of the wall it shades is resolved, and the means
-# stay within 1–4% of exact visibility (bench/ism_quality.py; docs/validation.md). At 32²
+# stay within 1–4% of exact visibility (bench/ism_quality.py; docs/validation.md: 4% + 2
+# spacings came out at least as close as 5% + 1.5 on every scene and measure). At 32²
 # the centre test reaches the board only with biases that leave junctions seen edge-on
 # in a texel with a nearer surface (atrium's slab edge) 11% dark, so `fast` keeps its own.
-LOOKUPS = {"fast": IsmLookup(0.25, 3.0, False), "fine": IsmLookup(0.05, 1.5, True)}
+LOOKUPS = {"fast": IsmLookup(0.25, 3.0, False), "fine": IsmLookup(0.04, 2.0, True)}
 
 
 @dataclass
