@@ -150,7 +150,8 @@ void main() {
         uint count = s_count;
         for (uint j = 0u; any_live && j < count; ++j) {
             // The flux and the lobe's incident light are read only for pairs that carry
-            // light: the loop's cost is its shared-memory reads (docs/benchmarks.md).
+            // light: the loop's cost is its shared-memory reads and the instructions it
+            // issues (docs/benchmarks.md, eleventh and fourteenth sessions).
             vec4 a = s_a[j], b = s_b[j];
             for (int q = 0; q < PIXELS; ++q) {
                 bool ours = glossy[q] || b.w >= 0.0;  // both diffuse: the glossy part is 0
