@@ -93,8 +93,8 @@ class Upsample(Stage):
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
-        second = int("low2" in self.needs)
-        self.prog = compute(ctx, "upsample.glsl", {**DEFINES, "SECOND": second})
+        self.second = len(self.makes) == 2  # UpsamplePair: low2 -> radiance as well
+        self.prog = compute(ctx, "upsample.glsl", {**DEFINES, "SECOND": int(self.second)})
         self.images = [ctx.texture(self.size, 4, dtype="f4") for _ in self.makes]
 
     def execute(self, f) -> None:
@@ -107,7 +107,7 @@ class Upsample(Stage):
             "u_position": gbuf.position,
             "u_normal": gbuf.normal,
         }
-        if len(self.makes) == 2:
+        if self.second:
             textures["u_low_second"] = self.get(f, "low2")
         bind_textures(self.prog, textures)
         set_uniforms(

@@ -13,11 +13,6 @@
 #include "vpl.glsl"
 #if ISM
 #include "ism.glsl"
-#define ISM_TILE_OF(i) ism_tile_code(i)
-#define ISM_BASIS_OF(n) ism_basis_scale(n)
-#else
-#define ISM_TILE_OF(i) 0.0
-#define ISM_BASIS_OF(n) 0.0
 #endif
 
 #if defined COMPUTE_SHADER

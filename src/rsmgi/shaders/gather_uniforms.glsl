@@ -6,6 +6,12 @@ uniform int u_k;
 uniform int u_count;           // all VPLs; subset s is [s·M, (s+1)·M), M = count / k²
 uniform float u_clamp2;        // global d_min², or 0: each VPL's disc (vpl.glsl)
 uniform float u_clamp_cap2;    // the largest disc radius²
+// What the gathers stage with each VPL for its ISM lookups (ism_lookup.glsl), or 0 without.
 #if ISM
 #include "ism_lookup.glsl"
+#define ISM_TILE_OF(i) ism_tile_code(i)
+#define ISM_BASIS_OF(n) ism_basis_scale(n)
+#else
+#define ISM_TILE_OF(i) 0.0
+#define ISM_BASIS_OF(n) 0.0
 #endif

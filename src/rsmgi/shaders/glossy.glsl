@@ -37,9 +37,6 @@
 #include "brdf.glsl"
 #if ISM
 #include "ism.glsl"
-#define ISM_TILE_OF(i) ism_tile_code(i)
-#else
-#define ISM_TILE_OF(i) 0.0
 #endif
 
 #if defined COMPUTE_SHADER
