@@ -41,44 +41,57 @@ def _local(frames: np.ndarray, w: np.ndarray) -> np.ndarray:
     return np.einsum("...ij,...j->...i", frames, w)
 
 
+def _unit_vectors(rng, count: int) -> np.ndarray:
+    v = rng.normal(size=(count, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def _brdf_rows(ctx, data: np.ndarray, body: str) -> np.ndarray:
+    """Run `body` on brdf.glsl once per row of data (count, R, 4), one invocation a row
+    (i; R its vec4s), and return what it wrote to each row's first vec4, as RGB."""
+    count, rows = data.shape[:2]
+    code = (
+        source(("common.glsl", "brdf.glsl"), "COMPUTE_SHADER", DEFINES)
+        + f"""
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) buffer Data {{ vec4 data[]; }};
+const uint R = {rows}u;
+void main() {{
+    uint i = gl_GlobalInvocationID.x;{body}
+}}
+"""
+    )
+    buf = ctx.buffer(data.astype(np.float32).tobytes())
+    prog = ctx.compute_shader(code)
+    buf.bind_to_storage_buffer(0)
+    prog.run(count // 64)
+    got = np.frombuffer(buf.read(), np.float32).reshape(count, rows, 4)[:, 0, :3]
+    buf.release()
+    prog.release()
+    return got
+
+
 def test01_brdf_glsl_is_the_numpy_brdf(ctx):
     """At 256 random (n, l, v) and materials, brdf.glsl's gltf_brdf equals
     reference/brdf.py's to float precision (relative 1e-4 of the larger value)."""
     rng = np.random.default_rng(3)
     count = 256
-
-    def unit(m):
-        v = rng.normal(size=(m, 3))
-        return v / np.linalg.norm(v, axis=1, keepdims=True)
-
-    n, wl, v = unit(count), unit(count), unit(count)
+    n, wl, v = (_unit_vectors(rng, count) for _ in range(3))
     wl *= np.sign((wl * n).sum(1))[:, None]  # lit from the normal's side
     v *= np.sign((v * n).sum(1))[:, None] * np.where(np.arange(count) % 8 == 0, -1, 1)[:, None]
     mat = np.column_stack([rng.uniform(0, 1, (count, 3)), rng.integers(0, 2, count),
                            rng.uniform(0, 1, count)])  # fmt: skip
-    code = (
-        source(("common.glsl", "brdf.glsl"), "COMPUTE_SHADER", DEFINES)
-        + """
-layout(local_size_x = 64) in;
-layout(std430, binding = 0) buffer Data { vec4 data[]; };
-void main() {
-    uint i = gl_GlobalInvocationID.x;
-    vec4 m = data[5 * i + 3], w = data[5 * i + 4];
-    data[5 * i] = vec4(gltf_brdf(m.rgb, m.w, w.x, ROUGHNESS_MIN, data[5 * i].xyz,
-                                 data[5 * i + 1].xyz, data[5 * i + 2].xyz), 0.0);
-}
-"""
-    )
     data = np.zeros((count, 5, 4), np.float32)
     data[:, 0, :3], data[:, 1, :3], data[:, 2, :3] = n, wl, v
     data[:, 3, :3], data[:, 3, 3], data[:, 4, 0] = mat[:, :3], mat[:, 3], mat[:, 4]
-    buf = ctx.buffer(data.tobytes())
-    prog = ctx.compute_shader(code)
-    buf.bind_to_storage_buffer(0)
-    prog.run(count // 64)
-    got = np.frombuffer(buf.read(), np.float32).reshape(count, 5, 4)[:, 0, :3]
-    buf.release()
-    prog.release()
+    got = _brdf_rows(
+        ctx,
+        data,
+        """
+    vec4 m = data[R * i + 3], w = data[R * i + 4];
+    data[R * i] = vec4(gltf_brdf(m.rgb, m.w, w.x, ROUGHNESS_MIN, data[R * i].xyz,
+                                 data[R * i + 1].xyz, data[R * i + 2].xyz), 0.0);""",
+    )
     frames = _frame(n)
     expect = np.array([
         gltf_brdf(mat[i, :3], mat[i, 3], mat[i, 4], frames[i] @ wl[i], frames[i] @ v[i])
@@ -98,43 +111,26 @@ def test01b_a_glossy_vpls_emission_is_its_incident_power_times_the_brdf(ctx):
     gltf_brdf at 256 random directions and materials: dielectric, metal and between."""
     rng = np.random.default_rng(4)
     count = 256
-
-    def unit(m):
-        v = rng.normal(size=(m, 3))
-        return v / np.linalg.norm(v, axis=1, keepdims=True)
-
-    n, wl, v = unit(count), unit(count), unit(count)
+    n, wl, v = (_unit_vectors(rng, count) for _ in range(3))
     wl *= np.sign((wl * n).sum(1))[:, None]
     v *= np.sign((v * n).sum(1))[:, None]
     base, incident = rng.uniform(0, 1, (count, 3)), rng.uniform(0, 2, (count, 3))
     incident[::16, 1] = 0.0  # no light in one channel: flux 0 there too
     metallic = rng.choice([0.0, 1.0, 0.3, 0.7], count)
     rough = rng.uniform(0, 1, count)
-    code = (
-        source(("common.glsl", "brdf.glsl"), "COMPUTE_SHADER", DEFINES)
-        + """
-layout(local_size_x = 64) in;
-layout(std430, binding = 0) buffer Data { vec4 data[]; };
-void main() {
-    uint i = gl_GlobalInvocationID.x;
-    vec4 e = data[6 * i + 3], f = data[6 * i + 4], m = data[6 * i + 5];
-    data[6 * i] = vec4(gltf_reflected(e.rgb, f.rgb, m.x, m.y, VPL_ROUGHNESS_MIN,
-                                      data[6 * i].xyz, data[6 * i + 1].xyz,
-                                      data[6 * i + 2].xyz), 0.0);
-}
-"""
-    )
     data = np.zeros((count, 6, 4), np.float32)
     data[:, 0, :3], data[:, 1, :3], data[:, 2, :3] = n, wl, v
     data[:, 3, :3], data[:, 4, :3] = incident, incident * base
     data[:, 5, 0], data[:, 5, 1] = metallic, rough
-    buf = ctx.buffer(data.tobytes())
-    prog = ctx.compute_shader(code)
-    buf.bind_to_storage_buffer(0)
-    prog.run(count // 64)
-    got = np.frombuffer(buf.read(), np.float32).reshape(count, 6, 4)[:, 0, :3]
-    buf.release()
-    prog.release()
+    got = _brdf_rows(
+        ctx,
+        data,
+        """
+    vec4 e = data[R * i + 3], f = data[R * i + 4], m = data[R * i + 5];
+    data[R * i] = vec4(gltf_reflected(e.rgb, f.rgb, m.x, m.y, VPL_ROUGHNESS_MIN,
+                                      data[R * i].xyz, data[R * i + 1].xyz,
+                                      data[R * i + 2].xyz), 0.0);""",
+    )
     frames = _frame(n)
     expect = np.array([
         incident[i] * gltf_brdf(base[i], metallic[i], rough[i], frames[i] @ wl[i],
