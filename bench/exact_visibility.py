@@ -1,0 +1,142 @@
+"""How much of rsmgi's error against Mitsuba is its shadow maps' (issue 11).
+
+    python3 bench/exact_visibility.py OUT.json [--size 128] [--spp 1024] [--vpls 1024]
+        [--supersample N] [--embree] [KEY=VALUE ...] [SCENE ...]
+
+For each scene, one Mitsuba reference (as bench/image_quality.py), then rsmgi with
+`--visibility ism` and the settings given, measured as image_quality.py measures it; then
+the same frame again with the ISM's VPL sum (`irradiance-far`) replaced by the same VPLs'
+sum with every pixel–VPL pair ray cast (rsmgi.reference.raycast, through Embree with
+`--embree`), interleaved as the gather interleaves them (each pixel its own subset, times
+K²), and the stages after the gather (near field, filter, compose) run again on it. A
+frame without visibility checks first that the numpy sum is the gather's. What
+the second row misses against Mitsuba is the estimator's (VPL count, clamps, near field,
+filter), not the maps'. `--supersample N` renders both at N× the size and averages N×N
+blocks, as the reference's box filter averages each pixel. Prints a Markdown table;
+writes every number to OUT.json.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+from image_quality import _value, above_twice, arg  # bench/ is the script's own directory
+from ism_quality import embree_blocked
+
+sys.path.insert(0, "tests")
+from helpers import gbuffer_arrays, vpl_clamp2
+from rsmgi import Renderer, RenderSettings
+from rsmgi.gpu import create_context
+from rsmgi.passes.stage import CLAMP_CAP
+from rsmgi.pipeline import read_texture
+from rsmgi.reference import raycast
+from rsmgi.reference.compare import compare, metrics, render_references
+from rsmgi.reference.raycast import scene_triangles, vpl_irradiance
+from rsmgi.scene import load
+
+
+def exact_interleaved(r: Renderer, scene, k: int, visible: bool = True) -> np.ndarray:
+    """The gather's `irradiance-far` with exact visibility (none if not `visible`): pixel
+    (x, y) sums the VPLs of its subset (y mod K)·K + (x mod K), times K², as gather.glsl."""
+    gb = gbuffer_arrays(r)
+    vpls = r.frame.vpls.read()
+    d_min2 = vpl_clamp2(vpls, cap=CLAMP_CAP * scene.bounding_sphere()[1])
+    tris = scene_triangles(scene) if visible else None
+    h, w = gb["covered"].shape
+    rows = np.arange(h)[:, None] * np.ones(w, int)  # top row first, as read_texture
+    sy = (h - 1 - rows) % k  # the gather's y counts from the bottom row
+    sx = (np.arange(w)[None, :] * np.ones((h, 1), int)) % k
+    per = len(vpls["flux"]) // (k * k)
+    E = np.zeros(gb["position"].shape)
+    for z in range(k * k):
+        sel = gb["covered"] & (sy * k + sx == z)
+        if not sel.any():
+            continue
+        part = {n: vpls[n][z * per : (z + 1) * per] for n in ("position", "normal", "flux")}
+        E[sel] = (k * k) * vpl_irradiance(
+            gb["position"][sel], gb["normal"][sel], part, d_min2[z * per : (z + 1) * per], tris
+        )
+    return E
+
+
+def check_layout(ctx, scene, settings: RenderSettings, k: int) -> None:
+    """Without visibility the numpy sum must be the gather's: else the subsets or the
+    clamps here are not the shader's, and the table would measure that."""
+    with Renderer(ctx, settings.replace(visibility="none"), scene=scene) as r:
+        r.render_frame(scene)
+        ours = read_texture(r.frame["irradiance-far"])
+        numpy_sum = exact_interleaved(r, scene, k, visible=False)
+    error = np.abs(ours - numpy_sum).max() / max(float(numpy_sum.max()), 1e-30)
+    if error > 1e-3:
+        raise SystemExit(f"exact_visibility: the numpy VPL sum is {error:.1e} off the gather's")
+
+
+def rerun_after_gather(r: Renderer, far: np.ndarray) -> None:
+    """Put `far` into the frame's `irradiance-far` and run every stage after the gather."""
+    tex = r.frame["irradiance-far"]
+    data = np.zeros((*far.shape[:2], tex.components), np.float32)
+    data[..., :3] = far
+    tex.write(np.ascontiguousarray(np.flipud(data)).astype({"f4": "f4", "f2": "f2"}[tex.dtype]))
+    names = [s.name for s in r.stages]
+    for stage in r.stages[names.index("indirect") + 1 :]:
+        stage.execute(r.frame)
+
+
+def row(name: str, label: str, ours: np.ndarray, reference, result: dict) -> dict:
+    a, b = reference.component("indirect")
+    i = metrics(ours, a, b, result["threshold"], result["mask"])
+    shares = above_twice(ours, a, b, result["mask"])
+    print(
+        f"| {name} | {label} | {' '.join(f'{v:.3f}' for v in i['mean_ratio'])} "
+        f"(±{max(i['mean_ratio_noise']):.3f}) | {i['rel_l1']:.3f} / {i['rel_l1_noise']:.3f} "
+        f"| {100 * shares['pixel']:.2f}% / {100 * shares['5x5']:.2f}% |",
+        flush=True,
+    )
+    return {"scene": name, "visibility": label, "indirect": i, "above_2x": shares}
+
+
+def main() -> None:
+    out = Path(sys.argv[1])
+    args = sys.argv[2:]
+    size, spp, vpls = arg(args, "--size", 128), arg(args, "--spp", 1024), arg(args, "--vpls", 1024)
+    ss = arg(args, "--supersample", 1)
+    values = {args[i + 1] for i, a in enumerate(args) if a.startswith("--") and a != "--embree"}
+    free = [a for a in args if not a.startswith("--") and a not in values]
+    extra = {k: _value(v) for k, v in (a.split("=", 1) for a in free if "=" in a)}
+    names = [a for a in free if "=" not in a] or ["atrium"]
+    ctx = create_context()
+    records = []
+    print(
+        "| scene | visibility | indirect ratio R G B (±noise) | indirect rel L1 / noise "
+        "| > 2× (σ per pixel / 5×5) |\n|---|---|---|---|---|"
+    )
+    for name in names:
+        scene = load(name)
+        if "--embree" in args:
+            raycast.blocked = embree_blocked(scene_triangles(scene))
+        reference = render_references(scene, size, size, spp)
+        settings = RenderSettings(width=size, height=size, vpls=vpls, visibility="ism", **extra)
+        k = settings.interleave if settings.indirect == "interleaved" else 1
+        check_layout(ctx, scene, settings, k)
+        with Renderer(ctx, settings, scene=scene) as r:
+            result = compare(r, scene, reference)
+        # Rendered at `ss`× the size and averaged over ss×ss blocks, as Mitsuba's box filter
+        # integrates each pixel: at a silhouette a centre sample is all one surface.
+        big = settings.replace(width=size * ss, height=size * ss)
+        with Renderer(ctx, big, scene=scene) as r:
+            r.render_frame(scene)
+            label = "" if ss == 1 else f", {ss}×{ss} a pixel"
+            for visibility in ("ism", "exact"):
+                if visibility == "exact":
+                    rerun_after_gather(r, exact_interleaved(r, scene, k))
+                image = r.read("indirect").reshape(size, ss, size, ss, 3).mean((1, 3))
+                records.append(row(name, visibility + label, image, reference, result))
+                records[-1]["settings"] = {**extra, "supersample": ss}
+        out.write_text(json.dumps(records, indent=1))
+
+
+if __name__ == "__main__":
+    main()
