@@ -27,7 +27,7 @@ from image_quality import _value, above_twice, arg  # bench/ is the script's own
 from ism_quality import embree_blocked
 
 sys.path.insert(0, "tests")
-from helpers import gbuffer_arrays, vpl_clamp2
+from helpers import gbuffer_arrays, rerun_after, vpl_clamp2
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
 from rsmgi.passes.stage import CLAMP_CAP
@@ -79,10 +79,8 @@ def rerun_after_gather(r: Renderer, far: np.ndarray) -> None:
     tex = r.frame["irradiance-far"]
     data = np.zeros((*far.shape[:2], tex.components), np.float32)
     data[..., :3] = far
-    tex.write(np.ascontiguousarray(np.flipud(data)).astype({"f4": "f4", "f2": "f2"}[tex.dtype]))
-    names = [s.name for s in r.stages]
-    for stage in r.stages[names.index("indirect") + 1 :]:
-        stage.execute(r.frame)
+    tex.write(np.ascontiguousarray(np.flipud(data)).astype(tex.dtype))
+    rerun_after(r, "indirect")
 
 
 def row(name: str, label: str, ours: np.ndarray, reference, result: dict) -> dict:

@@ -3,9 +3,13 @@
 # H100): this tree against BEFORE_SRC (`git archive aff5ce3 src`: before the ISM build's
 # per-thread map origin, the near fields' tap walk and the demodulated glossy gather), and
 # `--ism-quality fine` at 32² maps (its lookup since then: 4% + 2; docs/validation.md) beside
-# the 64² default.
+# the 64² default. The fifteenth session added the ISM pool in 8 bytes a point (ism_packed.glsl):
+# with PACK_BEFORE (`git archive 028c40b src`, the tree just before it) its before/after, and
+# the build's cost at 65536, 131072 and 262144 points (docs/validation.md: at 32², 262144
+# points and the plane test at small biases meet issue 11's map targets).
 #   mkdir -p .before && git archive aff5ce3 src | tar -x -C .before
-#   bash bench/pending_gpu.sh OUT_DIR .before/src
+#   mkdir -p .before2 && git archive 028c40b src | tar -x -C .before2
+#   PACK_BEFORE=.before2/src bash bench/pending_gpu.sh OUT_DIR .before/src
 # RES="--width 64 --height 48" for a dry run on a CPU.
 set -u
 out=$1; before=$2
@@ -22,4 +26,17 @@ for size in 64 32; do
     python3 -c "import json,sys; d=json.load(open(sys.argv[1])); p=d['passes_ms']
 print('fine at', sys.argv[2], 'maps: ism', round(p['ism']['median'], 3), 'indirect',
       round(p['indirect']['median'], 3), 'frame', d.get('frame_gpu_ms'))" "$out/fine-$size.json" $size
+done
+if [ -n "${PACK_BEFORE:-}" ]; then
+  python3 bench/before_after.py "$out/pack" "$PACK_BEFORE" --frames ${FRAMES:-20} \
+    -- --scene cornell $R --visibility ism -- --scene atrium $R --visibility ism 2>&1 | grep "^|"
+fi
+for scene in cornell atrium; do
+  for points in 65536 131072 262144; do
+    python3 -m rsmgi bench --scene $scene $R --visibility ism --ism-points $points \
+      --frames ${FRAMES:-20} --json "$out/points-$scene-$points.json" > /dev/null &&
+      python3 -c "import json,sys; d=json.load(open(sys.argv[1])); p=d['passes_ms']
+print(sys.argv[2], sys.argv[3], 'points: ism', round(p['ism']['median'], 3), 'frame',
+      d.get('frame_gpu_ms'))" "$out/points-$scene-$points.json" $scene $points
+  done
 done

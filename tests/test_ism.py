@@ -415,3 +415,43 @@ def test14_every_lookup_site_takes_the_receiver_plane_test(ctx, monkeypatch):
         assert images[True].mean() >= images[False].mean(), name  # it only ever lights
         assert images[True].mean() < 1.1 * images[False].mean(), name  # measured: 1.025
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test16_the_splats_points_in_8_bytes_are_the_pools_to_half_float_precision(ctx):
+    """The splats read each point packed (ism_packed.glsl): its offset from the frame's
+    bounding-sphere centre per radius in half floats, its normal at 8 bits a coordinate.
+    Decoded here, each must be its `world` point within a half float's step and 0.5°, also
+    after a mesh moves (which moves the sphere, so every point is packed again)."""
+    from rsmgi.scene import translate
+
+    scene = load("cornell")
+    settings = RenderSettings(width=32, height=32, vpls=64, visibility="ism", ism_points=4096)
+
+    def decoded(pool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        world = np.frombuffer(pool.world.read(), np.float32).reshape(-1, 8).astype(np.float64)
+        words = np.frombuffer(pool.packed.read(), np.uint32).reshape(-1, 2)
+        halves = words.view(np.float16).reshape(-1, 4).astype(np.float64)  # little-endian
+        centre, radius = pool.frame
+        position = centre + radius * halves[:, :3]
+        o = np.stack([(words[:, 1] >> 16) & 0xFF, words[:, 1] >> 24], 1) / 255.0 * 2.0 - 1.0
+        n = np.concatenate([o, 1.0 - np.abs(o).sum(1, keepdims=True)], 1)
+        fold = n[:, 2] < 0
+        n[fold, :2] = (1.0 - np.abs(n[fold][:, 1::-1])) * np.where(n[fold, :2] >= 0, 1, -1)
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        return world[:, :3], world[:, 4:7], position, n
+
+    with Renderer(ctx, settings) as r:
+        for moved in (False, True):
+            if moved:
+                m = scene.meshes[0]
+                m.transform = translate((0.0, 0.3, 0.0)) @ m.transform
+            f = r.render_frame(scene)
+            pool = r.stage("ism").pool
+            np.testing.assert_allclose(pool.frame[0], f.sphere[0])
+            assert pool.frame[1] == pytest.approx(f.sphere[1])
+            x, nx, position, n = decoded(pool)
+            assert np.abs(position - x).max() <= pool.frame[1] * 2.0**-11
+            assert np.abs(position - x).max() > 0  # packed, not a copy
+            angle = np.degrees(np.arccos(np.clip((n * nx).sum(1), -1, 1)))
+            assert angle.max() < 0.5, angle.max()
+    assert ctx.error == "GL_NO_ERROR"

@@ -12,6 +12,9 @@ REBUILD_MESHES_BINDING = 4  # storage buffers of the visibility buffer's rebuild
 REBUILD_VERTICES_BINDING = 5  # every mesh's vertices and
 REBUILD_INDICES_BINDING = 6  # indices, packed (passes/visibility.py)
 PAD_BINDING = 7  # storage buffer: the benchmark's GPU pad
+# storage buffer: ISM points in 8 bytes (ism.glsl pack_point), which the points pass writes
+# and the splats read; neither uses the pad (nor vpl.glsl's statistics, at 3)
+ISM_PACKED_POINTS_BINDING = 7
 BOUNCE_NEXT_BINDING = 4  # further bounces (bounce.glsl): the new VPL buffer,
 BOUNCE_CANDIDATES_BINDING = 5  # the candidates' flux and running sum,
 BOUNCE_ALBEDO_BINDING = 6  # each mesh's albedo (sharing the rebuild's binding points)
@@ -82,6 +85,7 @@ DEFINES: dict[str, int | float | str] = {
     "VPL_BINDING": VPL_BINDING,
     "ISM_OBJECT_POINTS_BINDING": ISM_OBJECT_POINTS_BINDING,
     "ISM_WORLD_POINTS_BINDING": ISM_WORLD_POINTS_BINDING,
+    "ISM_PACKED_POINTS_BINDING": ISM_PACKED_POINTS_BINDING,
     "VPL_STATS_BINDING": VPL_STATS_BINDING,
     "PAD_BINDING": PAD_BINDING,
     "REBUILD_MESHES_BINDING": REBUILD_MESHES_BINDING,

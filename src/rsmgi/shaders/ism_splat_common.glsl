@@ -1,9 +1,12 @@
 // Where splat j of VPL i lands in the ISM atlas, shared by the compute (atomics) and the
-// raster (GL points) splat. Needs the VPL buffer and the world points bound.
+// raster (GL points) splat. Needs the VPL buffer and the packed points bound.
+#include "ism_packed.glsl"
 uniform int u_pool;        // points in the pool
 uniform int u_map_size;
 uniform int u_tiles_x;
 uniform float u_point_radius;
+uniform vec3 u_pool_centre;   // the frame of the packed points (ism.glsl pack_point)
+uniform float u_pool_radius;
 const int MAX_FOOTPRINT = 3;
 
 uint ism_hash(uint v) {
@@ -14,6 +17,7 @@ uint ism_hash(uint v) {
 // What every splat of one VPL needs, read once per thread rather than once per point.
 struct IsmVpl {
     vec3 position, n, t, b;  // the VPL and its frame (z along its normal)
+    vec3 from_centre;        // position − u_pool_centre: d = u_pool_radius·q − from_centre
     uint first;              // its subset of the pool: points first, first + 1, ... (wrapped)
     ivec2 tile;              // its map's first texel in the atlas (no division a point)
     bool lit;                // an empty VPL lights nothing and splats nothing
@@ -26,6 +30,7 @@ IsmVpl ism_vpl(int i) {
     Vpl v = vpls[i];
     IsmVpl s;
     s.position = v.position.xyz;
+    s.from_centre = s.position - u_pool_centre;
     s.n = v.normal.xyz;
     ism_basis(s.n, s.t, s.b);
     s.first = ism_hash(uint(i)) % uint(u_pool);
@@ -50,8 +55,9 @@ bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float di
     if (!v.lit) return false;
     uint k = v.first + uint(j);  // j < u_pool, so one wrap at most
     if (k >= uint(u_pool)) k -= uint(u_pool);
-    vec3 d = world_points[2 * k].xyz - v.position;
-    vec3 point_normal = world_points[2 * k + 1].xyz;
+    vec3 q, point_normal;
+    unpack_point(packed_points[k], q, point_normal);
+    vec3 d = u_pool_radius * q - v.from_centre;
     dist = length(d);
     float z = dot(d, v.n);
     if (z <= 0.0 || dist <= 0.0) return false;  // behind the VPL's hemisphere
