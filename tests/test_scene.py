@@ -149,3 +149,20 @@ def test90_atrium_is_a_sponza_class_interior():
     lo, hi = scene.bounds()
     assert hi[1] - lo[1] >= 7.9  # two storeys
     scene.validate()
+
+
+@pytest.mark.parametrize("name", list(SCENES))
+def test91_every_built_in_triangle_faces_where_its_vertex_normals_point(name):
+    """Winding and vertex normals agree (within 15°; the coarsest curved surfaces reach
+    8°): the G-buffer blacks out one-sided back faces by winding and shades with the
+    normals, and a path tracer rejects a view behind the shading normal. The atrium's
+    arches were once extruded diagonally, 45° off their normals, which lit them where
+    Mitsuba had them black."""
+    for mesh in load(name).meshes:
+        tri = mesh.positions[mesh.indices].astype(np.float64)
+        face = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        length = np.linalg.norm(face, axis=1)
+        face = face[length > 0] / length[length > 0, None]
+        vertex = mesh.normals[mesh.indices][length > 0]
+        cos = np.einsum("tj,tkj->tk", face, vertex)
+        assert cos.min() > np.cos(np.radians(15)), (mesh.name, np.degrees(np.arccos(cos.min())))

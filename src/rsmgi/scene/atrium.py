@@ -208,7 +208,10 @@ def atrium() -> Scene:
         for x, _, z in posts:
             column(columns, x, z, y0, STOREY - 1.0, 0.22)
         for e in edges:
-            outward = np.sign(e[0]) * (np.abs(e[0]) >= np.array([hx, 0, hz]) - 1e-6)
+            # Away from the courtyard, across the edge: the axis the edge does not run
+            # along. (Read from the first post alone, a corner's, it was diagonal, and every
+            # arch was sheared 45° away from its normals.)
+            outward = np.sign(e[0]) * (np.abs(e[-1] - e[0]) < 1e-6)
             depth = outward * 0.5
             for a, c in itertools.pairwise(e):
                 arch(arches, a, c, y0 + STOREY - 1.0, depth)
