@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# What the fourteenth session left untimed on a GPU, in one device run (about 40 s on the
-# H100): this tree against BEFORE_SRC (`git archive aff5ce3 src`: before the ISM build's
+# What the fourteenth and fifteenth sessions left untimed on a GPU, in one device run (an
+# estimated 2-4 minutes on the H100, not yet run): this tree against BEFORE_SRC
+# (`git archive aff5ce3 src`: before the ISM build's
 # per-thread map origin, the near fields' tap walk and the demodulated glossy gather), and
 # `--ism-quality fine` at 32² maps (its lookup since then: 4% + 2; docs/validation.md) beside
 # the 64² default. The fifteenth session added the ISM pool in 8 bytes a point (ism_packed.glsl):

@@ -420,14 +420,18 @@ def test14_every_lookup_site_takes_the_receiver_plane_test(ctx, monkeypatch):
 def test16_the_splats_points_in_8_bytes_are_the_pools_to_half_float_precision(ctx):
     """The splats read each point packed (ism_packed.glsl): its offset from the frame's
     bounding-sphere centre per radius in half floats, its normal at 8 bits a coordinate.
-    Decoded here, each must be its `world` point within a half float's step and 0.5°, also
-    after a mesh moves (which moves the sphere, so every point is packed again)."""
+    Decoded here, each must be its `world` point within half a half float's step (2^-12
+    radius) and 1° (the octahedral grid's worst case is 0.94°): on `spheres`, whose normals
+    point every way; after a mesh with points moves; and after one without points moves,
+    which changes only the sphere (every point is then packed again)."""
     from rsmgi.scene import translate
 
-    scene = load("cornell")
+    scene = load("spheres")
+    speck = quad((0, 0, 0), (1e-4, 0, 0), (0, 0, 1e-4), Material((0.5, 0.5, 0.5)), "speck")
+    scene.meshes.append(speck)  # 1e-8 m²: no pool point falls on it
     settings = RenderSettings(width=32, height=32, vpls=64, visibility="ism", ism_points=4096)
 
-    def decoded(pool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def decoded(pool) -> tuple[np.ndarray, ...]:
         world = np.frombuffer(pool.world.read(), np.float32).reshape(-1, 8).astype(np.float64)
         words = np.frombuffer(pool.packed.read(), np.uint32).reshape(-1, 2)
         halves = words.view(np.float16).reshape(-1, 4).astype(np.float64)  # little-endian
@@ -441,17 +445,20 @@ def test16_the_splats_points_in_8_bytes_are_the_pools_to_half_float_precision(ct
         return world[:, :3], world[:, 4:7], position, n
 
     with Renderer(ctx, settings) as r:
-        for moved in (False, True):
-            if moved:
-                m = scene.meshes[0]
-                m.transform = translate((0.0, 0.3, 0.0)) @ m.transform
+        spheres = []
+        for step in ("as loaded", "a mesh with points moved", "the speck moved"):
+            if step == "a mesh with points moved":
+                scene.meshes[0].transform = translate((0.0, 0.3, 0.0)) @ scene.meshes[0].transform
+            if step == "the speck moved":
+                speck.transform = translate((0.0, 0.0, 6.0))
             f = r.render_frame(scene)
             pool = r.stage("ism").pool
-            np.testing.assert_allclose(pool.frame[0], f.sphere[0])
-            assert pool.frame[1] == pytest.approx(f.sphere[1])
+            assert pool.counts(len(scene.meshes))[-1] == 0
+            spheres.append(f.sphere[1])
             x, nx, position, n = decoded(pool)
-            assert np.abs(position - x).max() <= pool.frame[1] * 2.0**-11
-            assert np.abs(position - x).max() > 0  # packed, not a copy
+            error = np.abs(position - x).max()
+            assert 0 < error <= f.sphere[1] * 2.0**-12 * (1 + 1e-6), (step, error)
             angle = np.degrees(np.arccos(np.clip((n * nx).sum(1), -1, 1)))
-            assert angle.max() < 0.5, angle.max()
+            assert 0.3 < angle.max() < 1.0, (step, angle.max())
+    assert spheres[2] > spheres[1]  # only the sphere changed in the last frame
     assert ctx.error == "GL_NO_ERROR"

@@ -4,7 +4,7 @@ set of meshes (in object space, with a fixed seed), moved with their meshes ever
 them (passes/ism.py, passes/bounce.py).
 
 `world` holds two vec4s per point: world position (w = the mesh's index) and normal.
-With `packed`, `packed` holds each point in 8 bytes as well (ism.glsl pack_point: its
+With `packed`, `packed` holds each point in 8 bytes as well (ism_packed.glsl: its
 offset from the scene's bounding-sphere centre in half floats, its normal at 8 bits a
 coordinate), which is all the imperfect shadow maps' splats read. By
 default mesh by mesh; with a `stride` s (coprime with the count n), point k of that order

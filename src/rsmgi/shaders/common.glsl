@@ -24,7 +24,7 @@ float perspective_texel_solid_angle(vec2 ndc, float tan_half, float texel) {
 }
 
 // A unit vector in one float channel: octahedral coordinates at 12 bits each, stored as an
-// integer below 2^24 (exact in float32 and never a NaN pattern). Angular error < 0.05°.
+// integer below 2^24 (exact in float32 and never a NaN pattern). Angular error < 0.06°.
 vec2 sign_not_zero(vec2 v) { return vec2(v.x >= 0.0 ? 1.0 : -1.0, v.y >= 0.0 ? 1.0 : -1.0); }
 
 // Octahedral coordinates of a unit vector, in [-1, 1]², and back.

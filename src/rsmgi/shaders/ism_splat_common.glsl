@@ -5,7 +5,7 @@ uniform int u_pool;        // points in the pool
 uniform int u_map_size;
 uniform int u_tiles_x;
 uniform float u_point_radius;
-uniform vec3 u_pool_centre;   // the frame of the packed points (ism.glsl pack_point)
+uniform vec3 u_pool_centre;   // the frame of the packed points (ism_packed.glsl)
 uniform float u_pool_radius;
 const int MAX_FOOTPRINT = 3;
 
@@ -60,7 +60,8 @@ bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float di
     vec3 d = u_pool_radius * q - v.from_centre;
     dist = length(d);
     float z = dot(d, v.n);
-    if (z <= 0.0 || dist <= 0.0) return false;  // behind the VPL's hemisphere
+    // behind the VPL's hemisphere, or on its plane to the packed positions' precision
+    if (z <= ISM_PLANE_EPSILON * u_pool_radius || dist <= 0.0) return false;
     local = vec3(dot(d, v.t), dot(d, v.b), z) / dist;
     float facing = abs(dot(point_normal, d)) / dist;
     float texels = facing * u_point_radius / dist * float(u_map_size) * 0.5 / (1.0 + local.z);
