@@ -9,7 +9,8 @@ the same frame again with the ISM's VPL sum (`irradiance-far`) replaced by the s
 sum with every pixel–VPL pair ray cast (rsmgi.reference.raycast, through Embree with
 `--embree`), interleaved as the gather interleaves them (each pixel its own subset, times
 K²), and the stages after the gather (near field, filter, compose) run again on it. A
-frame without visibility checks first that the numpy sum is the gather's. What
+frame without visibility checks first that the numpy sum is the gather's (so glossy
+scenes, `glossyroom`, are refused: the glossy gather's irradiance is demodulated). What
 the second row misses against Mitsuba is the estimator's (VPL count, clamps, near field,
 filter), not the maps'. `--supersample N` renders both at N× the size and averages N×N
 blocks, as the reference's box filter averages each pixel. Prints a Markdown table;
@@ -71,7 +72,10 @@ def check_layout(ctx, scene, settings: RenderSettings, k: int) -> None:
         numpy_sum = exact_interleaved(r, scene, k, visible=False)
     error = np.abs(ours - numpy_sum).max() / max(float(numpy_sum.max()), 1e-30)
     if error > 1e-3:
-        raise SystemExit(f"exact_visibility: the numpy VPL sum is {error:.1e} off the gather's")
+        raise SystemExit(
+            f"exact_visibility: the numpy VPL sum is {error:.1e} off the gather's (with "
+            "glossy surfaces the gather's irradiance is demodulated: Lambertian scenes only)"
+        )
 
 
 def rerun_after_gather(r: Renderer, far: np.ndarray) -> None:
