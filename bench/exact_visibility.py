@@ -1,7 +1,7 @@
 """How much of rsmgi's error against Mitsuba is its shadow maps' (issue 11).
 
     python3 bench/exact_visibility.py OUT.json [--size 128] [--spp 1024] [--vpls 1024]
-        [--supersample N] [--embree] [KEY=VALUE ...] [SCENE ...]
+        [--supersample N] [--figure PNG] [--embree] [KEY=VALUE ...] [SCENE ...]
 
 For each scene, one Mitsuba reference (as bench/image_quality.py), then rsmgi with
 `--visibility ism` and the settings given, measured as image_quality.py measures it; then
@@ -13,7 +13,9 @@ frame without visibility checks first that the numpy sum is the gather's (so glo
 scenes, `glossyroom`, are refused: the glossy gather's irradiance is demodulated). What
 the second row misses against Mitsuba is the estimator's (VPL count, clamps, near field,
 filter), not the maps'. `--supersample N` renders both at N× the size and averages N×N
-blocks, as the reference's box filter averages each pixel. Prints a Markdown table;
+blocks, as the reference's box filter averages each pixel. `--figure` draws the first
+scene's pixels above 2× (5×5 σ) in red over its reference, ISM then exact visibility.
+Prints a Markdown table;
 writes every number to OUT.json.
 """
 
@@ -24,13 +26,15 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from image_quality import _value, above_twice, arg  # bench/ is the script's own directory
+from image_quality import _value, above_twice, above_twice_masks, arg  # bench/ is on the path
 from ism_quality import embree_blocked
+from PIL import Image
 
 sys.path.insert(0, "tests")
 from helpers import gbuffer_arrays, rerun_after, vpl_clamp2
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
+from rsmgi.lights.base import LUMINANCE
 from rsmgi.passes.stage import CLAMP_CAP
 from rsmgi.pipeline import read_texture
 from rsmgi.reference import raycast
@@ -100,11 +104,29 @@ def row(name: str, label: str, ours: np.ndarray, reference, result: dict) -> dic
     return {"scene": name, "visibility": label, "indirect": i, "above_2x": shares}
 
 
+def figure(path: Path, reference, result: dict, images: list[np.ndarray]) -> None:
+    """The reference's indirect light, then each image's pixels above 2× (5×5 σ) in red
+    over it, side by side, 4× enlarged."""
+    a, b = reference.component("indirect")
+    lum = np.asarray(LUMINANCE, np.float64)
+    ref = (0.5 * (a + b)) @ lum
+    grey = np.clip(ref / (3 * ref[result["mask"]].mean()), 0, 1) ** (1 / 2.2)
+    panels = [np.repeat(grey[..., None], 3, -1)]
+    for image in images:
+        panel = panels[0].copy()
+        panel[above_twice_masks(image, a, b)["5x5"] & result["mask"]] = (1.0, 0.0, 0.0)
+        panels.append(panel)
+    strip = (np.concatenate(panels, 1) * 255).astype(np.uint8)
+    h, w = strip.shape[:2]
+    Image.fromarray(strip).resize((4 * w, 4 * h), Image.NEAREST).save(path)
+
+
 def main() -> None:
     out = Path(sys.argv[1])
     args = sys.argv[2:]
     size, spp, vpls = arg(args, "--size", 128), arg(args, "--spp", 1024), arg(args, "--vpls", 1024)
     ss = arg(args, "--supersample", 1)
+    picture = Path(args[args.index("--figure") + 1]) if "--figure" in args else None
     values = {args[i + 1] for i, a in enumerate(args) if a.startswith("--") and a != "--embree"}
     free = [a for a in args if not a.startswith("--") and a not in values]
     extra = {k: _value(v) for k, v in (a.split("=", 1) for a in free if "=" in a)}
@@ -131,12 +153,15 @@ def main() -> None:
         with Renderer(ctx, big, scene=scene) as r:
             r.render_frame(scene)
             label = "" if ss == 1 else f", {ss}×{ss} a pixel"
+            images = []
             for visibility in ("ism", "exact"):
                 if visibility == "exact":
                     rerun_after_gather(r, exact_interleaved(r, scene, k))
-                image = r.read("indirect").reshape(size, ss, size, ss, 3).mean((1, 3))
-                records.append(row(name, visibility + label, image, reference, result))
+                images.append(r.read("indirect").reshape(size, ss, size, ss, 3).mean((1, 3)))
+                records.append(row(name, visibility + label, images[-1], reference, result))
                 records[-1]["settings"] = {**extra, "supersample": ss}
+        if picture is not None and name == names[0]:
+            figure(picture, reference, result, images)
         out.write_text(json.dumps(records, indent=1))
 
 

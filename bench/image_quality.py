@@ -34,15 +34,20 @@ from rsmgi.scene import load
 from rsmgi.scene.builtin import SCENES
 
 
-def above_twice(ours: np.ndarray, a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> dict:
-    """Shares of `mask` whose indirect luminance exceeds 2× the reference + 3σ."""
+def above_twice_masks(ours: np.ndarray, a: np.ndarray, b: np.ndarray) -> dict:
+    """The pixels whose indirect luminance exceeds 2× the reference (halves a, b) + 3σ,
+    with σ per pixel and as its 5×5 RMS."""
     lum = np.asarray(LUMINANCE, np.float64)
     o, ra, rb = (x.astype(np.float64) @ lum for x in (ours, a, b))
     ref, sigma = 0.5 * (ra + rb), 0.5 * np.abs(ra - rb)
-    out = {}
-    for name, s in (("pixel", sigma), ("5x5", np.sqrt(np.maximum(box_mean(sigma**2, 2), 0)))):
-        out[name] = float(((o > 2 * ref + 3 * s) & mask).sum() / max(mask.sum(), 1))
-    return out
+    sigmas = {"pixel": sigma, "5x5": np.sqrt(np.maximum(box_mean(sigma**2, 2), 0))}
+    return {name: o > 2 * ref + 3 * s for name, s in sigmas.items()}
+
+
+def above_twice(ours: np.ndarray, a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> dict:
+    """Shares of `mask` whose indirect luminance exceeds 2× the reference + 3σ."""
+    masks = above_twice_masks(ours, a, b)
+    return {name: float((m & mask).sum() / max(mask.sum(), 1)) for name, m in masks.items()}
 
 
 def arg(args: list[str], name: str, default: int) -> int:
