@@ -15,8 +15,7 @@ the second row misses against Mitsuba is the estimator's (VPL count, clamps, nea
 filter), not the maps'. `--supersample N` renders both at N× the size and averages N×N
 blocks, as the reference's box filter averages each pixel. `--figure` draws the first
 scene's pixels above 2× (5×5 σ) in red over its reference, ISM then exact visibility.
-Prints a Markdown table;
-writes every number to OUT.json.
+Prints a Markdown table; writes every number to OUT.json.
 """
 
 from __future__ import annotations
@@ -27,44 +26,19 @@ from pathlib import Path
 
 import numpy as np
 from image_quality import _value, above_twice, above_twice_masks, arg  # bench/ is on the path
-from ism_quality import embree_blocked
+from ism_quality import embree_blocked, exact_far
 from PIL import Image
 
 sys.path.insert(0, "tests")
-from helpers import gbuffer_arrays, rerun_after, vpl_clamp2
+from helpers import rerun_after
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
 from rsmgi.lights.base import LUMINANCE
-from rsmgi.passes.stage import CLAMP_CAP
 from rsmgi.pipeline import read_texture
 from rsmgi.reference import raycast
 from rsmgi.reference.compare import compare, metrics, render_references
-from rsmgi.reference.raycast import scene_triangles, vpl_irradiance
+from rsmgi.reference.raycast import scene_triangles
 from rsmgi.scene import load
-
-
-def exact_interleaved(r: Renderer, scene, k: int, visible: bool = True) -> np.ndarray:
-    """The gather's `irradiance-far` with exact visibility (none if not `visible`): pixel
-    (x, y) sums the VPLs of its subset (y mod K)·K + (x mod K), times K², as gather.glsl."""
-    gb = gbuffer_arrays(r)
-    vpls = r.frame.vpls.read()
-    d_min2 = vpl_clamp2(vpls, cap=CLAMP_CAP * scene.bounding_sphere()[1])
-    tris = scene_triangles(scene) if visible else None
-    h, w = gb["covered"].shape
-    rows = np.arange(h)[:, None] * np.ones(w, int)  # top row first, as read_texture
-    sy = (h - 1 - rows) % k  # the gather's y counts from the bottom row
-    sx = (np.arange(w)[None, :] * np.ones((h, 1), int)) % k
-    per = len(vpls["flux"]) // (k * k)
-    E = np.zeros(gb["position"].shape)
-    for z in range(k * k):
-        sel = gb["covered"] & (sy * k + sx == z)
-        if not sel.any():
-            continue
-        part = {n: vpls[n][z * per : (z + 1) * per] for n in ("position", "normal", "flux")}
-        E[sel] = (k * k) * vpl_irradiance(
-            gb["position"][sel], gb["normal"][sel], part, d_min2[z * per : (z + 1) * per], tris
-        )
-    return E
 
 
 def check_layout(ctx, scene, settings: RenderSettings, k: int) -> None:
@@ -73,7 +47,7 @@ def check_layout(ctx, scene, settings: RenderSettings, k: int) -> None:
     with Renderer(ctx, settings.replace(visibility="none"), scene=scene) as r:
         r.render_frame(scene)
         ours = read_texture(r.frame["irradiance-far"])
-        numpy_sum = exact_interleaved(r, scene, k, visible=False)
+        numpy_sum, _ = exact_far(r, scene, k, visible=False)
     error = np.abs(ours - numpy_sum).max() / max(float(numpy_sum.max()), 1e-30)
     if error > 1e-3:
         raise SystemExit(
@@ -156,7 +130,7 @@ def main() -> None:
             images = []
             for visibility in ("ism", "exact"):
                 if visibility == "exact":
-                    rerun_after_gather(r, exact_interleaved(r, scene, k))
+                    rerun_after_gather(r, exact_far(r, scene, k)[0])
                 images.append(r.read("indirect").reshape(size, ss, size, ss, 3).mean((1, 3)))
                 records.append(row(name, visibility + label, images[-1], reference, result))
                 records[-1]["settings"] = {**extra, "supersample": ss}

@@ -68,16 +68,26 @@ def embree_blocked(tris: np.ndarray):
     return blocked
 
 
-def exact_far(renderer: Renderer, scene) -> tuple[np.ndarray, dict]:
+def exact_far(renderer: Renderer, scene, k: int = 1, visible: bool = True):
+    """The gather's `irradiance-far` with exact visibility (none if not `visible`), and the
+    G-buffer: with K > 1, pixel (x, y) sums the VPLs of its interleaving subset
+    (y mod K)·K + (x mod K), times K², as gather.glsl does."""
     gb = gbuffer_arrays(renderer)
     vpls = renderer.frame.vpls.read()
     d_min2 = vpl_clamp2(vpls, cap=CLAMP_CAP * scene.bounding_sphere()[1])
-    c = gb["covered"]
-    E = np.zeros(gb["position"].shape)
-    tris = scene_triangles(scene)
-    if EMBREE:
+    tris = scene_triangles(scene) if visible else None
+    if EMBREE and visible:
         raycast.blocked = embree_blocked(tris)  # vpl_irradiance casts through it
-    E[c] = vpl_irradiance(gb["position"][c], gb["normal"][c], vpls, d_min2, tris)
+    rows, columns = np.indices(gb["covered"].shape)  # top row first, as read_texture
+    subset = ((len(rows) - 1 - rows) % k) * k + columns % k  # gather.glsl's y runs upwards
+    per = len(vpls["flux"]) // (k * k)
+    E = np.zeros(gb["position"].shape)
+    for s in range(k * k):
+        sel = gb["covered"] & (subset == s)
+        part = {n: vpls[n][s * per : (s + 1) * per] for n in ("position", "normal", "flux")}
+        E[sel] = (k * k) * vpl_irradiance(
+            gb["position"][sel], gb["normal"][sel], part, d_min2[s * per : (s + 1) * per], tris
+        )
     return E, gb
 
 

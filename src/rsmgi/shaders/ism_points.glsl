@@ -10,7 +10,7 @@ layout(local_size_x = POINT_GROUP) in;
 struct ObjectPoint { vec3 position; uint dest; vec4 normal; };
 layout(std430, binding = ISM_OBJECT_POINTS_BINDING) readonly buffer ObjectPoints { ObjectPoint object_points[]; };
 layout(std430, binding = ISM_WORLD_POINTS_BINDING) writeonly buffer WorldPoints { vec4 world_points[]; };
-#if PACKED  // the imperfect shadow maps' pool: each point in 8 bytes as well (ism.glsl)
+#if PACKED  // the imperfect shadow maps' pool: each point in 8 bytes as well (ism_packed.glsl)
 layout(std430, binding = ISM_PACKED_POINTS_BINDING) writeonly buffer PackedPoints { uvec2 packed_points[]; };
 uniform vec3 u_pool_centre;
 uniform float u_pool_inv_radius;

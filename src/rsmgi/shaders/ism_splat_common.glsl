@@ -16,8 +16,8 @@ uint ism_hash(uint v) {
 
 // What every splat of one VPL needs, read once per thread rather than once per point.
 struct IsmVpl {
-    vec3 position, n, t, b;  // the VPL and its frame (z along its normal)
-    vec3 from_centre;        // position − u_pool_centre: d = u_pool_radius·q − from_centre
+    vec3 from_centre, n, t, b;  // the VPL less u_pool_centre (d = u_pool_radius·q − from_centre)
+                                // and its frame (z along its normal)
     uint first;              // its subset of the pool: points first, first + 1, ... (wrapped)
     ivec2 tile;              // its map's first texel in the atlas (no division a point)
     bool lit;                // an empty VPL lights nothing and splats nothing
@@ -29,8 +29,7 @@ struct IsmVpl {
 IsmVpl ism_vpl(int i) {
     Vpl v = vpls[i];
     IsmVpl s;
-    s.position = v.position.xyz;
-    s.from_centre = s.position - u_pool_centre;
+    s.from_centre = v.position.xyz - u_pool_centre;
     s.n = v.normal.xyz;
     ism_basis(s.n, s.t, s.b);
     s.first = ism_hash(uint(i)) % uint(u_pool);
