@@ -21,12 +21,19 @@ python3 bench/before_after.py "$out/ba" "$before" --frames ${FRAMES:-20} \
   -- --scene cornell $R --visibility ism --ism-quality fine \
   -- --scene atrium $R --visibility ism -- --scene glossyroom $R --glossy on \
   -- --scene glossyroom $R --glossy on --visibility ism 2>&1 | grep "^|"
-for size in 64 32; do
-  python3 -m rsmgi bench --scene cornell $R --visibility ism --ism-quality fine \
-    --ism-size $size --frames ${FRAMES:-20} --json "$out/fine-$size.json" > /dev/null &&
+# One `rsmgi bench` run with ISM at $R and the arguments given; prints LABEL and its ISM,
+# indirect and frame times.
+bench_ism() {
+  local label=$1 json=$2; shift 2
+  python3 -m rsmgi bench $R --visibility ism --frames ${FRAMES:-20} --json "$json" "$@" \
+    > /dev/null &&
     python3 -c "import json,sys; d=json.load(open(sys.argv[1])); p=d['passes_ms']
-print('fine at', sys.argv[2], 'maps: ism', round(p['ism']['median'], 3), 'indirect',
-      round(p['indirect']['median'], 3), 'frame', d.get('frame_gpu_ms'))" "$out/fine-$size.json" $size
+print(sys.argv[2], 'ism', round(p['ism']['median'], 3), 'indirect',
+      round(p['indirect']['median'], 3), 'frame', d.get('frame_gpu_ms'))" "$json" "$label"
+}
+for size in 64 32; do
+  bench_ism "fine at $size maps:" "$out/fine-$size.json" --scene cornell --ism-quality fine \
+    --ism-size $size
 done
 if [ -n "${PACK_BEFORE:-}" ]; then
   python3 bench/before_after.py "$out/pack" "$PACK_BEFORE" --frames ${FRAMES:-20} \
@@ -34,10 +41,7 @@ if [ -n "${PACK_BEFORE:-}" ]; then
 fi
 for scene in cornell atrium; do
   for points in 65536 131072 262144; do
-    python3 -m rsmgi bench --scene $scene $R --visibility ism --ism-points $points \
-      --frames ${FRAMES:-20} --json "$out/points-$scene-$points.json" > /dev/null &&
-      python3 -c "import json,sys; d=json.load(open(sys.argv[1])); p=d['passes_ms']
-print(sys.argv[2], sys.argv[3], 'points: ism', round(p['ism']['median'], 3), 'frame',
-      d.get('frame_gpu_ms'))" "$out/points-$scene-$points.json" $scene $points
+    bench_ism "$scene $points points:" "$out/points-$scene-$points.json" --scene $scene \
+      --ism-points $points
   done
 done
