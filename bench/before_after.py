@@ -3,7 +3,8 @@
     python3 bench/before_after.py OUT_DIR BEFORE_SRC [--frames 20] -- CONFIG [-- CONFIG ...]
 
 Each CONFIG is a list of `rsmgi bench` flags; every config runs on BEFORE_SRC (its `src`
-directory, e.g. from `git archive REV src`) and on this checkout, alternating, and the
+directory, e.g. from `git archive REV src`) and on this checkout (or AFTER_SRC, where that
+variable names another tree), alternating, and the
 per-stage medians land in OUT_DIR/before_after.json and a Markdown table on stdout.
 """
 
@@ -48,7 +49,8 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     for i, flags in enumerate(configs):
-        for label, src in (("before", before), ("after", str(Path("src").resolve()))):
+        after = os.environ.get("AFTER_SRC", str(Path("src").resolve()))
+        for label, src in (("before", before), ("after", after)):
             r = bench(src, flags, frames, out / f"{i}-{label}.json")
             passes = {k: v["median"] for k, v in r["passes_ms"].items()}
             rows.append(

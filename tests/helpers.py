@@ -185,6 +185,8 @@ def rerun_after(renderer: Renderer, name: str) -> None:
     names = [s.name for s in renderer.stages]
     for stage in renderer.stages[names.index(name) + 1 :]:
         stage.execute(renderer.frame)
+    for view in renderer.view_stages:  # made again when next read, from the new outputs
+        renderer.frame.resources.pop(view, None)
 
 
 def tilted_plane(incidence: float) -> Scene:

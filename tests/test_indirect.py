@@ -44,7 +44,7 @@ def test01_one_vpl_lights_a_plane_as_flux_cos_cos_over_pi_d2(ctx, mode):
     expected = flux * (height**2 / (np.pi * d2**2))[..., None]  # cosθ = h/d at both ends
     np.testing.assert_allclose(irr, expected, rtol=2e-3)
     # Composed radiance is albedo/π times that irradiance.
-    np.testing.assert_allclose(read_texture(f.indirect), 0.5 / np.pi * expected, rtol=2e-3)
+    np.testing.assert_allclose(r.read("indirect"), 0.5 / np.pi * expected, rtol=2e-3)
 
 
 @pytest.mark.parametrize("mode", ["splat", "splat-gs"])
@@ -184,5 +184,27 @@ def test09_the_compute_downsample_writes_the_drawn_texels(ctx):
     assert (halves[0][0][..., 3] > 0).mean() > 0.5  # mostly surfaces, not background
     for drawn, computed in zip(*halves, strict=True):
         np.testing.assert_array_equal(computed, drawn)
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize(
+    "scene, options",
+    [
+        ("glossyroom", {"indirect": "interleaved", "glossy": "on"}),
+        ("cornell", {"indirect": "tiled"}),
+        ("cornell", {"indirect": "splat"}),
+    ],
+)
+def test10_the_indirect_view_is_combined_less_direct_and_made_when_read(ctx, scene, options):
+    """The frame does not write the indirect radiance (compose.glsl's INDIRECT_VIEW makes it
+    when read): it is still combined − direct, and the frame's, not an earlier one's."""
+    r = render(ctx, load(scene), width=64, height=48, vpls=64, **options)
+    assert "indirect" not in r.frame.resources  # not made by the frame
+    combined, direct, indirect = (r.read(v) for v in ("combined", "direct", "indirect"))
+    assert indirect.max() > 0
+    np.testing.assert_allclose(indirect, combined - direct, rtol=1e-5, atol=1e-6)
+    r.render_frame(load(scene), gi_intensity=2.0)
+    np.testing.assert_allclose(r.read("indirect"), 2 * indirect, rtol=1e-5, atol=1e-6)
     r.release()
     assert ctx.error == "GL_NO_ERROR"

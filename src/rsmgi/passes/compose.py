@@ -2,8 +2,9 @@
 tone-mapped for display in the same pass. NoIndirect stands in for the indirect stages
 with `--no-gi`: an irradiance image that is exactly zero.
 
-needs: direct, irradiance, gbuffer, params, [glossy]  ->  makes: combined, indirect (radiance,
-RGBA32F), display (RGBA8 sRGB of combined)
+needs: direct, irradiance, gbuffer, params, [glossy]  ->  makes: combined (radiance,
+RGBA32F), display (RGBA8 sRGB of combined). IndirectView, a view stage, makes the indirect
+radiance alone when its view is read: nothing in the frame reads it.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 import moderngl
 
 from ..gpu import compute, set_uniforms
-from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3
+from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE, OUT_IMAGE_2
 from .fullscreen import bind_textures, groups
 from .stage import Stage, StageSpec
 
@@ -19,32 +20,34 @@ from .stage import Stage, StageSpec
 class Compose(Stage):
     needs = ("direct", "irradiance", "gbuffer", "params")
     may_need = ("glossy",)  # the glossy part of the indirect radiance (passes/glossy.py)
-    makes = ("combined", "indirect", "display")
+    makes = ("combined", "display")
+    view = 0  # compose.glsl's INDIRECT_VIEW
 
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
-        self.prog = compute(ctx, "compose.glsl", {**DEFINES, "GLOSSY": int(self.has("glossy"))})
-        self.combined, self.indirect = (ctx.texture(self.size, 4, dtype="f4") for _ in range(2))
-        self.display = ctx.texture(self.size, 4)
+        defines = {**DEFINES, "GLOSSY": int(self.has("glossy")), "INDIRECT_VIEW": self.view}
+        self.prog = compute(ctx, "compose.glsl", defines)
+        self.outputs = [ctx.texture(self.size, 4, dtype="f4")]
+        if not self.view:
+            self.outputs.append(ctx.texture(self.size, 4))  # display: RGBA8 sRGB
 
     def execute(self, f) -> None:
         params = self.get(f, "params")
-        set_uniforms(
-            self.prog, {"u_gi_intensity": params.gi_intensity, "u_exposure": params.exposure}
-        )
-        bind_textures(
-            self.prog,
-            {
-                "u_direct": self.get(f, "direct"),
-                "u_indirect": self.get(f, "irradiance"),
-                "u_albedo": self.get(f, "gbuffer").albedo,
-                **({"u_glossy": self.get(f, "glossy")} if self.has("glossy") else {}),
-            },
-        )
-        self.combined.bind_to_image(OUT_IMAGE, read=False, write=True)
-        self.indirect.bind_to_image(OUT_IMAGE_2, read=False, write=True)
-        self.display.bind_to_image(OUT_IMAGE_3, read=False, write=True)
+        uniforms = {"u_gi_intensity": params.gi_intensity}
+        if not self.view:
+            uniforms["u_exposure"] = params.exposure
+        set_uniforms(self.prog, uniforms)
+        textures = {
+            "u_indirect": self.get(f, "irradiance"),
+            "u_albedo": self.get(f, "gbuffer").albedo,
+            **({"u_glossy": self.get(f, "glossy")} if self.has("glossy") else {}),
+        }
+        if not self.view:
+            textures["u_direct"] = self.get(f, "direct")
+        bind_textures(self.prog, textures)
+        for binding, texture in zip((OUT_IMAGE, OUT_IMAGE_2), self.outputs, strict=False):
+            texture.bind_to_image(binding, read=False, write=True)
         self.prog.run(*groups(self.size, IMAGE_GROUP))
         # Later passes sample these, read them back or blit them (the vpls view).
         self.ctx.memory_barrier(
@@ -52,9 +55,17 @@ class Compose(Stage):
             | moderngl.TEXTURE_UPDATE_BARRIER_BIT
             | moderngl.FRAMEBUFFER_BARRIER_BIT
         )
-        self.put(f, "combined", self.combined)
-        self.put(f, "indirect", self.indirect)
-        self.put(f, "display", self.display)
+        for role, texture in zip(self.makes, self.outputs, strict=True):
+            self.put(f, role, texture)
+
+
+class IndirectView(Compose):
+    """The `indirect` view: gi-intensity · (albedo/π · irradiance [+ glossy]), made when
+    read (compose.glsl with INDIRECT_VIEW)."""
+
+    needs = ("irradiance", "gbuffer", "params")
+    makes = ("indirect",)
+    view = 1
 
 
 class NoIndirect(Stage):

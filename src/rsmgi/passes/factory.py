@@ -18,7 +18,7 @@ from ..settings import BuildConfig
 from .albedo import budget_capacity
 from .bounce import Bounce
 from .compact import Compact
-from .compose import Compose, NoIndirect
+from .compose import Compose, IndirectView, NoIndirect
 from .direct import DirectStage
 from .gather import InterleavedGather, InterleaveFilter, InterleaveFilterPair, TiledGather
 from .gbuffer import GBufferStage
@@ -270,7 +270,7 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
             **size,
         ),
     ]
-    views = []
+    views: list[StageSpec] = []
     if config.gi:
         frame += _indirect(config)
         views.append(
@@ -287,9 +287,9 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
     compose = _same("direct", "irradiance", "gbuffer", "params")
     if config.gi and glossy(config):
         compose["glossy"] = "glossy"
-    frame.append(
-        _spec(Compose, "compose", compose, _same("combined", "indirect", "display"), **size)
-    )
+    frame.append(_spec(Compose, "compose", compose, _same("combined", "display"), **size))
+    indirect = {k: v for k, v in compose.items() if k != "direct"}
+    views.append(_spec(IndirectView, "indirect-view", indirect, _same("indirect"), **size))
     check(frame, views)
     return frame, views
 

@@ -142,14 +142,22 @@ class InterleaveFilter(Stage):
         # InterleaveFilterPair: a second signal ("raw2" -> "radiance") with the same weights
         self.second = len(self.makes) == 2
         base = {**DEFINES, "K": k, "SECOND": int(self.second), **packed}
-        # The horizontal pass writes half floats for the vertical one, which writes floats.
+        # The horizontal pass writes half floats for the vertical one. That writes floats
+        # where it adds a full-precision signal (the tiled gather's smooth sum under the
+        # near field), else half floats too: the signal has passed through them already
+        # (the interleaved gather's output, the horizontal pass), and compose then reads 8
+        # bytes a pixel instead of 16.
+        out = "f4" if add else "f2"
+        fmt = {"f2": "rgba16f", "f4": "rgba32f"}
         self.progs = [
-            compute(ctx, "gather_filter.glsl", {**base, "HORIZONTAL": h, "OUT_FORMAT": f, "ADD": a})
-            for h, f, a in ((1, "rgba16f", 0), (0, "rgba32f", add))
+            compute(
+                ctx, "gather_filter.glsl", {**base, "HORIZONTAL": h, "OUT_FORMAT": fmt[f], "ADD": a}
+            )
+            for h, f, a in ((1, "f2", 0), (0, out, add))
         ]
         n = len(self.makes)
         self.half = [ctx.texture(self.size, 4, dtype="f2") for _ in range(n)]
-        self.out = [ctx.texture(self.size, 4, dtype="f4") for _ in range(n)]
+        self.out = [ctx.texture(self.size, 4, dtype=out) for _ in range(n)]
 
     def execute(self, f) -> None:
         raw = [self.get(f, role) for role in ("raw", "raw2")[: len(self.makes)]]

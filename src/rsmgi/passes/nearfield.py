@@ -34,7 +34,11 @@ class _NearFieldStage(Stage):
     ) -> None:
         super().__init__(ctx, spec)
         self.size, self.k = (width, height), k
-        self.irradiance = ctx.texture(self.size, 4, dtype="f4")
+        # Interleaved (k > 1), the output only feeds the interleave filter, whose first pass
+        # writes half floats: half floats here halve the bytes at no further loss of range.
+        half = k > 1
+        self.irradiance = ctx.texture(self.size, 4, dtype="f2" if half else "f4")
+        self.defines = {**DEFINES, "OUT_FORMAT": "rgba16f" if half else "rgba32f"}
 
     def common_uniforms(self, f) -> dict:
         return {
@@ -58,7 +62,7 @@ class NearField(_NearFieldStage):
         self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, k: int
     ) -> None:
         super().__init__(ctx, spec, width, height, k)
-        self.prog = compute(ctx, "nearfield.glsl", DEFINES)
+        self.prog = compute(ctx, "nearfield.glsl", self.defines)
 
     def execute(self, f) -> None:
         gbuf, camera, direct = self.get(f, "gbuffer"), self.get(f, "camera"), self.get(f, "direct")
@@ -89,7 +93,7 @@ class RsmNearField(_NearFieldStage):
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, kinds: tuple[LightKind, ...],
                  **size) -> None:  # fmt: skip
         super().__init__(ctx, spec, **size)
-        self.progs = {kind: compute(ctx, (kind.module, "nearfield_rsm.glsl"), DEFINES)
+        self.progs = {kind: compute(ctx, (kind.module, "nearfield_rsm.glsl"), self.defines)
                       for kind in kinds}  # fmt: skip
 
     def execute(self, f) -> None:

@@ -16,7 +16,7 @@
 
 #if defined COMPUTE_SHADER
 layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
-layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_out;
+layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform sampler2D u_far;       // the VPLs' clamped irradiance (W/m²), if u_add_far
 uniform bool u_add_far;
 uniform int u_k;               // the interleave filter's pattern

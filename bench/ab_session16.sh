@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The sixteenth session's before/afters in one device run (docs/benchmarks.md):
+#   A. the frame's fewer bytes (the indirect view on demand, the near field and the
+#      interleave filter in half floats) against HEAD_SRC (`git archive <rev> src`);
+#   B. the near fields' tap walk (ec8e86a) against NOWALK_SRC (this tree with it reverted);
+#   C. the 8-byte ISM pool against PACK_BEFORE (`git archive 028c40b src`) at more points.
+# bash bench/ab_session16.sh OUT HEAD_SRC NOWALK_SRC PACK_BEFORE
+set -u
+out=$1; head=$2; nowalk=$3; pack=$4
+R="${RES:---width 1920 --height 1080} --vpls 1024"
+I="$R --indirect interleaved"
+F=${FRAMES:-20}
+ba() { python3 bench/before_after.py "$@" 2>&1 | grep "^|"; }
+echo "## A: fewer bytes"
+ba "$out/a" "$head" --frames $F -- --scene cornell $I -- --scene cornell $I --visibility ism \
+  -- --scene atrium $I --visibility ism -- --scene glossyroom $I --glossy on \
+  -- --scene cornell $R -- --scene cornell $I --indirect-scale 0.5
+echo "## B: tap walk (before = without it), twice"
+for n in 1 2; do
+  ba "$out/b$n" "$nowalk" --frames $F -- --scene cornell $I -- --scene atrium $I --visibility ism
+done
+echo "## C: 8-byte pool (before = 32 bytes)"
+AFTER_SRC=$head ba "$out/c" "$pack" --frames $F -- --scene cornell $I --visibility ism \
+  --ism-points 262144 -- --scene cornell $I --visibility ism --ism-points 1048576 --ism-size 32
