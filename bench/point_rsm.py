@@ -18,6 +18,7 @@ import numpy as np
 sys.path.insert(0, "tests")
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
+from rsmgi.passes.stage import in_power_units
 from rsmgi.pipeline import read_texture
 from rsmgi.reference.mitsuba_backend import choose_variant, render_reference
 from rsmgi.scene import Mesh, PointLight, load
@@ -77,6 +78,7 @@ def main() -> None:
                 box.meshes = [split(m, levels) for m in box.meshes]
                 r.render_frame(box)
                 flux = read_texture(r.frame.rsm.flux).reshape(-1, 3).astype(np.float64).sum(0)
+                flux *= in_power_units(r.frame)  # the RSM holds power-scaled flux
                 box_ratio = (flux / (4 * np.pi * intensity * albedo)).mean()
                 scene = load("room")
                 scene.lights = scene.lights[:1]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from helpers import hit_plane_y0, plane_under_spot, project, render
+from rsmgi.passes.stage import in_power_units
 from rsmgi.pipeline import read_texture
 from rsmgi.scene import Camera, DirectionalLight, Material, Scene, load, quad
 
@@ -59,6 +60,7 @@ def test04_rsm_flux_sums_to_the_reflected_power_of_the_cone(ctx):
     scene = plane_under_spot(cutoff=40.0, beam=25.0, albedo=(0.5, 0.25, 1.0))
     r = render(ctx, scene, width=32, height=32, gi=False, vpls=64, rsm_size=256)
     flux = np.frombuffer(r.frame.rsm.flux.read(), np.float32).reshape(-1, 4)[:, :3]
+    flux = flux * in_power_units(r.frame)  # the RSM holds power-scaled flux
     theta = np.linspace(0, np.radians(40), 20001)
     f = scene.light.falloff(np.cos(theta))
     cone = 2 * np.pi * np.trapezoid(f * np.sin(theta), theta)  # ∫ f dω over the cone
@@ -75,7 +77,7 @@ def test04b_directional_rsm_flux_is_irradiance_times_texel_area(ctx):
         DirectionalLight(direction=d, irradiance=(2.0, 3.0, 4.0), extent=2.5),
     )
     r = render(ctx, scene, width=16, height=16, gi=False, vpls=64, rsm_size=128)
-    flux = read_texture(r.frame.rsm.flux).reshape(-1, 3).sum(0)
+    flux = read_texture(r.frame.rsm.flux).reshape(-1, 3).sum(0) * in_power_units(r.frame)
     # The plane covers the whole RSM: all of its (2·extent)² cross-section is reflected.
     expected = np.array([0.5, 0.25, 1.0]) * np.array([2.0, 3.0, 4.0]) * (2 * 2.5) ** 2
     np.testing.assert_allclose(flux, expected, rtol=1e-4)

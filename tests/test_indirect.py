@@ -16,15 +16,17 @@ from helpers import (
     vpl_data,
 )
 from rsmgi.lights.base import LUMINANCE
-from rsmgi.passes.stage import CLAMP_CAP
+from rsmgi.passes.stage import CLAMP_CAP, in_power_units
 from rsmgi.passes.vpl import VplBuffer
 from rsmgi.pipeline import read_texture
 from rsmgi.scene import Camera, load
 
 
 def inject_vpls(r, position, normal, flux, radius) -> VplBuffer:
+    """VPLs of `flux` watts: the buffer holds them in the frame's power units."""
     data = vpl_data(len(position))
-    data[:, 0, :3], data[:, 1, :3], data[:, 2, :3], data[:, 2, 3] = position, normal, flux, radius
+    scaled = np.asarray(flux) / in_power_units(r.frame)
+    data[:, 0, :3], data[:, 1, :3], data[:, 2, :3], data[:, 2, 3] = position, normal, scaled, radius
     r.frame.vpls.buffer.write(data.tobytes())
     return r.frame.vpls
 
@@ -36,9 +38,8 @@ def test01_one_vpl_lights_a_plane_as_flux_cos_cos_over_pi_d2(ctx, mode):
     r = render(ctx, scene, width=w, height=h, vpls=1, indirect=mode, clamp_distance=0.01)
     vpl_pos, flux, height = np.array([0.3, 0.5, -0.2]), np.array([0.2, 0.4, 0.6]), 0.5
     inject_vpls(r, [vpl_pos], [(0, -1, 0)], [flux], [100.0])
-    f = r.frame
     rerun_after(r, "vpls")
-    irr = read_texture(f.irradiance)
+    irr = r.read("irradiance")  # in W/m²
     p = hit_plane_y0(scene.camera, w, h)
     d2 = ((p - vpl_pos) ** 2).sum(-1)
     expected = flux * (height**2 / (np.pi * d2**2))[..., None]  # cosθ = h/d at both ends
@@ -55,9 +56,8 @@ def test01b_the_distance_clamp_bounds_a_vpl_right_above_the_plane(ctx, mode):
     r = render(ctx, scene, width=w, height=h, vpls=1, indirect=mode, clamp_distance=clamp)
     vpl_pos, flux = np.array([0.0, height, 0.0]), np.array([0.3, 0.3, 0.3])
     inject_vpls(r, [vpl_pos], [(0, -1, 0)], [flux], [100.0])
-    f = r.frame
     rerun_after(r, "vpls")
-    irr = read_texture(f.irradiance)
+    irr = r.read("irradiance")  # in W/m²
     p = hit_plane_y0(scene.camera, w, h)
     d2 = ((p - vpl_pos) ** 2).sum(-1)
     cos2 = height**2 / d2
@@ -139,7 +139,7 @@ def test07_grid_vpls_carry_the_rsm_flux_and_radius_grows_with_its_sqrt(ctx):
     vpls = r.frame.vpls.read()
     np.testing.assert_allclose(vpls["flux"].sum(0), rsm_total, rtol=0.02)
     # r = s·sqrt(Y(Φ)/(π E_cut)), E_cut = T·Y(Φ_light)/(π R² N)
-    y = vpls["flux"] @ LUMINANCE
+    y = vpls["flux"] @ LUMINANCE * in_power_units(r.frame)  # the buffer's flux is power-scaled
     cone = 2 * np.pi * (1 - np.cos(np.radians(30)))  # beam part of ∫f dω ...
     theta = np.linspace(np.radians(30), np.radians(40), 2001)
     cone += (

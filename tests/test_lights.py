@@ -4,12 +4,15 @@ and the closed room against the path tracer."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from helpers import hit_plane_y0, project, render
 from rsmgi import Renderer, RenderSettings
 from rsmgi.lights import Point, kind_of
+from rsmgi.passes.stage import in_power_units
 from rsmgi.pipeline import read_texture
 from rsmgi.reference.export import export_scene
 from rsmgi.scene import (
@@ -64,6 +67,7 @@ def test02_the_cube_rsm_reflects_4_pi_intensity_times_albedo(ctx):
     scene = closed_box(PointLight(position=(0.1, -0.2, 0.15), intensity=tuple(intensity)), albedo)
     r = render(ctx, scene, width=16, height=16, gi=False, vpls=64, rsm_size=128)
     flux = read_texture(r.frame.rsm.flux).reshape(-1, 3).astype(np.float64).sum(0)
+    flux *= in_power_units(r.frame)  # the RSM holds power-scaled flux
     # The six faces' texels tile the sphere of directions: Σ Δω = 4π.
     np.testing.assert_allclose(flux, 4 * np.pi * intensity * albedo, rtol=2e-3)
     assert r.frame.lights.views == 6
@@ -262,3 +266,41 @@ def test09_a_refused_atlas_growth_is_one_error_and_the_renderer_stays_usable(ctx
         monkeypatch.undo()
         r.render_frame(load("spheres"))  # the old atlas is still there
         np.testing.assert_array_equal(r.read(), before)
+
+
+def _dimmed(scene, factor: float):
+    """`scene` with every light `factor` times as bright."""
+    for i, light in enumerate(scene.lights):
+        field = "irradiance" if isinstance(light, DirectionalLight) else "intensity"
+        value = tuple(float(v) * factor for v in getattr(light, field))
+        scene.lights[i] = dataclasses.replace(light, **{field: value})
+    return scene
+
+
+@pytest.mark.parametrize(
+    "name, options",
+    [
+        ("cornell", {"indirect": "interleaved"}),
+        ("cornell", {"indirect": "tiled", "visibility": "ism"}),
+        ("atrium", {"indirect": "interleaved", "indirect_scale": 0.5}),
+        ("glossyroom", {"indirect": "interleaved", "glossy": "on"}),
+        ("room", {"indirect": "splat", "bounces": 2}),
+        ("wall", {"indirect": "tiled", "near_field": "screen"}),
+    ],
+)
+def test12_a_light_2_to_the_minus_20_as_bright_gives_the_same_image_scaled(ctx, name, options):
+    """Radiometric linearity through the half floats: the frame's signals are stored in
+    units of its power scale (a power of two from the lights' power), so a dim light's
+    indirect light neither flushes to zero nor loses precision (before: cornell's spot at
+    1e-5 left the interleaved indirect light 1.6% dark on average, 34% at a pixel)."""
+    factor = 2.0**-20
+    images = []
+    for f in (1.0, factor):
+        r = render(ctx, _dimmed(load(name), f), width=48, height=32, vpls=64, **options)
+        images.append([r.read(v).astype(np.float64) for v in ("direct", "indirect")])
+        assert r.frame.lights.power_scale != 1.0 or f == 1.0
+        r.release()
+    for bright, dim in zip(*images, strict=True):
+        assert bright.max() > 0
+        np.testing.assert_allclose(dim / factor, bright, rtol=1e-6, atol=1e-7 * bright.max())
+    assert ctx.error == "GL_NO_ERROR"

@@ -197,17 +197,18 @@ class Renderer:
     def read(self, view: str = "combined") -> np.ndarray:
         """Linear float32 (H, W, 3), top row first: radiance, or the view's raw values."""
         make_current(self.ctx)
-        tex, _ = self.view_texture(view)
+        tex, out = self.view_texture(view)
         if tex.size != (self.config.width, self.config.height):
             tex = self.present.resample(tex)
-        return read_texture(tex)
+        unit = out.unit(self.frame)  # 1 but for the power-scaled signals
+        return read_texture(tex) if unit == 1.0 else read_texture(tex) * np.float32(unit)
 
     def display_texture(self, view: str = "combined") -> moderngl.Texture:
         """The view as shown: RGBA8 sRGB after exposure and tone mapping, on the GPU."""
         if view == "combined":
             return self._need_frame()["display"]  # made by compose
         tex, out = self.view_texture(view)
-        return self.present.to_display(tex, out.mode, out.scale(self.frame))
+        return self.present.to_display(tex, out.mode, out.scale(self.frame) * out.unit(self.frame))
 
     def read_display(self, view: str = "combined") -> np.ndarray:
         """8-bit sRGB (H, W, 3) after exposure and tone mapping."""

@@ -32,6 +32,13 @@ class LightsSetup:
 
     lights: list[LightSetup]
     rsm_size: int
+    # What the RSM's flux, and so every VPL and indirect signal of the frame, is stored
+    # multiplied by (power_scale): a power of two near R²/Φ (R the scene's radius, Φ the
+    # lights' power), so the signals are of order albedo/4π whatever the lights' units,
+    # and the half floats that the interleaved path keeps them in neither flush a dim
+    # light's to zero nor overflow a bright one's. A power of two, so that scaling and
+    # unscaling round nothing: a light 2⁻²⁰ as bright gives the same bits inside the frame.
+    power_scale: float = 1.0
     tiles_side: int = field(init=False)  # a power of two: the atlas is tiles_side² tiles
 
     def __post_init__(self) -> None:
@@ -39,6 +46,7 @@ class LightsSetup:
         for light in self.lights:
             light.first_tile = tile
             tile += len(light.views)
+            light.uniforms["u_power_scale"] = self.power_scale  # read by the RSM passes
         self.tiles_side = 1 << math.ceil(math.log2(math.ceil(math.sqrt(tile))))
 
     @classmethod
@@ -52,7 +60,8 @@ class LightsSetup:
         for light in scene.lights:
             kind = kinds.get(type(light)) or kind_of(light)
             setups.append(kind.setup(light, scene, sphere, rsm_size))
-        return cls(setups, rsm_size)
+        power = sum(light.luminance for light in setups)
+        return cls(setups, rsm_size, power_scale(float(sphere[1]), power))
 
     @property
     def views(self) -> int:
@@ -92,6 +101,13 @@ class LightsSetup:
     def flux_display_scale(self) -> float:
         """1 / the brightest light's on-axis white texel flux: rsm-flux reads ~albedo."""
         return 1.0 / max(max(light.texel_flux for light in self.lights), 1e-30)
+
+
+def power_scale(radius: float, power: float) -> float:
+    """2^round(log2(R²/Φ)), within float's range (LightsSetup.power_scale)."""
+    if power <= 0.0:
+        return 1.0
+    return 2.0 ** min(max(round(math.log2(radius * radius / power)), -100), 100)
 
 
 class LightKind:

@@ -18,7 +18,7 @@ from .stage import Stage, StageSpec
 
 
 class Compose(Stage):
-    needs = ("direct", "irradiance", "gbuffer", "params")
+    needs = ("direct", "irradiance", "gbuffer", "params", "lights")
     may_need = ("glossy",)  # the glossy part of the indirect radiance (passes/glossy.py)
     makes = ("combined", "display")
     view = 0  # compose.glsl's INDIRECT_VIEW
@@ -34,7 +34,9 @@ class Compose(Stage):
 
     def execute(self, f) -> None:
         params = self.get(f, "params")
-        uniforms = {"u_gi_intensity": params.gi_intensity}
+        # The indirect signals are power-scaled (LightsSetup.power_scale): divided here.
+        scale = self.get(f, "lights").power_scale
+        uniforms = {"u_gi_intensity": params.gi_intensity / scale}
         if not self.view:
             uniforms["u_exposure"] = params.exposure
         set_uniforms(self.prog, uniforms)
@@ -63,7 +65,7 @@ class IndirectView(Compose):
     """The `indirect` view: gi-intensity · (albedo/π · irradiance [+ glossy]), made when
     read (compose.glsl with INDIRECT_VIEW)."""
 
-    needs = ("irradiance", "gbuffer", "params")
+    needs = ("irradiance", "gbuffer", "params", "lights")
     makes = ("indirect",)
     view = 1
 

@@ -165,7 +165,10 @@ CATALOGUE: dict[str, Output] = {
         gray("rsm-position", "RSM world positions (signed, per scene radius)", _per_radius),
         normal("rsm-normal", "RSM normals"),
         color(
-            "rsm-flux", "RSM texel flux, per the brightest light's on-axis texel", _rsm_flux_scale
+            "rsm-flux",
+            "RSM texel flux, per the brightest light's on-axis texel",
+            _rsm_flux_scale,
+            scaled=True,
         ),
         data("gbuffer", "the G-buffer"),
         gray("position", "G-buffer world positions (signed, per scene radius)", _per_radius),
@@ -188,21 +191,32 @@ CATALOGUE: dict[str, Output] = {
             "irradiance-far",
             "the VPLs' irradiance, each clamped at its disc, before the near field (W/m²; "
             "demodulated at glossy pixels, as irradiance)",
+            scaled=True,
         ),
-        color("irradiance-raw", "interleaved irradiance before the filter (W/m²; as irradiance)"),
-        color("irradiance-half", "indirect irradiance at half resolution (W/m²; as irradiance)"),
+        color(
+            "irradiance-raw",
+            "interleaved irradiance before the filter (W/m²; as irradiance)",
+            scaled=True,
+        ),
+        color(
+            "irradiance-half",
+            "indirect irradiance at half resolution (W/m²; as irradiance)",
+            scaled=True,
+        ),
         color(
             "irradiance",
             "indirect irradiance (W/m²); with --glossy and a gather, glossy receivers' is "
             "demodulated by the base colour (docs/technique.md)",
+            scaled=True,
         ),
-        radiance("glossy-raw", "glossy before the filter"),
-        radiance("glossy-half", "glossy at half resolution"),
+        radiance("glossy-raw", "glossy before the filter", scaled=True),
+        radiance("glossy-half", "glossy at half resolution", scaled=True),
         radiance(
             "glossy",
             "the glossy part of the indirect radiance: what glossy receivers and VPLs add to "
             "albedo/π · irradiance (signed with the splats; with a gather the part that does "
             "not depend on the base colour)",
+            scaled=True,
         ),
         radiance("combined", "direct + indirect radiance"),
         radiance("indirect", "indirect radiance: gi-intensity · albedo/π · irradiance"),
@@ -284,7 +298,7 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
         )
     else:
         frame.append(_spec(NoIndirect, "indirect", {}, {"irradiance": "irradiance"}, **size))
-    compose = _same("direct", "irradiance", "gbuffer", "params")
+    compose = _same("direct", "irradiance", "gbuffer", "params", "lights")
     if config.gi and glossy(config):
         compose["glossy"] = "glossy"
     frame.append(_spec(Compose, "compose", compose, _same("combined", "display"), **size))
@@ -368,7 +382,11 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     stages.append(_spec(cls, "indirect", inputs, outputs, **options))
     # The near field's taps are interleaved and filtered: with the VPLs' subsets when they
     # are interleaved, else alone, the filter adding the smooth VPL sum afterwards.
-    near_inputs = {"gbuffer": target, "direct": "direct", **_same("vpls", "camera", "params")}
+    near_inputs = {
+        "gbuffer": target,
+        "direct": "direct",
+        **_same("vpls", "camera", "params", "lights"),
+    }
     near_cls, near_options = NearField, {}
     if config.near_field == "rsm":
         near_cls, near_options = RsmNearField, {"kinds": _programs(config)}

@@ -56,7 +56,7 @@ class _NearFieldStage(Stage):
 
 
 class NearField(_NearFieldStage):
-    needs = ("gbuffer", "direct", "vpls", "camera", "params")
+    needs = ("gbuffer", "direct", "vpls", "camera", "params", "lights")
 
     def __init__(
         self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, k: int
@@ -76,6 +76,8 @@ class NearField(_NearFieldStage):
             {
                 **self.common_uniforms(f),
                 "u_direct_scale": scale,
+                # the direct image in the frame's power units, as the VPLs' flux
+                "u_power_scale": self.get(f, "lights").power_scale,
                 "u_eye": camera.eye,
                 "u_forward": -camera.view[2, :3],
                 "u_pixel_angle": 2.0 / (camera.proj[1, 1] * self.size[1]),

@@ -32,27 +32,40 @@ def _one(f: FrameState) -> float:
 CLAMP_CAP = 0.1
 
 
+def in_power_units(f: FrameState) -> float:
+    """What a power-scaled texture's texels are multiplied by to read in watts: the RSM's
+    flux and the indirect signals are stored times the frame's power scale
+    (lights/base.py LightsSetup.power_scale)."""
+    return 1.0 / f["lights"].power_scale
+
+
 @dataclass(frozen=True)
 class Output:
     """A named output and how to show it as a view: the present shader's mode and a scale
-    taken from the frame (exposure for radiance, 1 for albedo and normals, ...)."""
+    taken from the frame (exposure for radiance, 1 for albedo and normals, ...). `unit`:
+    what its texels are multiplied by when read or shown (in_power_units for the
+    power-scaled ones)."""
 
     name: str
     mode: int = PRESENT_RADIANCE
     scale: Callable[[FrameState], float] = _exposure
     about: str = ""
+    unit: Callable[[FrameState], float] = _one
 
     @property
     def viewable(self) -> bool:
         return self.mode >= 0
 
 
-def radiance(name: str, about: str) -> Output:
-    return Output(name, PRESENT_RADIANCE, _exposure, about)
+def radiance(name: str, about: str, scaled: bool = False) -> Output:
+    """`scaled`: stored in the frame's power units (in_power_units)."""
+    return Output(name, PRESENT_RADIANCE, _exposure, about, in_power_units if scaled else _one)
 
 
-def color(name: str, about: str, scale: Callable[[FrameState], float] = _one) -> Output:
-    return Output(name, PRESENT_COLOR, scale, about)
+def color(
+    name: str, about: str, scale: Callable[[FrameState], float] = _one, scaled: bool = False
+) -> Output:
+    return Output(name, PRESENT_COLOR, scale, about, in_power_units if scaled else _one)
 
 
 def normal(name: str, about: str) -> Output:

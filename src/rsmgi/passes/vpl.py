@@ -64,7 +64,8 @@ class VplBuffer:
         return float(np.frombuffer(self.stats.read(), np.float32)[0])
 
     def read(self) -> dict[str, np.ndarray]:
-        """For tests and tools only; the frame itself never reads VPLs back."""
+        """For tests and tools only; the frame itself never reads VPLs back. The flux is in
+        the frame's power units, as the buffer holds it (× in_power_units(frame): watts)."""
         self.buffer.ctx.memory_barrier(moderngl.BUFFER_UPDATE_BARRIER_BIT)
         raw = self.buffer.read(self.count * VPL_BYTES)  # the buffer may hold room for more
         a = np.frombuffer(raw, np.float32).reshape(self.count, VPL_STRIDE_VEC4, 4)
@@ -267,6 +268,7 @@ class AutoVpls(VplStage):
 def cut_irradiance(lights: LightsSetup, scene_radius: float, threshold: float, n: int) -> float:
     """E_cut (W/m²) = T · E_ref / N with E_ref = Y(Φ_lights) / (π R²), the irradiance of
     every light's power spread over a disc of the scene's radius: the N volumes together
-    cut at most T·E_ref at any point (docs/technique.md)."""
-    e_ref = lights.emitted_luminance / (np.pi * scene_radius**2)
+    cut at most T·E_ref at any point (docs/technique.md). In the frame's power units, as
+    the VPLs' flux it is compared with (LightsSetup.power_scale)."""
+    e_ref = lights.emitted_luminance * lights.power_scale / (np.pi * scene_radius**2)
     return threshold * e_ref / n

@@ -24,6 +24,7 @@ uniform sampler2D u_position;  // the G-buffer at this resolution
 uniform sampler2D u_normal;
 uniform sampler2D u_direct;    // direct radiance, at u_direct_scale × this resolution
 uniform int u_direct_scale;
+uniform float u_power_scale;   // the VPLs' flux unit (LightsSetup.power_scale)
 uniform vec3 u_eye;
 uniform vec3 u_forward;
 uniform float u_pixel_angle;   // a pixel's size at unit distance on the axis
@@ -66,7 +67,8 @@ void main() {
             float d2 = dot(d, d), cos_x = dot(n_x, d);  // × |d|
             if (y.w == 0.0 || d2 >= u_clamp_cap2 || cos_x <= 0.0) continue;
             vec3 radiance =
-                texelFetch(u_direct, min(q * u_direct_scale, textureSize(u_direct, 0) - 1), 0).rgb;
+                texelFetch(u_direct, min(q * u_direct_scale, textureSize(u_direct, 0) - 1), 0).rgb *
+                u_power_scale;
             float exitance = PI * luminance(radiance);
             if (exitance <= 0.0) continue;
             float clamp2 = emitter_clamp2(exitance, 0.0, u_clamp_cap2);

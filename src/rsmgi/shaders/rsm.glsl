@@ -26,7 +26,7 @@ void main() {
     vec3 n = normalize(v_normal);
     vec3 facet = facet_normal(v_position, n);  // the plane the shadow test extends
     vec2 ndc = (gl_FragCoord.xy - u_tile) / u_tile_size * 2.0 - 1.0;
-    vec3 incident = light_texel_power(v_position, ndc);  // watts arriving through this texel
+    vec3 incident = rsm_incident(v_position, ndc);  // watts arriving, power-scaled
 #if defined LIGHT_CLIP
     // A module with its own projection: which side faces the light, geometrically.
     if (!light_texel_valid(v_position, ndc)) discard;

@@ -79,7 +79,7 @@ void main() {
     vec2 uv_dx = bx.x * t0 + bx.y * t1 + bx.z * t2, uv_dy = by.x * t0 + by.y * t1 + by.z * t2;
     vec3 albedo = m.albedo.rgb * textureGrad(u_texture_array, vec3(uv, m.albedo.w), uv_dx,
                                              uv_dy).rgb;
-    vec3 incident = light_texel_power(p, ndc);  // watts arriving through this texel
+    vec3 incident = rsm_incident(p, ndc);  // watts arriving, power-scaled
     // The light sees this face from behind: a one-sided surface reflects nothing there.
     if (back) {
         if ((m.bases.w & MESH_TWO_SIDED) != 0u) n = -n; else incident = vec3(0.0);
