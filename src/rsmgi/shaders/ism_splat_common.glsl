@@ -67,10 +67,9 @@ bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float di
     local = vec3(dot(d, v.t), dot(d, v.b), z) * inv;
     float facing = abs(dot(unpack_normal(packed_point), d)) * inv;
     float angle = u_point_radius * inv;  // the disc's angular radius
-    float half_disc = 0.5 / (1.0 + local.z);  // paraboloid_encode's, shared (local.z > 0)
-    float texels = facing * angle * float(u_map_size) * half_disc;
+    float texels = facing * angle * float(u_map_size) * 0.5 / (1.0 + local.z);
     f = min(int(texels + 0.5), MAX_FOOTPRINT);
-    centre = ism_texel_in(v.tile, local.xy * half_disc + 0.5, u_map_size);
+    centre = ism_texel_in(v.tile, paraboloid_encode(local), u_map_size);
     // A point whose disc is smaller than a texel (a far one) marks its texel only if the
     // disc, widened to ISM_COVER_RADIUS spacings, reaches the texel's centre, as a rasterizer
     // samples pixel centres: marking the whole texel dilated every far silhouette by half
@@ -91,8 +90,6 @@ bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float di
 // always for near points (cos_reach = −1), else where its widened disc covers q's centre.
 bool ism_covers(ivec2 q, ivec2 tile, vec3 local, float cos_reach) {
     if (cos_reach < -0.5) return true;
-    // ism_texel_direction's (2uv, 1 − r²) / (1 + r²), the division multiplied out
-    vec2 uv = (vec2(q - tile) + 0.5) * (2.0 / float(u_map_size)) - 1.0;
-    float r2 = dot(uv, uv);
-    return dot(vec3(2.0 * uv, 1.0 - r2), local) >= cos_reach * (1.0 + r2);
+    vec3 dir = ism_texel_direction(q, tile, u_map_size);
+    return dot(dir, local) >= cos_reach;
 }
