@@ -11,9 +11,7 @@ uvec2 pack_point(vec3 q, vec3 n) {
     return uvec2(packHalf2x16(q.xy), (packHalf2x16(vec2(q.z, 0.0)) & 0xffffu) | o.x << 16 | o.y << 24);
 }
 
-// Apart, so that a splat decodes the normal only for points its VPL sees.
-vec3 unpack_position(uvec2 w) { return vec3(unpackHalf2x16(w.x), unpackHalf2x16(w.y).x); }
-
-vec3 unpack_normal(uvec2 w) {
-    return octahedral_decode(vec2(uvec2(w.y >> 16, w.y >> 24) & 0xffu) / 255.0 * 2.0 - 1.0);
+void unpack_point(uvec2 w, out vec3 q, out vec3 n) {
+    q = vec3(unpackHalf2x16(w.x), unpackHalf2x16(w.y).x);
+    n = octahedral_decode(vec2(uvec2(w.y >> 16, w.y >> 24) & 0xffu) / 255.0 * 2.0 - 1.0);
 }

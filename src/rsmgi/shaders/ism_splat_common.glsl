@@ -54,20 +54,16 @@ bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float di
     if (!v.lit) return false;
     uint k = v.first + uint(j);  // j < u_pool, so one wrap at most
     if (k >= uint(u_pool)) k -= uint(u_pool);
-    uvec2 packed_point = packed_points[k];
-    vec3 d = u_pool_radius * unpack_position(packed_point) - v.from_centre;
+    vec3 q, point_normal;
+    unpack_point(packed_points[k], q, point_normal);
+    vec3 d = u_pool_radius * q - v.from_centre;
+    dist = length(d);
     float z = dot(d, v.n);
     // behind the VPL's hemisphere, or on its plane to the packed positions' precision
-    // (which also keeps dist > 0)
-    if (z <= ISM_PLANE_EPSILON * u_pool_radius) return false;
-    // One reciprocal square root for the distance and every division by it: the splats
-    // are bound by the instructions they issue (the 8-byte pool's decoding cost 8%).
-    float d2 = dot(d, d), inv = inversesqrt(d2);
-    dist = d2 * inv;
-    local = vec3(dot(d, v.t), dot(d, v.b), z) * inv;
-    float facing = abs(dot(unpack_normal(packed_point), d)) * inv;
-    float angle = u_point_radius * inv;  // the disc's angular radius
-    float texels = facing * angle * float(u_map_size) * 0.5 / (1.0 + local.z);
+    if (z <= ISM_PLANE_EPSILON * u_pool_radius || dist <= 0.0) return false;
+    local = vec3(dot(d, v.t), dot(d, v.b), z) / dist;
+    float facing = abs(dot(point_normal, d)) / dist;
+    float texels = facing * u_point_radius / dist * float(u_map_size) * 0.5 / (1.0 + local.z);
     f = min(int(texels + 0.5), MAX_FOOTPRINT);
     centre = ism_texel_in(v.tile, paraboloid_encode(local), u_map_size);
     // A point whose disc is smaller than a texel (a far one) marks its texel only if the
@@ -78,11 +74,7 @@ bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float di
     // spacings the discs leave about 1% of a surface's texel centres uncovered, and near
     // points (f ≥ 1) keep their square footprints: narrower discs let the farther surface
     // show through (an opaque card then passed up to 14% of a VPL's light).
-    // cos x of the widened disc's angular radius x, by its series where x < 0.2 (to
-    // x⁶/720 < 1e-7, float rounding near 1), as for nearly every far point: that branch
-    // issues fewer instructions than cos()
-    float x = ISM_COVER_RADIUS / ISM_POINT_RADIUS * angle, x2 = x * x * facing;
-    if (f == 0) cos_reach = x2 < 0.04 ? 1.0 - x2 * (0.5 - x2 * (1.0 / 24.0)) : cos(sqrt(x2));
+    if (f == 0) cos_reach = cos(ISM_COVER_RADIUS / ISM_POINT_RADIUS * sqrt(facing) * u_point_radius / dist);
     return true;
 }
 
