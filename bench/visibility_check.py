@@ -17,6 +17,7 @@ sys.path.insert(0, "tests")
 from helpers import brute_force_irradiance, gbuffer_arrays
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
+from rsmgi.passes.stage import in_power_units
 from rsmgi.reference.compare import render_references
 from rsmgi.reference.raycast import blocked as triangles_block
 from rsmgi.scene import load
@@ -87,6 +88,7 @@ def main() -> None:
         r = Renderer(ctx, RenderSettings(width=size, height=size, vpls=n), scene=scene)
         r.render_frame(scene)
         gb, vpls = gbuffer_arrays(r), r.frame.vpls.read()
+        vpls["flux"] = vpls["flux"] * in_power_units(r.frame)  # the buffer's are power-scaled
         clamp = 0.02 * scene.bounding_sphere()[1]
         albedo = gb["albedo"] / np.pi
         plain = albedo * brute_force_irradiance(gb, vpls, clamp, cut=False)  # tiled: no cut

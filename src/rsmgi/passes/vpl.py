@@ -64,8 +64,9 @@ class VplBuffer:
         return float(np.frombuffer(self.stats.read(), np.float32)[0])
 
     def read(self) -> dict[str, np.ndarray]:
-        """For tests and tools only; the frame itself never reads VPLs back. The flux is in
-        the frame's power units, as the buffer holds it (× in_power_units(frame): watts)."""
+        """For tests and tools only; the frame itself never reads VPLs back. The flux, the
+        incident power, the exitance and the mean flux are in the frame's power units, as
+        the buffer holds them (× in_power_units(frame): watts)."""
         self.buffer.ctx.memory_barrier(moderngl.BUFFER_UPDATE_BARRIER_BIT)
         raw = self.buffer.read(self.count * VPL_BYTES)  # the buffer may hold room for more
         a = np.frombuffer(raw, np.float32).reshape(self.count, VPL_STRIDE_VEC4, 4)

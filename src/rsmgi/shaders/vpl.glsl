@@ -1,4 +1,5 @@
-// The VPL buffer: one point emitter per entry, flux in watts per channel. Every stage
+// The VPL buffer: one point emitter per entry, flux in watts per channel times the frame's
+// power scale (rsm_texel.glsl), as every power, exitance and irradiance here. Every stage
 // treats a VPL as diffuse, with `flux` (its surface's base colour × the light it
 // received); the glossy stage (glossy.glsl) adds the difference that a glossy VPL's lobe,
 // or a glossy receiver, makes.
