@@ -28,7 +28,7 @@ echo "## D: splat instructions"
 ba "$out/d" "$fmt" --frames $F -- --scene cornell $I --visibility ism \
   -- --scene atrium $I --visibility ism -- --scene cornell $I --visibility ism --ism-quality fine
 echo "## E: this tree, the glossy cost's other rows"
-for extra in "" "--visibility ism" "--glossy on --visibility ism"; do
+for extra in "--glossy off" "--glossy off --visibility ism" "--glossy on --visibility ism"; do
   python3 -m rsmgi bench --scene glossyroom $I $extra --frames $F --json "$out/e.json" >/dev/null &&
     python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print('glossyroom', sys.argv[2], d['frame_gpu_ms']['median'], {k: round(v['median'], 3) for k, v in d['passes_ms'].items()})" "$out/e.json" "$extra"
 done
