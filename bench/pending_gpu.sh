@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # What the fourteenth and fifteenth sessions left untimed on a GPU, in one device run (an
-# estimated 2-4 minutes on the H100, not yet run): this tree against BEFORE_SRC
+# estimated 2-4 minutes; run on 2026-12-24, docs/benchmarks.md, sixteenth session): this tree against BEFORE_SRC
 # (`git archive aff5ce3 src`: before the ISM build's
 # per-thread map origin, the near fields' tap walk and the demodulated glossy gather), and
 # `--ism-quality fine` at 32² maps (its lookup since then: 4% + 2; docs/validation.md) beside

@@ -12,9 +12,6 @@ REBUILD_MESHES_BINDING = 4  # storage buffers of the visibility buffer's rebuild
 REBUILD_VERTICES_BINDING = 5  # every mesh's vertices and
 REBUILD_INDICES_BINDING = 6  # indices, packed (passes/visibility.py)
 PAD_BINDING = 7  # storage buffer: the benchmark's GPU pad
-# storage buffer: ISM points in 8 bytes (ism_packed.glsl), which the points pass writes
-# and the splats read; neither uses the pad (nor vpl.glsl's statistics, at 3)
-ISM_PACKED_POINTS_BINDING = 7
 BOUNCE_NEXT_BINDING = 4  # further bounces (bounce.glsl): the new VPL buffer,
 BOUNCE_CANDIDATES_BINDING = 5  # the candidates' flux and running sum,
 BOUNCE_ALBEDO_BINDING = 6  # each mesh's albedo (sharing the rebuild's binding points)
@@ -39,12 +36,6 @@ VPL_DISC_SCALE = 4.0
 # test texel centres with (ism_splat_common.glsl).
 ISM_POINT_RADIUS = 0.75
 ISM_COVER_RADIUS = 1.2
-# The packed points' position error is at most 2^-12 of the scene's radius a coordinate
-# (half floats, ism_packed.glsl). A point within twice that of a VPL's plane is taken as on
-# the plane and not splatted: half of a VPL's own surface's points would otherwise pass as
-# just above its horizon and cover texels there (cornell 0.992 -> 0.985 of exact visibility
-# at 1M points, wall 1.002 -> 0.983).
-ISM_PLANE_EPSILON = 2.0**-11
 IMAGE_GROUP = 16  # work groups of IMAGE_GROUP² threads for per-pixel passes
 PYRAMID_GROUP = 8  # work groups of 8² for the luminance pyramid and the ISM pull-push
 # Levels of the luminance pyramid that one dispatch writes (lum_pyramid.glsl): a thread's
@@ -91,7 +82,6 @@ DEFINES: dict[str, int | float | str] = {
     "VPL_BINDING": VPL_BINDING,
     "ISM_OBJECT_POINTS_BINDING": ISM_OBJECT_POINTS_BINDING,
     "ISM_WORLD_POINTS_BINDING": ISM_WORLD_POINTS_BINDING,
-    "ISM_PACKED_POINTS_BINDING": ISM_PACKED_POINTS_BINDING,
     "VPL_STATS_BINDING": VPL_STATS_BINDING,
     "PAD_BINDING": PAD_BINDING,
     "REBUILD_MESHES_BINDING": REBUILD_MESHES_BINDING,
@@ -124,8 +114,6 @@ DEFINES: dict[str, int | float | str] = {
     "VPL_DISC_SCALE": VPL_DISC_SCALE,
     "ISM_POINT_RADIUS": ISM_POINT_RADIUS,
     "ISM_COVER_RADIUS": ISM_COVER_RADIUS,
-    "ISM_PLANE_EPSILON": ISM_PLANE_EPSILON,
-    "PACKED": 0,  # 1: the points pass packs the ISM's pool as well (passes/points.py)
     "IMAGE_GROUP": IMAGE_GROUP,
     "PYRAMID_GROUP": PYRAMID_GROUP,
     "PYRAMID_LEVELS": PYRAMID_LEVELS,

@@ -26,8 +26,8 @@ from ..scene import Scene
 from .defines import (
     DEFINES,
     ISM_BUILD_MAX_SIZE,
-    ISM_PACKED_POINTS_BINDING,
     ISM_POINT_RADIUS,
+    ISM_WORLD_POINTS_BINDING,
     MAX_GROUPS_X,
     OUT_IMAGE,
     OUT_IMAGE_2,
@@ -133,9 +133,7 @@ class IsmStage(Stage):
         self.depth.build_mipmaps(0, self.levels - 1)
         self.depth.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
         # stored in the order of the stride, so that each VPL's subset is contiguous
-        self.pool = SurfacePoints(
-            ctx, points, POOL_SEED, stride=_coprime_stride(points), packed=True
-        )
+        self.pool = SurfacePoints(ctx, points, POOL_SEED, stride=_coprime_stride(points))
         self.prog_splat = compute(ctx, "ism_splat.glsl", DEFINES)
         self.prog_pull = compute(ctx, "ism_pullpush.glsl", DEFINES)
         # Maps up to ISM_BUILD_MAX_SIZE are built in shared memory by one work group per
@@ -163,7 +161,7 @@ class IsmStage(Stage):
         scene: Scene = self.get(f, "scene")
         vpls: VplBuffer = self.get(f, "vpls")
         self._sample(scene)
-        self.pool.move(scene, f.sphere)  # 1. points to world space, with this frame's transforms
+        self.pool.move(scene)  # 1. points to world space, with this frame's transforms
         # 2. splat: each VPL its own subset of the pool
         per_vpl = max(self.points // SUBSET_FRACTION, 1)
         uniforms = {
@@ -173,11 +171,9 @@ class IsmStage(Stage):
             "u_tiles_x": self.tiles_x,
             "u_point_radius": self.point_radius,
             "u_atlas_size": tuple(float(v) for v in self.depth.size),
-            "u_pool_centre": self.pool.frame[0],
-            "u_pool_radius": self.pool.frame[1],
         }
         vpls.bind()
-        self.pool.packed.bind_to_storage_buffer(ISM_PACKED_POINTS_BINDING)
+        self.pool.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
         if self.fused:
             self._build({**uniforms, **self._reuse(f, vpls)}, vpls.count)
         else:

@@ -3,10 +3,7 @@ set of meshes (in object space, with a fixed seed), moved with their meshes ever
 (ism_points.glsl). The imperfect shadow maps splat them; further bounces gather light at
 them (passes/ism.py, passes/bounce.py).
 
-`world` holds two vec4s per point: world position (w = the mesh's index) and normal.
-With `packed`, `packed` holds each point in 8 bytes as well (ism_packed.glsl: its
-offset from the scene's bounding-sphere centre in half floats, its normal at 8 bits a
-coordinate), which is all the imperfect shadow maps' splats read. By
+`world` holds two vec4s per point: world position (w = the mesh's index) and normal. By
 default mesh by mesh; with a `stride` s (coprime with the count n), point k of that order
 is stored at k·s⁻¹ mod n, so the arithmetic progression k0 + j·s that an imperfect
 shadow map splats is the contiguous run k0·s⁻¹ + j of the buffer: its reads coalesce.
@@ -21,26 +18,15 @@ from ..gpu import compute, set_uniforms
 from ..gpu.resources import release_all
 from ..scene import Scene
 from ..scene.sampling import sample_surface, split_by_area
-from .defines import (
-    DEFINES,
-    ISM_OBJECT_POINTS_BINDING,
-    ISM_PACKED_POINTS_BINDING,
-    ISM_WORLD_POINTS_BINDING,
-    POINT_GROUP,
-)
+from .defines import DEFINES, ISM_OBJECT_POINTS_BINDING, ISM_WORLD_POINTS_BINDING, POINT_GROUP
 
 
 class SurfacePoints:
-    def __init__(
-        self, ctx: moderngl.Context, count: int, seed: int, stride: int = 1, packed: bool = False
-    ) -> None:
+    def __init__(self, ctx: moderngl.Context, count: int, seed: int, stride: int = 1) -> None:
         self.ctx, self.count, self.seed = ctx, count, seed
         self.inverse = pow(stride, -1, count)  # ValueError unless coprime
         self.world = ctx.buffer(reserve=count * 32)
-        self.packed = ctx.buffer(reserve=count * 8) if packed else None
-        self.prog = compute(ctx, "ism_points.glsl", {**DEFINES, "PACKED": int(packed)})
-        # The sphere the packed points are relative to (centre, radius): this frame's.
-        self.frame: tuple[np.ndarray, float] = (np.zeros(3), 1.0)
+        self.prog = compute(ctx, "ism_points.glsl", DEFINES)
         self.meshes: list[tuple[int, moderngl.Buffer, int]] = []  # (index, object points, n)
         self._key: tuple | None = None
         self._poses: tuple | None = None  # the transforms `world` was last moved with
@@ -78,23 +64,14 @@ class SurfacePoints:
             counts[index] = n
         return counts
 
-    def move(self, scene: Scene, sphere: tuple[np.ndarray, float] | None = None) -> None:
+    def move(self, scene: Scene) -> None:
         """The points to world space with this frame's transforms (nothing to do where
-        none changed since the last frame: `world` is this pool's alone), packed relative
-        to `sphere`, the scene's bounding sphere (it changes only when a transform does)."""
+        none changed since the last frame: `world` is this pool's alone)."""
         poses = tuple(scene.meshes[index].transform.tobytes() for index, _, _ in self.meshes)
-        if sphere is not None:
-            centre, radius = np.asarray(sphere[0], np.float64), max(float(sphere[1]), 1e-30)
-            poses += (centre.tobytes(), radius)
-            self.frame = (centre, radius)
         if poses == self._poses:
             return
         self._poses = poses
         self.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
-        if self.packed is not None:
-            self.packed.bind_to_storage_buffer(ISM_PACKED_POINTS_BINDING)
-            centre, radius = self.frame
-            set_uniforms(self.prog, {"u_pool_centre": centre, "u_pool_inv_radius": 1.0 / radius})
         for index, buffer, n in self.meshes:
             buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
             model = scene.meshes[index].transform.astype(np.float64)
@@ -108,5 +85,5 @@ class SurfacePoints:
         self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
 
     def release(self) -> None:
-        release_all(self.meshes, self.world, self.packed, self.prog)
+        release_all(self.meshes, self.world, self.prog)
         self.meshes = []

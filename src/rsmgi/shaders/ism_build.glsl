@@ -17,7 +17,7 @@
 #if defined COMPUTE_SHADER
 layout(local_size_x = ISM_BUILD_GROUP) in;
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
-layout(std430, binding = ISM_PACKED_POINTS_BINDING) readonly buffer PackedPoints { uvec2 packed_points[]; };
+layout(std430, binding = ISM_WORLD_POINTS_BINDING) readonly buffer WorldPoints { vec4 world_points[]; };
 layout(r32f, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform int u_per_vpl;     // points each VPL splats
 uniform int u_first_vpl;   // this dispatch's first VPL

@@ -1,20 +1,12 @@
 // Move one mesh's surface points (sampled once, uniformly by area, in object space) to
 // world space with the mesh's current transform (passes/points.py): for the imperfect
 // shadow maps and the candidates of further bounces.
-#include "common.glsl"
-#include "ism_packed.glsl"
-
 #if defined COMPUTE_SHADER
 layout(local_size_x = POINT_GROUP) in;
 // Each point: position, its index in world_points (passes/points.py), its surface's normal.
 struct ObjectPoint { vec3 position; uint dest; vec4 normal; };
 layout(std430, binding = ISM_OBJECT_POINTS_BINDING) readonly buffer ObjectPoints { ObjectPoint object_points[]; };
 layout(std430, binding = ISM_WORLD_POINTS_BINDING) writeonly buffer WorldPoints { vec4 world_points[]; };
-#if PACKED  // the imperfect shadow maps' pool: each point in 8 bytes as well (ism_packed.glsl)
-layout(std430, binding = ISM_PACKED_POINTS_BINDING) writeonly buffer PackedPoints { uvec2 packed_points[]; };
-uniform vec3 u_pool_centre;
-uniform float u_pool_inv_radius;
-#endif
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 uniform int u_count;
@@ -24,11 +16,7 @@ void main() {
     if (i >= u_count) return;
     ObjectPoint p = object_points[i];
     int o = 2 * int(p.dest);
-    vec3 x = (u_model * vec4(p.position, 1.0)).xyz, n = normalize(u_normal_matrix * p.normal.xyz);
-    world_points[o] = vec4(x, float(u_mesh));
-    world_points[o + 1] = vec4(n, 0.0);
-#if PACKED
-    packed_points[p.dest] = pack_point((x - u_pool_centre) * u_pool_inv_radius, n);
-#endif
+    world_points[o] = vec4((u_model * vec4(p.position, 1.0)).xyz, float(u_mesh));
+    world_points[o + 1] = vec4(normalize(u_normal_matrix * p.normal.xyz), 0.0);
 }
 #endif

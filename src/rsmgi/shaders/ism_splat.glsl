@@ -11,7 +11,7 @@
 #if defined COMPUTE_SHADER
 layout(local_size_x = POINT_GROUP) in;
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
-layout(std430, binding = ISM_PACKED_POINTS_BINDING) readonly buffer PackedPoints { uvec2 packed_points[]; };
+layout(std430, binding = ISM_WORLD_POINTS_BINDING) readonly buffer WorldPoints { vec4 world_points[]; };
 layout(r32ui, binding = OUT_IMAGE) uniform uimage2D u_atlas;
 uniform int u_per_vpl;     // points each VPL splats
 uniform int u_first_vpl;   // this dispatch's first VPL

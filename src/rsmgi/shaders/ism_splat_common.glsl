@@ -1,12 +1,9 @@
 // Where splat j of VPL i lands in the ISM atlas, shared by the compute (atomics) and the
-// raster (GL points) splat. Needs the VPL buffer and the packed points bound.
-#include "ism_packed.glsl"
+// raster (GL points) splat. Needs the VPL buffer and the world points bound.
 uniform int u_pool;        // points in the pool
 uniform int u_map_size;
 uniform int u_tiles_x;
 uniform float u_point_radius;
-uniform vec3 u_pool_centre;   // the frame of the packed points (ism_packed.glsl)
-uniform float u_pool_radius;
 const int MAX_FOOTPRINT = 3;
 
 uint ism_hash(uint v) {
@@ -16,8 +13,7 @@ uint ism_hash(uint v) {
 
 // What every splat of one VPL needs, read once per thread rather than once per point.
 struct IsmVpl {
-    vec3 from_centre, n, t, b;  // the VPL less u_pool_centre (d = u_pool_radius·q − from_centre)
-                                // and its frame (z along its normal)
+    vec3 position, n, t, b;  // the VPL and its frame (z along its normal)
     uint first;              // its subset of the pool: points first, first + 1, ... (wrapped)
     ivec2 tile;              // its map's first texel in the atlas (no division a point)
     bool lit;                // an empty VPL lights nothing and splats nothing
@@ -29,7 +25,7 @@ struct IsmVpl {
 IsmVpl ism_vpl(int i) {
     Vpl v = vpls[i];
     IsmVpl s;
-    s.from_centre = v.position.xyz - u_pool_centre;
+    s.position = v.position.xyz;
     s.n = v.normal.xyz;
     ism_basis(s.n, s.t, s.b);
     s.first = ism_hash(uint(i)) % uint(u_pool);
@@ -54,13 +50,11 @@ bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float di
     if (!v.lit) return false;
     uint k = v.first + uint(j);  // j < u_pool, so one wrap at most
     if (k >= uint(u_pool)) k -= uint(u_pool);
-    vec3 q, point_normal;
-    unpack_point(packed_points[k], q, point_normal);
-    vec3 d = u_pool_radius * q - v.from_centre;
+    vec3 d = world_points[2 * k].xyz - v.position;
+    vec3 point_normal = world_points[2 * k + 1].xyz;
     dist = length(d);
     float z = dot(d, v.n);
-    // behind the VPL's hemisphere, or on its plane to the packed positions' precision
-    if (z <= ISM_PLANE_EPSILON * u_pool_radius || dist <= 0.0) return false;
+    if (z <= 0.0 || dist <= 0.0) return false;  // behind the VPL's hemisphere
     local = vec3(dot(d, v.t), dot(d, v.b), z) / dist;
     float facing = abs(dot(point_normal, d)) / dist;
     float texels = facing * u_point_radius / dist * float(u_map_size) * 0.5 / (1.0 + local.z);

@@ -8,7 +8,7 @@
 
 #if defined VERTEX_SHADER
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
-layout(std430, binding = ISM_PACKED_POINTS_BINDING) readonly buffer PackedPoints { uvec2 packed_points[]; };
+layout(std430, binding = ISM_WORLD_POINTS_BINDING) readonly buffer WorldPoints { vec4 world_points[]; };
 uniform vec2 u_atlas_size;
 #include "ism_splat_common.glsl"
 out float v_dist;
