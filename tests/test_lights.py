@@ -286,6 +286,8 @@ def _dimmed(scene, factor: float):
         ("glossyroom", {"indirect": "interleaved", "glossy": "on"}),
         ("room", {"indirect": "splat", "bounces": 2}),
         ("wall", {"indirect": "tiled", "near_field": "screen"}),
+        ("room", {"indirect": "interleaved", "bounces": 3, "visibility": "ism"}),
+        ("shelf", {"indirect": "splat-gs", "indirect_scale": 0.5}),
     ],
 )
 def test12_a_light_2_to_the_minus_20_as_bright_gives_the_same_image_scaled(ctx, name, options):
@@ -294,13 +296,17 @@ def test12_a_light_2_to_the_minus_20_as_bright_gives_the_same_image_scaled(ctx, 
     indirect light neither flushes to zero nor loses precision (before: cornell's spot at
     1e-5 left the interleaved indirect light 1.6% dark on average, 34% at a pixel)."""
     factor = 2.0**-20
-    images = []
+    images, inside = [], []
     for f in (1.0, factor):
         r = render(ctx, _dimmed(load(name), f), width=48, height=32, vpls=64, **options)
         images.append([r.read(v).astype(np.float64) for v in ("direct", "indirect")])
+        # inside the frame, the same bits: the indirect signal and the VPLs' flux
+        inside.append([r.frame["irradiance"].read(), r.frame.vpls.read()["flux"]])
         assert r.frame.lights.power_scale != 1.0 or f == 1.0
         r.release()
     for bright, dim in zip(*images, strict=True):
         assert bright.max() > 0
         np.testing.assert_allclose(dim / factor, bright, rtol=1e-6, atol=1e-7 * bright.max())
+    assert inside[0][0] == inside[1][0]
+    np.testing.assert_array_equal(inside[0][1], inside[1][1])
     assert ctx.error == "GL_NO_ERROR"
