@@ -85,11 +85,14 @@ def main() -> None:
         scene = load(name)
         ref = render_references(scene, size, size, spp).component("indirect")
         ref = 0.5 * (ref[0] + ref[1])
-        r = Renderer(ctx, RenderSettings(width=size, height=size, vpls=n), scene=scene)
+        # The global clamp that the numpy sums use (and no near field), so that the first
+        # sum is rsmgi's own image.
+        clamp = 0.02 * scene.bounding_sphere()[1]
+        settings = RenderSettings(width=size, height=size, vpls=n, clamp_distance=clamp)
+        r = Renderer(ctx, settings, scene=scene)
         r.render_frame(scene)
         gb, vpls = gbuffer_arrays(r), r.frame.vpls.read()
         vpls["flux"] = vpls["flux"] * in_power_units(r.frame)  # the buffer's are power-scaled
-        clamp = 0.02 * scene.bounding_sphere()[1]
         albedo = gb["albedo"] / np.pi
         plain = albedo * brute_force_irradiance(gb, vpls, clamp, cut=False)  # tiled: no cut
         tris, spheres = occluders(scene)
