@@ -4,7 +4,8 @@
 # (`git archive aff5ce3 src`: before the ISM build's
 # per-thread map origin, the near fields' tap walk and the demodulated glossy gather), and
 # `--ism-quality fine` at 32² maps (its lookup since then: 4% + 2; docs/validation.md) beside
-# the 64² default. The fifteenth session added the ISM pool in 8 bytes a point (ism_packed.glsl):
+# the 64² default. The fifteenth session added the ISM pool in 8 bytes a point (ism_packed.glsl,
+# measured slower and reverted in aeafec0, so PACK_BEFORE now compares like with like):
 # with PACK_BEFORE (`git archive 028c40b src`, the tree just before it) its before/after, and
 # the build's cost at 65536, 131072 and 262144 points (docs/validation.md: at 32², 262144
 # points and the plane test at small biases meet issue 11's map targets).

@@ -208,3 +208,16 @@ def test10_the_indirect_view_is_combined_less_direct_and_made_when_read(ctx, sce
     np.testing.assert_allclose(r.read("indirect"), 2 * indirect, rtol=1e-5, atol=1e-6)
     r.release()
     assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize("mode, filtered", [("interleaved", "f2"), ("tiled", "f4")])
+def test11_the_filtered_irradiance_is_half_floats_only_where_its_input_was(ctx, mode, filtered):
+    """The near field feeds the filter's first pass, which writes half floats: so does the
+    near field. The filter's output is half floats after an interleaved gather (already
+    half floats), floats where it adds the tiled gather's full-precision sum."""
+    r = render(ctx, load("cornell"), width=32, height=24, vpls=64, indirect=mode)
+    assert r.frame["irradiance-raw"].dtype == "f2"
+    assert r.frame["irradiance"].dtype == filtered
+    assert r.frame["irradiance-far"].dtype == ("f2" if mode == "interleaved" else "f4")
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"

@@ -34,11 +34,12 @@ class _NearFieldStage(Stage):
     ) -> None:
         super().__init__(ctx, spec)
         self.size, self.k = (width, height), k
-        # Interleaved (k > 1), the output only feeds the interleave filter, whose first pass
-        # writes half floats: half floats here halve the bytes at no further loss of range.
-        half = k > 1
-        self.irradiance = ctx.texture(self.size, 4, dtype="f2" if half else "f4")
-        self.defines = {**DEFINES, "OUT_FORMAT": "rgba16f" if half else "rgba32f"}
+        # The near field is always interleaved (k ≥ 2: the VPLs' K, or PATTERN) and only
+        # feeds the interleave filter, whose first pass writes half floats: half floats here
+        # halve the bytes at no further loss of range (the signal is power-scaled,
+        # LightsSetup.power_scale).
+        self.irradiance = ctx.texture(self.size, 4, dtype="f2")
+        self.defines = {**DEFINES, "OUT_FORMAT": "rgba16f"}
 
     def common_uniforms(self, f) -> dict:
         return {
