@@ -26,13 +26,21 @@ class Compose(Stage):
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
+        self.prog: moderngl.ComputeShader | None = None
+        self.outputs: list[moderngl.Texture] = []
+        if not self.view:  # the indirect view compiles and allocates when first read
+            self._make()
+
+    def _make(self) -> None:
         defines = {**DEFINES, "GLOSSY": int(self.has("glossy")), "INDIRECT_VIEW": self.view}
-        self.prog = compute(ctx, "compose.glsl", defines)
-        self.outputs = [ctx.texture(self.size, 4, dtype="f4")]
+        self.prog = compute(self.ctx, "compose.glsl", defines)
+        self.outputs = [self.ctx.texture(self.size, 4, dtype="f4")]
         if not self.view:
-            self.outputs.append(ctx.texture(self.size, 4))  # display: RGBA8 sRGB
+            self.outputs.append(self.ctx.texture(self.size, 4))  # display: RGBA8 sRGB
 
     def execute(self, f) -> None:
+        if self.prog is None:
+            self._make()
         params = self.get(f, "params")
         # The indirect signals are power-scaled (LightsSetup.power_scale): divided here.
         scale = self.get(f, "lights").power_scale
