@@ -96,6 +96,9 @@ def figure(path: Path, reference, result: dict, images: list[np.ndarray]) -> Non
 
 
 def main() -> None:
+    if len(sys.argv) < 2 or sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return
     out = Path(sys.argv[1])
     args = sys.argv[2:]
     size, spp, vpls = arg(args, "--size", 128), arg(args, "--spp", 1024), arg(args, "--vpls", 1024)
