@@ -4,6 +4,10 @@
 # half resolution. bash bench/headline.sh OUT
 set -u
 out=$1; mkdir -p "$out"
+# The card's ceilings in the same run (issue 13): copy ../shared/device/gl_ceilings.py into
+# .device first, or name it with CEILINGS.
+ceilings=${CEILINGS:-.device/gl_ceilings.py}
+if [ -f "$ceilings" ]; then timeout 120 python3 "$ceilings" | tail -1 | tee "$out/ceilings.json"; fi
 R="${RES:---width 1920 --height 1080} --vpls 1024 --indirect interleaved"
 n=0
 for scale in 1 0.5; do
