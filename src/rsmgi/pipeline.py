@@ -200,8 +200,8 @@ class Renderer:
         tex, out = self.view_texture(view)
         if tex.size != (self.config.width, self.config.height):
             tex = self.present.resample(tex)
-        unit = out.unit(self.frame)  # 1 but for the power-scaled signals
-        return read_texture(tex) if unit == 1.0 else read_texture(tex) * np.float32(unit)
+        image, unit = read_texture(tex), out.unit(self.frame)  # 1 but for power-scaled ones
+        return image if unit == 1.0 else image * np.float32(unit)
 
     def display_texture(self, view: str = "combined") -> moderngl.Texture:
         """The view as shown: RGBA8 sRGB after exposure and tone mapping, on the GPU."""

@@ -27,26 +27,19 @@ float perspective_texel_solid_angle(vec2 ndc, float tan_half, float texel) {
 // integer below 2^24 (exact in float32 and never a NaN pattern). Angular error < 0.06°.
 vec2 sign_not_zero(vec2 v) { return vec2(v.x >= 0.0 ? 1.0 : -1.0, v.y >= 0.0 ? 1.0 : -1.0); }
 
-// Octahedral coordinates of a unit vector, in [-1, 1]², and back.
-vec2 octahedral(vec3 n) {
-    n /= abs(n.x) + abs(n.y) + abs(n.z);
-    return n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * sign_not_zero(n.xy);
-}
-
-vec3 octahedral_decode(vec2 o) {
-    vec3 n = vec3(o, 1.0 - abs(o.x) - abs(o.y));
-    if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * sign_not_zero(n.xy);
-    return normalize(n);
-}
-
 float pack_unit(vec3 n) {
-    vec2 q = floor(clamp(octahedral(n) * 0.5 + 0.5, 0.0, 1.0) * 4095.0 + 0.5);
+    n /= abs(n.x) + abs(n.y) + abs(n.z);
+    vec2 o = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * sign_not_zero(n.xy);
+    vec2 q = floor(clamp(o * 0.5 + 0.5, 0.0, 1.0) * 4095.0 + 0.5);
     return q.x * 4096.0 + q.y;
 }
 
 vec3 unpack_unit(float f) {
     float qx = floor(f / 4096.0);
-    return octahedral_decode(vec2(qx, f - qx * 4096.0) / 4095.0 * 2.0 - 1.0);
+    vec2 o = vec2(qx, f - qx * 4096.0) / 4095.0 * 2.0 - 1.0;
+    vec3 n = vec3(o, 1.0 - abs(o.x) - abs(o.y));
+    if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * sign_not_zero(n.xy);
+    return normalize(n);
 }
 
 #if defined FRAGMENT_SHADER

@@ -4,7 +4,8 @@
 // the pixels about x on screen. The RSM holds every surface the light reaches, which are
 // all the one bounce's emitters, whether the camera sees them or not: the lit face of
 // `wall`'s divider, which the camera sees edge-on, is never on screen. Each texel y is an
-// emitter of its reflected flux Φ_y (W, power-scaled as the RSM holds it) over its area A_y, and adds, where d < d_min(y),
+// emitter of its reflected flux Φ_y (W, power-scaled as the RSM holds it) over its area
+// A_y, and adds, where d < d_min(y),
 //     Φ_y/π cosθ_x cosθ_y (1/d² − 1/d_min(y)²)
 // (d_min(y) from its exitance Φ_y/A_y, as a VPL there would have it). Taps are spread
 // log-uniformly in texel radius (density ∝ 1/r², like the kernel), interleaved over K×K

@@ -13,10 +13,11 @@ uniform float u_tile_size;      // RSM size of one view
 
 layout(location = 0) out vec4 out_position;  // xyz world, w = the light's distance
 layout(location = 1) out vec4 out_normal;    // xyz, w = the texel's surface area (m², > 0: seen)
-layout(location = 2) out vec4 out_flux;      // rgb watts reflected (power-scaled), a = facet normal (pack_unit)
+// rgb: watts reflected (out_flux) and arriving (out_incident), power-scaled (rsm_texel.glsl)
+layout(location = 2) out vec4 out_flux;      // a = facet normal (pack_unit)
 #if GLOSSY
 #include "brdf.glsl"
-layout(location = 3) out vec4 out_incident;  // rgb watts arriving (power-scaled), a = toward the light
+layout(location = 3) out vec4 out_incident;  // rgb watts arriving, a = toward the light (pack_unit)
 layout(location = 4) out vec4 out_lobe;      // x = pack_lobe(roughness, metallic)
 #endif
 
