@@ -171,10 +171,10 @@ def test07_bench_writes_every_pass_and_the_settings(tmp_path, capsys):
     path = tmp_path / "b.json"
     assert main(["bench", *SMALL, "--frames", "3", "--warmup", "1", "--json", str(path)]) == 0
     result = json.loads(path.read_text())
+    # No "direct": compose lights each pixel with the light itself (direct.glsl COMPOSE).
     assert set(result["passes_ms"]) == {
         "rsm",
         "gbuffer",
-        "direct",
         "vpls",
         "indirect",
         "nearfield",

@@ -236,7 +236,7 @@ def _reseeded_energy(r: Renderer, seed: int) -> float:
     stages from the sampler on run again (the RSM and G-buffer before it read no seed)."""
     f = r.frame
     f.params = f.resources["params"] = replace(f.params, seed=seed)
-    rerun_after(r, "direct")
+    rerun_after(r, "gbuffer")
     return float(r.read("indirect").sum())
 
 

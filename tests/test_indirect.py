@@ -210,6 +210,22 @@ def test10_the_indirect_view_is_combined_less_direct_and_made_when_read(ctx, sce
     assert ctx.error == "GL_NO_ERROR"
 
 
+@pytest.mark.parametrize("near_field, in_frame", [("rsm", False), ("screen", True)])
+def test10b_the_frame_writes_direct_light_alone_only_where_a_stage_reads_it(
+    ctx, near_field, in_frame
+):
+    """Compose lights each pixel with the last light itself; the direct stage runs in the
+    frame only for the screen-space near field, which reads it, and else as the view."""
+    r = render(ctx, load("cornell"), width=32, height=24, vpls=64, near_field=near_field)
+    assert ("direct" in [s.name for s in r.stages]) is in_frame
+    assert ("direct" in r.frame.resources) is in_frame
+    direct = r.read("direct")
+    assert direct.max() > 0
+    np.testing.assert_allclose(r.read("combined") - r.read("indirect"), direct, atol=1e-6)
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
 @pytest.mark.parametrize("mode, filtered", [("interleaved", "f2"), ("tiled", "f4")])
 def test11_the_filtered_irradiance_is_half_floats_only_where_its_input_was(ctx, mode, filtered):
     """The near field feeds the filter's first pass, which writes half floats: so does the

@@ -178,6 +178,8 @@ def test05_eight_lights_of_three_kinds_each_shadowed_and_summed(ctx):
         r.render_frame(scene)
         assert r.frame.lights.views == 3 * 6 + 5 and r.frame.rsm.size == 8 * 64
         direct, indirect = r.read("direct"), r.read("indirect")
+        # Compose lit the pixels itself (the last light in its pass, seven summed before).
+        np.testing.assert_allclose(r.read("combined") - indirect, direct, rtol=1e-5, atol=1e-6)
         vpls = r.frame.vpls.read()
         assert np.isfinite(indirect).all() and indirect.mean() > 0
         total = np.zeros_like(direct)

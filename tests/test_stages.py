@@ -224,15 +224,14 @@ def test11_settings_split_by_lifetime_and_stay_frozen(ctx):
 
 
 def test12_one_stage_runs_on_injected_inputs(ctx):
-    # The compose stage alone: radiance = direct + K·albedo/π·E on hand-made images.
+    # The indirect view's stage alone: radiance = K·albedo/π·E on hand-made images.
     from types import SimpleNamespace
 
     from helpers import run_stage
-    from rsmgi.passes.compose import Compose
+    from rsmgi.passes.compose import IndirectView
     from rsmgi.pipeline import read_texture
 
     w, h = 8, 4
-    direct = ctx.texture((w, h), 4, np.full((h, w, 4), 0.25, "f4").tobytes(), dtype="f4")
     # irradiance π W/m², stored in the frame's power units (here 4 per watt)
     irradiance = ctx.texture((w, h), 4, np.full((h, w, 4), 4 * np.pi, "f4").tobytes(), dtype="f4")
     albedo = ctx.texture((w, h), 4, np.full((h, w, 4), 0.5, "f2").tobytes(), dtype="f2")
@@ -241,15 +240,15 @@ def test12_one_stage_runs_on_injected_inputs(ctx):
         pass
 
     G.albedo = albedo
-    inputs = {"direct": direct, "irradiance": irradiance, "gbuffer": G}
+    inputs = {"irradiance": irradiance, "gbuffer": G}
     inputs["params"] = FrameParams(gi_intensity=2)
     inputs["lights"] = SimpleNamespace(power_scale=4.0)
-    outputs = ("combined", "display")
-    f, stage = run_stage(ctx, Compose, inputs, outputs, width=w, height=h)
-    np.testing.assert_allclose(read_texture(f["combined"]), 0.25 + 2 * 0.5, rtol=1e-5)
+    f, stage = run_stage(ctx, IndirectView, inputs, ("indirect",), width=w, height=h)
+    np.testing.assert_allclose(read_texture(f["indirect"]), 2 * 0.5, rtol=1e-5)
     from rsmgi.gpu.resources import release_all
 
-    release_all(stage, direct, irradiance, albedo)
+    release_all(stage, irradiance, albedo)
+    assert ctx.error == "GL_NO_ERROR"
 
 
 def test13_point_light_kind_is_registered_with_its_module():

@@ -1,10 +1,12 @@
 """Stage: compose (compute): radiance = direct + K · albedo/π · indirect irradiance,
-tone-mapped for display in the same pass. NoIndirect stands in for the indirect stages
-with `--no-gi`: an irradiance image that is exactly zero.
+tone-mapped for display in the same pass, which also lights each pixel with the frame's
+last light (direct.glsl with COMPOSE): the lights before it sum into an image first, as
+the direct stage does (direct.py). NoIndirect stands in for the indirect stages with
+`--no-gi`: an irradiance image that is exactly zero.
 
-needs: direct, irradiance, gbuffer, params, [glossy]  ->  makes: combined (radiance,
-RGBA32F), display (RGBA8 sRGB of combined). IndirectView, a view stage, makes the indirect
-radiance alone when its view is read: nothing in the frame reads it.
+needs: gbuffer, rsm, lights, irradiance, params, [camera: glossy], [glossy]  ->  makes:
+combined (radiance, RGBA32F), display (RGBA8 sRGB of combined). IndirectView, a view stage,
+makes the indirect radiance alone when its view is read: nothing in the frame reads it.
 """
 
 from __future__ import annotations
@@ -12,70 +14,83 @@ from __future__ import annotations
 import moderngl
 
 from ..gpu import compute, set_uniforms
-from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE, OUT_IMAGE_2
+from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3
+from .direct import DirectLights
 from .fullscreen import bind_textures, groups
 from .stage import Stage, StageSpec
 
 
-class Compose(Stage):
-    needs = ("direct", "irradiance", "gbuffer", "params", "lights")
-    may_need = ("glossy",)  # the glossy part of the indirect radiance (passes/glossy.py)
+def indirect_inputs(stage: Stage, f) -> dict:
+    """compose.glsl's indirect uniforms: the irradiance (and glossy part) and the intensity,
+    which divides out the power scale (LightsSetup.power_scale)."""
+    params = stage.get(f, "params")
+    scale = stage.get(f, "lights").power_scale
+    return {
+        "u_gi_intensity": params.gi_intensity / scale,
+        "u_indirect": stage.get(f, "irradiance"),
+        **({"u_glossy": stage.get(f, "glossy")} if stage.has("glossy") else {}),
+    }
+
+
+class Compose(DirectLights):
+    needs = ("gbuffer", "rsm", "lights", "irradiance", "params")
+    may_need = ("camera", "glossy")  # camera: glossy surfaces' view direction
     makes = ("combined", "display")
-    view = 0  # compose.glsl's INDIRECT_VIEW
+    COMPOSE = True
 
-    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
-        super().__init__(ctx, spec)
-        self.size = (width, height)
-        self.prog: moderngl.ComputeShader | None = None
-        self.outputs: list[moderngl.Texture] = []
-        if not self.view:  # the indirect view compiles and allocates when first read
-            self._make()
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int,
+                 **options) -> None:  # fmt: skip
+        super().__init__(ctx, spec, width, height, **options)
+        self.combined = ctx.texture(self.size, 4, dtype="f4")
+        self.display = ctx.texture(self.size, 4)  # RGBA8 sRGB
 
-    def _make(self) -> None:
-        defines = {**DEFINES, "GLOSSY": int(self.has("glossy")), "INDIRECT_VIEW": self.view}
-        self.prog = compute(self.ctx, "compose.glsl", defines)
-        self.outputs = [self.ctx.texture(self.size, 4, dtype="f4")]
-        if not self.view:
-            self.outputs.append(self.ctx.texture(self.size, 4))  # display: RGBA8 sRGB
+    def compose_defines(self) -> dict[str, int]:
+        return {"GLOSSY_PART": int(self.has("glossy"))}
 
     def execute(self, f) -> None:
-        if self.prog is None:
-            self._make()
-        params = self.get(f, "params")
-        # The indirect signals are power-scaled (LightsSetup.power_scale): divided here.
-        scale = self.get(f, "lights").power_scale
-        uniforms = {"u_gi_intensity": params.gi_intensity / scale}
-        if not self.view:
-            uniforms["u_exposure"] = params.exposure
-        set_uniforms(self.prog, uniforms)
-        textures = {
-            "u_indirect": self.get(f, "irradiance"),
-            "u_albedo": self.get(f, "gbuffer").albedo,
-            **({"u_glossy": self.get(f, "glossy")} if self.has("glossy") else {}),
-        }
-        if not self.view:
-            textures["u_direct"] = self.get(f, "direct")
-        bind_textures(self.prog, textures)
-        for binding, texture in zip((OUT_IMAGE, OUT_IMAGE_2), self.outputs, strict=False):
-            texture.bind_to_image(binding, read=False, write=True)
-        self.prog.run(*groups(self.size, IMAGE_GROUP))
+        *before, last = self.get(f, "lights").lights
+        if before:  # the lights before the last, summed for it to add (at OUT_IMAGE_3)
+            self.direct_of(f, before).bind_to_image(OUT_IMAGE_3, read=True, write=False)
+        extra = {**indirect_inputs(self, f), "u_exposure": self.get(f, "params").exposure}
+        self.combined.bind_to_image(OUT_IMAGE, read=False, write=True)
+        self.display.bind_to_image(OUT_IMAGE_2, read=False, write=True)
+        self.light(f, self.program(last.kind, True), last, not before, extra)
         # Later passes sample these, read them back or blit them (the vpls view).
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT
             | moderngl.TEXTURE_UPDATE_BARRIER_BIT
             | moderngl.FRAMEBUFFER_BARRIER_BIT
         )
-        for role, texture in zip(self.makes, self.outputs, strict=True):
-            self.put(f, role, texture)
+        self.put(f, "combined", self.combined)
+        self.put(f, "display", self.display)
 
 
-class IndirectView(Compose):
+class IndirectView(Stage):
     """The `indirect` view: gi-intensity · (albedo/π · irradiance [+ glossy]), made when
     read (compose.glsl with INDIRECT_VIEW)."""
 
     needs = ("irradiance", "gbuffer", "params", "lights")
+    may_need = ("glossy",)
     makes = ("indirect",)
-    view = 1
+
+    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+        super().__init__(ctx, spec)
+        self.size = (width, height)
+        self.prog: moderngl.ComputeShader | None = None  # compiled when first read
+        self.radiance: moderngl.Texture | None = None
+
+    def execute(self, f) -> None:
+        if self.prog is None:
+            defines = {**DEFINES, "GLOSSY_PART": int(self.has("glossy")), "INDIRECT_VIEW": 1}
+            self.prog = compute(self.ctx, "compose.glsl", defines)
+            self.radiance = self.ctx.texture(self.size, 4, dtype="f4")
+        inputs = {**indirect_inputs(self, f), "u_albedo": self.get(f, "gbuffer").albedo}
+        bind_textures(self.prog, {k: v for k, v in inputs.items() if k != "u_gi_intensity"})
+        set_uniforms(self.prog, {"u_gi_intensity": inputs["u_gi_intensity"]})
+        self.radiance.bind_to_image(OUT_IMAGE, read=False, write=True)
+        self.prog.run(*groups(self.size, IMAGE_GROUP))
+        self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
+        self.put(f, "indirect", self.radiance)
 
 
 class NoIndirect(Stage):

@@ -274,16 +274,10 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
         _spec(
             _gbuffer_stage(config), "gbuffer", _same("scene", "geometry", "camera"), gbuf, **size
         ),
-        _spec(
-            DirectStage,
-            "direct",
-            _same("gbuffer", "rsm", "lights", *(("camera",) if glossy(config) else ())),
-            {"direct": "direct"},
-            kinds=_programs(config),
-            glossy=glossy(config),
-            **size,
-        ),
     ]
+    lit = _same("gbuffer", "rsm", "lights", *(("camera",) if glossy(config) else ()))
+    lighting = {"kinds": _programs(config), "glossy": glossy(config), **size}
+    direct = _spec(DirectStage, "direct", lit, {"direct": "direct"}, **lighting)
     views: list[StageSpec] = []
     if config.gi:
         frame += _indirect(config)
@@ -298,11 +292,17 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
         )
     else:
         frame.append(_spec(NoIndirect, "indirect", {}, {"irradiance": "irradiance"}, **size))
-    compose = _same("direct", "irradiance", "gbuffer", "params", "lights")
+    # Compose lights each pixel with the last light itself: the frame makes `direct` alone
+    # only where a stage reads it (the screen-space near field), else as a view when read.
+    if any("direct" in spec.inputs.values() for spec in frame):
+        frame.insert(2, direct)
+    else:
+        views.append(direct)
+    indirect = _same("irradiance", "gbuffer", "params", "lights")
     if config.gi and glossy(config):
-        compose["glossy"] = "glossy"
-    frame.append(_spec(Compose, "compose", compose, _same("combined", "display"), **size))
-    indirect = {k: v for k, v in compose.items() if k != "direct"}
+        indirect["glossy"] = "glossy"
+    compose = {**lit, **indirect}
+    frame.append(_spec(Compose, "compose", compose, _same("combined", "display"), **lighting))
     views.append(_spec(IndirectView, "indirect-view", indirect, _same("indirect"), **size))
     check(frame, views)
     return frame, views

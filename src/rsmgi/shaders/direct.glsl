@@ -2,12 +2,19 @@
 // RSM views, and the surface's BRDF: Lambertian, or with GLOSSY the glTF BRDF of glossy
 // surfaces (brdf.glsl) toward the camera. Writes outgoing radiance (W/(m² sr)); each light
 // after the first adds to what the ones before it wrote. Compiled after the light's module.
+// With COMPOSE (the frame's last light), the sum is composed with the indirect light in the
+// same pass (compose.glsl) instead of stored.
 // A compute shader: full-screen fragment passes run far slower on compute GPUs (H100).
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
 layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
-layout(rgba32f, binding = OUT_IMAGE) uniform image2D u_out;
+#if COMPOSE
+layout(rgba32f, binding = OUT_IMAGE_3) readonly uniform image2D u_direct;  // earlier lights'
+#include "compose.glsl"
+#else
+layout(rgba32f, binding = OUT_IMAGE) uniform image2D u_direct;
+#endif
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
 uniform sampler2D u_albedo;
@@ -22,13 +29,13 @@ void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, textureSize(u_position, 0)))) return;
     vec4 p = texelFetch(u_position, px, 0);
+    vec4 albedo = texelFetch(u_albedo, px, 0);  // a: metallic
     vec3 radiance = vec3(0.0);
     if (p.w != 0.0) {
         vec4 n = texelFetch(u_normal, px, 0);  // w: roughness
         vec3 irradiance = light_irradiance(p.xyz, n.xyz);
         if (any(greaterThan(irradiance, vec3(0.0))))  // p.w = 1 + its facet's normal
             irradiance *= shadow_visibility(p.xyz, unpack_unit(p.w - 1.0));
-        vec4 albedo = texelFetch(u_albedo, px, 0);  // a: metallic
 #if GLOSSY
         radiance = surface_brdf(albedo.rgb, albedo.a, n.w, ROUGHNESS_MIN, n.xyz,
                                 light_toward(p.xyz), normalize(u_eye - p.xyz)) * irradiance;
@@ -36,7 +43,11 @@ void main() {
         radiance = diffuse_brdf(albedo.rgb) * irradiance;
 #endif
     }
-    if (u_accumulate) radiance += imageLoad(u_out, px).rgb;
-    imageStore(u_out, px, vec4(radiance, 1.0));
+    if (u_accumulate) radiance += imageLoad(u_direct, px).rgb;
+#if COMPOSE
+    compose_store(px, radiance, albedo.rgb);
+#else
+    imageStore(u_direct, px, vec4(radiance, 1.0));
+#endif
 }
 #endif
