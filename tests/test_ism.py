@@ -208,14 +208,16 @@ def test06_rasterized_point_splats_make_the_same_maps_as_compute_atomics(ctx):
 def test07_the_one_dispatch_build_makes_the_multi_pass_builds_maps(ctx, monkeypatch):
     """Splat and pull-push in shared memory (ism_build.glsl) against the multi-pass build
     (global atomics, one dispatch per pyramid level): the same arithmetic, so the same
-    bits, for every map size that fits and a VPL count that is not a power of two."""
+    bits, for every map size that fits and a VPL count that is not a power of two, with
+    the fused build reading 1 (llvmpipe's), 3 or 4 (a GPU's) points before it splats."""
     from rsmgi.passes import ism
 
     defines, fits = ism.DEFINES, ism.ISM_BUILD_MAX_SIZE  # before the loop patches them
     # (map size, the fused build's queue of near splats): 2 entries overflow it at once
     for size, queue in ((8, None), (32, None), (32, 2), (64, None)):
         atlases = {}
-        for limit in (fits, 0):
+        for limit, unroll in ((fits, 1), (fits, 3), (fits, 4), (0, 1)):
+            monkeypatch.setattr(ism, "build_unroll", lambda ctx, u=unroll: u)
             monkeypatch.setattr(ism, "ISM_BUILD_MAX_SIZE", limit)
             monkeypatch.setattr(
                 ism, "DEFINES", defines if queue is None else {**defines, "ISM_NEAR_QUEUE": queue}
@@ -227,10 +229,11 @@ def test07_the_one_dispatch_build_makes_the_multi_pass_builds_maps(ctx, monkeypa
             r.render_frame(load("cornell"))
             stage = r.stage("ism")
             assert stage.fused == (limit > 0)
-            atlases[limit] = np.frombuffer(r.frame.ism.texture.read(), np.float32)
+            atlases[limit, unroll] = np.frombuffer(r.frame.ism.texture.read(), np.float32)
             r.release()
-        assert (atlases[0] > 0).mean() > 0.3
-        np.testing.assert_array_equal(atlases[fits], atlases[0])
+        assert (atlases[0, 1] > 0).mean() > 0.3
+        for u in (1, 3, 4):
+            np.testing.assert_array_equal(atlases[fits, u], atlases[0, 1])
     assert ctx.error == "GL_NO_ERROR"
 
 

@@ -43,6 +43,7 @@ PYRAMID_GROUP = 8  # work groups of 8² for the luminance pyramid and the ISM pu
 PYRAMID_LEVELS = PYRAMID_GROUP.bit_length() + 1
 POINT_GROUP = 256  # work groups for per-point passes (ISM points, GPU pad)
 ISM_BUILD_GROUP = 256  # threads of the work group that builds one VPL's map (ism_build.glsl)
+ISM_BUILD_UNROLL = 4  # points a build thread reads before it splats them (ism_build.glsl)
 # Largest ISM map built in shared memory: its level 0 and pyramid, (4/3)·64²·4 bytes,
 # and the queue of near splats (8 bytes each) fit the 32 KiB that every GL 4.3 gives a
 # work group.
@@ -119,6 +120,7 @@ DEFINES: dict[str, int | float | str] = {
     "PYRAMID_LEVELS": PYRAMID_LEVELS,
     "POINT_GROUP": POINT_GROUP,
     "ISM_BUILD_GROUP": ISM_BUILD_GROUP,
+    "ISM_BUILD_UNROLL": ISM_BUILD_UNROLL,
     "ISM_NEAR_QUEUE": ISM_NEAR_QUEUE,
     "ISM_TILE_CODE": ISM_TILE_CODE,
     "FILTER_LONG": FILTER_LONG,

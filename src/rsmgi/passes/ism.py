@@ -22,10 +22,12 @@ import moderngl
 
 from ..errors import InputError
 from ..gpu import compute, max_image_size, program, set_uniforms
+from ..gpu.context import is_software
 from ..scene import Scene
 from .defines import (
     DEFINES,
     ISM_BUILD_MAX_SIZE,
+    ISM_BUILD_UNROLL,
     ISM_POINT_RADIUS,
     ISM_WORLD_POINTS_BINDING,
     MAX_GROUPS_X,
@@ -101,6 +103,14 @@ _MAPS_WRITTEN = moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCES
 POOL_SEED = 0  # the point pool is drawn once per set of meshes, always the same way
 
 
+def build_unroll(ctx: moderngl.Context) -> int:
+    """Points a build thread reads before it splats any (ism_build.glsl): ISM_BUILD_UNROLL
+    overlaps the reads' latency on a GPU (the H100's build 0.157 -> 0.134 ms, 2026-12-24,
+    docs/benchmarks.md); llvmpipe runs a group's threads as loops on the CPU, where
+    holding four points doubles the build, so it reads one at a time. The same maps."""
+    return 1 if is_software(ctx) else ISM_BUILD_UNROLL
+
+
 class IsmStage(Stage):
     needs = ("scene", "vpls")
     may_need = ("previous",)
@@ -141,7 +151,9 @@ class IsmStage(Stage):
         self.fused = self.can_fuse and map_size <= ISM_BUILD_MAX_SIZE
         if self.fused:
             self.prog_build = compute(
-                ctx, "ism_build.glsl", {**DEFINES, "ISM_BUILD_SIZE": map_size}
+                ctx,
+                "ism_build.glsl",
+                {**DEFINES, "ISM_BUILD_SIZE": map_size, "ISM_BUILD_UNROLL": build_unroll(ctx)},
             )
         else:  # the multi-pass build splats into this, then pull-pushes into `depth`
             self.atlas = ctx.texture(size, 1, dtype="u4")

@@ -65,6 +65,26 @@ void splat_square(ivec2 c, int f, uint bits, int s, int step) {
     }
 }
 
+// One point of the VPL's subset: a far one marked at once, a near one queued.
+void splat_far_or_queue(IsmVpl v, IsmPoint point, ivec2 tile) {
+    ivec2 centre;
+    int f;
+    float dist, cos_reach;
+    vec3 local;
+    if (!ism_splat_point(v, point, centre, f, dist, local, cos_reach)) return;
+    uint bits = floatBitsToUint(dist);
+    ivec2 c = centre - tile;
+    if (f == 0) {
+        if (ism_covers(centre, tile, local, cos_reach)) atomicMin(s_map[c.y * SIDE + c.x], bits);
+        return;
+    }
+    uint slot = atomicAdd(s_near_count, 1u);
+    if (slot < uint(ISM_NEAR_QUEUE))
+        s_near[slot] = uvec2(uint(c.x) | uint(c.y) << 8 | uint(f) << 16, bits);
+    else
+        splat_square(c, f, bits, 0, 1);  // the queue is full
+}
+
 // Whether VPL i's map is the previous build's: then it is copied (the whole group alike).
 bool copy_previous(int i, ivec2 tile, int lid) {
     int j = i % u_subset_per;
@@ -88,23 +108,15 @@ void main() {
     barrier();
     // 1. splat: far points at once (a texel each), near ones into the queue
     IsmVpl v = ism_vpl(i);
-    for (int j = lid; j < u_per_vpl; j += ISM_BUILD_GROUP) {
-        ivec2 centre;
-        int f;
-        float dist, cos_reach;
-        vec3 local;
-        if (!ism_splat_target(v, j, centre, f, dist, local, cos_reach)) continue;
-        uint bits = floatBitsToUint(dist);
-        ivec2 c = centre - tile;
-        if (f == 0) {
-            if (ism_covers(centre, tile, local, cos_reach)) atomicMin(s_map[c.y * SIDE + c.x], bits);
-            continue;
-        }
-        uint slot = atomicAdd(s_near_count, 1u);
-        if (slot < uint(ISM_NEAR_QUEUE))
-            s_near[slot] = uvec2(uint(c.x) | uint(c.y) << 8 | uint(f) << 16, bits);
-        else
-            splat_square(c, f, bits, 0, 1);  // the queue is full
+    // ISM_BUILD_UNROLL points a thread are read before any is splatted, so that the reads'
+    // latency overlaps instead of stalling each splat in turn.
+    const int STRIDE = ISM_BUILD_GROUP * ISM_BUILD_UNROLL;
+    for (int j0 = lid; v.lit && j0 < u_per_vpl; j0 += STRIDE) {
+        IsmPoint points[ISM_BUILD_UNROLL];
+        for (int u = 0; u < ISM_BUILD_UNROLL; ++u)
+            points[u] = ism_point(v, min(j0 + u * ISM_BUILD_GROUP, u_per_vpl - 1));
+        for (int u = 0; u < ISM_BUILD_UNROLL; ++u)
+            if (j0 + u * ISM_BUILD_GROUP < u_per_vpl) splat_far_or_queue(v, points[u], tile);
     }
     barrier();
     // 1b. the near splats, 9 threads each: a texel each for f = 1, the rest in turns

@@ -34,24 +34,33 @@ IsmVpl ism_vpl(int i) {
     return s;
 }
 
-// False if the point lies behind the VPL (or the VPL is empty). Else the centre texel,
-// the footprint's half-size f in texels, the distance, the point's direction in the VPL's
-// frame and the cosine that ism_covers tests (−1: every texel of the footprint). A point stands for a disc of
-// radius u_point_radius; its angular radius α = r/dist maps to α·size/(2(1 + cosθ))
-// texels of the paraboloid, shrunk by |cos| of the disc's tilt (a floor seen from the
-// floor is a sliver).
-bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float dist,
-                      out vec3 local, out float cos_reach) {
+// A point of the pool (ism_points.glsl), world space.
+struct IsmPoint {
+    vec3 position, normal;
+};
+
+// Splat j of VPL v's subset: the pool point it reads.
+IsmPoint ism_point(IsmVpl v, int j) {
+    uint k = v.first + uint(j);  // j < u_pool, so one wrap at most
+    if (k >= uint(u_pool)) k -= uint(u_pool);
+    return IsmPoint(world_points[2 * k].xyz, world_points[2 * k + 1].xyz);
+}
+
+// False if the point lies behind the VPL. Else the centre texel, the footprint's half-size
+// f in texels, the distance, the point's direction in the VPL's frame and the cosine that
+// ism_covers tests (−1: every texel of the footprint). A point stands for a disc of radius
+// u_point_radius; its angular radius α = r/dist maps to α·size/(2(1 + cosθ)) texels of
+// the paraboloid, shrunk by |cos| of the disc's tilt (a floor seen from the floor is a
+// sliver).
+bool ism_splat_point(IsmVpl v, IsmPoint point, out ivec2 centre, out int f, out float dist,
+                     out vec3 local, out float cos_reach) {
     centre = ivec2(0);
     f = 0;
     dist = 0.0;
     local = vec3(0.0, 0.0, 1.0);
     cos_reach = -1.0;
-    if (!v.lit) return false;
-    uint k = v.first + uint(j);  // j < u_pool, so one wrap at most
-    if (k >= uint(u_pool)) k -= uint(u_pool);
-    vec3 d = world_points[2 * k].xyz - v.position;
-    vec3 point_normal = world_points[2 * k + 1].xyz;
+    vec3 d = point.position - v.position;
+    vec3 point_normal = point.normal;
     dist = length(d);
     float z = dot(d, v.n);
     if (z <= 0.0 || dist <= 0.0) return false;  // behind the VPL's hemisphere
@@ -70,6 +79,22 @@ bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float di
     // show through (an opaque card then passed up to 14% of a VPL's light).
     if (f == 0) cos_reach = cos(ISM_COVER_RADIUS / ISM_POINT_RADIUS * sqrt(facing) * u_point_radius / dist);
     return true;
+}
+
+// ism_splat_target for splat j of VPL v's subset (false also if the VPL is empty); the
+// build reads several points before splatting any (ism_build.glsl), so it calls the two
+// halves itself.
+bool ism_splat_target(IsmVpl v, int j, out ivec2 centre, out int f, out float dist,
+                      out vec3 local, out float cos_reach) {
+    if (!v.lit) {
+        centre = ivec2(0);
+        f = 0;
+        dist = 0.0;
+        local = vec3(0.0, 0.0, 1.0);
+        cos_reach = -1.0;
+        return false;
+    }
+    return ism_splat_point(v, ism_point(v, j), centre, f, dist, local, cos_reach);
 }
 
 // Whether splat (local, cos_reach) marks texel q of the map whose tile starts at `tile`:
