@@ -5,7 +5,8 @@
 Each CONFIG is a list of `rsmgi bench` flags; every config runs on BEFORE_SRC (its `src`
 directory, e.g. from `git archive REV src`) and on this checkout (or AFTER_SRC, where that
 variable names another tree), alternating, and the
-per-stage medians land in OUT_DIR/before_after.json and a Markdown table on stdout.
+per-stage medians land in OUT_DIR/before_after.json and a Markdown table on stdout:
+config, tree, sum of the passes' medians, the frame GPU median (– on llvmpipe), passes.
 """
 
 from __future__ import annotations
@@ -57,8 +58,12 @@ def main() -> None:
                 {"config": " ".join(flags), "tree": label, "passes_ms": passes, "gpu": r["gpu"]}
             )
             line = " ".join(f"{k} {v:.3f}" for k, v in passes.items())
+            frame = (r.get("frame_gpu_ms") or {}).get("median")  # None on llvmpipe
+            rows[-1]["frame_gpu_ms"] = frame
+            whole = f"{frame:.3f}" if frame is not None else "–"
             print(
-                f"| {' '.join(flags)} | {label} | {sum(passes.values()):.3f} | {line} |", flush=True
+                f"| {' '.join(flags)} | {label} | {sum(passes.values()):.3f} | {whole} | {line} |",
+                flush=True,
             )
     (out / "before_after.json").write_text(json.dumps(rows, indent=1))
 
