@@ -7,7 +7,8 @@ Per frame: clear, set up every triangle (small ones rasterized by their own thre
 expand the large ones into (triangle, tile) pairs, rasterize the pairs a tile per work
 group. With 64-bit atomics (GL_NV_shader_atomic_int64) one atomicMin resolves depth and
 id together; without them (llvmpipe) a depth pass and an id pass do. The dispatch sizes
-of the expand and tile kernels are computed on the GPU: nothing is read back.
+of the expand and tile kernels are computed on the GPU, by the last work group of the
+kernel before each (no dispatch of their own): nothing is read back.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from ..gpu.resources import release_all
 from .defines import (
     DEFINES,
     MAX_GROUPS_X,
+    RASTER_COUNTERS,
     RASTER_COUNTERS_BINDING,
     RASTER_KERNELS,
     RASTER_LARGE_BINDING,
@@ -79,7 +81,9 @@ class ComputeRasterizer:
         tiles = groups(size, RASTER_TILE)
         self.pair_capacity = max(PAIRS_PER_TILE * tiles[0] * tiles[1], MIN_PAIRS)
         self.target = ctx.buffer(reserve=8 * size[0] * size[1])
-        self.counters = ctx.buffer(reserve=32)
+        # raster.glsl's done counts start at 0, and every kernel leaves them so
+        self.counters = ctx.buffer(bytes(4 * RASTER_COUNTERS))
+        self.counts_zero = False  # CLEAR zeroed the counts: the next draw needn't
         self.pairs = ctx.buffer(reserve=PAIR_BYTES * self.pair_capacity)
         self.large_capacity = 0
         self.tris: moderngl.Buffer | None = None
@@ -108,6 +112,7 @@ class ComputeRasterizer:
             {"u_size": self.size, "u_stride": self.size[0]},
             *groups(self.size, RASTER_TILE),  # CLEAR: RASTER_TILE² groups
         )
+        self.counts_zero = True
 
     def _bind(self) -> None:
         for buf, binding in (
@@ -148,17 +153,18 @@ class ComputeRasterizer:
                   "u_large_capacity": self.large_capacity}  # fmt: skip
         setup_groups = -(-triangles * n // RASTER_SETUP_GROUP)
         setup_grid = (min(setup_groups, MAX_GROUPS_X), -(-setup_groups // MAX_GROUPS_X))
-        self._run("RASTER_ARGS", self.modes[0], {**common, "u_which": 2}, 1)
+        if not self.counts_zero:  # a draw after the first since the clear
+            self._run("RASTER_ARGS", self.modes[0], {**common, "u_which": 2}, 1)
+        self.counts_zero = False
         for mode in self.modes:
             again = mode == "RASTER_MODE_ID"  # reuses the depth pass's large list and pairs
             setup = {**common, "u_view_projs": matrices, "u_triangles": triangles,
                      "u_views": n, "u_meshes": meshes}  # fmt: skip
-            self._run("RASTER_SETUP", mode, setup, *setup_grid)
-            if not again:
+            if setup_groups:  # its last group writes EXPAND's dispatch (and EXPAND's TILES')
+                self._run("RASTER_SETUP", mode, setup, *setup_grid)
+            elif not again:  # no triangle: no group to write them
                 self._run("RASTER_ARGS", mode, {**common, "u_which": 0}, 1)
             self._indirect("RASTER_EXPAND", mode, common, 0)
-            if not again:
-                self._run("RASTER_ARGS", mode, {**common, "u_which": 1}, 1)
             self._indirect("RASTER_TILES", mode, common, 16)
 
     def _run(self, kernel: str, mode: str, uniforms: dict, x: int, y: int = 1) -> None:
@@ -171,7 +177,8 @@ class ComputeRasterizer:
         prog = self.progs[(kernel, mode)]
         set_uniforms(prog, uniforms, optional=True)
         prog.run_indirect(self.counters, offset)
-        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+        # EXPAND's last group writes TILES' dispatch
+        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT | moderngl.COMMAND_BARRIER_BIT)
 
     def release(self) -> None:
         release_all(self.progs, self.target, self.counters, self.pairs, self.tris, self.large)

@@ -6,8 +6,10 @@
 //   SETUP   per triangle: transform, clip to the near plane for the bounding box, edge
 //           functions. A triangle of at most RASTER_SMALL_AREA pixels of bounding box is
 //           rasterized by its own thread; a larger one is appended to the large list.
-//   ARGS    one thread: the indirect dispatch sizes from a count (expand, then tiles), or
-//           the counts reset for the next view.
+//   ARGS    one thread: the counts reset for the next draw (or, where SETUP ran no work
+//           group, EXPAND's and TILES' dispatch sizes). The dispatch sizes are otherwise
+//           written by the last work group of SETUP (EXPAND's) and of EXPAND (TILES'): a
+//           one-group dispatch and its barrier cost the GPU more than the sizes' arithmetic.
 // A draw fills one viewport of the target per view, all of one size (the RSM atlas holds
 // a view per tile): every kernel works on all of a draw's views at once.
 //   EXPAND  per large triangle: one pair (triangle, tile) per RASTER_TILE² tile it
@@ -53,8 +55,11 @@ layout(std430, binding = RASTER_TRIS_BINDING) buffer Tris { Tri tris[]; };
 // whether its pairs overflowed (then its work group rasterized it in EXPAND), its view.
 layout(std430, binding = RASTER_LARGE_BINDING) buffer Large { uvec4 large[]; };
 layout(std430, binding = RASTER_PAIRS_BINDING) buffer Pairs { uvec2 pairs[]; };
-// [0..2] EXPAND's dispatch, [3] large triangles, [4..6] TILES' dispatch, [7] pairs.
-layout(std430, binding = RASTER_COUNTERS_BINDING) buffer Counters { uint counters[8]; };
+// [0..2] EXPAND's dispatch, [3] large triangles, [4..6] TILES' dispatch, [7] pairs,
+// [8], [9] SETUP's and EXPAND's work groups done (back to 0 by the last one).
+layout(std430, binding = RASTER_COUNTERS_BINDING) coherent buffer Counters {
+    uint counters[RASTER_COUNTERS];
+};
 
 uniform ivec2 u_size;           // the viewports' size in pixels (CLEAR: the target's)
 uniform vec2 u_offsets[RASTER_MAX_VIEWS];  // each view's viewport origin in the target
@@ -99,6 +104,48 @@ ivec4 unpack_box(uvec4 entry) {
 
 // Work groups numbered across a two-dimensional dispatch (ARGS makes them).
 uint group_index() { return gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x; }
+
+// An indirect dispatch of n work groups at counters[at..at + 2].
+void write_dispatch(int at, uint n) {
+    uint x = min(n, MAX_GROUPS_X), y = n == 0u ? 1u : (n + x - 1u) / x;
+    counters[at] = x;
+    counters[at + 1] = y;
+    counters[at + 2] = 1u;
+}
+
+// The indirect dispatch of EXPAND (which = 0, from the large count) or TILES (1, the
+// pairs). Counts are read by atomics: what every group added.
+void write_args(int which) {
+    if (which == 0) {
+        uint n = min(atomicAdd(counters[3], 0u), u_large_capacity);
+        write_dispatch(0, n);
+        if (n == 0u) write_dispatch(4, 0u);  // EXPAND runs no group to write TILES' dispatch
+    } else {
+        write_dispatch(4, min(atomicAdd(counters[7], 0u), u_pair_capacity));
+    }
+}
+
+#if RASTER_KERNEL == RASTER_SETUP || RASTER_KERNEL == RASTER_EXPAND
+shared bool s_last;
+
+// Called by every thread of every group, in uniform control flow, after its own atomics
+// on the counts: the last group to get here writes the next kernel's dispatch. Each group
+// counts itself done after its counts (memoryBarrierBuffer orders them), so the last one
+// reads them complete.
+void last_group_writes_args(int which) {
+    memoryBarrierBuffer();
+    barrier();
+    if (gl_LocalInvocationIndex == 0u) {
+        uint groups = gl_NumWorkGroups.x * gl_NumWorkGroups.y * gl_NumWorkGroups.z;
+        s_last = atomicAdd(counters[8 + which], 1u) == groups - 1u;
+    }
+    barrier();
+    if (s_last && gl_LocalInvocationIndex == 0u) {
+        counters[8 + which] = 0u;
+        write_args(which);
+    }
+}
+#endif
 
 #if RASTER_KERNEL == RASTER_CLEAR
 void main() {
@@ -151,10 +198,7 @@ vec3 exact_cross(vec3 a, vec3 b) {
     return r;
 }
 
-void main() {
-    uint job = gl_GlobalInvocationID.y * (gl_NumWorkGroups.x * RASTER_SETUP_GROUP)
-               + gl_GlobalInvocationID.x;
-    if (job >= u_triangles * u_views) return;
+void setup(uint job) {
     uint view = job / u_triangles, tri = job - view * u_triangles;  // a view's in a row
     MeshRecord m = meshes[mesh_of(tri)];
     uvec3 vi = triangle_vertices(m, tri);
@@ -198,6 +242,15 @@ void main() {
         for (int x = box.x; x <= box.z; ++x) raster_pixel(t, ivec2(x, y), view);
 }
 
+void main() {
+    uint job = gl_GlobalInvocationID.y * (gl_NumWorkGroups.x * RASTER_SETUP_GROUP)
+               + gl_GlobalInvocationID.x;
+    if (job < u_triangles * u_views) setup(job);
+#if RASTER_MODE != RASTER_MODE_ID
+    last_group_writes_args(0);  // EXPAND's dispatch (the id pass reuses the depth pass's)
+#endif
+}
+
 #elif RASTER_KERNEL == RASTER_ARGS
 // 0: EXPAND's dispatch from the large count, 1: TILES' from the pairs, 2: both counts to 0
 // (before each view after the first: CLEAR zeroes them for the first).
@@ -208,14 +261,9 @@ void main() {
     if (u_which == 2) {
         counters[3] = 0u;
         counters[7] = 0u;
-        return;
+    } else {
+        write_args(u_which);
     }
-    uint n = u_which == 0 ? min(counters[3], u_large_capacity) : min(counters[7], u_pair_capacity);
-    uint x = min(n, MAX_GROUPS_X), y = n == 0u ? 1u : (n + x - 1u) / x;
-    int at = u_which == 0 ? 0 : 4;
-    counters[at] = x;
-    counters[at + 1] = y;
-    counters[at + 2] = 1u;
 }
 
 #elif RASTER_KERNEL == RASTER_EXPAND
@@ -265,6 +313,9 @@ void main() {
     barrier();  // in uniform control flow: no return before it (GLSL 4.30)
 #endif
     if (live) expand(slot, lane);
+#if RASTER_MODE != RASTER_MODE_ID
+    last_group_writes_args(1);  // TILES' dispatch
+#endif
 }
 
 #elif RASTER_KERNEL == RASTER_TILES
