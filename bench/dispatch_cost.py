@@ -4,9 +4,10 @@ without a glMemoryBarrier after it, timed by one GL_TIME_ELAPSED query around th
 
     python3 bench/dispatch_cost.py [--json OUT]
 
-A frame of rsmgi issues about 25 dispatches (8 for each compute rasterization, 4 for the
-VPL sampler); where each costs several microseconds of an otherwise idle GPU, merging the
-small ones (one-group argument kernels) is worth more than any of their arithmetic.
+A frame of rsmgi issues about 20 dispatches (a compute rasterization's clear, setup,
+expand and tiles, and the rebuild, for the RSM and the G-buffer each; 4 for the VPLs).
+Where each costs several microseconds of an otherwise idle GPU, merging the small ones
+(one-group argument kernels) is worth more than any of their arithmetic.
 """
 
 from __future__ import annotations

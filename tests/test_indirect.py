@@ -222,6 +222,12 @@ def test10b_the_frame_writes_direct_light_alone_only_where_a_stage_reads_it(
     direct = r.read("direct")
     assert direct.max() > 0
     np.testing.assert_allclose(r.read("combined") - r.read("indirect"), direct, atol=1e-6)
+    if in_frame:  # compose reads the frame's sum rather than lighting the pixels again
+        tex = r.frame["direct"]
+        tex.write(bytes(16 * tex.width * tex.height))  # RGBA32F zeros
+        r.stage("compose").execute(r.frame)
+        combined = read_texture(r.frame["combined"])[..., :3]
+        np.testing.assert_allclose(combined, r.read("indirect")[..., :3], atol=1e-6)
     r.release()
     assert ctx.error == "GL_NO_ERROR"
 

@@ -1,12 +1,14 @@
 """Stage: compose (compute): radiance = direct + K · albedo/π · indirect irradiance,
 tone-mapped for display in the same pass, which also lights each pixel with the frame's
 last light (direct.glsl with COMPOSE): the lights before it sum into an image first, as
-the direct stage does (direct.py). NoIndirect stands in for the indirect stages with
-`--no-gi`: an irradiance image that is exactly zero.
+the direct stage does (direct.py), and where the frame's direct stage ran (the
+screen-space near field reads it) its sum is read instead. NoIndirect stands in for the
+indirect stages with `--no-gi`: an irradiance image that is exactly zero.
 
-needs: gbuffer, rsm, lights, irradiance, params, [camera: glossy], [glossy]  ->  makes:
-combined (radiance, RGBA32F), display (RGBA8 sRGB of combined). IndirectView, a view stage,
-makes the indirect radiance alone when its view is read: nothing in the frame reads it.
+needs: gbuffer, rsm, lights, irradiance, params, [camera: glossy], [glossy], [direct]
+->  makes: combined (radiance, RGBA32F), display (RGBA8 sRGB of combined). IndirectView,
+a view stage, makes the indirect radiance alone when its view is read: nothing in the
+frame reads it.
 """
 
 from __future__ import annotations
@@ -34,7 +36,9 @@ def indirect_inputs(stage: Stage, f) -> dict:
 
 class Compose(DirectLights):
     needs = ("gbuffer", "rsm", "lights", "irradiance", "params")
-    may_need = ("camera", "glossy")  # camera: glossy surfaces' view direction
+    # camera: glossy surfaces' view direction; direct: every light's, where the frame's
+    # direct stage made it (then no light is evaluated here)
+    may_need = ("camera", "glossy", "direct")
     makes = ("combined", "display")
     COMPOSE = True
 
@@ -49,12 +53,20 @@ class Compose(DirectLights):
 
     def execute(self, f) -> None:
         *before, last = self.get(f, "lights").lights
-        if before:  # the lights before the last, summed for it to add (at OUT_IMAGE_3)
-            self.direct_of(f, before).bind_to_image(OUT_IMAGE_3, read=True, write=False)
-        extra = {**indirect_inputs(self, f), "u_exposure": self.get(f, "params").exposure}
+        given = self.has("direct")
+        # The lights' sum so far: the frame's direct radiance, or this stage's own image,
+        # which the lights before the last add to first.
+        (self.get(f, "direct") if given else self.sum_image()).bind_to_image(
+            OUT_IMAGE_3, read=True, write=not given
+        )
         self.combined.bind_to_image(OUT_IMAGE, read=False, write=True)
         self.display.bind_to_image(OUT_IMAGE_2, read=False, write=True)
-        self.light(f, self.program(last.kind, True), last, not before, extra)
+        if not given:
+            for i, light in enumerate(before):
+                self.light(f, light, i == 0, {"u_compose": False, "u_light": True})
+        extra = {**indirect_inputs(self, f), "u_exposure": self.get(f, "params").exposure}
+        extra.update(u_compose=True, u_light=not given)
+        self.light(f, last, not before and not given, extra)
         # Later passes sample these, read them back or blit them (the vpls view).
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT

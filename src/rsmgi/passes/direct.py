@@ -5,8 +5,8 @@ light kind's module (shaders/lights/) + direct.glsl, shadows from its RSM views;
 needs: gbuffer, rsm, lights, [camera: glossy]  ->  makes: direct (radiance, RGBA32F)
 
 The frame does not run this stage unless a later stage reads `direct` (the screen-space
-near field): compose lights each pixel with the last light itself (compose.py), and the
-`direct` view runs this stage when read.
+near field, whose frame's compose then reads it too): compose lights each pixel with the
+last light itself (compose.py), and the `direct` view runs this stage when read.
 """
 
 from __future__ import annotations
@@ -21,12 +21,12 @@ from .stage import Stage, StageSpec
 
 
 class DirectLights(Stage):
-    """What the direct stage and compose share: direct.glsl's programs, one per light kind
-    and variant (COMPOSE: the frame's last light, composed in the same pass), and one
-    light's dispatch. The stage's own variant compiles when it is built (a view shown for
-    the first time compiles nothing); compose's plain one when a frame first has two lights."""
+    """What the direct stage and compose share: direct.glsl's program for each light kind,
+    compiled when the stage is built (COMPOSE for compose's, which composes the frame's
+    last light in the same pass), and one light's dispatch into the image its program
+    sums the lights in (at OUT_IMAGE, or OUT_IMAGE_3 for COMPOSE)."""
 
-    COMPOSE = False  # the variant this stage runs for its last light
+    COMPOSE = False
 
     def __init__(
         self,
@@ -39,27 +39,24 @@ class DirectLights(Stage):
     ) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
-        self.kinds = kinds
         self.glossy = glossy
-        self.progs: dict[tuple[LightKind, bool], moderngl.ComputeShader] = {}
-        self.radiance: moderngl.Texture | None = None  # the plain variant's sum
-        for kind in kinds:
-            self.program(kind, self.COMPOSE)
-
-    def program(self, kind: LightKind, compose: bool) -> moderngl.ComputeShader:
-        if (kind, compose) not in self.progs:
-            defines = {**DEFINES, "GLOSSY": int(self.glossy), "COMPOSE": int(compose)}
-            defines.update(self.compose_defines() if compose else {})
-            self.progs[kind, compose] = compute(self.ctx, (kind.module, "direct.glsl"), defines)
-        return self.progs[kind, compose]
+        defines = {**DEFINES, "GLOSSY": int(glossy), "COMPOSE": int(self.COMPOSE)}
+        defines.update(self.compose_defines())
+        self.progs = {kind: compute(ctx, (kind.module, "direct.glsl"), defines) for kind in kinds}
+        self.radiance: moderngl.Texture | None = None  # the lights' sum, made when needed
 
     def compose_defines(self) -> dict[str, int]:
         return {}
 
-    def light(self, f, prog, light: LightSetup, first: bool, extra: dict | None = None) -> None:
+    def sum_image(self) -> moderngl.Texture:
+        if self.radiance is None:
+            self.radiance = self.ctx.texture(self.size, 4, dtype="f4")
+        return self.radiance
+
+    def light(self, f, light: LightSetup, first: bool, extra: dict | None = None) -> None:
         """One light's dispatch; every light after the first adds what the ones before it
-        wrote to the image at OUT_IMAGE (the plain variant) or OUT_IMAGE_3 (COMPOSE).
-        `extra`: more uniforms and textures (the COMPOSE variant's)."""
+        wrote. `extra`: more uniforms and textures (the COMPOSE program's)."""
+        prog = self.progs[light.kind]
         extra = extra or {}
         textures = {k: v for k, v in extra.items() if isinstance(v, moderngl.Texture)}
         gbuf, rsm = self.get(f, "gbuffer"), self.get(f, "rsm")
@@ -84,15 +81,6 @@ class DirectLights(Stage):
         # The next light reads what this one wrote.
         self.ctx.memory_barrier(moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT)
 
-    def direct_of(self, f, lights: list[LightSetup]) -> moderngl.Texture:
-        """The direct radiance of `lights` (the plain variant), summed in self.radiance."""
-        if self.radiance is None:  # allocated on first use
-            self.radiance = self.ctx.texture(self.size, 4, dtype="f4")
-        self.radiance.bind_to_image(OUT_IMAGE, read=True, write=True)
-        for i, light in enumerate(lights):
-            self.light(f, self.program(light.kind, False), light, i == 0)
-        return self.radiance
-
 
 class DirectStage(DirectLights):
     needs = ("gbuffer", "rsm", "lights")
@@ -100,6 +88,9 @@ class DirectStage(DirectLights):
     makes = ("direct",)
 
     def execute(self, f) -> None:
-        radiance = self.direct_of(f, self.get(f, "lights").lights)
+        radiance = self.sum_image()
+        radiance.bind_to_image(OUT_IMAGE, read=True, write=True)
+        for i, light in enumerate(self.get(f, "lights").lights):
+            self.light(f, light, i == 0)
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         self.put(f, "direct", radiance)

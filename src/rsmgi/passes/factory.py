@@ -294,14 +294,15 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
         frame.append(_spec(NoIndirect, "indirect", {}, {"irradiance": "irradiance"}, **size))
     # Compose lights each pixel with the last light itself: the frame makes `direct` alone
     # only where a stage reads it (the screen-space near field), else as a view when read.
-    if any("direct" in spec.inputs.values() for spec in frame):
+    in_frame = any("direct" in spec.inputs.values() for spec in frame)
+    if in_frame:
         frame.insert(2, direct)
     else:
         views.append(direct)
     indirect = _same("irradiance", "gbuffer", "params", "lights")
     if config.gi and glossy(config):
         indirect["glossy"] = "glossy"
-    compose = {**lit, **indirect}
+    compose = {**lit, **indirect, **({"direct": "direct"} if in_frame else {})}
     frame.append(_spec(Compose, "compose", compose, _same("combined", "display"), **lighting))
     views.append(_spec(IndirectView, "indirect-view", indirect, _same("indirect"), **size))
     check(frame, views)

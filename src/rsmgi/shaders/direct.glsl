@@ -2,18 +2,24 @@
 // RSM views, and the surface's BRDF: Lambertian, or with GLOSSY the glTF BRDF of glossy
 // surfaces (brdf.glsl) toward the camera. Writes outgoing radiance (W/(m² sr)); each light
 // after the first adds to what the ones before it wrote. Compiled after the light's module.
-// With COMPOSE (the frame's last light), the sum is composed with the indirect light in the
-// same pass (compose.glsl) instead of stored.
+// With COMPOSE (compose's program, passes/compose.py), u_compose composes the sum with the
+// indirect light in the same pass (compose.glsl) instead of storing it: the frame's last
+// light; u_light false adds no light of its own, for a frame whose direct stage summed
+// every light into u_direct already (the screen-space near field reads that sum).
 // A compute shader: full-screen fragment passes run far slower on compute GPUs (H100).
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
 layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
 #if COMPOSE
-layout(rgba32f, binding = OUT_IMAGE_3) readonly uniform image2D u_direct;  // earlier lights'
+layout(rgba32f, binding = OUT_IMAGE_3) uniform image2D u_direct;  // the lights' sum so far
+uniform bool u_compose;
+uniform bool u_light;
+#define LIGHT_THIS u_light
 #include "compose.glsl"
 #else
 layout(rgba32f, binding = OUT_IMAGE) uniform image2D u_direct;
+#define LIGHT_THIS true
 #endif
 uniform sampler2D u_position;
 uniform sampler2D u_normal;
@@ -31,7 +37,7 @@ void main() {
     vec4 p = texelFetch(u_position, px, 0);
     vec4 albedo = texelFetch(u_albedo, px, 0);  // a: metallic
     vec3 radiance = vec3(0.0);
-    if (p.w != 0.0) {
+    if (LIGHT_THIS && p.w != 0.0) {
         vec4 n = texelFetch(u_normal, px, 0);  // w: roughness
         vec3 irradiance = light_irradiance(p.xyz, n.xyz);
         if (any(greaterThan(irradiance, vec3(0.0))))  // p.w = 1 + its facet's normal
@@ -45,9 +51,11 @@ void main() {
     }
     if (u_accumulate) radiance += imageLoad(u_direct, px).rgb;
 #if COMPOSE
-    compose_store(px, radiance, albedo.rgb);
-#else
-    imageStore(u_direct, px, vec4(radiance, 1.0));
+    if (u_compose) {
+        compose_store(px, radiance, albedo.rgb);
+        return;
+    }
 #endif
+    imageStore(u_direct, px, vec4(radiance, 1.0));
 }
 #endif

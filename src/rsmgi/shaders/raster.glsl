@@ -1,15 +1,17 @@
 // The compute rasterizer: triangles → each pixel's nearest (depth, triangle id) in a
 // storage buffer (raster_buffer.glsl), for GPUs whose raster hardware is slow (on
 // data-centre GPUs the render targets' output costs by the byte, bench/raster_probe.py).
-// One file, one kernel per RASTER_KERNEL (passes/raster.py runs them in this order):
-//   CLEAR   per pixel: the target to all ones, the counters to 0.
+// One file, one kernel per RASTER_KERNEL (passes/raster.py runs them in this order, ARGS
+// only where needed):
+//   CLEAR   per pixel: the target to all ones, the counts and the done counts to 0.
 //   SETUP   per triangle: transform, clip to the near plane for the bounding box, edge
 //           functions. A triangle of at most RASTER_SMALL_AREA pixels of bounding box is
 //           rasterized by its own thread; a larger one is appended to the large list.
-//   ARGS    one thread: the counts reset for the next draw (or, where SETUP ran no work
-//           group, EXPAND's and TILES' dispatch sizes). The dispatch sizes are otherwise
-//           written by the last work group of SETUP (EXPAND's) and of EXPAND (TILES'): a
-//           one-group dispatch and its barrier cost the GPU more than the sizes' arithmetic.
+//   ARGS    one thread, before SETUP: the counts reset for a draw after the first since a
+//           clear; or instead of SETUP, where a draw has no triangle: EXPAND's and TILES'
+//           (empty) dispatches. The dispatch sizes are otherwise written by the last work
+//           group of SETUP (EXPAND's) and of EXPAND (TILES'): a one-group dispatch and its
+//           barrier cost the GPU more than the sizes' arithmetic.
 // A draw fills one viewport of the target per view, all of one size (the RSM atlas holds
 // a view per tile): every kernel works on all of a draw's views at once.
 //   EXPAND  per large triangle: one pair (triangle, tile) per RASTER_TILE² tile it
@@ -102,7 +104,7 @@ ivec4 unpack_box(uvec4 entry) {
     return ivec4(entry.x & 0xffffu, entry.x >> 16, entry.y & 0xffffu, entry.y >> 16);
 }
 
-// Work groups numbered across a two-dimensional dispatch (ARGS makes them).
+// Work groups numbered across a two-dimensional dispatch (write_args sizes them).
 uint group_index() { return gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x; }
 
 // An indirect dispatch of n work groups at counters[at..at + 2].
@@ -153,6 +155,8 @@ void main() {
     if (px == ivec2(0)) {
         counters[3] = 0u;
         counters[7] = 0u;
+        counters[8] = 0u;  // 0 already (each last group resets its own); cheap insurance
+        counters[9] = 0u;
     }
     if (any(greaterThanEqual(px, u_size))) return;
     int i = px.y * u_size.x + px.x;
@@ -252,8 +256,8 @@ void main() {
 }
 
 #elif RASTER_KERNEL == RASTER_ARGS
-// 0: EXPAND's dispatch from the large count, 1: TILES' from the pairs, 2: both counts to 0
-// (before each view after the first: CLEAR zeroes them for the first).
+// 0: EXPAND's (and, as no triangle made a pair, TILES') dispatch from the large count, where
+// SETUP ran no group; 2: both counts to 0, before a draw after the first since a clear.
 uniform int u_which;
 
 void main() {
@@ -262,7 +266,7 @@ void main() {
         counters[3] = 0u;
         counters[7] = 0u;
     } else {
-        write_args(u_which);
+        write_args(0);
     }
 }
 
