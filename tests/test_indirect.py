@@ -217,17 +217,18 @@ def test10b_the_frame_writes_direct_light_alone_only_where_a_stage_reads_it(
     """Compose lights each pixel with the last light itself; the direct stage runs in the
     frame only for the screen-space near field, which reads it, and else as the view."""
     r = render(ctx, load("cornell"), width=32, height=24, vpls=64, near_field=near_field)
+    assert "combined" not in r.frame.resources  # the frame writes only the display image
     assert ("direct" in [s.name for s in r.stages]) is in_frame
     assert ("direct" in r.frame.resources) is in_frame
     direct = r.read("direct")
     assert direct.max() > 0
     np.testing.assert_allclose(r.read("combined") - r.read("indirect"), direct, atol=1e-6)
+    assert "combined" in r.frame.resources  # read: made by its view stage
     if in_frame:  # compose reads the frame's sum rather than lighting the pixels again
         tex = r.frame["direct"]
         tex.write(bytes(16 * tex.width * tex.height))  # RGBA32F zeros
-        r.stage("compose").execute(r.frame)
-        combined = read_texture(r.frame["combined"])[..., :3]
-        np.testing.assert_allclose(combined, r.read("indirect")[..., :3], atol=1e-6)
+        r.frame.resources.pop("combined")
+        np.testing.assert_allclose(r.read("combined"), r.read("indirect"), atol=1e-6)
     r.release()
     assert ctx.error == "GL_NO_ERROR"
 

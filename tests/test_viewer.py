@@ -295,7 +295,8 @@ state = "state.json"
         wait_for(tmp_path / "a.exr", proc)
         marker = "imageStore(u_combined, px, vec4(combined, 1.0));"
         assert marker in compose, "compose.glsl changed: update this test's edit"
-        edited = compose.replace(marker, "imageStore(u_combined, px, vec4(0.0));")
+        # Black, and every input still read (an unused uniform would be an error).
+        edited = compose.replace(marker, "imageStore(u_combined, px, vec4(min(combined, 0.0), 1));")
         (shaders / "compose.glsl").write_text(edited)
         (tmp_path / "edited").touch()
         wait_for(tmp_path / "b.exr", proc)

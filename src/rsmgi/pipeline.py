@@ -190,9 +190,18 @@ class Renderer:
                 f"choose one of {', '.join(available)}"
             )
         name = VIEW_ALIASES.get(view, view)
-        if name in self.view_stages and name not in f:
-            self.view_stages[name].execute(f)
+        self._make_view(name, f)
         return f[name], CATALOGUE[name]
+
+    def _make_view(self, name: str, f: FrameState) -> None:
+        """Run the view stage that makes `name` if this frame has not, after the view
+        stages that make its inputs (the vpls overlay reads the `combined` view)."""
+        stage = self.view_stages.get(name)
+        if stage is None or name in f:
+            return
+        for resource in stage.spec.inputs.values():
+            self._make_view(resource, f)
+        stage.execute(f)
 
     def read(self, view: str = "combined") -> np.ndarray:
         """Linear float32 (H, W, 3), top row first: radiance, or the view's raw values."""

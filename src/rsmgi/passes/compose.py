@@ -6,9 +6,9 @@ screen-space near field reads it) its sum is read instead. NoIndirect stands in 
 indirect stages with `--no-gi`: an irradiance image that is exactly zero.
 
 needs: gbuffer, rsm, lights, irradiance, params, [camera: glossy], [glossy], [direct]
-->  makes: combined (radiance, RGBA32F), display (RGBA8 sRGB of combined). IndirectView,
-a view stage, makes the indirect radiance alone when its view is read: nothing in the
-frame reads it.
+->  makes: display (RGBA8 sRGB of the radiance). View stages, run when read: CombinedView
+makes the radiance (RGBA32F), IndirectView the indirect radiance alone; nothing in the
+frame reads either.
 """
 
 from __future__ import annotations
@@ -39,17 +39,18 @@ class Compose(DirectLights):
     # camera: glossy surfaces' view direction; direct: every light's, where the frame's
     # direct stage made it (then no light is evaluated here)
     may_need = ("camera", "glossy", "direct")
-    makes = ("combined", "display")
+    makes = ("display",)
     COMPOSE = True
+    COMBINED = 0  # compose.glsl's WRITE_COMBINED: the radiance instead of the display image
 
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int,
                  **options) -> None:  # fmt: skip
         super().__init__(ctx, spec, width, height, **options)
-        self.combined = ctx.texture(self.size, 4, dtype="f4")
-        self.display = ctx.texture(self.size, 4)  # RGBA8 sRGB
+        # display: RGBA8 sRGB; combined: radiance, RGBA32F
+        self.out = ctx.texture(self.size, 4, dtype="f4" if self.COMBINED else "f1")
 
     def compose_defines(self) -> dict[str, int]:
-        return {"GLOSSY_PART": int(self.has("glossy"))}
+        return {"GLOSSY_PART": int(self.has("glossy")), "WRITE_COMBINED": self.COMBINED}
 
     def execute(self, f) -> None:
         *before, last = self.get(f, "lights").lights
@@ -59,22 +60,32 @@ class Compose(DirectLights):
         (self.get(f, "direct") if given else self.sum_image()).bind_to_image(
             OUT_IMAGE_3, read=True, write=not given
         )
-        self.combined.bind_to_image(OUT_IMAGE, read=False, write=True)
-        self.display.bind_to_image(OUT_IMAGE_2, read=False, write=True)
+        binding = (
+            OUT_IMAGE if self.COMBINED else OUT_IMAGE_2
+        )  # compose.glsl's u_combined, u_display
+        self.out.bind_to_image(binding, read=False, write=True)
         if not given:
             for i, light in enumerate(before):
                 self.light(f, light, i == 0, {"u_compose": False, "u_light": True})
-        extra = {**indirect_inputs(self, f), "u_exposure": self.get(f, "params").exposure}
-        extra.update(u_compose=True, u_light=not given)
+        extra = {**indirect_inputs(self, f), "u_compose": True, "u_light": not given}
+        if not self.COMBINED:
+            extra["u_exposure"] = self.get(f, "params").exposure
         self.light(f, last, not before and not given, extra)
-        # Later passes sample these, read them back or blit them (the vpls view).
+        # Later passes sample it, read it back or blit it (the viewer).
         self.ctx.memory_barrier(
             moderngl.TEXTURE_FETCH_BARRIER_BIT
             | moderngl.TEXTURE_UPDATE_BARRIER_BIT
             | moderngl.FRAMEBUFFER_BARRIER_BIT
         )
-        self.put(f, "combined", self.combined)
-        self.put(f, "display", self.display)
+        self.put(f, self.makes[0], self.out)
+
+
+class CombinedView(Compose):
+    """The `combined` view (and what `Renderer.read()` returns): direct + indirect radiance,
+    made when read by the same pass as the frame's display image."""
+
+    makes = ("combined",)
+    COMBINED = 1
 
 
 class IndirectView(Stage):

@@ -18,7 +18,7 @@ from ..settings import BuildConfig
 from .albedo import budget_capacity
 from .bounce import Bounce
 from .compact import Compact
-from .compose import Compose, IndirectView, NoIndirect
+from .compose import CombinedView, Compose, IndirectView, NoIndirect
 from .direct import DirectStage
 from .gather import InterleavedGather, InterleaveFilter, InterleaveFilterPair, TiledGather
 from .gbuffer import GBufferStage
@@ -303,7 +303,9 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
     if config.gi and glossy(config):
         indirect["glossy"] = "glossy"
     compose = {**lit, **indirect, **({"direct": "direct"} if in_frame else {})}
-    frame.append(_spec(Compose, "compose", compose, _same("combined", "display"), **lighting))
+    frame.append(_spec(Compose, "compose", compose, _same("display"), **lighting))
+    # The radiance is a view (made when read): views that read it come after it.
+    views.insert(0, _spec(CombinedView, "combined-view", compose, _same("combined"), **lighting))
     views.append(_spec(IndirectView, "indirect-view", indirect, _same("indirect"), **size))
     check(frame, views)
     return frame, views
@@ -524,8 +526,9 @@ def check(frame: list[StageSpec], views: list[StageSpec]) -> None:
                     f"stage '{spec.name}' ({cls.__name__}) needs '{resource}' as its {role}, "
                     "which no earlier stage produces"
                 )
-        if spec in frame:
-            available |= {o.name for o in spec.outputs.values()}
+        # A view stage's output is there for the views after it (Renderer makes a view's
+        # inputs first), never for the frame's stages, all checked before any view.
+        available |= {o.name for o in spec.outputs.values()}
 
 
 def available_views(frame: list[StageSpec], views: list[StageSpec]) -> list[str]:

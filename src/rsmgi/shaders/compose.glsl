@@ -2,7 +2,7 @@
 // part, glossy.glsl]), and the frame's display image: exposure, ACES filmic, sRGB.
 // Included by direct.glsl, whose COMPOSE variant lights a pixel with the frame's last light
 // and composes it in the same pass (compose_store): the frame never writes the direct
-// radiance alone, 16 bytes a pixel written and read back. Compiled alone with INDIRECT_VIEW,
+// radiance alone, 16 bytes a pixel written and read back, nor the combined radiance. Compiled alone with INDIRECT_VIEW,
 // it makes the indirect radiance for the `indirect` view, which the frame does not write.
 #include "common.glsl"
 #include "tonemap.glsl"
@@ -34,14 +34,22 @@ void main() {
     imageStore(u_indirect_radiance, px, vec4(indirect_radiance(px, albedo), 1.0));
 }
 #else
+// The frame writes only the display image (4 bytes a pixel); the `combined` view makes the
+// radiance itself (16) when read (WRITE_COMBINED, passes/compose.py CombinedView).
+#if WRITE_COMBINED
 layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_combined;
+#else
 layout(rgba8, binding = OUT_IMAGE_2) writeonly uniform image2D u_display;
 uniform float u_exposure;
+#endif
 
 void compose_store(ivec2 px, vec3 direct, vec3 albedo) {
     vec3 combined = direct + indirect_radiance(px, albedo);
+#if WRITE_COMBINED
     imageStore(u_combined, px, vec4(combined, 1.0));
+#else
     imageStore(u_display, px, vec4(srgb_encode(aces(combined * u_exposure)), 1.0));
+#endif
 }
 #endif
 #endif
