@@ -1,7 +1,7 @@
 """The renderer: a frame is the list of stages the factory (passes/factory.py) built for
 one BuildConfig, run in order on a table of named resources; for the default config
 
-    rsm -> gbuffer -> direct -> vpls -> indirect -> compose
+    rsm -> gbuffer -> vpls -> indirect -> nearfield -> filter -> compose
 
 (`rsmgi graph` draws the plan of any config). `Renderer` owns the stages' GPU objects;
 call `render_frame(scene)` as often as you like with new FrameParams, none of which
@@ -181,7 +181,9 @@ class Renderer:
         return {n: CATALOGUE[VIEW_ALIASES.get(n, n)] for n in names}
 
     def view_texture(self, view: str = "combined") -> tuple[moderngl.Texture, Output]:
-        """The texture behind a view, and how to show it."""
+        """The texture behind a view, and how to show it: this frame's. A view stage's
+        texture (`combined`, `direct`, `indirect`, ...) is made when first read in a frame
+        and holds that frame's until read again in a later one."""
         f = self._need_frame()
         available = self.views()
         if view not in available:

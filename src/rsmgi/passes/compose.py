@@ -86,6 +86,7 @@ class CombinedView(Compose):
 
     makes = ("combined",)
     COMBINED = 1
+    LAZY = True  # `rsmgi bench` and the viewer never read it
 
 
 class IndirectView(Stage):

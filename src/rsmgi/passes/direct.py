@@ -27,6 +27,7 @@ class DirectLights(Stage):
     sums the lights in (at OUT_IMAGE, or OUT_IMAGE_3 for COMPOSE)."""
 
     COMPOSE = False
+    LAZY = False  # compile on the first run instead (a view that a frame may never read)
 
     def __init__(
         self,
@@ -40,10 +41,17 @@ class DirectLights(Stage):
         super().__init__(ctx, spec)
         self.size = (width, height)
         self.glossy = glossy
-        defines = {**DEFINES, "GLOSSY": int(glossy), "COMPOSE": int(self.COMPOSE)}
-        defines.update(self.compose_defines())
-        self.progs = {kind: compute(ctx, (kind.module, "direct.glsl"), defines) for kind in kinds}
+        self.kinds = kinds
+        self.progs: dict[LightKind, moderngl.ComputeShader] = {}
+        if not self.LAZY:
+            self.compile()
         self.radiance: moderngl.Texture | None = None  # the lights' sum, made when needed
+
+    def compile(self) -> None:
+        defines = {**DEFINES, "GLOSSY": int(self.glossy), "COMPOSE": int(self.COMPOSE)}
+        defines.update(self.compose_defines())
+        names = {kind: (kind.module, "direct.glsl") for kind in self.kinds}
+        self.progs = {kind: compute(self.ctx, name, defines) for kind, name in names.items()}
 
     def compose_defines(self) -> dict[str, int]:
         return {}
@@ -56,6 +64,8 @@ class DirectLights(Stage):
     def light(self, f, light: LightSetup, first: bool, extra: dict | None = None) -> None:
         """One light's dispatch; every light after the first adds what the ones before it
         wrote. `extra`: more uniforms and textures (the COMPOSE program's)."""
+        if not self.progs:
+            self.compile()
         prog = self.progs[light.kind]
         extra = extra or {}
         textures = {k: v for k, v in extra.items() if isinstance(v, moderngl.Texture)}

@@ -1,9 +1,10 @@
 // Compose: radiance = direct + gi_intensity · (albedo/π · indirect irradiance [+ the glossy
 // part, glossy.glsl]), and the frame's display image: exposure, ACES filmic, sRGB.
-// Included by direct.glsl, whose COMPOSE variant lights a pixel with the frame's last light
-// and composes it in the same pass (compose_store): the frame never writes the direct
-// radiance alone, 16 bytes a pixel written and read back, nor the combined radiance. Compiled alone with INDIRECT_VIEW,
-// it makes the indirect radiance for the `indirect` view, which the frame does not write.
+// Included by direct.glsl, whose COMPOSE variant lights a pixel with the frame's last
+// light and composes it in the same pass (compose_store): the frame never writes the
+// direct radiance alone (16 bytes a pixel written and read back), nor the combined
+// radiance. Compiled alone with INDIRECT_VIEW, it makes the indirect radiance for the
+// `indirect` view, which the frame does not write.
 #include "common.glsl"
 #include "tonemap.glsl"
 
