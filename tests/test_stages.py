@@ -298,3 +298,19 @@ def test15_gpu_timers_keep_one_sample_per_frame(ctx):
     r.timer.enabled = False
     r.release()
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test16_view_stages_compile_the_shaders_read_when_they_were_built(ctx, monkeypatch):
+    """The combined and indirect views compile when first read, from the text read at build:
+    a shader reload that a rebuild then refused (the viewer's F5) cannot break them."""
+    from rsmgi.gpu import shaders
+
+    scene = load("cornell")
+    r = Renderer(ctx, RenderSettings(width=32, height=24, vpls=64))
+    r.render_frame(scene)
+    before = shaders.Compiles.count
+    monkeypatch.setattr(shaders, "source", lambda *args, **kwargs: "this is not GLSL")
+    assert r.read("combined").max() > 0 and r.read("indirect").max() > 0
+    assert shaders.Compiles.count > before  # they compiled only now
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"

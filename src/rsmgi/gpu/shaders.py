@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Callable
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -123,10 +124,24 @@ def program(
 def compute(
     ctx: moderngl.Context, name: Names, defines: dict[str, object] | None = None
 ) -> moderngl.ComputeShader:
-    Compiles.count += 1
-    prog = ctx.compute_shader(source(name, "COMPUTE_SHADER", defines))
-    prog.extra = {"name": name}
-    return prog
+    return compute_later(ctx, name, defines)()
+
+
+def compute_later(
+    ctx: moderngl.Context, name: Names, defines: dict[str, object] | None = None
+) -> Callable[[], moderngl.ComputeShader]:
+    """The program's text read now, compiled when called: a view stage compiles when first
+    read, from the shaders as they were when it was built (not from a reload's text that a
+    rebuild then refused)."""
+    text = source(name, "COMPUTE_SHADER", defines)
+
+    def build() -> moderngl.ComputeShader:
+        Compiles.count += 1
+        prog = ctx.compute_shader(text)
+        prog.extra = {"name": name}
+        return prog
+
+    return build
 
 
 class UniformError(KeyError):

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import moderngl
 
-from ..gpu import compute, set_uniforms
+from ..gpu import set_uniforms
+from ..gpu.shaders import compute_later
 from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3
 from .direct import DirectLights
 from .fullscreen import bind_textures, groups
@@ -100,13 +101,14 @@ class IndirectView(Stage):
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
-        self.prog: moderngl.ComputeShader | None = None  # compiled when first read
+        defines = {**DEFINES, "GLOSSY_PART": int(self.has("glossy")), "INDIRECT_VIEW": 1}
+        self._later = compute_later(ctx, "compose.glsl", defines)  # compiled when first read
+        self.prog: moderngl.ComputeShader | None = None
         self.radiance: moderngl.Texture | None = None
 
     def execute(self, f) -> None:
         if self.prog is None:
-            defines = {**DEFINES, "GLOSSY_PART": int(self.has("glossy")), "INDIRECT_VIEW": 1}
-            self.prog = compute(self.ctx, "compose.glsl", defines)
+            self.prog = self._later()
             self.radiance = self.ctx.texture(self.size, 4, dtype="f4")
         inputs = {**indirect_inputs(self, f), "u_albedo": self.get(f, "gbuffer").albedo}
         bind_textures(self.prog, {k: v for k, v in inputs.items() if k != "u_gi_intensity"})

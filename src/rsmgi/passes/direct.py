@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import moderngl
 
-from ..gpu import compute, set_uniforms
+from ..gpu import set_uniforms
+from ..gpu.shaders import compute_later
 from ..lights import LightKind, LightSetup, LightsSetup
 from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE
 from .fullscreen import bind_textures, groups
@@ -41,17 +42,17 @@ class DirectLights(Stage):
         super().__init__(ctx, spec)
         self.size = (width, height)
         self.glossy = glossy
-        self.kinds = kinds
+        defines = {**DEFINES, "GLOSSY": int(glossy), "COMPOSE": int(self.COMPOSE)}
+        defines.update(self.compose_defines())
+        # The texts are read now; a LAZY stage compiles them on its first run.
+        self._later = {k: compute_later(ctx, (k.module, "direct.glsl"), defines) for k in kinds}
         self.progs: dict[LightKind, moderngl.ComputeShader] = {}
         if not self.LAZY:
             self.compile()
         self.radiance: moderngl.Texture | None = None  # the lights' sum, made when needed
 
     def compile(self) -> None:
-        defines = {**DEFINES, "GLOSSY": int(self.glossy), "COMPOSE": int(self.COMPOSE)}
-        defines.update(self.compose_defines())
-        names = {kind: (kind.module, "direct.glsl") for kind in self.kinds}
-        self.progs = {kind: compute(self.ctx, name, defines) for kind, name in names.items()}
+        self.progs = {kind: build() for kind, build in self._later.items()}
 
     def compose_defines(self) -> dict[str, int]:
         return {}
