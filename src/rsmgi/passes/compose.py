@@ -23,16 +23,14 @@ from .fullscreen import bind_textures, groups
 from .stage import Stage, StageSpec
 
 
-def indirect_inputs(stage: Stage, f) -> dict:
-    """compose.glsl's indirect uniforms: the irradiance (and glossy part) and the intensity,
-    which divides out the power scale (LightsSetup.power_scale)."""
-    params = stage.get(f, "params")
+def indirect_inputs(stage: Stage, f) -> tuple[dict, dict]:
+    """compose.glsl's indirect textures (the irradiance and glossy part) and uniforms (the
+    intensity, which divides out the power scale, LightsSetup.power_scale)."""
     scale = stage.get(f, "lights").power_scale
-    return {
-        "u_gi_intensity": params.gi_intensity / scale,
-        "u_indirect": stage.get(f, "irradiance"),
-        **({"u_glossy": stage.get(f, "glossy")} if stage.has("glossy") else {}),
-    }
+    textures = {"u_indirect": stage.get(f, "irradiance")}
+    if stage.has("glossy"):
+        textures["u_glossy"] = stage.get(f, "glossy")
+    return textures, {"u_gi_intensity": stage.get(f, "params").gi_intensity / scale}
 
 
 class Compose(DirectLights):
@@ -47,8 +45,7 @@ class Compose(DirectLights):
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int,
                  **options) -> None:  # fmt: skip
         super().__init__(ctx, spec, width, height, **options)
-        # display: RGBA8 sRGB; combined: radiance, RGBA32F
-        self.out = ctx.texture(self.size, 4, dtype="f4" if self.COMBINED else "f1")
+        self.out: moderngl.Texture | None = None  # made on the first run, as the programs
 
     def compose_defines(self) -> dict[str, int]:
         return {"GLOSSY_PART": int(self.has("glossy")), "WRITE_COMBINED": self.COMBINED}
@@ -61,14 +58,15 @@ class Compose(DirectLights):
         (self.get(f, "direct") if given else self.sum_image()).bind_to_image(
             OUT_IMAGE_3, read=True, write=not given
         )
-        binding = (
-            OUT_IMAGE if self.COMBINED else OUT_IMAGE_2
-        )  # compose.glsl's u_combined, u_display
-        self.out.bind_to_image(binding, read=False, write=True)
+        if self.out is None:  # combined: radiance, RGBA32F; display: RGBA8 sRGB
+            self.out = self.ctx.texture(self.size, 4, dtype="f4" if self.COMBINED else "f1")
+        # compose.glsl's u_combined or u_display
+        self.out.bind_to_image(OUT_IMAGE if self.COMBINED else OUT_IMAGE_2, read=False, write=True)
         if not given:
             for i, light in enumerate(before):
                 self.light(f, light, i == 0, {"u_compose": False, "u_light": True})
-        extra = {**indirect_inputs(self, f), "u_compose": True, "u_light": not given}
+        textures, uniforms = indirect_inputs(self, f)
+        extra = {**textures, **uniforms, "u_compose": True, "u_light": not given}
         if not self.COMBINED:
             extra["u_exposure"] = self.get(f, "params").exposure
         self.light(f, last, not before and not given, extra)
@@ -110,9 +108,9 @@ class IndirectView(Stage):
         if self.prog is None:
             self.prog = self._later()
             self.radiance = self.ctx.texture(self.size, 4, dtype="f4")
-        inputs = {**indirect_inputs(self, f), "u_albedo": self.get(f, "gbuffer").albedo}
-        bind_textures(self.prog, {k: v for k, v in inputs.items() if k != "u_gi_intensity"})
-        set_uniforms(self.prog, {"u_gi_intensity": inputs["u_gi_intensity"]})
+        textures, uniforms = indirect_inputs(self, f)
+        bind_textures(self.prog, {**textures, "u_albedo": self.get(f, "gbuffer").albedo})
+        set_uniforms(self.prog, uniforms)
         self.radiance.bind_to_image(OUT_IMAGE, read=False, write=True)
         self.prog.run(*groups(self.size, IMAGE_GROUP))
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
