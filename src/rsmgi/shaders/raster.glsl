@@ -58,8 +58,9 @@ layout(std430, binding = RASTER_TRIS_BINDING) buffer Tris { Tri tris[]; };
 layout(std430, binding = RASTER_LARGE_BINDING) buffer Large { uvec4 large[]; };
 layout(std430, binding = RASTER_PAIRS_BINDING) buffer Pairs { uvec2 pairs[]; };
 // [0..2] EXPAND's dispatch, [3] large triangles, [4..6] TILES' dispatch, [7] pairs,
-// [8], [9] SETUP's and EXPAND's work groups done (back to 0 by the last one).
-layout(std430, binding = RASTER_COUNTERS_BINDING) coherent buffer Counters {
+// [8], [9] SETUP's and EXPAND's work groups done (back to 0 by the last one). Not coherent:
+// within a dispatch the counts are read only by atomics, which see every group's.
+layout(std430, binding = RASTER_COUNTERS_BINDING) buffer Counters {
     uint counters[RASTER_COUNTERS];
 };
 
@@ -128,21 +129,16 @@ void write_args(int which) {
 }
 
 #if RASTER_KERNEL == RASTER_SETUP || RASTER_KERNEL == RASTER_EXPAND
-shared bool s_last;
-
 // Called by every thread of every group, in uniform control flow, after its own atomics
 // on the counts: the last group to get here writes the next kernel's dispatch. Each group
-// counts itself done after its counts (memoryBarrierBuffer orders them), so the last one
-// reads them complete.
+// counts itself done after its counts (the threads that added to one called
+// memoryBarrierBuffer after it), so the last one reads them complete. Thread 0 alone
+// waits for the done count: no barrier after it.
 void last_group_writes_args(int which) {
-    memoryBarrierBuffer();
     barrier();
-    if (gl_LocalInvocationIndex == 0u) {
-        uint groups = gl_NumWorkGroups.x * gl_NumWorkGroups.y * gl_NumWorkGroups.z;
-        s_last = atomicAdd(counters[8 + which], 1u) == groups - 1u;
-    }
-    barrier();
-    if (s_last && gl_LocalInvocationIndex == 0u) {
+    if (gl_LocalInvocationIndex != 0u) return;
+    uint groups = gl_NumWorkGroups.x * gl_NumWorkGroups.y * gl_NumWorkGroups.z;
+    if (atomicAdd(counters[8 + which], 1u) == groups - 1u) {
         counters[8 + which] = 0u;
         write_args(which);
     }
@@ -202,8 +198,11 @@ vec3 exact_cross(vec3 a, vec3 b) {
     return r;
 }
 
-void setup(uint job) {
-    uint view = job / u_triangles, tri = job - view * u_triangles;  // a view's in a row
+// Sets the triangle up, appends a large one to the large list: whether this thread then
+// rasterizes it itself (t, box, view).
+bool setup(uint job, out Tri t, out ivec4 box, out uint view) {
+    view = job / u_triangles;
+    uint tri = job - view * u_triangles;  // a view's in a row
     MeshRecord m = meshes[mesh_of(tri)];
     uvec3 vi = triangle_vertices(m, tri);
     // precise: the id pass must classify and set up every triangle exactly as the depth
@@ -211,48 +210,55 @@ void setup(uint job) {
     precise vec4 c[3];
     for (int k = 0; k < 3; ++k)
         c[k] = u_view_projs[view] * (m.model * vec4(vertex_vec3(vi[k], 0), 1.0));
-    if (c[0].z > c[0].w && c[1].z > c[1].w && c[2].z > c[2].w) return;  // beyond far
-    ivec4 box = pixel_box(c);
-    if (box.x > box.z || box.y > box.w) return;
+    if (c[0].z > c[0].w && c[1].z > c[1].w && c[2].z > c[2].w) return false;  // beyond far
+    box = pixel_box(c);
+    if (box.x > box.z || box.y > box.w) return false;
     vec3 a0 = exact_cross(c[1].xyw, c[2].xyw);
     vec3 a1 = exact_cross(c[2].xyw, c[0].xyw);
     vec3 a2 = exact_cross(c[0].xyw, c[1].xyw);
     float det = dot(a0, c[0].xyw);
-    if (det == 0.0) return;  // no area (seen edge-on)
+    if (det == 0.0) return false;  // no area (seen edge-on)
     // Counter-clockwise on screen is front, as GL's default; a mirroring transform flips it.
     bool front = (det > 0.0) != ((m.bases.w & MESH_MIRRORED) != 0u);
     float s = det > 0.0 ? 1.0 : -1.0;
     uint id = (tri + 1u) | (front ? 0u : BACK_FACE_BIT);
-    Tri t = Tri(vec4(s * a0, c[0].z), vec4(s * a1, c[1].z), vec4(s * a2, c[2].z),
-                vec3(c[0].w, c[1].w, c[2].w), id);
+    t = Tri(vec4(s * a0, c[0].z), vec4(s * a1, c[1].z), vec4(s * a2, c[2].z),
+            vec3(c[0].w, c[1].w, c[2].w), id);
     ivec2 extent = box.zw - box.xy + 1;
     bool small = extent.x * extent.y <= RASTER_SMALL_AREA;
 #if RASTER_MODE != RASTER_MODE_ID
     // The id pass reuses the depth pass's large list and pairs.
     uint slot = small ? 0u : atomicAdd(counters[3], 1u);
+    if (!small) memoryBarrierBuffer();  // the count before the group's done count
     if (!small && slot < u_large_capacity) {
         tris[slot] = t;
         large[slot] = uvec4(uint(box.x) | (uint(box.y) << 16),
                             uint(box.z) | (uint(box.w) << 16), 0u, view);
-        return;
+        return false;
     }
 #else
     // The depth pass's list overflowed: some large triangles are in no list, so this
     // pass draws every large one here (those in the list twice: the same ids, no harm).
-    if (!small && counters[3] <= u_large_capacity) return;
+    if (!small && counters[3] <= u_large_capacity) return false;
 #endif
-    // A small triangle, or one the full large list has no room for: by this thread.
-    for (int y = box.y; y <= box.w; ++y)
-        for (int x = box.x; x <= box.z; ++x) raster_pixel(t, ivec2(x, y), view);
+    return true;  // a small triangle, or one the full large list has no room for
 }
 
 void main() {
     uint job = gl_GlobalInvocationID.y * (gl_NumWorkGroups.x * RASTER_SETUP_GROUP)
                + gl_GlobalInvocationID.x;
-    if (job < u_triangles * u_views) setup(job);
+    Tri t;
+    ivec4 box;
+    uint view;
+    bool draw = job < u_triangles * u_views && setup(job, t, box, view);
 #if RASTER_MODE != RASTER_MODE_ID
+    // Before the pixels: the dispatch needs only the large count, and the memory barrier
+    // there then waits on none of the pixels' atomics.
     last_group_writes_args(0);  // EXPAND's dispatch (the id pass reuses the depth pass's)
 #endif
+    if (draw)
+        for (int y = box.y; y <= box.w; ++y)
+            for (int x = box.x; x <= box.z; ++x) raster_pixel(t, ivec2(x, y), view);
 }
 
 #elif RASTER_KERNEL == RASTER_ARGS
@@ -312,14 +318,14 @@ void main() {
         ivec2 t0 = box.xy / RASTER_TILE, t1 = box.zw / RASTER_TILE;
         uint n = uint(t1.x - t0.x + 1) * uint(t1.y - t0.y + 1);
         s_first = atomicAdd(counters[7], n);
+        memoryBarrierBuffer();  // the count before the group's done count
         large[slot].z = s_first + n > u_pair_capacity ? 1u : 0u;
     }
     barrier();  // in uniform control flow: no return before it (GLSL 4.30)
-#endif
-    if (live) expand(slot, lane);
-#if RASTER_MODE != RASTER_MODE_ID
+    // Before the pairs, as SETUP's: the dispatch needs only the pair count.
     last_group_writes_args(1);  // TILES' dispatch
 #endif
+    if (live) expand(slot, lane);
 }
 
 #elif RASTER_KERNEL == RASTER_TILES
