@@ -109,8 +109,9 @@ def _ids_with(ctx, scene, monkeypatch, **patches) -> np.ndarray:
 
 
 def test02_every_path_of_the_rasterizer_finds_the_same_pixels(ctx, monkeypatch):
-    """All triangles through one thread each, all through tiles, and all tiles overflowing
-    into the expand kernel's fallback: bit for bit the same ids and depths."""
+    """All triangles through one thread each, all through tiles, all tiles overflowing
+    into the expand kernel's fallback, and the dispatch sizes written by ARGS dispatches
+    instead of the last work groups: bit for bit the same ids and depths."""
     from rsmgi.scene import load
 
     scene = load("cornell")
@@ -121,6 +122,14 @@ def test02_every_path_of_the_rasterizer_finds_the_same_pixels(ctx, monkeypatch):
         "all small": {"RASTER_SMALL_AREA": 1 << 20},
         "all large": {"RASTER_SMALL_AREA": 0},
         "overflow": {"RASTER_SMALL_AREA": 0, "PAIRS_PER_TILE": 0, "MIN_PAIRS": 7},
+        "args dispatches": {"RASTER_LAST_WRITES_GROUPS": 0},
+        "args, all large": {"RASTER_LAST_WRITES_GROUPS": 0, "RASTER_SMALL_AREA": 0},
+        "args, overflow": {
+            "RASTER_LAST_WRITES_GROUPS": 0,
+            "RASTER_SMALL_AREA": 0,
+            "PAIRS_PER_TILE": 0,
+            "MIN_PAIRS": 7,
+        },
     }
     for name, patches in variants.items():
         got = _ids_with(ctx, scene, monkeypatch, **patches)

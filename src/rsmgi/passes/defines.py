@@ -65,6 +65,10 @@ RASTER_TILE = 16
 RASTER_SMALL_AREA = 64
 RASTER_SETUP_GROUP = 64
 RASTER_EXPAND_GROUP = 256
+# A draw of at most this many SETUP groups has its last group write the next dispatches
+# (raster.glsl); a larger one takes the ARGS dispatches, which cost it less than every
+# group's done count (docs/benchmarks.md, eighteenth session).
+RASTER_LAST_WRITES_GROUPS = 1024
 RASTER_MAX_VIEWS = 16  # views one compute-raster draw takes (the RSM's tiles at once)
 MAX_GROUPS_X = 65535  # work groups along x (and y, z) that every GL 4.3 dispatches
 FILTER_LONG, FILTER_SHORT = 64, 4  # the interleave filter's strips: 64×4, then 4×64

@@ -25,6 +25,7 @@ from .defines import (
     RASTER_COUNTERS_BINDING,
     RASTER_KERNELS,
     RASTER_LARGE_BINDING,
+    RASTER_LAST_WRITES_GROUPS,
     RASTER_MAX_VIEWS,
     RASTER_MODES,
     RASTER_PAIRS_BINDING,
@@ -156,15 +157,20 @@ class ComputeRasterizer:
         if not self.counts_zero:  # a draw after the first since the clear
             self._run("RASTER_ARGS", self.modes[0], {**common, "u_which": 2}, 1)
         self.counts_zero = False
+        # Few groups: the last of SETUP writes EXPAND's dispatch (and EXPAND's TILES').
+        last = 0 < setup_groups <= RASTER_LAST_WRITES_GROUPS
+        common["u_last_writes"] = last
         for mode in self.modes:
             again = mode == "RASTER_MODE_ID"  # reuses the depth pass's large list and pairs
             setup = {**common, "u_view_projs": matrices, "u_triangles": triangles,
                      "u_views": n, "u_meshes": meshes}  # fmt: skip
-            if setup_groups:  # its last group writes EXPAND's dispatch (and EXPAND's TILES')
+            if setup_groups:
                 self._run("RASTER_SETUP", mode, setup, *setup_grid)
-            elif not again:  # no triangle: no group to write them
+            if not (last or again):
                 self._run("RASTER_ARGS", mode, {**common, "u_which": 0}, 1)
             self._indirect("RASTER_EXPAND", mode, common, 0)
+            if not (last or again):
+                self._run("RASTER_ARGS", mode, {**common, "u_which": 1}, 1)
             self._indirect("RASTER_TILES", mode, common, 16)
 
     def _run(self, kernel: str, mode: str, uniforms: dict, x: int, y: int = 1) -> None:

@@ -8,10 +8,12 @@
 //           functions. A triangle of at most RASTER_SMALL_AREA pixels of bounding box is
 //           rasterized by its own thread; a larger one is appended to the large list.
 //   ARGS    one thread, before SETUP: the counts reset for a draw after the first since a
-//           clear; or instead of SETUP, where a draw has no triangle: EXPAND's and TILES'
-//           (empty) dispatches. The dispatch sizes are otherwise written by the last work
-//           group of SETUP (EXPAND's) and of EXPAND (TILES'): a one-group dispatch and its
-//           barrier cost the GPU more than the sizes' arithmetic.
+//           clear; or after SETUP (EXPAND's dispatch, and TILES' where no triangle is
+//           large) and after EXPAND (TILES'), for a draw of more than
+//           RASTER_LAST_WRITES_GROUPS SETUP groups or none. For a smaller draw (u_last_writes)
+//           the last work group of SETUP and of EXPAND writes them instead: a one-group
+//           dispatch and its barrier cost more than that group's done count, while on
+//           thousands of groups the done counts cost more.
 // A draw fills one viewport of the target per view, all of one size (the RSM atlas holds
 // a view per tile): every kernel works on all of a draw's views at once.
 //   EXPAND  per large triangle: one pair (triangle, tile) per RASTER_TILE² tile it
@@ -69,6 +71,7 @@ uniform vec2 u_offsets[RASTER_MAX_VIEWS];  // each view's viewport origin in the
 uniform int u_stride;           // the target's width in pixels
 uniform uint u_pair_capacity;   // pairs that the pair buffer holds
 uniform uint u_large_capacity;  // large triangles that the large list holds
+uniform bool u_last_writes;     // SETUP's and EXPAND's last groups write the dispatches
 
 // The top-left rule on an exact zero: of two triangles sharing the edge, whose normalised
 // coefficients are exactly opposite, one takes the pixel.
@@ -254,7 +257,7 @@ void main() {
 #if RASTER_MODE != RASTER_MODE_ID
     // Before the pixels: the dispatch needs only the large count, and the memory barrier
     // there then waits on none of the pixels' atomics.
-    last_group_writes_args(0);  // EXPAND's dispatch (the id pass reuses the depth pass's)
+    if (u_last_writes) last_group_writes_args(0);  // EXPAND's (the id pass reuses it)
 #endif
     if (draw)
         for (int y = box.y; y <= box.w; ++y)
@@ -262,8 +265,8 @@ void main() {
 }
 
 #elif RASTER_KERNEL == RASTER_ARGS
-// 0: EXPAND's (and, as no triangle made a pair, TILES') dispatch from the large count, where
-// SETUP ran no group; 2: both counts to 0, before a draw after the first since a clear.
+// 0: EXPAND's (and, without a large triangle, TILES') dispatch from the large count; 1:
+// TILES' from the pairs; 2: both counts to 0, before a draw after the first since a clear.
 uniform int u_which;
 
 void main() {
@@ -272,7 +275,7 @@ void main() {
         counters[3] = 0u;
         counters[7] = 0u;
     } else {
-        write_args(0);
+        write_args(u_which);
     }
 }
 
@@ -323,7 +326,7 @@ void main() {
     }
     barrier();  // in uniform control flow: no return before it (GLSL 4.30)
     // Before the pairs, as SETUP's: the dispatch needs only the pair count.
-    last_group_writes_args(1);  // TILES' dispatch
+    if (u_last_writes) last_group_writes_args(1);  // TILES' dispatch
 #endif
     if (live) expand(slot, lane);
 }
