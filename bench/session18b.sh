@@ -4,7 +4,8 @@
 # .v_b: the same after the pixels; this tree: .v_ra with each staged VPL's ISM basis and
 # tile worked out once for the thread's pixels, and the ARGS dispatches for draws of more
 # than RASTER_LAST_WRITES_GROUPS setup groups; .v_g2: .v_ra with the ISM basis once and
-# every pair looked up (no branch on its geometry term). bash bench/session18b.sh OUT
+# every pair looked up (no branch on its geometry term); then this tree's headline
+# frames (bench/headline.sh). bash bench/session18b.sh OUT
 set -u
 out=$1; w=/tmp/s18b; mkdir -p "$out" "$w"
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$out/gpu.txt"
