@@ -96,14 +96,13 @@ void main() {
         for (uint j = 0u; j < count; ++j) {
             vec4 a = s_a[j], b = s_b[j];
             vec3 flux = s_c[j].rgb;
-#if ISM
-            IsmMap map = ism_map(s_c[j].w, b.w, b.xyz);  // once for the thread's pixels
-#endif
             for (int q = 0; q < PIXELS; ++q) {
                 vec3 d = a.xyz - pos[q];
                 float w = vpl_geometry_pi(d, n[q], b.xyz, a.w);  // 1/π at the end
 #if ISM
-                if (w > 0.0) w *= ism_visible(map, -d, length(d), n[q]);  // pairs with light
+                if (w > 0.0) {  // only pairs that carry light pay for the lookup
+                    w *= ism_visibility_at(s_c[j].w, b.w, -d, length(d), b.xyz, n[q]);
+                }
 #endif
                 acc[q] += flux * w;
             }

@@ -150,9 +150,6 @@ void main() {
             // light: the loop's cost is its shared-memory reads and the instructions it
             // issues (docs/benchmarks.md, eleventh and fourteenth sessions).
             vec4 a = s_a[j], b = s_b[j];
-#if ISM
-            IsmMap map = ism_map(s_c[j].w, ism_basis_scale(b.xyz), b.xyz);  // once a VPL
-#endif
             for (int q = 0; q < PIXELS; ++q) {
                 bool ours = glossy[q] || b.w >= 0.0;  // both diffuse: the glossy part is 0
                 if (!live[q] || (DIFFUSE == 0 && !ours)) continue;
@@ -161,7 +158,7 @@ void main() {
                 if (g <= 0.0) continue;
                 float dist = length(d);
 #if ISM
-                g *= ism_visible(map, -d, dist, n[q]);
+                g *= ism_visibility_at(s_c[j].w, ism_basis_scale(b.xyz), -d, dist, b.xyz, n[q]);
                 if (g <= 0.0) continue;
 #endif
                 vec4 c = s_c[j];
