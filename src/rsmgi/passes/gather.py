@@ -58,6 +58,14 @@ def _gbuffer_textures(stage: Stage, f, prog) -> dict:
     return {"u_position": gbuf.position, "u_normal": gbuf.normal}
 
 
+def gather_groups(size: tuple[int, int], k: int, tile: tuple[int, int, int]) -> tuple[int, int]:
+    """The work groups of a gather over the VPLs: one per tile of one K×K sub-image and
+    VPL subset, the K² subsets of a tile consecutive along x (gather_uniforms.glsl
+    gather_group): subsets sharing a screen region's G-buffer reads run together."""
+    (w, h), (tx, ty, px) = size, tile
+    return _groups(_groups(w, k), tx) * k * k, _groups(_groups(h, k), ty * px)
+
+
 def bind_vpl_sum(stage: Stage, f, prog, textures: dict, size: tuple[int, int], k: int) -> None:
     """What a per-pixel sum over the VPLs reads (gather_uniforms.glsl): `textures`, the
     stage's imperfect shadow maps where it has them, the VPLs and their uniforms."""
@@ -107,13 +115,10 @@ class TiledGather(Stage):
         self.irradiance = ctx.texture(self.size, 4, dtype="f2" if k > 1 else "f4")
 
     def execute(self, f) -> None:
-        w, h = self.size
         k = self.k
-        tx, ty, px = self.tile
         bind_vpl_sum(self, f, self.prog, _gbuffer_textures(self, f, self.prog), self.size, k)
         self.irradiance.bind_to_image(OUT_IMAGE, read=False, write=True)
-        # One work group per tile of one K×K sub-image (z = the VPL subset).
-        self.prog.run(_groups(_groups(w, k), tx), _groups(_groups(h, k), ty * px), k * k)
+        self.prog.run(*gather_groups(self.size, k, self.tile))
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         self.put(f, "irradiance", self.irradiance)
 

@@ -21,7 +21,7 @@ import moderngl
 
 from ..gpu import compute, set_uniforms
 from .defines import DEFINES, OUT_IMAGE, OUT_IMAGE_2
-from .gather import bind_vpl_sum, tile_override
+from .gather import bind_vpl_sum, gather_groups, tile_override
 from .stage import Stage, StageSpec
 
 # Work-group shape: TILE_X × TILE_Y threads, PIXELS pixels each (as gather.py's), as
@@ -29,10 +29,6 @@ from .stage import Stage, StageSpec
 # gather: 16×8 threads of 2 pixels 1.202 ms with ISM, 16×16 of 1 1.289, 32×8 of 1 1.349;
 # docs/benchmarks.md). RSMGI_GLOSSY_TILE="x,y,p" overrides it (bench/gather_tiles.sh).
 GLOSSY_TILE = tile_override("RSMGI_GLOSSY_TILE") or (16, 8, 2)
-
-
-def _groups(n: int, size: int) -> int:
-    return (n + size - 1) // size
 
 
 class GlossyGather(Stage):
@@ -70,9 +66,7 @@ class GlossyGather(Stage):
         units = {"radiance": OUT_IMAGE, "irradiance": OUT_IMAGE_2}
         for role, image in self.images.items():
             image.bind_to_image(units[role], read=False, write=True)
-        w, h, k = *self.size, self.k
-        tx, ty, px = self.tile
-        self.prog.run(_groups(_groups(w, k), tx), _groups(_groups(h, k), ty * px), k * k)
+        self.prog.run(*gather_groups(self.size, self.k, self.tile))
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         for role, image in self.images.items():
             self.put(f, role, image)

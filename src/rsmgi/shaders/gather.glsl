@@ -36,7 +36,8 @@ shared uint s_count;
 #include "tile_box.glsl"
 
 void main() {
-    int sx = int(gl_WorkGroupID.z) % u_k, sy = int(gl_WorkGroupID.z) / u_k;
+    uvec3 group = gather_group();
+    int sx = int(group.z) % u_k, sy = int(group.z) / u_k;
     ivec2 size = u_image_size;
     uint tid = gl_LocalInvocationIndex;
     if (tid == 0u) s_count = 0u;
@@ -48,8 +49,8 @@ void main() {
     bool live[PIXELS], inside[PIXELS];
     vec3 lo = vec3(1e30), hi = vec3(-1e30);
     for (int q = 0; q < PIXELS; ++q) {
-        ivec2 sub = ivec2(gl_WorkGroupID.x * TILE_X + gl_LocalInvocationID.x,
-                          (gl_WorkGroupID.y * TILE_Y + gl_LocalInvocationID.y) * PIXELS + q);
+        ivec2 sub = ivec2(group.x * TILE_X + gl_LocalInvocationID.x,
+                          (group.y * TILE_Y + gl_LocalInvocationID.y) * PIXELS + q);
         px[q] = sub * u_k + ivec2(sx, sy);
 #if COMPACT
         vec4 p4 = compact_position(min(px[q], size - 1), n[q]);
@@ -76,7 +77,7 @@ void main() {
     vec3 centre = 0.5 * (lo + hi), half_extent = 0.5 * (hi - lo);
 
     int per_subset = u_count / (u_k * u_k);
-    int first = int(gl_WorkGroupID.z) * per_subset;
+    int first = int(group.z) * per_subset;
     for (int base = 0; base < per_subset; base += THREADS) {
         // Stage one batch, keeping only VPLs that can light some point of the tile.
         int idx = base + int(tid);

@@ -6,6 +6,14 @@ uniform int u_k;
 uniform int u_count;           // all VPLs; subset s is [s·M, (s+1)·M), M = count / k²
 uniform float u_clamp2;        // global d_min², or 0: each VPL's disc (vpl.glsl)
 uniform float u_clamp_cap2;    // the largest disc radius²
+
+// A work group's tile of its sub-image (xy) and its VPL subset (z). The K² subsets of a
+// tile are consecutive groups (x = tile·K² + subset, passes/gather.py gather_groups), so
+// the groups that read one region of the G-buffer run together and share its cache lines.
+uvec3 gather_group() {
+    uint kk = uint(u_k * u_k);
+    return uvec3(gl_WorkGroupID.x / kk, gl_WorkGroupID.y, gl_WorkGroupID.x % kk);
+}
 // What the gathers stage with each VPL for its ISM lookups (ism_lookup.glsl), or 0 without.
 #if ISM
 #include "ism_lookup.glsl"

@@ -72,7 +72,8 @@ vec3 vpl_emission(vec4 b, vec4 c, vec4 d, vec3 w) {
 }
 
 void main() {
-    int sx = int(gl_WorkGroupID.z) % u_k, sy = int(gl_WorkGroupID.z) / u_k;
+    uvec3 group = gather_group();
+    int sx = int(group.z) % u_k, sy = int(group.z) / u_k;
     uint tid = gl_LocalInvocationIndex;
     if (tid == 0u) {
         s_count = 0u;
@@ -88,8 +89,8 @@ void main() {
     bool any_glossy = false, any_live = false;
     vec3 lo = vec3(1e30), hi = vec3(-1e30);
     for (int q = 0; q < PIXELS; ++q) {
-        ivec2 sub = ivec2(gl_WorkGroupID.x * TILE_X + gl_LocalInvocationID.x,
-                          (gl_WorkGroupID.y * TILE_Y + gl_LocalInvocationID.y) * PIXELS + q);
+        ivec2 sub = ivec2(group.x * TILE_X + gl_LocalInvocationID.x,
+                          (group.y * TILE_Y + gl_LocalInvocationID.y) * PIXELS + q);
         px[q] = sub * u_k + ivec2(sx, sy);
         inside[q] = all(lessThan(px[q], u_image_size));
         ivec2 at = min(px[q], u_image_size - 1);
@@ -127,7 +128,7 @@ void main() {
     vec3 centre = 0.5 * (lo + hi), half_extent = 0.5 * (hi - lo);
 
     int per_subset = u_count / (u_k * u_k);
-    int first = int(gl_WorkGroupID.z) * per_subset;
+    int first = int(group.z) * per_subset;
     for (int start = 0; start < per_subset; start += THREADS) {
         int idx = start + int(tid);
         if (idx < per_subset) {
