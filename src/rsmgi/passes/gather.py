@@ -124,7 +124,9 @@ class TiledGather(Stage):
 
 
 class InterleavedGather(TiledGather):
-    TILE = (16, 16, 1)
+    """The same pass with K > 1: 16×8 threads of 2 pixels, as the tiled gather, measured
+    fastest once a tile's K² subsets ran as consecutive groups (16×16×1 before;
+    docs/benchmarks.md, nineteenth session)."""
 
 
 class InterleaveFilter(Stage):

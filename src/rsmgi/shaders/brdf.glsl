@@ -5,15 +5,15 @@
 //   α = max(roughness, floor)² (scene/material.py gives the floors and why).
 // A surface of roughness < 0 (LAMBERT_ROUGHNESS) is Lambertian: f = base/π.
 
-float ggx_d(float n_h, float a2) {
+// D·V: GGX's D = α²/(π t²), t = (n·h)²(α² − 1) + 1, times height-correlated Smith's
+// V = 0.5/(n·l √((n·v)²(1 − α²) + α²) + n·v √((n·l)²(1 − α²) + α²)), with one reciprocal
+// for both (the glossy gather's pairs queue for the special-function unit). Neither
+// factor's denominator vanishes: t ≥ α² and n·v ≥ 1e-4 (gltf_split), with α above its floor.
+float ggx_dv(float n_h, float n_l, float n_v, float a2) {
     float t = n_h * n_h * (a2 - 1.0) + 1.0;
-    return a2 / (PI * t * t);
-}
-
-float smith_v(float n_l, float n_v, float a2) {
     float gv = n_l * sqrt(n_v * n_v * (1.0 - a2) + a2);
     float gl = n_v * sqrt(n_l * n_l * (1.0 - a2) + a2);
-    return 0.5 / max(gv + gl, 1e-30);
+    return 0.5 * a2 / (PI * t * t * max(gv + gl, 1e-30));
 }
 
 // f(l, v) for unit world vectors toward the light (l) and the viewer (v) at normal n, as
@@ -32,7 +32,7 @@ vec3 gltf_split(float metallic, float roughness, float floor_roughness, vec3 n, 
     float n_h = clamp(dot(n, h), 0.0, 1.0), v_h = clamp(dot(v, h), 0.0, 1.0);
     float r = max(roughness, floor_roughness), a2 = r * r * r * r, m = metallic;
     float s = 1.0 - v_h, s2 = s * s, s5 = s2 * s2 * s;
-    float dv = ggx_d(n_h, a2) * smith_v(n_l, n_v, a2);
+    float dv = ggx_dv(n_h, n_l, n_v, a2);
     float a = DIELECTRIC_F0 * (1.0 - m) * (1.0 - s5) + s5, b = m * (1.0 - s5);
     return vec3(a * dv, (1.0 - a) * (1.0 - m) / PI + b * dv, b * (1.0 - m) / PI);
 }

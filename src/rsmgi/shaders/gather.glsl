@@ -99,11 +99,15 @@ void main() {
             vec3 flux = s_c[j].rgb;
             for (int q = 0; q < PIXELS; ++q) {
                 vec3 d = a.xyz - pos[q];
-                float w = vpl_geometry_pi(d, n[q], b.xyz, a.w);  // 1/π at the end
 #if ISM
+                float r;  // 1/|d|
+                float w = vpl_geometry_pi_r(d, n[q], b.xyz, a.w, r);  // 1/π at the end
                 if (w > 0.0) {  // only pairs that carry light pay for the lookup
-                    w *= ism_visibility_at(s_c[j].w, b.w, -d, length(d), b.xyz, n[q]);
+                    float dist = dot(d, d) * r;
+                    w *= ism_visibility_at(s_c[j].w, b.w, -d, dist, b.xyz, n[q]);
                 }
+#else
+                float w = vpl_geometry_pi(d, n[q], b.xyz, a.w);  // 1/π at the end
 #endif
                 acc[q] += flux * w;
             }

@@ -155,9 +155,10 @@ void main() {
                 bool ours = glossy[q] || b.w >= 0.0;  // both diffuse: the glossy part is 0
                 if (!live[q] || (DIFFUSE == 0 && !ours)) continue;
                 vec3 d = a.xyz - x[q];
-                float g = vpl_geometry_pi(d, n[q], b.xyz, a.w);
+                float r;  // 1/|d|
+                float g = vpl_geometry_pi_r(d, n[q], b.xyz, a.w, r);
                 if (g <= 0.0) continue;
-                float dist = length(d);
+                float dist = dot(d, d) * r;
 #if ISM
                 g *= ism_visibility_at(s_c[j].w, ism_basis_scale(b.xyz), -d, dist, b.xyz, n[q]);
                 if (g <= 0.0) continue;
@@ -169,7 +170,7 @@ void main() {
                     continue;
                 }
 #endif
-                vec3 l = d / dist;
+                vec3 l = d * r;
                 vec3 e = vpl_emission(b, c, s_d[j], -l);
 #if DIFFUSE
                 // Demodulated by the base colour (see the top): f = k.x + base·k.y − base²·k.z
