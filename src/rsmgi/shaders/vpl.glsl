@@ -32,6 +32,15 @@ float vpl_geometry_pi(vec3 d, vec3 n_x, vec3 n_y, float inv_clamp2) {
     return max(dot(n_x, d), 0.0) * max(-dot(n_y, d), 0.0) * inv * min(inv, inv_clamp2);
 }
 
+// The same, from one inverse square root that also gives 1/|d| (r), for the loops that
+// need the distance too (ISM lookups, glossy lobes): the special-function unit, a quarter
+// of the FMA rate or less, is what their pairs queue for, and this spares one of its ops.
+float vpl_geometry_pi_r(vec3 d, vec3 n_x, vec3 n_y, float inv_clamp2, out float r) {
+    r = inversesqrt(max(dot(d, d), 1e-12));
+    float inv = r * r;
+    return max(dot(n_x, d), 0.0) * max(-dot(n_y, d), 0.0) * inv * min(inv, inv_clamp2);
+}
+
 // The distance clamp, split with the near field (docs/technique.md): a VPL stands for a
 // patch of lit surface of area A = Φ/M (flux over exitance), and no point receives more
 // from it than from a disc of that area, so its 1/d² is clamped at a multiple of the
