@@ -4,7 +4,7 @@ shadow maps, and with --glossy off (every surface Lambertian) to show what the g
 shading changes; Mitsuba renders the glTF materials with `principled` (reference/brdf.py).
 
     python3 bench/glossy.py [--size 128x96] [--spp 1024] [--vpls 1024] [--out DIR]
-                            [--indirect-scale 0.5]
+                            [--indirect-scale 0.5] [--glossy-scale 1]
 
 Per row: direct and indirect mean ratio (luminance), their relative L1 against the
 reference's own noise, where the brightest 1% of the combined image's pixels lie (the
@@ -124,18 +124,28 @@ def main() -> None:
     p.add_argument("--scene", default="glossyroom")
     p.add_argument("--out", type=Path)
     p.add_argument("--indirect-scale", type=float, default=1.0, help="rsmgi's --indirect-scale")
+    p.add_argument(
+        "--glossy-scale",
+        type=float,
+        nargs="+",
+        default=[1.0],
+        help="rsmgi's --glossy-scale (several: a row each, one reference)",
+    )
     a = p.parse_args()
     w, h = (int(v) for v in a.size.split("x"))
     scene = load(a.scene)
     ref = render_references(scene, w, h, a.spp, 1)
     ctx = create_context()
     print(f"{a.scene} {w}×{h}, {a.vpls} VPLs interleaved, Mitsuba {ref.variant} {ref.spp} spp")
-    print("| glossy | visibility | direct ratio | indirect ratio | indirect rel L1 / noise | "
-          "highlights | > 2× | > 2× (5×5 σ) | > 2×, 4×4 a pixel | the same, 5×5 σ |\n"
-          "|---|---|---|---|---|---|---|---|---|---|")  # fmt: skip
-    for glossy, visibility in CASES:
+    print("| glossy | glossy scale | visibility | direct ratio | indirect ratio | "
+          "indirect rel L1 / noise | highlights | > 2× | > 2× (5×5 σ) | > 2×, 4×4 a pixel | "
+          "the same, 5×5 σ |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|")  # fmt: skip
+    cases = [(g, v, gs) for g, v in CASES for gs in (a.glossy_scale if g == "on" else [1.0])]
+    for glossy, visibility, glossy_scale in cases:
         s = RenderSettings(width=w, height=h, vpls=a.vpls, glossy=glossy, visibility=visibility,
-                           indirect="interleaved", indirect_scale=a.indirect_scale)  # fmt: skip
+                           indirect="interleaved", indirect_scale=a.indirect_scale,
+                           glossy_scale=glossy_scale)  # fmt: skip
         with Renderer(ctx, s, scene=scene) as r:
             result = compare(r, scene, ref)
             r_gbuffer = {n: read_texture(getattr(r.frame.gbuffer, n), 4).astype(np.float64)
@@ -146,6 +156,7 @@ def main() -> None:
         i = c["indirect"]
         cells = [
             glossy,
+            f"{glossy_scale:g}",
             visibility,
             f"{lum_ratio(c['direct']):.3f}",
             f"{lum_ratio(i):.3f} ± {np.mean(i['mean_ratio_noise']):.3f}",
@@ -157,11 +168,11 @@ def main() -> None:
         sampled = supersampled_indirect(ctx, scene, s)
         cells += [f"{100 * above_twice(sampled, ia, ib, mask):.2f}%",
                   f"{100 * above_twice(sampled, ia, ib, mask, 5):.2f}%"]  # fmt: skip
-        if glossy == "on" and visibility == "none":
+        if glossy == "on" and visibility == "none" and glossy_scale == a.glossy_scale[0]:
             print(f"mapping: Mitsuba's principled over the glTF BRDF on rsmgi's direct light: "
                   f"{mapping_ratio(r_gbuffer, images['direct'][0], scene):.3f}")  # fmt: skip
         print("| " + " | ".join(cells) + " |", flush=True)
-        if a.out is not None and glossy == "on" and visibility == "ism":
+        if a.out is not None and glossy == "on" and visibility == "ism" and glossy_scale == 0.5:
             from rsmgi.reference.figure import write_figure
 
             a.out.mkdir(parents=True, exist_ok=True)

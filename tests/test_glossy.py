@@ -471,7 +471,8 @@ def test10_one_filter_for_both_signals_is_two_filters(ctx):
     from helpers import run_stage
     from rsmgi.passes.gather import InterleaveFilter
 
-    r = render(ctx, load("glossyroom"), indirect="interleaved", glossy="on", **SMALL)
+    r = render(ctx, load("glossyroom"), indirect="interleaved", glossy="on", glossy_scale=1.0,
+               **SMALL)  # fmt: skip
     assert "glossy-filter" not in [s.name for s in r.stages]
     f = r.frame
     w, h = SMALL["width"], SMALL["height"]
@@ -503,7 +504,7 @@ def test11_the_one_pass_gather_is_the_two_gathers(ctx, indirect, visibility, sca
     from rsmgi.passes.glossy import GlossyGather
 
     r = render(ctx, load("glossyroom"), indirect=indirect, glossy="on", visibility=visibility,
-               indirect_scale=scale, **SMALL)  # fmt: skip
+               indirect_scale=scale, glossy_scale=1.0, **SMALL)  # fmt: skip
     names = [s.name for s in r.stages]
     assert "glossy" not in names and type(r.stages[names.index("indirect")]).__name__ == (
         "GlossyDiffuseGather"
@@ -539,6 +540,48 @@ def test11_the_one_pass_gather_is_the_two_gathers(ctx, indirect, visibility, sca
     assert peak > 0 and np.abs(alone_s).max() > 0.01 * peak
     np.testing.assert_allclose(ours, expect, rtol=2e-3, atol=1e-4 * peak)
     assert ours_e.min() >= -1e-6 * peak and ours_s.min() >= -1e-6 * peak
+    r.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize("visibility", ["none", "ism"])
+def test11b_the_half_glossy_part_and_the_diffuse_gather_are_the_one_pass_gather(
+    ctx, visibility
+):
+    """--glossy-scale 0.5: the interleaved gather at full resolution is the
+    diffuse one, and the glossy part comes from half resolution, where GlossyDeltaGather
+    visits only the pairs with a glossy end. On the same (half) G-buffer, the diffuse
+    gather's irradiance plus the delta gather's is the one-pass gather's irradiance, and
+    the radiances are the same, to float rounding (the VPLs staged in another order). In
+    the frame, the filter adds the upsampled difference to the full-resolution one."""
+    from helpers import run_stage
+    from rsmgi.passes.gather import InterleavedGather
+    from rsmgi.passes.glossy import GlossyDiffuseGather
+
+    r = render(ctx, load("glossyroom"), indirect="interleaved", glossy="on",
+               visibility=visibility, glossy_scale=0.5, **SMALL)  # fmt: skip
+    stages = {s.name: type(s).__name__ for s in r.stages}
+    assert stages["indirect"] == "InterleavedGather" and stages["glossy"] == "GlossyDeltaGather"
+    assert r.stage("filter").spec.inputs["add"] == "glossy-delta"
+    f = r.frame
+    half = f["gbuffer-half"]
+    size = {"width": (SMALL["width"] + 1) // 2, "height": (SMALL["height"] + 1) // 2, "k": 4}
+    ism = {"ism": f["ism"]} if visibility == "ism" else {}
+    given = {"gbuffer": half, "vpls": f.vpls, "camera": f["camera"], **ism}
+    common = {"sphere": f.sphere, "params": f.params, **size}
+    roles = {"irradiance": "irradiance-raw", "radiance": "glossy-half"}
+    one, _ = run_stage(ctx, GlossyDiffuseGather, given, roles, **common)
+    plain, _ = run_stage(ctx, InterleavedGather, {"gbuffer": half, "vpls": f.vpls, **ism},
+                         {"irradiance": "irradiance-far"}, **common)  # fmt: skip
+    delta = raw_texture(f["glossy-delta-raw"])[..., :3]
+    expect = raw_texture(one["irradiance-raw"])[..., :3]
+    peak = np.abs(expect).max()
+    assert peak > 0 and np.abs(delta).max() > 0.01 * peak  # the glossy ends change it
+    ours = raw_texture(plain["irradiance-far"])[..., :3] + delta
+    np.testing.assert_allclose(ours, expect, rtol=2e-3, atol=2e-3 * peak)
+    radiance = raw_texture(one["glossy-half"])[..., :3]
+    np.testing.assert_allclose(raw_texture(f["glossy-raw"])[..., :3], radiance, rtol=2e-3,
+                               atol=2e-3 * np.abs(radiance).max())  # fmt: skip
     r.release()
     assert ctx.error == "GL_NO_ERROR"
 

@@ -143,6 +143,12 @@ class BuildConfig:
         "colour (off); auto: on where the scene has a glTF material (docs/technique.md)",
         GLOSSIES,
     )  # fmt: skip
+    glossy_scale: float = setting(
+        1.0, "with --glossy and --indirect interleaved at full resolution: 0.5 gathers the "
+        "glossy part of the indirect light at half resolution (depth/normal-aware "
+        "upsampling) beside the diffuse part at full, for less of the glossy cost (not yet "
+        "timed on a GPU: docs/benchmarks.md); 1: both at full", INDIRECT_SCALES,
+    )  # fmt: skip
     gi: bool = setting(True, "indirect light (--no-gi: direct only, indirect exactly 0)")
 
     def __post_init__(self) -> None:

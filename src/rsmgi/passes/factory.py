@@ -22,7 +22,7 @@ from .compose import CombinedView, Compose, IndirectView, NoIndirect
 from .direct import DirectStage
 from .gather import InterleavedGather, InterleaveFilter, InterleaveFilterPair, TiledGather
 from .gbuffer import GBufferStage
-from .glossy import GlossyDiffuseGather, GlossyGather
+from .glossy import GlossyDeltaGather, GlossyDiffuseGather, GlossyGather
 from .ism import IsmStage, RasterIsmStage
 from .nearfield import PATTERN, NearField, RsmNearField
 from .resample import Downsample, Upsample, UpsamplePair
@@ -132,6 +132,8 @@ def unused_settings(config: BuildConfig) -> set[str]:
         unused |= {"splat_threshold", "radius_scale"}
     if config.visibility != "ism":
         unused |= {"ism_quality", "ism_size", "ism_points", "ism_splat"}
+    if not (glossy(config) and _interleaved(config) and config.indirect_scale == 1):
+        unused.add("glossy_scale")
     return unused
 
 
@@ -209,6 +211,9 @@ CATALOGUE: dict[str, Output] = {
             "demodulated by the base colour (docs/technique.md)",
             scaled=True,
         ),
+        data("glossy-delta-raw", "what glossy ends change in the irradiance, interleaved"),
+        data("glossy-delta-half", "what glossy ends change in the irradiance, half resolution"),
+        data("glossy-delta", "what glossy ends change in the irradiance (--glossy-scale 0.5)"),
         radiance("glossy-raw", "glossy before the filter", scaled=True),
         radiance("glossy-half", "glossy at half resolution", scaled=True),
         radiance(
@@ -375,8 +380,11 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     if cls in (SphereSplat, QuadSplat):
         inputs["camera"] = "camera"
     # A gather makes the glossy part in its own pass (GlossyDiffuseGather), at its
-    # resolution: one geometry term and shadow-map lookup a pair for both.
-    one_pass = glossy(config) and gathers
+    # resolution: one geometry term and shadow-map lookup a pair for both. With
+    # --glossy-scale 0.5 the interleaved gather at full resolution is the diffuse one, and
+    # the glossy part comes from half resolution (_half_glossy_stages), added in the filter.
+    split = glossy(config) and interleaved and not half and config.glossy_scale < 1
+    one_pass = glossy(config) and gathers and not split
     glossy_out = "glossy-half" if half else "glossy"
     if one_pass:
         cls = GlossyDiffuseGather
@@ -402,9 +410,13 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     pattern = k if interleaved else PATTERN
     # The glossy radiance is interleaved with the same K at the irradiance's resolution:
     # then one filter takes both signals (the weights and the G-buffer's taps shared).
-    fuse = glossy(config) and interleaved and (one_pass or not half)
+    fuse = glossy(config) and interleaved and (one_pass or not half) and not split
     filter_cls, filter_outputs = InterleaveFilter, {"irradiance": out}
-    if glossy(config) and not one_pass:
+    filter_options = {}
+    if split:
+        stages += _half_glossy_stages(config, k, visibility)
+        filter_inputs["add"], filter_options["precise_add"] = "glossy-delta", False
+    elif glossy(config) and not one_pass:
         stages += _glossy_stages(config, k, visibility, filtered=not fuse)
     if fuse:
         filter_cls, filter_inputs["raw2"] = InterleaveFilterPair, "glossy-raw"
@@ -428,6 +440,7 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
             width=iw,
             height=ih,
             k=pattern,
+            **filter_options,
         ),
     ]
     if half:
@@ -437,6 +450,29 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
         up_inputs.update(_same("gbuffer-half", "gbuffer", "camera"))
         stages.append(_spec(up_cls, "upsample", up_inputs, up_outputs, width=w, height=h))
     return stages
+
+
+def _half_glossy_stages(config: BuildConfig, k: int, visibility: dict) -> list[StageSpec]:
+    """The glossy part at half resolution beside the diffuse gather at full
+    (--glossy-scale 0.5): the G-buffer halved, the pairs with a glossy end gathered there
+    (GlossyDeltaGather: the glossy radiance and what they change in the irradiance, both
+    demodulated), filtered together and upsampled together to full resolution."""
+    w, h = config.width, config.height
+    half = {"width": (w + 1) // 2, "height": (h + 1) // 2}
+    low = {"gbuffer": "gbuffer-half", "camera": "camera"}
+    return [
+        _spec(Downsample, "downsample", {"gbuffer": "gbuffer"}, _same("gbuffer-half"),
+              width=w, height=h, albedo=True, depth=False),
+        _spec(GlossyDeltaGather, "glossy", {**low, "vpls": "vpls", **visibility},
+              {"irradiance": "glossy-delta-raw", "radiance": "glossy-raw"}, k=k, **half),
+        _spec(InterleaveFilterPair, "glossy-filter",
+              {"raw": "glossy-delta-raw", "raw2": "glossy-raw", **low},
+              {"irradiance": "glossy-delta-half", "radiance": "glossy-half"}, k=k, **half),
+        _spec(UpsamplePair, "glossy-upsample",
+              {"low": "glossy-delta-half", "low2": "glossy-half",
+               **_same("gbuffer-half", "gbuffer", "camera")},
+              {"irradiance": "glossy-delta", "radiance": "glossy"}, width=w, height=h),
+    ]  # fmt: skip
 
 
 def _glossy_stages(

@@ -139,7 +139,13 @@ class InterleaveFilter(Stage):
     makes = ("irradiance",)
 
     def __init__(
-        self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, k: int
+        self,
+        ctx: moderngl.Context,
+        spec: StageSpec,
+        width: int,
+        height: int,
+        k: int,
+        precise_add: bool = True,
     ) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
@@ -153,8 +159,9 @@ class InterleaveFilter(Stage):
         # where it adds a full-precision signal (the tiled gather's smooth sum under the
         # near field), else half floats too: the signal has passed through them already
         # (the interleaved gather's output, the horizontal pass), and compose then reads 8
-        # bytes a pixel instead of 16.
-        out = "f4" if add else "f2"
+        # bytes a pixel instead of 16. `precise_add` False: the added signal has passed
+        # through half floats too (the glossy part's upsampled difference, --glossy-scale).
+        out = "f4" if add and precise_add else "f2"
         fmt = {"f2": "rgba16f", "f4": "rgba32f"}
         self.progs = [
             compute(

@@ -6,6 +6,10 @@ interleave filter when K > 1. Compose adds it to the indirect radiance.
 
 needs: gbuffer, vpls, camera, [ism]  ->  makes: radiance (W/(m² sr), signed)
 
+GlossyDeltaGather: the same pass over the pairs with a glossy end only, its irradiance
+the difference they make to the diffuse gather's, which then runs at full resolution
+beside it (`--glossy-scale 0.5`).
+
 GlossyDiffuseGather: the same pass making the diffuse irradiance of the gathers
 (gather.py) as well, wherever a gather runs (full or half resolution): one loop over the
 pairs, each pair's geometry term and shadow-map lookup computed once for both. Its two
@@ -35,6 +39,7 @@ class GlossyGather(Stage):
     needs = ("gbuffer", "vpls", "camera")
     may_need = ("ism",)
     makes = ("radiance",)
+    delta = False
 
     def __init__(
         self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, k: int = 1
@@ -52,6 +57,7 @@ class GlossyGather(Stage):
             "OUT_MAX": "65504.0" if k > 1 else "3.0e38",
             "ISM": int(self.has("ism")),
             "DIFFUSE": int("irradiance" in self.makes),
+            "DELTA": int(self.delta),
         }
         self.prog = compute(ctx, "glossy.glsl", defines)
         # as gather.py's: K > 1 feeds the filter alone, in half floats
@@ -74,3 +80,12 @@ class GlossyGather(Stage):
 
 class GlossyDiffuseGather(GlossyGather):
     makes = ("irradiance", "radiance")
+
+
+class GlossyDeltaGather(GlossyGather):
+    """GlossyDiffuseGather's pass over the pairs with a glossy end only, its irradiance
+    what they change in the diffuse gather's (`--glossy-scale 0.5`: this pass at half
+    resolution, the diffuse gather at full, and the upsampled difference added to it)."""
+
+    makes = ("irradiance", "radiance")
+    delta = True

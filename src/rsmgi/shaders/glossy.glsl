@@ -27,6 +27,12 @@
 // that the filter smoothed, and a textured metal's indirect light went negative at its
 // texture's edges (28% mean error against the unfiltered gather on a checker).
 //
+// With DELTA as well (passes/glossy.py GlossyDeltaGather, `--glossy-scale 0.5`: the glossy
+// part at half the resolution of the diffuse gather that makes the rest), pairs of a
+// Lambertian receiver and a diffuse VPL are skipped again, and the irradiance output takes
+// only what the pairs with a glossy end change in DIFFUSE's: π²·G·(k.y − base·k.z)·e_v −
+// G·Φ. Added to the diffuse gather's irradiance it is DIFFUSE's again, still demodulated.
+//
 // On the H200 the pair loop is not bound by arithmetic: evaluating each surface's half of
 // the BRDF once (F0, α², Smith's root) and staging it, which cut the square roots and
 // reciprocals of a pair from 17 to 7, made this pass slower (0.652 → 0.810 ms at 1080p,
@@ -40,6 +46,8 @@
 #endif
 
 #if defined COMPUTE_SHADER
+// Every pair visited (DIFFUSE alone), or only those with a glossy end.
+#define ALL_PAIRS (DIFFUSE != 0 && DELTA == 0)
 layout(local_size_x = TILE_X, local_size_y = TILE_Y) in;
 layout(std430, binding = VPL_BINDING) readonly buffer VplBuffer { Vpl vpls[]; };
 layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
@@ -135,7 +143,7 @@ void main() {
             Vpl w = vpls[first + idx];
             vec3 p = w.position.xyz - u_origin;
             bool lit = any(greaterThan(w.flux.rgb + w.incident.rgb, vec3(0.0)));
-            bool wanted = DIFFUSE != 0 || tile_glossy || w.normal.w >= 0.0;
+            bool wanted = ALL_PAIRS || tile_glossy || w.normal.w >= 0.0;
             if (lit && wanted && vpl_faces_box(p, w.normal.xyz, centre, half_extent)) {
                 uint slot = atomicAdd(s_count, 1u);
                 s_a[slot] = vec4(p, vpl_inv_clamp2(w, u_clamp2, u_clamp_cap2));
@@ -153,7 +161,7 @@ void main() {
             vec4 a = s_a[j], b = s_b[j];
             for (int q = 0; q < PIXELS; ++q) {
                 bool ours = glossy[q] || b.w >= 0.0;  // both diffuse: the glossy part is 0
-                if (!live[q] || (DIFFUSE == 0 && !ours)) continue;
+                if (!live[q] || (!ALL_PAIRS && !ours)) continue;
                 vec3 d = a.xyz - x[q];
                 float r;  // 1/|d|
                 float g = vpl_geometry_pi_r(d, n[q], b.xyz, a.w, r);
@@ -177,6 +185,9 @@ void main() {
                 vec3 k = glossy[q] ? gltf_split(lobe[q].y, lobe[q].x, VPL_ROUGHNESS_MIN, n[q], l,
                                                 v[q]) : vec3(0.0, 1.0 / PI, 0.0);
                 acc_d[q] += (g * PI * PI) * (k.y - base[q] * k.z) * e;
+#if DELTA
+                acc_d[q] -= g * c.rgb;  // the diffuse gather's term for this pair
+#endif
                 acc[q] += (g * k.x) * e;
 #else
                 vec3 lambert = diffuse_brdf(base[q]);
