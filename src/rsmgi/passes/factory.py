@@ -471,7 +471,8 @@ def _half_glossy_stages(config: BuildConfig, k: int, visibility: dict) -> list[S
         _spec(UpsamplePair, "glossy-upsample",
               {"low": "glossy-delta-half", "low2": "glossy-half",
                **_same("gbuffer-half", "gbuffer", "camera")},
-              {"irradiance": "glossy-delta", "radiance": "glossy"}, width=w, height=h),
+              {"irradiance": "glossy-delta", "radiance": "glossy"}, width=w, height=h,
+              half_floats=True),
     ]  # fmt: skip
 
 

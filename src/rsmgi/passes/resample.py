@@ -90,12 +90,23 @@ class Upsample(Stage):
     needs = ("low", "gbuffer-half", "gbuffer", "camera")
     makes = ("irradiance",)
 
-    def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        spec: StageSpec,
+        width: int,
+        height: int,
+        half_floats: bool = False,
+    ) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
         self.second = len(self.makes) == 2  # UpsamplePair: low2 -> radiance as well
-        self.prog = compute(ctx, "upsample.glsl", {**DEFINES, "SECOND": int(self.second)})
-        self.images = [ctx.texture(self.size, 4, dtype="f4") for _ in self.makes]
+        # half_floats: what passed through half floats already (--glossy-scale 0.5's glossy
+        # part, which the filter and compose then read at 8 bytes a pixel instead of 16)
+        dtype, fmt = ("f2", "rgba16f") if half_floats else ("f4", "rgba32f")
+        defines = {**DEFINES, "SECOND": int(self.second), "OUT_FORMAT": fmt}
+        self.prog = compute(ctx, "upsample.glsl", defines)
+        self.images = [ctx.texture(self.size, 4, dtype=dtype) for _ in self.makes]
 
     def execute(self, f) -> None:
         half = self.get(f, "gbuffer-half")

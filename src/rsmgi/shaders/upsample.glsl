@@ -5,10 +5,10 @@
 
 #if defined COMPUTE_SHADER
 layout(local_size_x = IMAGE_GROUP, local_size_y = IMAGE_GROUP) in;
-layout(rgba32f, binding = OUT_IMAGE) writeonly uniform image2D u_out;
+layout(OUT_FORMAT, binding = OUT_IMAGE) writeonly uniform image2D u_out;
 uniform sampler2D u_low_irradiance;
 #if SECOND  // a second signal of the same pixels (the glossy radiance), the same weights
-layout(rgba32f, binding = OUT_IMAGE_2) writeonly uniform image2D u_out_2;
+layout(OUT_FORMAT, binding = OUT_IMAGE_2) writeonly uniform image2D u_out_2;
 uniform sampler2D u_low_second;
 #endif
 uniform sampler2D u_low_position;
