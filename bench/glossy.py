@@ -4,7 +4,7 @@ shadow maps, and with --glossy off (every surface Lambertian) to show what the g
 shading changes; Mitsuba renders the glTF materials with `principled` (reference/brdf.py).
 
     python3 bench/glossy.py [--size 128x96] [--spp 1024] [--vpls 1024] [--out DIR]
-                            [--indirect-scale 0.5] [--glossy-scale 1]
+                            [--indirect-scale 0.5] [--glossy-scale 1 0.5]
 
 Per row: direct and indirect mean ratio (luminance), their relative L1 against the
 reference's own noise, where the brightest 1% of the combined image's pixels lie (the
@@ -172,12 +172,14 @@ def main() -> None:
             print(f"mapping: Mitsuba's principled over the glTF BRDF on rsmgi's direct light: "
                   f"{mapping_ratio(r_gbuffer, images['direct'][0], scene):.3f}")  # fmt: skip
         print("| " + " | ".join(cells) + " |", flush=True)
-        if a.out is not None and glossy == "on" and visibility == "ism" and glossy_scale == 0.5:
+        if a.out is not None and glossy == "on" and visibility == "ism":
             from rsmgi.reference.figure import write_figure
 
             a.out.mkdir(parents=True, exist_ok=True)
-            title = f"{a.scene}: rsmgi (glossy, ISM) | Mitsuba {ref.spp} spp | error"
-            write_figure(result, a.out / f"{a.scene}-vs-mitsuba.png", title)
+            title = (f"{a.scene}: rsmgi (glossy scale {glossy_scale:g}, ISM) | Mitsuba "
+                     f"{ref.spp} spp | error")  # fmt: skip
+            name = f"{a.scene}-vs-mitsuba{'' if glossy_scale == 1 else f'-glossy{glossy_scale:g}'}"
+            write_figure(result, a.out / f"{name}.png", title)
     assert ctx.error == "GL_NO_ERROR"
 
 

@@ -16,7 +16,7 @@ G="--scene glossyroom --width 1920 --height 1080 --vpls 1024 --indirect interlea
         python3 -m rsmgi bench $G $c --visibility $vis --frames 20 > "$w/$n.txt" 2>&1 ||
           echo "FAILED $n"
         echo "$vis | $c | $(grep -E '^(frame GPU|indirect|downsample|glossy|filter|upsample|compose)' \
-          "$w/$n.txt" | tr -s ' ' | cut -d' ' -f1,2 | tr '\n' ' ')"
+          "$w/$n.txt" | awk '{print $(NF-3), $(NF-2)}' | tr '\n' ' ')"
       done
     done
   done

@@ -545,15 +545,12 @@ def test11_the_one_pass_gather_is_the_two_gathers(ctx, indirect, visibility, sca
 
 
 @pytest.mark.parametrize("visibility", ["none", "ism"])
-def test11b_the_half_glossy_part_and_the_diffuse_gather_are_the_one_pass_gather(
-    ctx, visibility
-):
-    """--glossy-scale 0.5: the interleaved gather at full resolution is the
-    diffuse one, and the glossy part comes from half resolution, where GlossyDeltaGather
-    visits only the pairs with a glossy end. On the same (half) G-buffer, the diffuse
-    gather's irradiance plus the delta gather's is the one-pass gather's irradiance, and
-    the radiances are the same, to float rounding (the VPLs staged in another order). In
-    the frame, the filter adds the upsampled difference to the full-resolution one."""
+def test11b_the_half_glossy_part_and_the_diffuse_gather_are_the_one_pass_gather(ctx, visibility):
+    """--glossy-scale 0.5: the interleaved gather at full resolution is the diffuse one and
+    leaves glossy receivers 0; at half resolution GlossyDeltaGather visits only the pairs
+    with a glossy end. On the same (half) G-buffer its outputs at glossy receivers are the
+    one-pass gather's, and at Lambertian ones the diffuse gather's irradiance plus its own
+    is the one-pass gather's, to float rounding (the VPLs staged in another order)."""
     from helpers import run_stage
     from rsmgi.passes.gather import InterleavedGather
     from rsmgi.passes.glossy import GlossyDiffuseGather
@@ -573,16 +570,44 @@ def test11b_the_half_glossy_part_and_the_diffuse_gather_are_the_one_pass_gather(
     one, _ = run_stage(ctx, GlossyDiffuseGather, given, roles, **common)
     plain, _ = run_stage(ctx, InterleavedGather, {"gbuffer": half, "vpls": f.vpls, **ism},
                          {"irradiance": "irradiance-far"}, **common)  # fmt: skip
+    glossy = raw_texture(half.normal)[..., 3] >= 0
+    lit = raw_texture(half.position)[..., 3] != 0
+    assert (glossy & lit).mean() > 0.1 and (~glossy & lit).mean() > 0.1
     delta = raw_texture(f["glossy-delta-raw"])[..., :3]
     expect = raw_texture(one["irradiance-raw"])[..., :3]
     peak = np.abs(expect).max()
-    assert peak > 0 and np.abs(delta).max() > 0.01 * peak  # the glossy ends change it
-    ours = raw_texture(plain["irradiance-far"])[..., :3] + delta
-    np.testing.assert_allclose(ours, expect, rtol=2e-3, atol=2e-3 * peak)
+    lambert = raw_texture(plain["irradiance-far"])[..., :3] * ~glossy[..., None]
+    assert peak > 0 and np.abs((delta - expect)[~glossy & lit]).max() > 0.01 * peak
+    np.testing.assert_allclose(lambert + delta, expect, rtol=2e-3, atol=2e-3 * peak)
     radiance = raw_texture(one["glossy-half"])[..., :3]
     np.testing.assert_allclose(raw_texture(f["glossy-raw"])[..., :3], radiance, rtol=2e-3,
                                atol=2e-3 * np.abs(radiance).max())  # fmt: skip
+    # The full-resolution gather leaves glossy receivers 0 (and only those).
+    full_glossy = raw_texture(f.gbuffer.normal)[..., 3] >= 0
+    far = raw_texture(f["irradiance-far"])[..., :3]
+    assert np.abs(far[full_glossy]).max() == 0 and far[~full_glossy].max() > 0
     r.release()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize("visibility", ["none", "ism"])
+def test11c_the_glossy_part_at_half_resolution_is_close_to_full_and_never_negative(ctx, visibility):
+    """--glossy-scale 0.5 against 1 on the same frame: the indirect light's mean within 3%
+    and its relative L1 within 12% (measured at 192×144, 256 VPLs: +1.1% / +1.3% and 6.5% /
+    7.2% without / with ISM; at 256×192 with 1024 VPLs −0.4% and 3.5%), and no pixel below
+    0 (before the filter and the upsample kept glossy and Lambertian receivers apart, 0.6%
+    of glossyroom's pixels were, down to −8.5% of its peak)."""
+    images = {}
+    for scale in (1.0, 0.5):
+        r = render(ctx, load("glossyroom"), indirect="interleaved", glossy="on",
+                   visibility=visibility, glossy_scale=scale, width=192, height=144, vpls=256,
+                   rsm_size=128)  # fmt: skip
+        images[scale] = r.read("indirect")
+        r.release()
+    full, half = images[1.0], images[0.5]
+    assert half.min() >= -1e-6 * full.max()
+    assert abs(half.mean() / full.mean() - 1) < 0.03
+    assert np.abs(half - full).mean() / full.mean() < 0.12
     assert ctx.error == "GL_NO_ERROR"
 
 

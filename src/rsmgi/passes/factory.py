@@ -115,8 +115,20 @@ def _compact_applies(config: BuildConfig) -> bool:
     """Only the interleaved gather and its filter at full resolution read the compact
     G-buffer (the half-resolution one is point-sampled off the pixels' centres, whose rays
     it lacks). With glossy shading only the filter does: the one-pass glossy gather needs
-    the albedo and lobe of the full G-buffer."""
-    return _interleaved(config) and config.indirect_scale == 1
+    the albedo and lobe of the full G-buffer. With --glossy-scale 0.5 neither does."""
+    return _interleaved(config) and config.indirect_scale == 1 and not _split(config)
+
+
+def _split(config: BuildConfig) -> bool:
+    """--glossy-scale 0.5: the glossy part at half resolution beside the diffuse interleaved
+    gather at full (_half_glossy_stages). The stages there tell glossy receivers from
+    Lambertian ones by the G-buffer's roughness, which the compact G-buffer lacks."""
+    return (
+        glossy(config)
+        and _interleaved(config)
+        and config.indirect_scale == 1
+        and (config.glossy_scale < 1)
+    )
 
 
 def _interleaved(config: BuildConfig) -> bool:
@@ -383,8 +395,10 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     # resolution: one geometry term and shadow-map lookup a pair for both. With
     # --glossy-scale 0.5 the interleaved gather at full resolution is the diffuse one, and
     # the glossy part comes from half resolution (_half_glossy_stages), added in the filter.
-    split = glossy(config) and interleaved and not half and config.glossy_scale < 1
+    split = _split(config)
     one_pass = glossy(config) and gathers and not split
+    if split:  # glossy receivers' light comes from half resolution
+        options["skip_glossy"] = True
     glossy_out = "glossy-half" if half else "glossy"
     if one_pass:
         cls = GlossyDiffuseGather
@@ -415,7 +429,8 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     filter_options = {}
     if split:
         stages += _half_glossy_stages(config, k, visibility)
-        filter_inputs["add"], filter_options["precise_add"] = "glossy-delta", False
+        filter_inputs["add"] = "glossy-delta"
+        filter_options.update(precise_add=False, material_classes=True)
     elif glossy(config) and not one_pass:
         stages += _glossy_stages(config, k, visibility, filtered=not fuse)
     if fuse:
@@ -467,12 +482,13 @@ def _half_glossy_stages(config: BuildConfig, k: int, visibility: dict) -> list[S
               {"irradiance": "glossy-delta-raw", "radiance": "glossy-raw"}, k=k, **half),
         _spec(InterleaveFilterPair, "glossy-filter",
               {"raw": "glossy-delta-raw", "raw2": "glossy-raw", **low},
-              {"irradiance": "glossy-delta-half", "radiance": "glossy-half"}, k=k, **half),
+              {"irradiance": "glossy-delta-half", "radiance": "glossy-half"}, k=k,
+              material_classes=True, **half),
         _spec(UpsamplePair, "glossy-upsample",
               {"low": "glossy-delta-half", "low2": "glossy-half",
                **_same("gbuffer-half", "gbuffer", "camera")},
               {"irradiance": "glossy-delta", "radiance": "glossy"}, width=w, height=h,
-              half_floats=True),
+              half_floats=True, material_classes=True),
     ]  # fmt: skip
 
 

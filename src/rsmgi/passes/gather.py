@@ -95,7 +95,13 @@ class TiledGather(Stage):
     TILE = (16, 8, 2)
 
     def __init__(
-        self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int, k: int = 1
+        self,
+        ctx: moderngl.Context,
+        spec: StageSpec,
+        width: int,
+        height: int,
+        k: int = 1,
+        skip_glossy: bool = False,
     ) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
@@ -108,6 +114,9 @@ class TiledGather(Stage):
             "PIXELS": px,
             "OUT_FORMAT": "rgba16f" if k > 1 else "rgba32f",
             "ISM": int(self.has("ism")),  # visibility: one fact, the stage's `ism` input
+            # --glossy-scale 0.5: glossy receivers left 0 (their light is gathered at half
+            # resolution, passes/glossy.py GlossyDeltaGather)
+            "SKIP_GLOSSY": int(skip_glossy),
             **(compact.defines(k) if self.has("compact") else {}),
         }
         self.prog = compute(ctx, "gather.glsl", defines)
@@ -133,8 +142,9 @@ class InterleaveFilter(Stage):
     """needs: the interleaved irradiance, gbuffer, camera  ->  makes: smooth irradiance"""
 
     needs = ("raw", "gbuffer", "camera")
-    # add: added after filtering (the smooth VPL sum under the near field); compact: the
-    # compact G-buffer, read instead of position and normal
+    # add: added after filtering (the smooth VPL sum under the near field, or with
+    # --glossy-scale 0.5 the glossy part's upsampled irradiance); compact: the compact
+    # G-buffer, read instead of position and normal
     may_need = ("add", "compact")
     makes = ("irradiance",)
 
@@ -146,6 +156,7 @@ class InterleaveFilter(Stage):
         height: int,
         k: int,
         precise_add: bool = True,
+        material_classes: bool = False,
     ) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
@@ -154,7 +165,9 @@ class InterleaveFilter(Stage):
         add = int("add" in spec.inputs)
         # InterleaveFilterPair: a second signal ("raw2" -> "radiance") with the same weights
         self.second = len(self.makes) == 2
-        base = {**DEFINES, "K": k, "SECOND": int(self.second), **packed}
+        # material_classes (--glossy-scale 0.5): glossy and Lambertian neighbours apart
+        base = {**DEFINES, "K": k, "SECOND": int(self.second), **packed,
+                "MATERIAL_CLASSES": int(material_classes)}  # fmt: skip
         # The horizontal pass writes half floats for the vertical one. That writes floats
         # where it adds a full-precision signal (the tiled gather's smooth sum under the
         # near field), else half floats too: the signal has passed through them already

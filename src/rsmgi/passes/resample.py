@@ -1,4 +1,5 @@
-"""Stages for `--indirect-scale 0.5`: indirect light at half resolution.
+"""Stages for `--indirect-scale 0.5` (indirect light at half resolution) and for
+`--glossy-scale 0.5` (its glossy part alone there).
 
 Downsample: gbuffer -> gbuffer-half (position, normal, and with `albedo` the albedo for the
             glossy part, with `depth` the depth for the splats' depth test;
@@ -97,14 +98,17 @@ class Upsample(Stage):
         width: int,
         height: int,
         half_floats: bool = False,
+        material_classes: bool = False,
     ) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
         self.second = len(self.makes) == 2  # UpsamplePair: low2 -> radiance as well
-        # half_floats: what passed through half floats already (--glossy-scale 0.5's glossy
-        # part, which the filter and compose then read at 8 bytes a pixel instead of 16)
+        # --glossy-scale 0.5's glossy part: what passed through half floats already (the
+        # filter and compose then read 8 bytes a pixel of it instead of 16), and signals
+        # that differ between glossy and Lambertian receivers (material_classes)
         dtype, fmt = ("f2", "rgba16f") if half_floats else ("f4", "rgba32f")
-        defines = {**DEFINES, "SECOND": int(self.second), "OUT_FORMAT": fmt}
+        defines = {**DEFINES, "SECOND": int(self.second), "OUT_FORMAT": fmt,
+                   "MATERIAL_CLASSES": int(material_classes)}  # fmt: skip
         self.prog = compute(ctx, "upsample.glsl", defines)
         self.images = [ctx.texture(self.size, 4, dtype=dtype) for _ in self.makes]
 

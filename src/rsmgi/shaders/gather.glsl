@@ -7,10 +7,14 @@
 // savings, neither changing the result:
 //  * a VPL whose plane has the whole tile's bounding box behind it (cosθ_vpl ≤ 0 for every
 //    pixel) or that carries no flux is dropped for the tile before the pixel loop;
-//  * per pair, no square root: vpl_geometry_pi (vpl.glsl) needs one reciprocal.
+//  * per pair, no square root: vpl_geometry_pi (vpl.glsl) needs one reciprocal (with ISM,
+//    vpl_geometry_pi_r one inverse square root, which gives the distance too).
 // Positions are taken relative to u_origin (the scene's centre).
 #include "common.glsl"
 #include "vpl.glsl"
+#if SKIP_GLOSSY && COMPACT
+#error "the compact G-buffer carries no roughness"
+#endif
 #if ISM
 #include "ism.glsl"
 #endif
@@ -54,12 +58,17 @@ void main() {
         px[q] = sub * u_k + ivec2(sx, sy);
 #if COMPACT
         vec4 p4 = compact_position(min(px[q], size - 1), n[q]);
+        float roughness = -1.0;
 #else
         vec4 p4 = texelFetch(u_position, min(px[q], size - 1), 0);
-        n[q] = texelFetch(u_normal, min(px[q], size - 1), 0).xyz;
+        vec4 n4 = texelFetch(u_normal, min(px[q], size - 1), 0);
+        n[q] = n4.xyz;
+        float roughness = n4.w;  // < 0: Lambertian
 #endif
         inside[q] = all(lessThan(px[q], size));
         live[q] = inside[q] && p4.w != 0.0;
+        // --glossy-scale 0.5: a glossy receiver's light comes from half resolution
+        if (SKIP_GLOSSY != 0 && roughness >= 0.0) live[q] = false;
         vec3 p = p4.xyz - u_origin;
         pos[q] = p;
         acc[q] = vec3(0.0);

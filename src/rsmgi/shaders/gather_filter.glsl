@@ -7,8 +7,14 @@
 // and with a similar normal. Each group stages its strip of pixels, with an apron of K−1
 // on both sides, in shared memory, so every pixel is fetched once per pass. With SECOND,
 // a second signal of the same pixels (the glossy radiance) is filtered with the same
-// weights in the same pass: the G-buffer's taps, most of the bytes, are read once.
+// weights in the same pass: the G-buffer's taps, most of the bytes, are read once. With
+// MATERIAL_CLASSES (--glossy-scale 0.5, whose signals differ between glossy and Lambertian
+// receivers: docs/technique.md) a neighbour counts only if it is of this pixel's class
+// too (normal.w: roughness, < 0 Lambertian).
 #include "common.glsl"
+#if MATERIAL_CLASSES && COMPACT
+#error "the compact G-buffer carries no roughness"
+#endif
 
 #if defined COMPUTE_SHADER
 #if HORIZONTAL
@@ -82,13 +88,15 @@ void main() {
         return;
     }
     vec3 n = s_nrm[centre].xyz;
+    bool glossy = s_nrm[centre].w >= 0.0;
     float tol = u_plane_tolerance * distance(x.xyz, u_eye);
     vec3 sum = vec3(0.0), sum_2 = vec3(0.0);
     float weight = 0.0;
     for (int t = 1 - K; t < K; ++t) {
         vec4 y = s_pos[centre + t];
         vec3 m = s_nrm[centre + t].xyz;
-        if (y.w != 0.0 && abs(dot(n, y.xyz - x.xyz)) <= tol && dot(n, m) >= u_normal_cos) {
+        bool same = MATERIAL_CLASSES == 0 || (s_nrm[centre + t].w >= 0.0) == glossy;
+        if (y.w != 0.0 && same && abs(dot(n, y.xyz - x.xyz)) <= tol && dot(n, m) >= u_normal_cos) {
             float w = float(K - abs(t));
             sum += w * s_irr[centre + t].rgb;
 #if SECOND

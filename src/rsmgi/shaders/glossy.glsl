@@ -29,9 +29,9 @@
 //
 // With DELTA as well (passes/glossy.py GlossyDeltaGather, `--glossy-scale 0.5`: the glossy
 // part at half the resolution of the diffuse gather that makes the rest), pairs of a
-// Lambertian receiver and a diffuse VPL are skipped again, and the irradiance output takes
-// only what the pairs with a glossy end change in DIFFUSE's: π²·G·(k.y − base·k.z)·e_v −
-// G·Φ. Added to the diffuse gather's irradiance it is DIFFUSE's again, still demodulated.
+// Lambertian receiver and a diffuse VPL are skipped again. A glossy receiver's outputs are
+// DIFFUSE's (the diffuse gather leaves it 0); a Lambertian one's irradiance takes only
+// what its glossy VPLs change in the diffuse gather's: π²·G·(k.y − base·k.z)·e_v − G·Φ.
 //
 // On the H200 the pair loop is not bound by arithmetic: evaluating each surface's half of
 // the BRDF once (F0, α², Smith's root) and staging it, which cut the square roots and
@@ -185,8 +185,8 @@ void main() {
                 vec3 k = glossy[q] ? gltf_split(lobe[q].y, lobe[q].x, VPL_ROUGHNESS_MIN, n[q], l,
                                                 v[q]) : vec3(0.0, 1.0 / PI, 0.0);
                 acc_d[q] += (g * PI * PI) * (k.y - base[q] * k.z) * e;
-#if DELTA
-                acc_d[q] -= g * c.rgb;  // the diffuse gather's term for this pair
+#if DELTA  // a Lambertian receiver: less the diffuse gather's term for this pair
+                if (!glossy[q]) acc_d[q] -= g * c.rgb;
 #endif
                 acc[q] += (g * k.x) * e;
 #else

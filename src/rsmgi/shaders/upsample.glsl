@@ -1,6 +1,8 @@
 // Depth/normal-aware upsampling of half-resolution irradiance: the four nearest half-res
 // samples, weighted bilinearly and only where they lie on this pixel's surface; if none
 // does, the one closest to its tangent plane. No light crosses a depth discontinuity.
+// With MATERIAL_CLASSES (--glossy-scale 0.5) only samples of this pixel's class (glossy or
+// Lambertian, normal.w) count, the fallback too; a pixel with none of its class takes 0.
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
@@ -31,7 +33,8 @@ void main() {
 #endif
         return;
     }
-    vec3 n = texelFetch(u_normal, p, 0).xyz;
+    vec4 n4 = texelFetch(u_normal, p, 0);
+    vec3 n = n4.xyz;
     float tol = u_plane_tolerance * distance(x.xyz, u_eye);
     ivec2 low_size = textureSize(u_low_position, 0);
     // Half-res sample j sits at full-res pixel 2j (the downsample's top-left choice).
@@ -46,7 +49,9 @@ void main() {
         ivec2 q = min(base + o, low_size - 1);
         vec4 y = texelFetch(u_low_position, q, 0);
         if (y.w == 0.0) continue;
-        vec3 m = texelFetch(u_low_normal, q, 0).xyz;
+        vec4 m4 = texelFetch(u_low_normal, q, 0);
+        if (MATERIAL_CLASSES != 0 && (m4.w >= 0.0) != (n4.w >= 0.0)) continue;
+        vec3 m = m4.xyz;
         float plane = abs(dot(n, y.xyz - x.xyz));
         vec3 e = texelFetch(u_low_irradiance, q, 0).rgb;
 #if SECOND

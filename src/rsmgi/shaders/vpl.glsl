@@ -24,21 +24,24 @@ float volume_radius(vec3 flux, float e_cut, float radius_scale) {
 
 // The VPL term, the one place it is written: π times the geometry factor of a diffuse
 // VPL at y (normal n_y) lighting x (normal n_x), cosθ_x cosθ_y / max(d², d_min²), with
-// d = y − x and cosθ = (n·d)/|d|, so (n_x·d)⁺(−n_y·d)⁺ / (d² · max(d², d_min²)): one
-// reciprocal, no square root. d is taken as y − x directly: expanding |d|² = |y|² + |x|²
-// − 2x·y saves two operations but loses all precision where a VPL nearly touches x.
-float vpl_geometry_pi(vec3 d, vec3 n_x, vec3 n_y, float inv_clamp2) {
-    float inv = 1.0 / max(dot(d, d), 1e-12);
+// d = y − x and cosθ = (n·d)/|d|, so (n_x·d)⁺(−n_y·d)⁺ / (d² · max(d², d_min²)), from
+// inv = 1/d². d is taken as y − x directly: expanding |d|² = |y|² + |x|² − 2x·y saves two
+// operations but loses all precision where a VPL nearly touches x.
+float vpl_geometry_inv(vec3 d, vec3 n_x, vec3 n_y, float inv, float inv_clamp2) {
     return max(dot(n_x, d), 0.0) * max(-dot(n_y, d), 0.0) * inv * min(inv, inv_clamp2);
 }
 
-// The same, from one inverse square root that also gives 1/|d| (r), for the loops that
-// need the distance too (ISM lookups, glossy lobes): one special-function op a pair fewer
-// than a reciprocal and a square root (the glossy gather 0.566 -> 0.556 ms on the H100).
+// With one reciprocal, no square root.
+float vpl_geometry_pi(vec3 d, vec3 n_x, vec3 n_y, float inv_clamp2) {
+    return vpl_geometry_inv(d, n_x, n_y, 1.0 / max(dot(d, d), 1e-12), inv_clamp2);
+}
+
+// With one inverse square root, which also gives 1/|d| (r), for the loops that need the
+// distance too (ISM lookups, glossy lobes): one special-function op a pair fewer than a
+// reciprocal and a square root (the glossy gather 0.566 -> 0.556 ms on the H100).
 float vpl_geometry_pi_r(vec3 d, vec3 n_x, vec3 n_y, float inv_clamp2, out float r) {
     r = inversesqrt(max(dot(d, d), 1e-12));
-    float inv = r * r;
-    return max(dot(n_x, d), 0.0) * max(-dot(n_y, d), 0.0) * inv * min(inv, inv_clamp2);
+    return vpl_geometry_inv(d, n_x, n_y, r * r, inv_clamp2);
 }
 
 // The distance clamp, split with the near field (docs/technique.md): a VPL stands for a
