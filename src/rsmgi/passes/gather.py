@@ -14,9 +14,10 @@ import os
 
 import moderngl
 
+from ..errors import InputError
 from ..gpu import compute, set_uniforms
 from . import compact
-from .defines import DEFINES, FILTER_LONG, FILTER_SHORT, OUT_IMAGE, OUT_IMAGE_2
+from .defines import DEFINES, FILTER_LONG, FILTER_SHORT, MAX_GROUPS_X, OUT_IMAGE, OUT_IMAGE_2
 from .fullscreen import bind_textures
 from .stage import Stage, StageSpec
 
@@ -63,7 +64,13 @@ def gather_groups(size: tuple[int, int], k: int, tile: tuple[int, int, int]) -> 
     VPL subset, the K² subsets of a tile consecutive along x (gather_uniforms.glsl
     gather_group): subsets sharing a screen region's G-buffer reads run together."""
     (w, h), (tx, ty, px) = size, tile
-    return _groups(_groups(w, k), tx) * k * k, _groups(_groups(h, k), ty * px)
+    x = _groups(_groups(w, k), tx) * k * k
+    if x > MAX_GROUPS_X:  # only narrow tuning shapes reach it (RSMGI_*_TILE)
+        raise InputError(
+            f"--width: {w} pixels need {x} work groups along x with K = {k} and tiles "
+            f"{tx} wide, above GL's {MAX_GROUPS_X}; use a smaller width or wider tiles"
+        )
+    return x, _groups(_groups(h, k), ty * px)
 
 
 def bind_vpl_sum(stage: Stage, f, prog, textures: dict, size: tuple[int, int], k: int) -> None:
@@ -107,6 +114,7 @@ class TiledGather(Stage):
         self.size = (width, height)
         self.k = k
         self.tile = tx, ty, px = _TILE_OVERRIDE or self.TILE
+        gather_groups(self.size, k, self.tile)  # too many groups fail at build, not mid-frame
         defines = {
             **DEFINES,
             "TILE_X": tx,

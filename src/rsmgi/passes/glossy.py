@@ -47,6 +47,7 @@ class GlossyGather(Stage):
         super().__init__(ctx, spec)
         self.size, self.k = (width, height), k
         self.tile = tx, ty, px = GLOSSY_TILE
+        gather_groups(self.size, k, self.tile)  # too many groups fail at build, not mid-frame
         defines = {
             **DEFINES,
             "TILE_X": tx,
