@@ -323,7 +323,8 @@ class Panel:
             self._combo("ism_splat", c.ism_splat, ISM_SPLATS)
         self._combo("point_rsm", c.point_rsm, POINT_RSMS)
         self._combo("indirect_scale", c.indirect_scale, INDIRECT_SCALES)
-        if "glossy_scale" not in unused:
+        # by the renderer's config, where --glossy auto is resolved by the scene
+        if "glossy_scale" not in unused_settings(v.renderer.config):
             self._combo("glossy_scale", c.glossy_scale, INDIRECT_SCALES)
         if v.rebuild_ms is not None:
             self.imgui.text(f"last rebuild {v.rebuild_ms:.0f} ms")
