@@ -3,6 +3,7 @@ VPL samplers, against brute force and statistics."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -471,3 +472,25 @@ def test12_the_compact_measurement_times_the_gather_that_reads_it(ctx):
         gather = next(s for s in frame if s.name == "indirect")
         assert gather.cls.__name__ == "InterleavedGather"
         assert ("compact" in gather.inputs) == (compact == "on")
+
+
+def test20_a_tile_s_subsets_run_as_consecutive_groups_within_gl_s_limit():
+    """The gathers' work groups: the K² VPL subsets of each screen tile consecutive along x
+    (gather_uniforms.glsl gather_group), every (tile, subset) pair exactly once; a size whose
+    groups along x pass GL's 65535 (only narrow tuning shapes reach it) is refused."""
+    from rsmgi.errors import InputError
+    from rsmgi.passes.defines import MAX_GROUPS_X
+    from rsmgi.passes.gather import gather_groups
+
+    for (w, h), k, tile in (((1920, 1080), 4, (16, 8, 2)), ((37, 26), 3, (16, 16, 1))):
+        gx, gy = gather_groups((w, h), k, tile)
+        tiles_x = math.ceil(math.ceil(w / k) / tile[0])
+        assert gx == tiles_x * k * k
+        assert gy == math.ceil(math.ceil(h / k) / (tile[1] * tile[2]))
+        # gather_group's mapping, in numpy: x -> (tile, subset)
+        x = np.arange(gx)
+        pairs = set(zip((x // (k * k)).tolist(), (x % (k * k)).tolist(), strict=True))
+        assert pairs == {(t, s) for t in range(tiles_x) for s in range(k * k)}
+    assert gather_groups((16384, 8), 8, (16, 8, 2))[0] <= MAX_GROUPS_X
+    with pytest.raises(InputError, match="RSMGI_GATHER_TILE"):
+        gather_groups((16384, 8), 8, (2, 1, 1))

@@ -593,10 +593,10 @@ def test11b_the_half_glossy_part_and_the_diffuse_gather_are_the_one_pass_gather(
 @pytest.mark.parametrize("visibility", ["none", "ism"])
 def test11c_the_glossy_part_at_half_resolution_is_close_to_full_and_never_negative(ctx, visibility):
     """--glossy-scale 0.5 against 1 on the same frame: the indirect light's mean within 3%
-    and its relative L1 within 12% (measured at 192×144, 256 VPLs: +1.1% / +1.3% and 6.5% /
-    7.2% without / with ISM; at 256×192 with 1024 VPLs −0.4% and 3.5%), and no pixel below
-    0 (before the filter and the upsample kept glossy and Lambertian receivers apart, 0.6%
-    of glossyroom's pixels were, down to −8.5% of its peak)."""
+    and its relative L1 within 12% (measured at 192×144, 256 VPLs: +1.1% / +1.2% and 6.5% /
+    7.2% without / with ISM; at 256×192 with 1024 VPLs and a 512² RSM −0.5% and 3.4%),
+    and no pixel below 0 (before the filter and the upsample kept glossy and Lambertian
+    receivers apart, 0.6% of glossyroom's pixels were, down to −8.5% of its peak)."""
     images = {}
     for scale in (1.0, 0.5):
         r = render(ctx, load("glossyroom"), indirect="interleaved", glossy="on",
@@ -608,6 +608,40 @@ def test11c_the_glossy_part_at_half_resolution_is_close_to_full_and_never_negati
     assert half.min() >= -1e-6 * full.max()
     assert abs(half.mean() / full.mean() - 1) < 0.03
     assert np.abs(half - full).mean() / full.mean() < 0.12
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def _poles_box() -> Scene:
+    """_glossy_box with eight metal poles about a pixel wide (at 96×72) before its back
+    wall, a column apart: some on even pixel columns, some on odd."""
+    scene = _glossy_box()
+    metal = Material((0.9, 0.9, 0.9), name="metal", metallic=1.0, roughness=0.4, brdf="gltf")
+    poles = [quad((x, 0.0, -1.2), (0.04, 0, 0), (0, 1.6, 0), metal, f"pole{i}")
+             for i, x in enumerate(np.linspace(-1.2, 0.9, 8))]  # fmt: skip
+    return Scene([*scene.meshes, *poles], scene.camera, scene.lights[0], name="poles")
+
+
+def test11d_thin_glossy_features_keep_their_light_at_half_resolution(ctx):
+    """--glossy-scale 0.5: glossy receivers take all their VPL light from half resolution,
+    and the half G-buffer takes a glossy pixel of each 2×2 block where it has one (the
+    upsample reads each pixel's own block). So a one-pixel glossy pole keeps its light:
+    no lit glossy pixel whose light is above 2% of the peak at --glossy-scale 1 gets none
+    (with the top-left pixel of every block, the poles on odd columns went black)."""
+    scene = _poles_box()
+    size = {"width": 96, "height": 72, "vpls": 256, "rsm_size": 128}
+    images = {}
+    for scale in (1.0, 0.5):
+        r = render(ctx, scene, indirect="interleaved", glossy_scale=scale, **size)
+        images[scale] = r.read("indirect") @ np.array([0.2126, 0.7152, 0.0722])
+        if scale == 0.5:
+            glossy = raw_texture(r.frame.gbuffer.normal)[::-1, :, 3] >= 0
+            lit = raw_texture(r.frame.gbuffer.position)[::-1, :, 3] != 0
+            delta = raw_texture(r.frame["glossy-delta"])[::-1, :, :3].max(-1)
+        r.release()
+    # the poles, the glossy floor and back wall: every glossy pixel with light of its own
+    lighted = glossy & lit & (images[1.0] > 0.02 * images[1.0].max())
+    assert lighted.sum() > 50
+    assert (delta[lighted] > 0).all(), int((delta[lighted] <= 0).sum())
     assert ctx.error == "GL_NO_ERROR"
 
 

@@ -146,6 +146,8 @@ def unused_settings(config: BuildConfig) -> set[str]:
         unused |= {"ism_quality", "ism_size", "ism_points", "ism_splat"}
     if not (glossy(config) and _interleaved(config) and config.indirect_scale == 1):
         unused.add("glossy_scale")
+    if _split(config):  # its stages need the roughness, which the compact G-buffer lacks
+        unused.add("compact")
     return unused
 
 
@@ -223,9 +225,13 @@ CATALOGUE: dict[str, Output] = {
             "demodulated by the base colour (docs/technique.md)",
             scaled=True,
         ),
-        data("glossy-delta-raw", "what glossy ends change in the irradiance, interleaved"),
-        data("glossy-delta-half", "what glossy ends change in the irradiance, half resolution"),
-        data("glossy-delta", "what glossy ends change in the irradiance (--glossy-scale 0.5)"),
+        data("glossy-delta-raw", "--glossy-scale 0.5's irradiance at half resolution, interleaved"),
+        data("glossy-delta-half", "--glossy-scale 0.5's irradiance at half resolution"),
+        data(
+            "glossy-delta",
+            "--glossy-scale 0.5's irradiance, upsampled: glossy receivers' all, and what glossy "
+            "VPLs change at Lambertian ones",
+        ),
         radiance("glossy-raw", "glossy before the filter", scaled=True),
         radiance("glossy-half", "glossy at half resolution", scaled=True),
         radiance(
@@ -469,15 +475,17 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
 
 def _half_glossy_stages(config: BuildConfig, k: int, visibility: dict) -> list[StageSpec]:
     """The glossy part at half resolution beside the diffuse gather at full
-    (--glossy-scale 0.5): the G-buffer halved, the pairs with a glossy end gathered there
-    (GlossyDeltaGather: the glossy radiance and what they change in the irradiance, both
-    demodulated), filtered together and upsampled together to full resolution."""
+    (--glossy-scale 0.5): the G-buffer halved (a glossy pixel of each block where it has
+    one), the pairs with a glossy end gathered there (GlossyDeltaGather: glossy receivers'
+    whole VPL light, and at Lambertian ones the glossy radiance and what their glossy
+    VPLs change in the irradiance, all demodulated), filtered together and upsampled
+    together to full resolution, glossy and Lambertian receivers apart."""
     w, h = config.width, config.height
     half = {"width": (w + 1) // 2, "height": (h + 1) // 2}
     low = {"gbuffer": "gbuffer-half", "camera": "camera"}
     return [
         _spec(Downsample, "downsample", {"gbuffer": "gbuffer"}, _same("gbuffer-half"),
-              width=w, height=h, albedo=True, depth=False),
+              width=w, height=h, albedo=True, depth=False, prefer_glossy=True),
         _spec(GlossyDeltaGather, "glossy", {**low, "vpls": "vpls", **visibility},
               {"irradiance": "glossy-delta-raw", "radiance": "glossy-raw"}, k=k, **half),
         _spec(InterleaveFilterPair, "glossy-filter",

@@ -67,8 +67,9 @@ def gather_groups(size: tuple[int, int], k: int, tile: tuple[int, int, int]) -> 
     x = _groups(_groups(w, k), tx) * k * k
     if x > MAX_GROUPS_X:  # only narrow tuning shapes reach it (RSMGI_*_TILE)
         raise InputError(
-            f"--width: {w} pixels need {x} work groups along x with K = {k} and tiles "
-            f"{tx} wide, above GL's {MAX_GROUPS_X}; use a smaller width or wider tiles"
+            f"--width: a gather {w} pixels wide needs {x} work groups along x with K = {k} "
+            f"and tiles {tx} threads wide, above GL's {MAX_GROUPS_X}; use a smaller width "
+            "or wider tiles (RSMGI_GATHER_TILE, RSMGI_GLOSSY_TILE)"
         )
     return x, _groups(_groups(h, k), ty * px)
 
@@ -181,7 +182,7 @@ class InterleaveFilter(Stage):
         # near field), else half floats too: the signal has passed through them already
         # (the interleaved gather's output, the horizontal pass), and compose then reads 8
         # bytes a pixel instead of 16. `precise_add` False: the added signal has passed
-        # through half floats too (the glossy part's upsampled difference, --glossy-scale).
+        # through half floats too (--glossy-scale 0.5's upsampled irradiance).
         out = "f4" if add and precise_add else "f2"
         fmt = {"f2": "rgba16f", "f4": "rgba32f"}
         self.progs = [

@@ -6,9 +6,10 @@ interleave filter when K > 1. Compose adds it to the indirect radiance.
 
 needs: gbuffer, vpls, camera, [ism]  ->  makes: radiance (W/(m² sr), signed)
 
-GlossyDeltaGather: the same pass over the pairs with a glossy end only, its irradiance
-the difference they make to the diffuse gather's, which then runs at full resolution
-beside it (`--glossy-scale 0.5`).
+GlossyDeltaGather: the same pass over the pairs with a glossy end only, beside the
+diffuse gather at full resolution (`--glossy-scale 0.5`): the one-pass outputs at glossy
+receivers (the diffuse gather leaves them 0), and at Lambertian ones what their glossy
+VPLs change in the irradiance.
 
 GlossyDiffuseGather: the same pass making the diffuse irradiance of the gathers
 (gather.py) as well, wherever a gather runs (full or half resolution): one loop over the
@@ -84,9 +85,10 @@ class GlossyDiffuseGather(GlossyGather):
 
 
 class GlossyDeltaGather(GlossyGather):
-    """GlossyDiffuseGather's pass over the pairs with a glossy end only, its irradiance
-    what they change in the diffuse gather's (`--glossy-scale 0.5`: this pass at half
-    resolution, the diffuse gather at full, and the upsampled difference added to it)."""
+    """GlossyDiffuseGather's pass over the pairs with a glossy end only (`--glossy-scale
+    0.5`: this pass at half resolution beside the diffuse gather at full): at glossy
+    receivers, which the diffuse gather leaves 0, the one-pass gather's outputs; at
+    Lambertian ones the radiance and what their glossy VPLs change in the irradiance."""
 
     makes = ("irradiance", "radiance")
     delta = True

@@ -43,11 +43,14 @@ class Downsample(Stage):
         height: int,
         albedo: bool = False,
         depth: bool = True,
+        prefer_glossy: bool = False,
     ) -> None:
         super().__init__(ctx, spec)
         self.size = size = ((width + 1) // 2, (height + 1) // 2)
         self.albedo, self.depth = albedo, depth
-        defines = {**DEFINES, "ALBEDO": int(albedo)}
+        # --glossy-scale 0.5: each block's glossy pixel, where it has one (compute only)
+        assert not (prefer_glossy and depth), "the drawn downsample takes pixel 2j"
+        defines = {**DEFINES, "ALBEDO": int(albedo), "PREFER_GLOSSY": int(prefer_glossy)}
         color = [ctx.texture(size, 4, dtype=d) for d in ("f4", "f2", "f2")[: 2 + albedo]]
         for t in color:
             t.filter = (moderngl.NEAREST, moderngl.NEAREST)

@@ -1,7 +1,11 @@
 // Half-resolution G-buffer for `--indirect-scale 0.5`: each half-res pixel takes the
 // full-res pixel 2j of its 2×2 block j (a real surface point, never an average),
 // drawn with its depth so that the splat modes keep their depth test, or (the gathers,
-// which need no depth) by a compute pass: the same texels.
+// which need no depth) by a compute pass: the same texels. With PREFER_GLOSSY (compute;
+// --glossy-scale 0.5, where glossy receivers take all their VPL light from half
+// resolution) a block's first lit glossy pixel instead, where it has one: the upsample
+// reads each pixel's own block, so no glossy pixel is left without a glossy sample (one
+// pixel wide, it otherwise went black every other column).
 #include "common.glsl"
 
 #if defined COMPUTE_SHADER
@@ -18,6 +22,17 @@ void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(p, imageSize(u_out_position)))) return;
     ivec2 src = p * 2;
+#if PREFER_GLOSSY
+    ivec2 size = textureSize(u_position, 0);
+    for (int i = 3; i >= 1; --i) {  // the first in reading order wins
+        ivec2 q = p * 2 + ivec2(i & 1, i >> 1);
+        if (all(lessThan(q, size)) && texelFetch(u_position, q, 0).w != 0.0
+            && texelFetch(u_normal, q, 0).w >= 0.0)
+            src = q;
+    }
+    if (texelFetch(u_position, p * 2, 0).w != 0.0 && texelFetch(u_normal, p * 2, 0).w >= 0.0)
+        src = p * 2;
+#endif
     imageStore(u_out_position, p, texelFetch(u_position, src, 0));
     imageStore(u_out_normal, p, texelFetch(u_normal, src, 0));
 #if ALBEDO

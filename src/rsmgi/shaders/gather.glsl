@@ -67,8 +67,12 @@ void main() {
 #endif
         inside[q] = all(lessThan(px[q], size));
         live[q] = inside[q] && p4.w != 0.0;
-        // --glossy-scale 0.5: a glossy receiver's light comes from half resolution
-        if (SKIP_GLOSSY != 0 && roughness >= 0.0) live[q] = false;
+        // --glossy-scale 0.5: a glossy receiver's light comes from half resolution (its
+        // zero normal makes every pair's w 0, so it pays no shadow-map lookup either)
+        if (SKIP_GLOSSY != 0 && roughness >= 0.0) {
+            live[q] = false;
+            n[q] = vec3(0.0);
+        }
         vec3 p = p4.xyz - u_origin;
         pos[q] = p;
         acc[q] = vec3(0.0);
