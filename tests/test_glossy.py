@@ -552,7 +552,7 @@ def test11b_the_half_glossy_part_and_the_diffuse_gather_are_the_one_pass_gather(
     one-pass gather's, and at Lambertian ones the diffuse gather's irradiance plus its own
     is the one-pass gather's, to float rounding (the VPLs staged in another order)."""
     from helpers import run_stage
-    from rsmgi.passes.gather import InterleavedGather
+    from rsmgi.passes.gather import InterleavedGather, InterleaveFilter
     from rsmgi.passes.glossy import GlossyDiffuseGather
 
     r = render(ctx, load("glossyroom"), indirect="interleaved", glossy="on",
@@ -582,10 +582,20 @@ def test11b_the_half_glossy_part_and_the_diffuse_gather_are_the_one_pass_gather(
     radiance = raw_texture(one["glossy-half"])[..., :3]
     np.testing.assert_allclose(raw_texture(f["glossy-raw"])[..., :3], radiance, rtol=2e-3,
                                atol=2e-3 * np.abs(radiance).max())  # fmt: skip
-    # The full-resolution gather leaves glossy receivers 0 (and only those).
+    # The full-resolution gather leaves glossy receivers 0 (and only those); the near
+    # field still reaches them, once; the filter adds the upsampled half-resolution light.
     full_glossy = raw_texture(f.gbuffer.normal)[..., 3] >= 0
     far = raw_texture(f["irradiance-far"])[..., :3]
     assert np.abs(far[full_glossy]).max() == 0 and far[~full_glossy].max() > 0
+    near = raw_texture(f["irradiance-raw"])[..., :3]
+    assert near[full_glossy].max() > 0
+    alone, _ = run_stage(ctx, InterleaveFilter, {"raw": f["irradiance-raw"],
+                         "gbuffer": f.gbuffer, "camera": f["camera"]}, ("irradiance",),
+                         width=SMALL["width"], height=SMALL["height"], k=4,
+                         material_classes=True)  # fmt: skip
+    added = raw_texture(alone["irradiance"])[..., :3] + raw_texture(f["glossy-delta"])[..., :3]
+    total = raw_texture(f["irradiance"])[..., :3]
+    np.testing.assert_allclose(total, added, rtol=2e-3, atol=1e-3 * np.abs(added).max())
     r.release()
     assert ctx.error == "GL_NO_ERROR"
 

@@ -24,14 +24,13 @@ void main() {
     ivec2 src = p * 2;
 #if PREFER_GLOSSY
     ivec2 size = textureSize(u_position, 0);
-    for (int i = 3; i >= 1; --i) {  // the first in reading order wins
-        ivec2 q = p * 2 + ivec2(i & 1, i >> 1);
-        if (all(lessThan(q, size)) && texelFetch(u_position, q, 0).w != 0.0
-            && texelFetch(u_normal, q, 0).w >= 0.0)
+    for (int i = 0; i < 4; ++i) {  // the first in reading order; the normal's w first
+        ivec2 q = min(p * 2 + ivec2(i & 1, i >> 1), size - 1);
+        if (texelFetch(u_normal, q, 0).w >= 0.0 && texelFetch(u_position, q, 0).w != 0.0) {
             src = q;
+            break;
+        }
     }
-    if (texelFetch(u_position, p * 2, 0).w != 0.0 && texelFetch(u_normal, p * 2, 0).w >= 0.0)
-        src = p * 2;
 #endif
     imageStore(u_out_position, p, texelFetch(u_position, src, 0));
     imageStore(u_out_normal, p, texelFetch(u_normal, src, 0));
