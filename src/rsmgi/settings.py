@@ -145,8 +145,8 @@ class BuildConfig:
     )  # fmt: skip
     glossy_scale: float = setting(
         1.0, "with --glossy and --indirect interleaved at full resolution: 0.5 gathers the "
-        "glossy part of the indirect light at half resolution (depth/normal-aware "
-        "upsampling) beside the diffuse part at full, for less of the glossy cost (not yet "
+        "light of glossy VPLs and glossy receivers at half resolution (depth/normal-aware "
+        "upsampling) beside the diffuse gather at full, for less of the glossy cost (not yet "
         "timed on a GPU: docs/benchmarks.md); 1: both at full", INDIRECT_SCALES,
     )  # fmt: skip
     gi: bool = setting(True, "indirect light (--no-gi: direct only, indirect exactly 0)")

@@ -119,16 +119,16 @@ def _compact_applies(config: BuildConfig) -> bool:
     return _interleaved(config) and config.indirect_scale == 1 and not _split(config)
 
 
+def _glossy_scale_applies(config: BuildConfig) -> bool:
+    """Where --glossy-scale is read: glossy shading, the interleaved gather, full resolution."""
+    return glossy(config) and _interleaved(config) and config.indirect_scale == 1
+
+
 def _split(config: BuildConfig) -> bool:
     """--glossy-scale 0.5: the glossy part at half resolution beside the diffuse interleaved
     gather at full (_half_glossy_stages). The stages there tell glossy receivers from
     Lambertian ones by the G-buffer's roughness, which the compact G-buffer lacks."""
-    return (
-        glossy(config)
-        and _interleaved(config)
-        and config.indirect_scale == 1
-        and (config.glossy_scale < 1)
-    )
+    return _glossy_scale_applies(config) and config.glossy_scale < 1
 
 
 def _interleaved(config: BuildConfig) -> bool:
@@ -144,7 +144,7 @@ def unused_settings(config: BuildConfig) -> set[str]:
         unused |= {"splat_threshold", "radius_scale"}
     if config.visibility != "ism":
         unused |= {"ism_quality", "ism_size", "ism_points", "ism_splat"}
-    if not (glossy(config) and _interleaved(config) and config.indirect_scale == 1):
+    if not _glossy_scale_applies(config):
         unused.add("glossy_scale")
     if _split(config):  # its stages need the roughness, which the compact G-buffer lacks
         unused.add("compact")

@@ -115,7 +115,7 @@ class TiledGather(Stage):
         self.size = (width, height)
         self.k = k
         self.tile = tx, ty, px = _TILE_OVERRIDE or self.TILE
-        gather_groups(self.size, k, self.tile)  # too many groups fail at build, not mid-frame
+        self.groups = gather_groups(self.size, k, self.tile)  # too many fail here, not mid-frame
         defines = {
             **DEFINES,
             "TILE_X": tx,
@@ -136,7 +136,7 @@ class TiledGather(Stage):
         k = self.k
         bind_vpl_sum(self, f, self.prog, _gbuffer_textures(self, f, self.prog), self.size, k)
         self.irradiance.bind_to_image(OUT_IMAGE, read=False, write=True)
-        self.prog.run(*gather_groups(self.size, k, self.tile))
+        self.prog.run(*self.groups)
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         self.put(f, "irradiance", self.irradiance)
 

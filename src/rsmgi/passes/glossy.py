@@ -48,7 +48,7 @@ class GlossyGather(Stage):
         super().__init__(ctx, spec)
         self.size, self.k = (width, height), k
         self.tile = tx, ty, px = GLOSSY_TILE
-        gather_groups(self.size, k, self.tile)  # too many groups fail at build, not mid-frame
+        self.groups = gather_groups(self.size, k, self.tile)  # too many fail here, not mid-frame
         defines = {
             **DEFINES,
             "TILE_X": tx,
@@ -74,7 +74,7 @@ class GlossyGather(Stage):
         units = {"radiance": OUT_IMAGE, "irradiance": OUT_IMAGE_2}
         for role, image in self.images.items():
             image.bind_to_image(units[role], read=False, write=True)
-        self.prog.run(*gather_groups(self.size, self.k, self.tile))
+        self.prog.run(*self.groups)
         self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         for role, image in self.images.items():
             self.put(f, role, image)

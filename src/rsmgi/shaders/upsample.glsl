@@ -37,7 +37,8 @@ void main() {
     vec3 n = n4.xyz;
     float tol = u_plane_tolerance * distance(x.xyz, u_eye);
     ivec2 low_size = textureSize(u_low_position, 0);
-    // Half-res sample j sits at full-res pixel 2j (the downsample's top-left choice).
+    // Half-res sample j sits at full-res pixel 2j (the downsample's top-left choice; with
+    // PREFER_GLOSSY it may be another pixel of its block, weighted as if at 2j).
     vec2 f = vec2(p) * 0.5;
     ivec2 base = ivec2(floor(f));
     vec2 t = f - vec2(base);
