@@ -128,8 +128,8 @@ def main() -> None:
         "--glossy-scale",
         type=float,
         nargs="+",
-        default=[1.0],
-        help="rsmgi's --glossy-scale (several: a row each, one reference)",
+        default=[RenderSettings().glossy_scale],
+        help="rsmgi's --glossy-scale (several: a row each, one reference; default rsmgi's)",
     )
     a = p.parse_args()
     w, h = (int(v) for v in a.size.split("x"))

@@ -33,6 +33,47 @@ def raw_texture(tex) -> np.ndarray:
     return read_texture(tex, 4).astype(np.float64)
 
 
+def upsample_reference(low, low_gbuffer, gbuffer, eye, classes: bool = False) -> np.ndarray:
+    """upsample_taps.glsl in numpy: each full-resolution pixel's value of the half-resolution
+    signal `low` (H/2 × W/2 × 3), from the four nearest samples weighted bilinearly where
+    they lie on the pixel's surface, else the one closest to its tangent plane; with
+    `classes` only samples of the pixel's class (normal.w ≥ 0 glossy). Top row first, as
+    raw_texture; the sample grid is GL's, bottom row first."""
+    from rsmgi.passes.resample import NORMAL_COS, PLANE_TOLERANCE
+
+    def gl_rows(tex) -> np.ndarray:
+        return raw_texture(tex)[::-1]
+
+    low = low[::-1]
+    pos, nrm = gl_rows(gbuffer.position), gl_rows(gbuffer.normal)
+    low_pos, low_nrm = gl_rows(low_gbuffer.position), gl_rows(low_gbuffer.normal)
+    (h, w), (lh, lw) = pos.shape[:2], low_pos.shape[:2]
+    yy, xx = np.mgrid[0:h, 0:w]
+    bx, by, tx, ty = xx // 2, yy // 2, (xx % 2) * 0.5, (yy % 2) * 0.5
+    x, n = pos[..., :3], nrm[..., :3]
+    tol = PLANE_TOLERANCE * np.linalg.norm(x - np.asarray(eye), axis=-1)
+    total, weight = np.zeros((h, w, 3)), np.zeros((h, w))
+    best, fallback = np.full((h, w), np.inf), np.zeros((h, w, 3))
+    for ox, oy in ((0, 0), (1, 0), (0, 1), (1, 1)):
+        qy, qx = np.minimum(by + oy, lh - 1), np.minimum(bx + ox, lw - 1)
+        y, m4, e = low_pos[qy, qx], low_nrm[qy, qx], low[qy, qx, :3]
+        valid = y[..., 3] != 0
+        if classes:
+            valid &= (m4[..., 3] >= 0) == (nrm[..., 3] >= 0)
+        plane = np.abs((n * (y[..., :3] - x)).sum(-1))
+        cos = (n * m4[..., :3]).sum(-1)
+        bilinear = (tx if ox else 1 - tx) * (ty if oy else 1 - ty) + 1e-3
+        ok = valid & (plane <= tol) & (cos >= NORMAL_COS)
+        total += np.where(ok, bilinear, 0)[..., None] * e
+        weight += np.where(ok, bilinear, 0)
+        score = plane + (1 - cos) * tol
+        better = valid & (score < best)
+        best = np.where(better, score, best)
+        fallback = np.where(better[..., None], e, fallback)
+    out = np.where((weight > 0)[..., None], total / np.maximum(weight, 1e-30)[..., None], fallback)
+    return (out * (pos[..., 3] != 0)[..., None])[::-1]
+
+
 def pixel_rays(camera: Camera, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
     """Ray origin and unit directions through pixel centres, top row first."""
     view = camera.view()

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from helpers import raw_texture, render, unpack_unit, vpl_clamp2
+from helpers import raw_texture, render, unpack_unit, upsample_reference, vpl_clamp2
 from rsmgi.errors import InputError
 from rsmgi.gpu.shaders import source
 from rsmgi.passes.defines import DEFINES
@@ -559,7 +559,7 @@ def test11b_the_half_glossy_part_and_the_diffuse_gather_are_the_one_pass_gather(
                visibility=visibility, glossy_scale=0.5, **SMALL)  # fmt: skip
     stages = {s.name: type(s).__name__ for s in r.stages}
     assert stages["indirect"] == "InterleavedGather" and stages["glossy"] == "GlossyDeltaGather"
-    assert r.stage("filter").spec.inputs["add"] == "glossy-delta"
+    assert r.stage("filter").spec.inputs["low"] == "glossy-delta-half"
     f = r.frame
     half = f["gbuffer-half"]
     size = {"width": (SMALL["width"] + 1) // 2, "height": (SMALL["height"] + 1) // 2, "k": 4}
@@ -583,7 +583,9 @@ def test11b_the_half_glossy_part_and_the_diffuse_gather_are_the_one_pass_gather(
     np.testing.assert_allclose(raw_texture(f["glossy-raw"])[..., :3], radiance, rtol=2e-3,
                                atol=2e-3 * np.abs(radiance).max())  # fmt: skip
     # The full-resolution gather leaves glossy receivers 0 (and only those); the near
-    # field still reaches them, once; the filter adds the upsampled half-resolution light.
+    # field still reaches them, once; the filter upsamples the half-resolution light (as
+    # upsample_taps.glsl in numpy, glossy and Lambertian samples apart) and adds it, and
+    # writes the upsampled radiance.
     full_glossy = raw_texture(f.gbuffer.normal)[..., 3] >= 0
     far = raw_texture(f["irradiance-far"])[..., :3]
     assert np.abs(far[full_glossy]).max() == 0 and far[~full_glossy].max() > 0
@@ -593,9 +595,16 @@ def test11b_the_half_glossy_part_and_the_diffuse_gather_are_the_one_pass_gather(
                          "gbuffer": f.gbuffer, "camera": f["camera"]}, ("irradiance",),
                          width=SMALL["width"], height=SMALL["height"], k=4,
                          material_classes=True)  # fmt: skip
-    added = raw_texture(alone["irradiance"])[..., :3] + raw_texture(f["glossy-delta"])[..., :3]
+    eye = f["camera"].eye
+    up = upsample_reference(raw_texture(f["glossy-delta-half"]), half, f.gbuffer, eye, True)
+    assert np.abs(up).max() > 0.1 * np.abs(near).max()
+    added = raw_texture(alone["irradiance"])[..., :3] + up
     total = raw_texture(f["irradiance"])[..., :3]
     np.testing.assert_allclose(total, added, rtol=2e-3, atol=1e-3 * np.abs(added).max())
+    up = upsample_reference(raw_texture(f["glossy-half"]), half, f.gbuffer, eye, True)
+    assert np.abs(up).max() > 0
+    np.testing.assert_allclose(raw_texture(f["glossy"])[..., :3], up, rtol=2e-3,
+                               atol=1e-3 * np.abs(up).max())  # fmt: skip
     r.release()
     assert ctx.error == "GL_NO_ERROR"
 
@@ -646,7 +655,9 @@ def test11d_thin_glossy_features_keep_their_light_at_half_resolution(ctx):
         if scale == 0.5:
             glossy = raw_texture(r.frame.gbuffer.normal)[::-1, :, 3] >= 0
             lit = raw_texture(r.frame.gbuffer.position)[::-1, :, 3] != 0
-            delta = raw_texture(r.frame["glossy-delta"])[::-1, :, :3].max(-1)
+            f = r.frame
+            delta = upsample_reference(raw_texture(f["glossy-delta-half"]), f["gbuffer-half"],
+                                       f.gbuffer, f["camera"].eye, True)[::-1].max(-1)  # fmt: skip
         r.release()
     # the poles, the glossy floor and back wall: every glossy pixel with light of its own
     lighted = glossy & lit & (images[1.0] > 0.02 * images[1.0].max())

@@ -144,10 +144,11 @@ class BuildConfig:
         GLOSSIES,
     )  # fmt: skip
     glossy_scale: float = setting(
-        1.0, "with --glossy and --indirect interleaved at full resolution: 0.5 gathers the "
+        0.5, "with --glossy and --indirect interleaved at full resolution: 0.5 gathers the "
         "light of glossy VPLs and glossy receivers at half resolution (depth/normal-aware "
-        "upsampling) beside the diffuse gather at full, for less of the glossy cost (not yet "
-        "timed on a GPU: docs/benchmarks.md); 1: both at full", INDIRECT_SCALES,
+        "upsampling) beside the diffuse gather at full (on the H100 at 1080p the glossy part "
+        "costs 0.29 ms instead of 0.49: docs/benchmarks.md); 1: both at full (sharper at "
+        "glossy silhouettes)", INDIRECT_SCALES,
     )  # fmt: skip
     gi: bool = setting(True, "indirect light (--no-gi: direct only, indirect exactly 0)")
 

@@ -20,7 +20,13 @@ from .bounce import Bounce
 from .compact import Compact
 from .compose import CombinedView, Compose, IndirectView, NoIndirect
 from .direct import DirectStage
-from .gather import InterleavedGather, InterleaveFilter, InterleaveFilterPair, TiledGather
+from .gather import (
+    InterleavedGather,
+    InterleaveFilter,
+    InterleaveFilterPair,
+    InterleaveFilterUpsample,
+    TiledGather,
+)
 from .gbuffer import GBufferStage
 from .glossy import GlossyDeltaGather, GlossyDiffuseGather, GlossyGather
 from .ism import IsmStage, RasterIsmStage
@@ -226,11 +232,10 @@ CATALOGUE: dict[str, Output] = {
             scaled=True,
         ),
         data("glossy-delta-raw", "--glossy-scale 0.5's irradiance at half resolution, interleaved"),
-        data("glossy-delta-half", "--glossy-scale 0.5's irradiance at half resolution"),
         data(
-            "glossy-delta",
-            "--glossy-scale 0.5's irradiance, upsampled: glossy receivers' all, and what glossy "
-            "VPLs change at Lambertian ones",
+            "glossy-delta-half",
+            "--glossy-scale 0.5's irradiance at half resolution: glossy receivers' all, and "
+            "what glossy VPLs change at Lambertian ones (the filter upsamples and adds it)",
         ),
         radiance("glossy-raw", "glossy before the filter", scaled=True),
         radiance("glossy-half", "glossy at half resolution", scaled=True),
@@ -433,10 +438,11 @@ def _indirect(config: BuildConfig) -> list[StageSpec]:
     fuse = glossy(config) and interleaved and (one_pass or not half) and not split
     filter_cls, filter_outputs = InterleaveFilter, {"irradiance": out}
     filter_options = {}
-    if split:
+    if split:  # the filter upsamples the half-resolution glossy part and adds it
         stages += _half_glossy_stages(config, k, visibility)
-        filter_inputs["add"] = "glossy-delta"
-        filter_options.update(precise_add=False, material_classes=True)
+        filter_cls, filter_outputs["radiance"] = InterleaveFilterUpsample, "glossy"
+        filter_inputs.update(low="glossy-delta-half", low2="glossy-half", **_same("gbuffer-half"))
+        filter_options["material_classes"] = True
     elif glossy(config) and not one_pass:
         stages += _glossy_stages(config, k, visibility, filtered=not fuse)
     if fuse:
@@ -478,8 +484,9 @@ def _half_glossy_stages(config: BuildConfig, k: int, visibility: dict) -> list[S
     (--glossy-scale 0.5): the G-buffer halved (a glossy pixel of each block where it has
     one), the pairs with a glossy end gathered there (GlossyDeltaGather: glossy receivers'
     whole VPL light, and at Lambertian ones the glossy radiance and what their glossy
-    VPLs change in the irradiance, all demodulated), filtered together and upsampled
-    together to full resolution, glossy and Lambertian receivers apart."""
+    VPLs change in the irradiance, all demodulated) and filtered together, glossy and
+    Lambertian receivers apart. The full-resolution filter upsamples both (the factory's
+    InterleaveFilterUpsample)."""
     w, h = config.width, config.height
     half = {"width": (w + 1) // 2, "height": (h + 1) // 2}
     low = {"gbuffer": "gbuffer-half", "camera": "camera"}
@@ -492,11 +499,6 @@ def _half_glossy_stages(config: BuildConfig, k: int, visibility: dict) -> list[S
               {"raw": "glossy-delta-raw", "raw2": "glossy-raw", **low},
               {"irradiance": "glossy-delta-half", "radiance": "glossy-half"}, k=k,
               material_classes=True, **half),
-        _spec(UpsamplePair, "glossy-upsample",
-              {"low": "glossy-delta-half", "low2": "glossy-half",
-               **_same("gbuffer-half", "gbuffer", "camera")},
-              {"irradiance": "glossy-delta", "radiance": "glossy"}, width=w, height=h,
-              half_floats=True, material_classes=True),
     ]  # fmt: skip
 
 

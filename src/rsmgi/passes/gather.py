@@ -164,7 +164,6 @@ class InterleaveFilter(Stage):
         width: int,
         height: int,
         k: int,
-        precise_add: bool = True,
         material_classes: bool = False,
     ) -> None:
         super().__init__(ctx, spec)
@@ -173,7 +172,10 @@ class InterleaveFilter(Stage):
         packed = compact.defines(k) if "compact" in spec.inputs else {}
         add = int("add" in spec.inputs)
         # InterleaveFilterPair: a second signal ("raw2" -> "radiance") with the same weights
-        self.second = len(self.makes) == 2
+        self.second = "raw2" in self.needs
+        # InterleaveFilterUpsample: the half-resolution glossy part upsampled in the
+        # vertical pass ("low" added, "low2" -> "radiance")
+        self.upsample = "low" in self.needs
         # material_classes (--glossy-scale 0.5): glossy and Lambertian neighbours apart
         base = {**DEFINES, "K": k, "SECOND": int(self.second), **packed,
                 "MATERIAL_CLASSES": int(material_classes)}  # fmt: skip
@@ -181,22 +183,25 @@ class InterleaveFilter(Stage):
         # where it adds a full-precision signal (the tiled gather's smooth sum under the
         # near field), else half floats too: the signal has passed through them already
         # (the interleaved gather's output, the horizontal pass), and compose then reads 8
-        # bytes a pixel instead of 16. `precise_add` False: the added signal has passed
-        # through half floats too (--glossy-scale 0.5's upsampled irradiance).
-        out = "f4" if add and precise_add else "f2"
+        # bytes a pixel instead of 16. (InterleaveFilterUpsample adds in the pass what it
+        # upsamples from half floats.)
+        out = "f4" if add else "f2"
         fmt = {"f2": "rgba16f", "f4": "rgba32f"}
+        up = int(self.upsample)
         self.progs = [
             compute(
-                ctx, "gather_filter.glsl", {**base, "HORIZONTAL": h, "OUT_FORMAT": fmt[f], "ADD": a}
+                ctx,
+                "gather_filter.glsl",
+                {**base, "HORIZONTAL": h, "OUT_FORMAT": fmt[f], "ADD": a, "UPSAMPLE": u},
             )
-            for h, f, a in ((1, "f2", 0), (0, out, add))
+            for h, f, a, u in ((1, "f2", 0, 0), (0, out, add, up))
         ]
-        n = len(self.makes)
-        self.half = [ctx.texture(self.size, 4, dtype="f2") for _ in range(n)]
-        self.out = [ctx.texture(self.size, 4, dtype=out) for _ in range(n)]
+        filtered = 1 + self.second
+        self.half = [ctx.texture(self.size, 4, dtype="f2") for _ in range(filtered)]
+        self.out = [ctx.texture(self.size, 4, dtype=out) for _ in self.makes]
 
     def execute(self, f) -> None:
-        raw = [self.get(f, role) for role in ("raw", "raw2")[: len(self.makes)]]
+        raw = [self.get(f, role) for role in ("raw", "raw2")[: 1 + self.second]]
         camera = self.get(f, "camera")
         w, h = self.size
         # Horizontal strips of 64×4 pixels, then vertical strips of 4×64.
@@ -219,12 +224,24 @@ class InterleaveFilter(Stage):
                 dst[1].bind_to_image(OUT_IMAGE_2, read=False, write=True)
             if dst is self.out and self.has("add"):
                 textures["u_add"] = self.get(f, "add")
+            if dst is self.out and self.upsample:
+                textures.update(self._low_textures(f))
+                dst[1].bind_to_image(OUT_IMAGE_2, read=False, write=True)
             bind_textures(prog, textures)
             dst[0].bind_to_image(OUT_IMAGE, read=False, write=True)
             prog.run(*grid)
             self.ctx.memory_barrier(moderngl.TEXTURE_FETCH_BARRIER_BIT)
         for role, texture in zip(self.makes, self.out, strict=True):
             self.put(f, role, texture)
+
+    def _low_textures(self, f) -> dict:
+        half = self.get(f, "gbuffer-half")
+        return {
+            "u_low_irradiance": self.get(f, "low"),
+            "u_low_second": self.get(f, "low2"),
+            "u_low_position": half.position,
+            "u_low_normal": half.normal,
+        }
 
 
 class InterleaveFilterPair(InterleaveFilter):
@@ -233,4 +250,16 @@ class InterleaveFilterPair(InterleaveFilter):
     taps are shared.  needs: raw, raw2, gbuffer, camera  ->  makes: irradiance, radiance"""
 
     needs = ("raw", "raw2", "gbuffer", "camera")
+    makes = ("irradiance", "radiance")
+
+
+class InterleaveFilterUpsample(InterleaveFilter):
+    """The filter of the interleaved irradiance that also upsamples a half-resolution pair
+    (--glossy-scale 0.5's glossy part) in its vertical pass, with the upsample's weights
+    (upsample_taps.glsl): the upsampled irradiance ("low") added to the filtered one, the
+    upsampled radiance ("low2") its second output. One read of the full-resolution
+    G-buffer for both, and the upsampled irradiance never stored.
+    needs: raw, low, low2, gbuffer-half, gbuffer, camera  ->  makes: irradiance, radiance"""
+
+    needs = ("raw", "low", "low2", "gbuffer-half", "gbuffer", "camera")
     makes = ("irradiance", "radiance")

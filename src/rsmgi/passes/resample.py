@@ -6,6 +6,8 @@ Downsample: gbuffer -> gbuffer-half (position, normal, and with `albedo` the alb
             point-sampled, never averaged)
 Upsample:   irradiance-half, gbuffer-half, gbuffer, camera -> irradiance, depth/normal aware
 UpsamplePair: the same for the irradiance and the glossy radiance, with the same weights
+(--glossy-scale 0.5's glossy part is upsampled by the interleave filter, in its own pass:
+passes/gather.py InterleaveFilterUpsample)
 """
 
 from __future__ import annotations
@@ -17,10 +19,12 @@ import moderngl
 from ..gpu import compute, program, set_uniforms
 from .defines import DEFINES, IMAGE_GROUP, OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3
 from .fullscreen import bind_textures, draw_fullscreen, fullscreen_vao, groups
+from .gather import FILTER_NORMAL_COS, FILTER_PLANE_TOLERANCE
 from .stage import Stage, StageSpec
 
-PLANE_TOLERANCE = 0.02
-NORMAL_COS = 0.9
+# A sample counts where it lies on the pixel's surface by the interleave filter's test: one
+# test, so that the filter can upsample in its own pass (InterleaveFilterUpsample).
+PLANE_TOLERANCE, NORMAL_COS = FILTER_PLANE_TOLERANCE, FILTER_NORMAL_COS
 
 
 @dataclass
@@ -100,20 +104,14 @@ class Upsample(Stage):
         spec: StageSpec,
         width: int,
         height: int,
-        half_floats: bool = False,
-        material_classes: bool = False,
     ) -> None:
         super().__init__(ctx, spec)
         self.size = (width, height)
         self.second = len(self.makes) == 2  # UpsamplePair: low2 -> radiance as well
-        # --glossy-scale 0.5's glossy part: what passed through half floats already (the
-        # filter and compose then read 8 bytes a pixel of it instead of 16), and signals
-        # that differ between glossy and Lambertian receivers (material_classes)
-        dtype, fmt = ("f2", "rgba16f") if half_floats else ("f4", "rgba32f")
-        defines = {**DEFINES, "SECOND": int(self.second), "OUT_FORMAT": fmt,
-                   "MATERIAL_CLASSES": int(material_classes)}  # fmt: skip
+        defines = {**DEFINES, "SECOND": int(self.second), "OUT_FORMAT": "rgba32f",
+                   "MATERIAL_CLASSES": 0}  # fmt: skip
         self.prog = compute(ctx, "upsample.glsl", defines)
-        self.images = [ctx.texture(self.size, 4, dtype=dtype) for _ in self.makes]
+        self.images = [ctx.texture(self.size, 4, dtype="f4") for _ in self.makes]
 
     def execute(self, f) -> None:
         half = self.get(f, "gbuffer-half")

@@ -10,10 +10,17 @@
 // weights in the same pass: the G-buffer's taps, most of the bytes, are read once. With
 // MATERIAL_CLASSES (--glossy-scale 0.5, whose signals differ between glossy and Lambertian
 // receivers: docs/technique.md) a neighbour counts only if it is of this pixel's class
-// too (normal.w: roughness, < 0 Lambertian).
+// too (normal.w: roughness, < 0 Lambertian). With UPSAMPLE (the vertical pass, there)
+// the pass also upsamples the glossy part from half resolution (upsample_taps.glsl): it
+// adds the upsampled irradiance to the filtered one and writes the upsampled radiance as
+// its second output, so the upsample reads no G-buffer of its own and its irradiance is
+// never stored.
 #include "common.glsl"
 #if MATERIAL_CLASSES && COMPACT
 #error "the compact G-buffer carries no roughness"
+#endif
+#if UPSAMPLE && (SECOND || ADD)
+#error "UPSAMPLE's radiance is the second output, and its irradiance the added signal"
 #endif
 
 #if defined COMPUTE_SHADER
@@ -45,6 +52,11 @@ uniform sampler2D u_add;          // added after filtering (the vertical pass)
 layout(OUT_FORMAT, binding = OUT_IMAGE_2) writeonly uniform image2D u_out_2;
 uniform sampler2D u_second;
 shared vec4 s_sec[ACROSS * ROW];
+#endif
+#if UPSAMPLE
+#define UPSAMPLE_SECOND 1
+#include "upsample_taps.glsl"
+layout(OUT_FORMAT, binding = OUT_IMAGE_2) writeonly uniform image2D u_out_2;
 #endif
 
 shared vec4 s_pos[ACROSS * ROW];
@@ -82,7 +94,7 @@ void main() {
     vec4 x = s_pos[centre];
     if (x.w == 0.0) {  // no light, nothing to add
         imageStore(u_out, p, vec4(0.0));
-#if SECOND
+#if SECOND || UPSAMPLE
         imageStore(u_out_2, p, vec4(0.0));
 #endif
         return;
@@ -109,9 +121,16 @@ void main() {
 #if ADD
     filtered += texelFetch(u_add, p, 0).rgb;
 #endif
+#if UPSAMPLE
+    vec3 up, up_2;
+    upsample_taps(p, x.xyz, s_nrm[centre], tol, u_normal_cos, up, up_2);
+    filtered += up;
+#endif
     imageStore(u_out, p, vec4(filtered, 0.0));
 #if SECOND
     imageStore(u_out_2, p, vec4(sum_2 / max(weight, 1.0), 0.0));
+#elif UPSAMPLE
+    imageStore(u_out_2, p, vec4(up_2, 0.0));
 #endif
 }
 #endif
