@@ -285,7 +285,8 @@ def test04_lambertian_scenes_are_unchanged_by_glossy_shading(ctx):
     images = {}
     for mode in ("on", "off"):
         # compact off: the plain gather would read the compact G-buffer where `auto` chose
-        # it by timing, and the one-pass glossy gather never does (a flaky test before)
+        # it by timing, and with --glossy on (here the glossy part at half resolution
+        # beside it, --glossy-scale 0.5) it never does (a flaky test before)
         r = render(ctx, scene, indirect="interleaved", glossy=mode, compact="off", **SMALL)
         images[mode] = r.read("combined")
         r.release()
@@ -630,6 +631,26 @@ def test11c_the_glossy_part_at_half_resolution_is_close_to_full_and_never_negati
     assert ctx.error == "GL_NO_ERROR"
 
 
+@pytest.mark.parametrize("visibility", ["none", "ism"])
+def test11e_lambertian_receivers_never_go_negative_with_few_vpls(ctx, visibility):
+    """--glossy-scale 0.5 at a Lambertian receiver: the irradiance is the full-resolution
+    gather's plus the half-resolution ΔE′ (signed: what the glossy VPLs change), two
+    estimates from different VPL subsets at different pixels. With 64 VPLs at 37×26 the
+    second took the sum below 0 at 2 (5 with ISM) pixels, to −3% (−8%) of the peak; the
+    filter clamps it there at 0, and no indirect pixel is negative."""
+    r = render(ctx, load("glossyroom"), indirect="interleaved", glossy="on",
+               visibility=visibility, glossy_scale=0.5, width=37, height=26, vpls=64,
+               rsm_size=64)  # fmt: skip
+    indirect = r.read("indirect")
+    lambert = raw_texture(r.frame.gbuffer.normal)[..., 3] < 0
+    irradiance = raw_texture(r.frame["irradiance"])[..., :3]
+    r.release()
+    assert lambert.mean() > 0.3 and indirect.max() > 0
+    assert irradiance[lambert].min() >= 0
+    assert indirect.min() >= 0
+    assert ctx.error == "GL_NO_ERROR"
+
+
 def _poles_box() -> Scene:
     """_glossy_box with eight metal poles about a pixel wide (at 96×72) before its back
     wall, a column apart: some on even pixel columns, some on odd."""
@@ -645,7 +666,11 @@ def test11d_thin_glossy_features_keep_their_light_at_half_resolution(ctx):
     and the half G-buffer takes a glossy pixel of each 2×2 block where it has one (the
     upsample reads each pixel's own block). So a one-pixel glossy pole keeps its light:
     no lit glossy pixel whose light is above 2% of the peak at --glossy-scale 1 gets none
-    (with the top-left pixel of every block, the poles on odd columns went black)."""
+    (with the top-left pixel of every block, the poles on odd columns went black). What
+    the filter adds from half resolution is its output less the same filter's without it."""
+    from helpers import run_stage
+    from rsmgi.passes.gather import InterleaveFilter
+
     scene = _poles_box()
     size = {"width": 96, "height": 72, "vpls": 256, "rsm_size": 128}
     images = {}
@@ -653,11 +678,15 @@ def test11d_thin_glossy_features_keep_their_light_at_half_resolution(ctx):
         r = render(ctx, scene, indirect="interleaved", glossy_scale=scale, **size)
         images[scale] = r.read("indirect") @ np.array([0.2126, 0.7152, 0.0722])
         if scale == 0.5:
-            glossy = raw_texture(r.frame.gbuffer.normal)[::-1, :, 3] >= 0
-            lit = raw_texture(r.frame.gbuffer.position)[::-1, :, 3] != 0
             f = r.frame
-            delta = upsample_reference(raw_texture(f["glossy-delta-half"]), f["gbuffer-half"],
-                                       f.gbuffer, f["camera"].eye, True)[::-1].max(-1)  # fmt: skip
+            glossy = raw_texture(f.gbuffer.normal)[::-1, :, 3] >= 0
+            lit = raw_texture(f.gbuffer.position)[::-1, :, 3] != 0
+            alone, _ = run_stage(ctx, InterleaveFilter, {"raw": f["irradiance-raw"],
+                                 "gbuffer": f.gbuffer, "camera": f["camera"]}, ("irradiance",),
+                                 width=size["width"], height=size["height"], k=4,
+                                 material_classes=True)  # fmt: skip
+            delta = (raw_texture(f["irradiance"]) - raw_texture(alone["irradiance"]))[::-1]
+            delta = delta[..., :3].max(-1)
         r.release()
     # the poles, the glossy floor and back wall: every glossy pixel with light of its own
     lighted = glossy & lit & (images[1.0] > 0.02 * images[1.0].max())

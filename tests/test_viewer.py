@@ -564,7 +564,7 @@ screenshot = "viewer.png"
     [
         {"indirect": "interleaved", "visibility": "ism"},
         {"indirect": "splat", "clamp_distance": 0.05},
-        {"indirect": "interleaved", "glossy": "on", "glossy_scale": 0.5},  # its widget too
+        {"indirect": "interleaved", "glossy": "on", "glossy_scale": 1.0},  # its widget too
     ],
 )
 def test14_every_widget_of_the_panel_draws(display_env, tmp_path, config):

@@ -151,6 +151,7 @@ def format_table(result: dict) -> str:
         f"{result['gpu']} | {result['driver']} | {result['timing']}",
         f"scene {result['scene']} {s['width']}x{s['height']} vpls {s['vpls']} "
         f"({s['vpl_sampling']}) indirect {s['indirect']} scale {s['indirect_scale']} "
+        f"glossy {s['glossy']} glossy scale {s['glossy_scale']} "
         f"rsm {s['rsm_size']} frames {result['frames']}",
         "resolved " + " ".join(f"{k} {v}" for k, v in result["resolved"].items()),
         f"{'pass':<12}{'median ms':>12}{'min':>10}{'max':>10}",

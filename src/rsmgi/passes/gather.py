@@ -151,8 +151,8 @@ class InterleaveFilter(Stage):
     """needs: the interleaved irradiance, gbuffer, camera  ->  makes: smooth irradiance"""
 
     needs = ("raw", "gbuffer", "camera")
-    # add: added after filtering (the smooth VPL sum under the near field, or with
-    # --glossy-scale 0.5 the glossy part's upsampled irradiance); compact: the compact
+    # add: added after filtering (the smooth VPL sum under the near field; --glossy-scale
+    # 0.5's glossy part is added by InterleaveFilterUpsample); compact: the compact
     # G-buffer, read instead of position and normal
     may_need = ("add", "compact")
     makes = ("irradiance",)

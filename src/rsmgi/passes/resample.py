@@ -6,7 +6,7 @@ Downsample: gbuffer -> gbuffer-half (position, normal, and with `albedo` the alb
             point-sampled, never averaged)
 Upsample:   irradiance-half, gbuffer-half, gbuffer, camera -> irradiance, depth/normal aware
 UpsamplePair: the same for the irradiance and the glossy radiance, with the same weights
-(--glossy-scale 0.5's glossy part is upsampled by the interleave filter, in its own pass:
+(--glossy-scale 0.5's glossy part is upsampled in the interleave filter's vertical pass:
 passes/gather.py InterleaveFilterUpsample)
 """
 
@@ -23,7 +23,7 @@ from .gather import FILTER_NORMAL_COS, FILTER_PLANE_TOLERANCE
 from .stage import Stage, StageSpec
 
 # A sample counts where it lies on the pixel's surface by the interleave filter's test: one
-# test, so that the filter can upsample in its own pass (InterleaveFilterUpsample).
+# test, so that the filter can upsample in its vertical pass (InterleaveFilterUpsample).
 PLANE_TOLERANCE, NORMAL_COS = FILTER_PLANE_TOLERANCE, FILTER_NORMAL_COS
 
 

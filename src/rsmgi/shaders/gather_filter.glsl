@@ -124,7 +124,11 @@ void main() {
 #if UPSAMPLE
     vec3 up, up_2;
     upsample_taps(p, x.xyz, s_nrm[centre], tol, u_normal_cos, up, up_2);
-    filtered += up;
+    // At a Lambertian receiver the sum is its irradiance, never below 0. Its two terms are
+    // estimates from different VPL subsets, at different pixels: with few VPLs in a tiny
+    // image, what the half-resolution term takes away for the glossy VPLs (ΔE′, signed)
+    // could exceed what the full-resolution gather gave them (tests/test_glossy.py test11c).
+    filtered = glossy ? filtered + up : max(filtered + up, vec3(0.0));
 #endif
     imageStore(u_out, p, vec4(filtered, 0.0));
 #if SECOND

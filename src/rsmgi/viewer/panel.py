@@ -308,8 +308,11 @@ class Panel:
         self._combo("raster", c.raster, RASTERS)
         self._combo("indirect", c.indirect, INDIRECT_MODES)
         unused = unused_settings(c)
+        # by the renderer's config, where --glossy auto is resolved by the scene
+        resolved_unused = unused_settings(v.renderer.config)
         if "interleave" not in unused:
             self._combo("interleave", c.interleave, range(1, 9))
+        if "compact" not in resolved_unused:
             self._combo("compact", c.compact, COMPACTS)
         self._combo("vpls", c.vpls, sorted({*VPL_COUNTS, c.vpls}))
         self._combo("vpl_sampling", c.vpl_sampling, VPL_SAMPLERS)
@@ -323,8 +326,7 @@ class Panel:
             self._combo("ism_splat", c.ism_splat, ISM_SPLATS)
         self._combo("point_rsm", c.point_rsm, POINT_RSMS)
         self._combo("indirect_scale", c.indirect_scale, INDIRECT_SCALES)
-        # by the renderer's config, where --glossy auto is resolved by the scene
-        if "glossy_scale" not in unused_settings(v.renderer.config):
+        if "glossy_scale" not in resolved_unused:
             self._combo("glossy_scale", c.glossy_scale, INDIRECT_SCALES)
         if v.rebuild_ms is not None:
             self.imgui.text(f"last rebuild {v.rebuild_ms:.0f} ms")
