@@ -354,3 +354,41 @@ def test09_tiles_that_no_view_draws_hold_nothing(ctx):
         r.release()
     assert power["compute"] == pytest.approx(power["hw"], rel=1e-3)
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test10_the_rsm_and_the_gbuffer_rasterized_together_are_the_same_bits(ctx, monkeypatch):
+    """With the compute rasterizer the RSM's and the G-buffer's chains of dispatches run
+    link by link together (Stage.steps, pipeline._run_stages), each link binding its own
+    buffers and textures: the RSM atlas of two lights (seven views: a point light's cube and
+    a spot), the G-buffer and the image are the same bits as with the two stages one after
+    the other, and the frame's timings name the pair. (Without each dispatch binding the
+    rasterizer's buffers, the RSM's kernels ran on the G-buffer's: this fails.)"""
+    from helpers import raw_texture
+    from rsmgi import pipeline
+    from rsmgi.scene import load
+
+    def frame(together: bool) -> dict:
+        if not together:
+            monkeypatch.setattr(pipeline, "independent", lambda a, b: False)
+        r = render(ctx, load("room"), **COMPUTE, **SIZE, visibility="ism")
+        r.timer.enabled = True
+        r.render_frame(load("room"))
+        r.timer.collect()
+        names = set(r.timer.samples)
+        f = r.frame
+        out = {"names": names, "combined": r.read("combined")}
+        for name in ("rsm-position", "rsm-normal", "rsm-flux", "position", "normal", "albedo"):
+            out[name] = raw_texture(f[name])
+        r.release()
+        monkeypatch.undo()
+        return out
+
+    together, apart = frame(True), frame(False)
+    assert "rsm+gbuffer" in together["names"] and "rsm" not in together["names"]
+    assert {"rsm", "gbuffer"} <= apart["names"]
+    assert (together["rsm-position"][..., 3] != 0).mean() > 0.3  # 7 of 16 tiles hold views
+    assert (together["position"][..., 3] != 0).mean() > 0.5
+    for name in ("combined", "rsm-position", "rsm-normal", "rsm-flux", "position", "normal",
+                 "albedo"):  # fmt: skip
+        np.testing.assert_array_equal(together[name], apart[name], err_msg=name)
+    assert ctx.error == "GL_NO_ERROR"

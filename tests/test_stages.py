@@ -314,3 +314,28 @@ def test16_view_stages_compile_the_shaders_read_when_they_were_built(ctx, monkey
     assert shaders.Compiles.count > before  # they compiled only now
     r.release()
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test17_interleaved_steps_share_one_barrier_a_link():
+    """run_interleaved: a link of each chain, then one barrier with both links' bits;
+    when the shorter chain is done, the longer one's links alone, each with its own.
+    The dispatches are issued in the order link 1 of each, link 2 of each, ..."""
+    from rsmgi.passes.stage import run_interleaved, run_steps
+
+    issued, barriers = [], []
+
+    class Ctx:
+        def memory_barrier(self, bits):
+            barriers.append(bits)
+
+    def chain(name, n, bits):
+        for i in range(n):
+            issued.append(f"{name}{i}")
+            yield bits
+
+    run_interleaved(Ctx(), chain("a", 2, 1), chain("b", 4, 2))
+    assert issued == ["a0", "b0", "a1", "b1", "b2", "b3"]
+    assert barriers == [3, 3, 2, 2]
+    issued.clear(), barriers.clear()
+    run_steps(Ctx(), chain("a", 3, 4))
+    assert issued == ["a0", "a1", "a2"] and barriers == [4, 4, 4]

@@ -33,7 +33,7 @@ from .passes.factory import (
 from .passes.geometry import SceneGeometry
 from .passes.present import PresentPass
 from .passes.setup import CameraSetup
-from .passes.stage import FrameState, Output, Stage
+from .passes.stage import FrameState, Output, Stage, independent, run_interleaved
 from .scene import Scene
 from .settings import BuildConfig, FrameParams, RenderSettings
 
@@ -164,14 +164,29 @@ class Renderer:
             lights=LightsSetup.from_scene(scene, c.rsm_size, sphere, self.kinds),
             params=params,
         )
-        for stage in self.stages:
-            with self.timer.section(stage.name):
-                stage.execute(f)
+        self._run_stages(f)
         self.frame = f
         if not self._checked_frame:  # once: glGetError may stall the pipeline
             self._checked_frame = True
             check_gl(self.ctx, "--width/--height/--rsm-size", "the first frame")
         return f
+
+    def _run_stages(self, f: FrameState) -> None:
+        """The stages in order, but two neighbours whose chains of dispatches are
+        independent (Stage.steps: the RSM's and the G-buffer's through the compute
+        rasterizer) run link by link together, timed as one ("rsm+gbuffer")."""
+        stages, i = self.stages, 0
+        while i < len(stages):
+            stage = stages[i]
+            after = stages[i + 1] if i + 1 < len(stages) else None
+            if after is not None and independent(stage, after):
+                with self.timer.section(f"{stage.name}+{after.name}"):
+                    run_interleaved(self.ctx, stage.steps(f), after.steps(f))
+                i += 2
+                continue
+            with self.timer.section(stage.name):
+                stage.execute(f)
+            i += 1
 
     # ---- reading results (after the frame) ----------------------------------------------------
     def views(self) -> dict[str, Output]:

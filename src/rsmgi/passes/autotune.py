@@ -187,7 +187,9 @@ def measure(ctx: moderngl.Context) -> tuple[dict[str, float], dict[str, str]]:
                     r.render_frame(scene)
                     r.timer.collect()
                 samples = r.timer.samples
-                times[path] = sum(statistics.median(samples[n]) for n in ("gbuffer", "rsm"))
+                # "rsm+gbuffer" where the two ran together (pipeline._run_stages)
+                times[path] = sum(statistics.median(v) for n, v in samples.items()
+                                  if {"gbuffer", "rsm"} & set(n.split("+")))  # fmt: skip
         except Exception as exc:
             text = str(exc).strip()
             failed[path] = text.splitlines()[0] if text else type(exc).__name__

@@ -23,12 +23,14 @@ RECORD = np.dtype(
     ]
 )  # mesh_table.glsl's MeshRecord (std430)
 TWO_SIDED, MIRRORED = 1, 2  # MeshRecord.bases.w's flags
+BINDINGS = (REBUILD_MESHES_BINDING, REBUILD_VERTICES_BINDING, REBUILD_INDICES_BINDING)
 
 
 class MeshTable:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.records = ctx.buffer(reserve=RECORD.itemsize)
         self.triangles = 0  # in the frame last bound
+        self.buffers: tuple = ()  # records, vertices, indices as last bound
 
     def bind(
         self, scene: Scene, geometry: SceneGeometry, layers: list[tuple[int, int]] | None = None
@@ -61,9 +63,14 @@ class MeshTable:
         if self.records.size < data.nbytes:
             self.records.orphan(data.nbytes)
         self.records.write(data.tobytes())
-        self.records.bind_to_storage_buffer(REBUILD_MESHES_BINDING)
-        vertices.bind_to_storage_buffer(REBUILD_VERTICES_BINDING)
-        indices.bind_to_storage_buffer(REBUILD_INDICES_BINDING)
+        self.buffers = (self.records, vertices, indices)
+        self.rebind()
+
+    def rebind(self) -> None:
+        """Bind the last frame's records, vertices and indices again (another table may
+        have been bound since: Stage.steps)."""
+        for buf, binding in zip(self.buffers, BINDINGS, strict=True):
+            buf.bind_to_storage_buffer(binding)
 
     @staticmethod
     def triangle_bases(scene: Scene) -> np.ndarray:

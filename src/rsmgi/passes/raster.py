@@ -13,6 +13,8 @@ kernel before each (no dispatch of their own): nothing is read back.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import moderngl
 import numpy as np
 
@@ -41,6 +43,9 @@ TRI_BYTES, LARGE_BYTES, PAIR_BYTES = 64, 16, 8  # raster.glsl's Tri, large entry
 PAIRS_PER_TILE = 32  # pair capacity per tile, and at least MIN_PAIRS: overflowing
 MIN_PAIRS = 65536  # triangles are rasterized by their expand work group (slower)
 ATOMICS_64 = ("GL_ARB_gpu_shader_int64", "GL_NV_shader_atomic_int64")
+# What separates two of the rasterizer's kernels: the storage they write, and the dispatch
+# sizes a kernel's last group writes for the next (run_indirect)
+BARRIER = moderngl.SHADER_STORAGE_BARRIER_BIT | moderngl.COMMAND_BARRIER_BIT
 
 
 def per_view(values, shape: tuple[int, ...]) -> np.ndarray:
@@ -89,6 +94,7 @@ class ComputeRasterizer:
         self.large_capacity = 0
         self.tris: moderngl.Buffer | None = None
         self.large: moderngl.Buffer | None = None
+        self.table: MeshTable | None = None  # the last draw's
 
     def _fit(self, triangles: int) -> None:
         """Room for as many large triangles as a view has triangles (grown, never shrunk);
@@ -102,10 +108,17 @@ class ComputeRasterizer:
 
     def run(self, table: MeshTable, view_proj: np.ndarray, meshes: int) -> None:
         """Clear the target and draw the whole of it."""
-        self.clear()
-        self.draw(table, [view_proj], meshes)
+        self._drive(self.run_steps(table, view_proj, meshes))
+
+    def run_steps(self, table: MeshTable, view_proj: np.ndarray, meshes: int) -> Iterator[int]:
+        """`run` a dispatch at a time, each followed by the barrier bits it needs (Stage.steps)."""
+        yield from self.clear_steps()
+        yield from self.draw_steps(table, [view_proj], meshes)
 
     def clear(self) -> None:
+        self._drive(self.clear_steps())
+
+    def clear_steps(self) -> Iterator[int]:
         self._bind()
         self._run(
             "RASTER_CLEAR",
@@ -114,8 +127,15 @@ class ComputeRasterizer:
             *groups(self.size, RASTER_TILE),  # CLEAR: RASTER_TILE² groups
         )
         self.counts_zero = True
+        yield BARRIER
+
+    def _drive(self, steps: Iterator[int]) -> None:
+        for bits in steps:
+            self.ctx.memory_barrier(bits)
 
     def _bind(self) -> None:
+        if self.table is not None:
+            self.table.rebind()
         for buf, binding in (
             (self.target, RASTER_TARGET_BINDING),
             (self.tris, RASTER_TRIS_BINDING),
@@ -138,15 +158,28 @@ class ComputeRasterizer:
         viewport of the target: `size` (default: the target's) at its origin in
         `origins` (default: 0, 0), nearer than what is there already. Up to
         RASTER_MAX_VIEWS views go in one set of dispatches."""
+        self._drive(self.draw_steps(table, view_projs, meshes, origins, size))
+
+    def draw_steps(
+        self,
+        table: MeshTable,
+        view_projs: list[np.ndarray],
+        meshes: int,
+        origins: list[tuple[int, int]] | None = None,
+        size: tuple[int, int] | None = None,
+    ) -> Iterator[int]:
+        """`draw` a dispatch at a time, each followed by the barrier bits it needs; each
+        binds the table and the rasterizer's buffers itself (Stage.steps)."""
         origins = origins or [(0, 0)] * len(view_projs)
         for first in range(0, len(view_projs), RASTER_MAX_VIEWS):
             views = slice(first, first + RASTER_MAX_VIEWS)
-            self._draw(table, view_projs[views], meshes, origins[views], size or self.size)
+            yield from self._draw(table, view_projs[views], meshes, origins[views],
+                                  size or self.size)  # fmt: skip
 
-    def _draw(self, table: MeshTable, view_projs, meshes: int, origins, size) -> None:
+    def _draw(self, table: MeshTable, view_projs, meshes: int, origins, size) -> Iterator[int]:
         triangles, n = table.triangles, len(view_projs)
         self._fit(triangles)
-        self._bind()
+        self.table = table
         matrices = per_view(view_projs, (4, 4))
         common = {"u_size": tuple(size), "u_offsets": per_view(origins, (2,)),
                   "u_stride": self.size[0],
@@ -156,6 +189,7 @@ class ComputeRasterizer:
         setup_grid = (min(setup_groups, MAX_GROUPS_X), -(-setup_groups // MAX_GROUPS_X))
         if not self.counts_zero:  # a draw after the first since the clear
             self._run("RASTER_ARGS", self.modes[0], {**common, "u_which": 2}, 1)
+            yield BARRIER
         self.counts_zero = False
         # Few groups: the last of SETUP writes EXPAND's dispatch (and EXPAND's TILES').
         last = 0 < setup_groups <= RASTER_LAST_WRITES_GROUPS
@@ -166,25 +200,31 @@ class ComputeRasterizer:
                      "u_views": n, "u_meshes": meshes}  # fmt: skip
             if setup_groups:
                 self._run("RASTER_SETUP", mode, setup, *setup_grid)
+                yield BARRIER
             if not (last or again):
                 self._run("RASTER_ARGS", mode, {**common, "u_which": 0}, 1)
+                yield BARRIER
             self._indirect("RASTER_EXPAND", mode, common, 0)
+            yield BARRIER  # EXPAND's last group writes TILES' dispatch
             if not (last or again):
                 self._run("RASTER_ARGS", mode, {**common, "u_which": 1}, 1)
+                yield BARRIER
             self._indirect("RASTER_TILES", mode, common, 16)
+            yield BARRIER
 
     def _run(self, kernel: str, mode: str, uniforms: dict, x: int, y: int = 1) -> None:
+        """A kernel's dispatch, its buffers bound first (another rasterizer's steps may
+        have bound theirs since)."""
+        self._bind()
         prog = self.progs[(kernel, mode)]
         set_uniforms(prog, uniforms, optional=True)  # not every kernel reads each
         prog.run(x, y)
-        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT | moderngl.COMMAND_BARRIER_BIT)
 
     def _indirect(self, kernel: str, mode: str, uniforms: dict, offset: int) -> None:
+        self._bind()
         prog = self.progs[(kernel, mode)]
         set_uniforms(prog, uniforms, optional=True)
         prog.run_indirect(self.counters, offset)
-        # EXPAND's last group writes TILES' dispatch
-        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT | moderngl.COMMAND_BARRIER_BIT)
 
     def release(self) -> None:
         release_all(self.progs, self.target, self.counters, self.pairs, self.tris, self.large)

@@ -9,6 +9,7 @@ rsm-normal, rsm-flux
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import moderngl
@@ -32,7 +33,7 @@ from .defines import (
 from .fullscreen import BackgroundClear, groups
 from .mesh_table import MeshTable
 from .raster import ComputeRasterizer, per_view
-from .stage import Stage, StageSpec
+from .stage import Stage, StageSpec, run_steps
 
 
 @dataclass
@@ -200,21 +201,26 @@ class ComputeRsmStage(RsmStage):
         prog.run(*groups((s, s), IMAGE_GROUP), len(views))
 
     def execute(self, f) -> None:
+        run_steps(self.ctx, self.steps(f))
+
+    def steps(self, f) -> Iterator[int]:
+        """The rasterizer's dispatches, then the rebuilds' (Stage.steps)."""
         lights: LightsSetup = self.get(f, "lights")
         scene, geometry = self.get(f, "scene"), self.get(f, "geometry")
         self._fit(lights)
         array, layers = geometry.texture_array(scene)
         self.table.bind(scene, geometry, layers)
         s, meshes = self.rsm_size, len(scene.meshes)
-        self.rasterizer.clear()
+        yield from self.rasterizer.clear_steps()
         views = [
             (light, v, view_proj, lights.tile_origin(light.first_tile + v))
             for light in lights.lights
             for v, view_proj in enumerate(light.views)
         ]
         # Every view in one set of dispatches, each into its tile.
-        self.rasterizer.draw(self.table, [v[2] for v in views], meshes, [v[3] for v in views],
-                             (s, s))  # fmt: skip
+        yield from self.rasterizer.draw_steps(self.table, [v[2] for v in views], meshes,
+                                              [v[3] for v in views], (s, s))  # fmt: skip
+        self.table.rebind()
         a = self.atlas
         self.rasterizer.target.bind_to_storage_buffer(RASTER_TARGET_BINDING)
         units = (OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3, OUT_IMAGE_4, OUT_IMAGE_5)
@@ -237,7 +243,5 @@ class ComputeRsmStage(RsmStage):
         for group in by_light.values():
             for first_view in range(0, len(group), RASTER_MAX_VIEWS):
                 self._rebuild(group[first_view : first_view + RASTER_MAX_VIEWS], meshes)
-        self.ctx.memory_barrier(
-            moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
-        )
+        yield moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
         self._put(f)

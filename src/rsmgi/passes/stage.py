@@ -10,7 +10,7 @@ light views, the splat and overlay framebuffers attach the frame's depth texture
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -160,7 +160,47 @@ class Stage:
     def execute(self, f: FrameState) -> None:
         raise NotImplementedError
 
+    # A stage whose work is a chain of dispatches, each needing the one before, may also
+    # offer it as `steps`: a generator that issues one link at a time and yields the
+    # glMemoryBarrier bits that must separate it from its next. The frame then runs two
+    # neighbouring stages that have steps, the second reading nothing the first makes,
+    # link by link together (run_interleaved): one barrier serves both, and the smaller
+    # stage's dispatches run beside the larger one's instead of after them. A link binds
+    # everything its dispatches read, since the other stage's link comes between.
+    steps: Callable[[FrameState], Iterator[int]] | None = None
+
     def __repr__(self) -> str:
         ins = ", ".join(self.spec.inputs.values())
         outs = ", ".join(o.name for o in self.spec.outputs.values())
         return f"{type(self).__name__}({ins} -> {outs})"
+
+
+def run_steps(ctx, steps: Iterator[int]) -> None:
+    """A stage's steps alone: each link, then its barrier."""
+    for bits in steps:
+        ctx.memory_barrier(bits)
+
+
+def run_interleaved(ctx, first: Iterator[int], second: Iterator[int]) -> None:
+    """Two stages' steps link by link: a link of each, then one barrier with both links'
+    bits; when one stage is done, the other's remaining links alone."""
+    chains = [first, second]
+    while chains:
+        bits = 0
+        for chain in list(chains):
+            b = next(chain, None)
+            if b is None:
+                chains.remove(chain)
+            else:
+                bits |= b
+        if bits:
+            ctx.memory_barrier(bits)
+
+
+def independent(first: Stage, second: Stage) -> bool:
+    """Whether `second` can run beside `first`: both have steps and `second` reads
+    nothing `first` makes."""
+    if first.steps is None or second.steps is None:
+        return False
+    made = {o.name for o in first.spec.outputs.values()}
+    return not made & set(second.spec.inputs.values())

@@ -16,6 +16,8 @@ needs: scene, geometry, camera  ->  makes: gbuffer (position, normal, albedo, de
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import moderngl
 
 from ..gpu import compute, program, set_uniforms
@@ -33,7 +35,10 @@ from .gbuffer import GBuffer
 from .geometry import SRGB8_ALPHA8, SceneGeometry
 from .mesh_table import MeshTable
 from .raster import ComputeRasterizer
-from .stage import Stage, StageSpec
+from .stage import Stage, StageSpec, run_steps
+
+# What the rebuild's outputs need before the stages after it read them
+REBUILT = moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
 
 
 class _Visibility(Stage):
@@ -54,12 +59,22 @@ class _Visibility(Stage):
         self.table = MeshTable(ctx)
 
     def execute(self, f) -> None:
+        scene, geometry, camera = self._frame(f)
+        self._raster(scene, geometry, camera)
+        self._rebuild(scene, geometry, camera)
+        self.ctx.memory_barrier(REBUILT)
+        self._put(f)
+
+    def _frame(self, f) -> tuple[Scene, SceneGeometry, object]:
+        """This frame's scene, geometry and camera, the mesh table written and bound."""
         scene: Scene = self.get(f, "scene")
         geometry: SceneGeometry = self.get(f, "geometry")
-        camera = self.get(f, "camera")
-        layers = self._layers(scene, geometry)
-        self.table.bind(scene, geometry, layers)
-        self._raster(scene, geometry, camera)
+        self.table.bind(scene, geometry, self._layers(scene, geometry))
+        return scene, geometry, self.get(f, "camera")
+
+    def _rebuild(self, scene: Scene, geometry: SceneGeometry, camera) -> None:
+        """The rebuild's dispatch, with everything it reads bound."""
+        self.table.rebind()
         bind_textures(self.rebuild, self._inputs(scene, geometry))
         set_uniforms(
             self.rebuild,
@@ -72,9 +87,8 @@ class _Visibility(Stage):
         for unit, tex in zip((OUT_IMAGE, OUT_IMAGE_2, OUT_IMAGE_3), self._targets(), strict=True):
             tex.bind_to_image(unit, read=False, write=True)
         self.rebuild.run(*groups(self.size, IMAGE_GROUP))
-        self.ctx.memory_barrier(
-            moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
-        )
+
+    def _put(self, f) -> None:
         self.put(f, "gbuffer", self.out)
         for role in ("position", "normal", "albedo"):
             self.put(f, role, getattr(self.out, role))
@@ -133,9 +147,17 @@ class ComputeVisibility(_Visibility):
         self.array, layers = geometry.texture_array(scene)
         return layers
 
-    def _raster(self, scene: Scene, geometry: SceneGeometry, camera) -> None:
-        self.rasterizer.run(self.table, camera.view_proj, len(scene.meshes))
+    def execute(self, f) -> None:
+        run_steps(self.ctx, self.steps(f))
+
+    def steps(self, f) -> Iterator[int]:
+        """The rasterizer's dispatches, then the rebuild's (Stage.steps)."""
+        scene, geometry, camera = self._frame(f)
+        yield from self.rasterizer.run_steps(self.table, camera.view_proj, len(scene.meshes))
         self.out.fill_depth = self._fill_depth  # the depth texture, when a stage reads it
+        self._rebuild(scene, geometry, camera)
+        yield REBUILT
+        self._put(f)
 
     def _inputs(self, scene: Scene, geometry: SceneGeometry) -> dict:
         self.rasterizer.target.bind_to_storage_buffer(RASTER_TARGET_BINDING)
