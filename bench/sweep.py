@@ -24,6 +24,7 @@ from rsmgi.scene import load
 PASSES = (
     "rsm",
     "gbuffer",
+    "rsm+gbuffer",  # the two together with the compute rasterizer (docs/architecture.md)
     "direct",
     "vpls",
     "downsample",

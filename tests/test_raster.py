@@ -361,18 +361,30 @@ def test10_the_rsm_and_the_gbuffer_rasterized_together_are_the_same_bits(ctx, mo
     link by link together (Stage.steps, pipeline._run_stages), each link binding its own
     buffers and textures: the RSM atlas of two lights (seven views: a point light's cube and
     a spot), the G-buffer and the image are the same bits as with the two stages one after
-    the other, and the frame's timings name the pair. (Without each dispatch binding the
-    rasterizer's buffers, the RSM's kernels ran on the G-buffer's: this fails.)"""
+    the other, and the frame's timings name the pair (a textured floor: both rebuilds
+    sample the scene's texture array). Without each dispatch binding the rasterizer's
+    buffers this fails. What it cannot catch: a missing rebind of a stage's mesh table
+    (the two stages' tables hold the same records, so either serves), and on llvmpipe,
+    which runs dispatches one after another, a missing barrier (on a GPU a frame without
+    them differs everywhere)."""
     from helpers import raw_texture
     from rsmgi import pipeline
     from rsmgi.scene import load
 
+    room = load("room")
+    yy, xx = np.mgrid[0:16, 0:16]
+    checker = np.repeat(np.where(((xx // 4 + yy // 4) % 2 == 0)[..., None], 230, 30), 3, 2)
+    floor = quad((-1.5, 0.01, 1.5), (3, 0, 0), (0, 0, -3),
+                 Material((1.0, 1.0, 1.0), name="checker", texture=checker.astype(np.uint8)),
+                 "checker")  # fmt: skip
+    scene = Scene([*room.meshes, floor], room.camera, room.lights, name="room-checker")
+
     def frame(together: bool) -> dict:
         if not together:
             monkeypatch.setattr(pipeline, "independent", lambda a, b: False)
-        r = render(ctx, load("room"), **COMPUTE, **SIZE, visibility="ism")
+        r = render(ctx, scene, **COMPUTE, **SIZE, visibility="ism")
         r.timer.enabled = True
-        r.render_frame(load("room"))
+        r.render_frame(scene)
         r.timer.collect()
         names = set(r.timer.samples)
         f = r.frame

@@ -68,8 +68,8 @@ class MeshTable:
 
     def rebind(self) -> None:
         """Bind the last frame's records, vertices and indices again (another table may
-        have been bound since: Stage.steps)."""
-        for buf, binding in zip(self.buffers, BINDINGS, strict=True):
+        have been bound since: Stage.steps); nothing before the first `bind`."""
+        for buf, binding in zip(self.buffers, BINDINGS, strict=False):
             buf.bind_to_storage_buffer(binding)
 
     @staticmethod

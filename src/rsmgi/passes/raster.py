@@ -60,9 +60,9 @@ def has_atomics_64(ctx: moderngl.Context) -> bool:
 
 
 class ComputeRasterizer:
-    """Rasterizes the triangles of the MeshTable bound at the time of `run` into `target`
-    (raster_buffer.glsl: an id and a depth word per pixel). `wide`: use 64-bit atomics
-    (default: where the driver has them)."""
+    """Rasterizes the triangles of a MeshTable (`run`'s or `draw`'s, bound again before each
+    dispatch) into `target` (raster_buffer.glsl: an id and a depth word per pixel). `wide`:
+    use 64-bit atomics (default: where the driver has them)."""
 
     def __init__(self, ctx: moderngl.Context, size: tuple[int, int], wide: bool | None = None):
         self.ctx = ctx
@@ -119,12 +119,12 @@ class ComputeRasterizer:
         self._drive(self.clear_steps())
 
     def clear_steps(self) -> Iterator[int]:
-        self._bind()
         self._run(
             "RASTER_CLEAR",
             self.modes[0],
             {"u_size": self.size, "u_stride": self.size[0]},
             *groups(self.size, RASTER_TILE),  # CLEAR: RASTER_TILE² groups
+            table=False,  # CLEAR reads no mesh
         )
         self.counts_zero = True
         yield BARRIER
@@ -133,8 +133,8 @@ class ComputeRasterizer:
         for bits in steps:
             self.ctx.memory_barrier(bits)
 
-    def _bind(self) -> None:
-        if self.table is not None:
+    def _bind(self, table: bool = True) -> None:
+        if table and self.table is not None:
             self.table.rebind()
         for buf, binding in (
             (self.target, RASTER_TARGET_BINDING),
@@ -154,7 +154,7 @@ class ComputeRasterizer:
         origins: list[tuple[int, int]] | None = None,
         size: tuple[int, int] | None = None,
     ) -> None:
-        """Rasterize the bound table's triangles as seen by each of `view_projs` into its
+        """Rasterize `table`'s triangles as seen by each of `view_projs` into its
         viewport of the target: `size` (default: the target's) at its origin in
         `origins` (default: 0, 0), nearer than what is there already. Up to
         RASTER_MAX_VIEWS views go in one set of dispatches."""
@@ -212,10 +212,12 @@ class ComputeRasterizer:
             self._indirect("RASTER_TILES", mode, common, 16)
             yield BARRIER
 
-    def _run(self, kernel: str, mode: str, uniforms: dict, x: int, y: int = 1) -> None:
-        """A kernel's dispatch, its buffers bound first (another rasterizer's steps may
-        have bound theirs since)."""
-        self._bind()
+    def _run(
+        self, kernel: str, mode: str, uniforms: dict, x: int, y: int = 1, table: bool = True
+    ) -> None:
+        """A kernel's dispatch, its buffers (and with `table` the mesh table's) bound first:
+        another rasterizer's steps may have bound theirs since."""
+        self._bind(table)
         prog = self.progs[(kernel, mode)]
         set_uniforms(prog, uniforms, optional=True)  # not every kernel reads each
         prog.run(x, y)

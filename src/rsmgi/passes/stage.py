@@ -166,7 +166,9 @@ class Stage:
     # neighbouring stages that have steps, the second reading nothing the first makes,
     # link by link together (run_interleaved): one barrier serves both, and the smaller
     # stage's dispatches run beside the larger one's instead of after them. A link binds
-    # everything its dispatches read, since the other stage's link comes between.
+    # everything its dispatches read, since the other stage's link comes between. Pairing
+    # sees only the named resources: two stages with steps must share no GPU object (a
+    # rasterizer, a texture one writes) that the graph does not name.
     steps: Callable[[FrameState], Iterator[int]] | None = None
 
     def __repr__(self) -> str:

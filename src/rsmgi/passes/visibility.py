@@ -42,8 +42,8 @@ REBUILT = moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARR
 
 
 class _Visibility(Stage):
-    """The rebuild, shared by both rasterizers; a subclass rasterizes (`_raster`) and names
-    the rebuild's inputs (`_inputs`)."""
+    """The rebuild, shared by both rasterizers; a subclass rasterizes (HardwareVisibility
+    `_raster`; ComputeVisibility in its `steps`) and names the rebuild's inputs (`_inputs`)."""
 
     needs = ("scene", "geometry", "camera")
     makes = ("gbuffer", "position", "normal", "albedo")
