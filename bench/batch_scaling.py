@@ -2,12 +2,15 @@
 
     python3 bench/batch_scaling.py OUT_DIR [--frames 24] [--size 320x240] [--vpls 256]
                                    [--workers 1,2] [--executors local,ray] [--scene cornell]
+                                   [--visibility none|ism]
 
 The job: one scene, --frames variants that differ in their seed (a dataset of
 independent frames), interleaved gather. Per run: wall seconds including start-up, the
 time to the first finished frame (process or actor start, context, shader compiles),
 frames/s after it, and the per-frame seconds the manifest records, with their medians
-split into set-up / render and read-back / display image / PNG encode and write.
+split into set-up / render and read-back / display image / PNG encode and write, and
+which cards rendered the frames (the manifest's GL renderer, EGL device and PCI bus id,
+with their frame counts: N workers on N GPUs must name N cards).
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import json
 import shutil
 import statistics
 import time
+from collections import Counter
 from pathlib import Path
 
 from rsmgi.batch import MANIFEST, load_jobs, run
@@ -28,7 +32,8 @@ def job(path: Path, a) -> Path:
     w, h = a.size.split("x")
     lines = [
         f"[settings]\nwidth = {w}\nheight = {h}\nvpls = {a.vpls}\n",
-        f'indirect = "interleaved"\n[[item]]\nsource = "{a.scene}"\n',
+        f'indirect = "interleaved"\nvisibility = "{a.visibility}"\n',
+        f'[[item]]\nsource = "{a.scene}"\n',
     ]
     lines += [f'[[item.variant]]\nname = "s{k}"\nseed = {k}\n' for k in range(a.frames)]
     path.write_text("".join(lines))
@@ -44,6 +49,7 @@ def main() -> None:
     p.add_argument("--scene", default="cornell")
     p.add_argument("--workers", default="1,2")
     p.add_argument("--executors", default="local,ray")
+    p.add_argument("--visibility", default="none")
     a = p.parse_args()
     a.out.mkdir(parents=True, exist_ok=True)
     frames = load_jobs(job(a.out / "jobs.toml", a))
@@ -60,13 +66,16 @@ def main() -> None:
             rate = (len(done) - 1) / max(max(done) - min(done), 1e-9)
             lines = [json.loads(x) for x in (out / MANIFEST).read_text().splitlines()]
             split = {k: statistics.median(x["timings"][k] for x in lines) for k in SPLIT}
+            cards = Counter(f"{x['gpu']} @ {x.get('pci_bus_id')}" for x in lines)
             rows.append({"executor": executor, "workers": n, "frames": s.rendered,
                          "wall_s": wall, "first_s": first, "frames_per_s": rate,
                          "frame_s_median": statistics.median(x["seconds"] for x in lines),
-                         "split_s_median": split})  # fmt: skip
+                         "split_s_median": split, "cards": dict(cards)})  # fmt: skip
             print(f"| {executor} | {n} | {s.rendered} | {wall:.1f} | {first:.1f} | "
                   f"{rate:.2f} | {rows[-1]['frame_s_median']:.3f} | "
-                  + " / ".join(f"{split[k]:.3f}" for k in SPLIT) + " |", flush=True)  # fmt: skip
+                  + " / ".join(f"{split[k]:.3f}" for k in SPLIT) + " | "
+                  + "; ".join(f"{c}: {k}" for c, k in cards.items()) + " |",
+                  flush=True)  # fmt: skip
     (a.out / "scaling.json").write_text(json.dumps(rows, indent=1))
 
 

@@ -48,6 +48,9 @@ def test01_two_workers_render_what_sequence_and_render_do(tmp_path, capsys):
     lines = [json.loads(x) for x in (tmp_path / "out" / MANIFEST).read_text().splitlines()]
     assert sorted(x["id"] for x in lines) == sorted(f.id for f in frames)
     assert all(len(x["sha256"]) == 64 and x["gpu"] and x["seconds"] > 0 for x in lines)
+    # which card rendered each frame: llvmpipe has no PCI address (a GPU's is checked by
+    # bench/batch_scaling.py on the GPU machine)
+    assert all("pci_bus_id" in x and x["pci_bus_id"] is None for x in lines)
     for x in lines:  # the split of each frame's time adds up to it
         parts = x["timings"]
         assert set(parts) == {"setup_s", "render_s", "display_s", "write_s"}

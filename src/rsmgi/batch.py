@@ -213,7 +213,18 @@ def _worker_init(gpu: int | None) -> None:
     with contextlib.suppress(AttributeError, OSError):
         signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     _CTX = create_context(gpu)
-    _CTX.extra = {"gpu": gpu}
+    _CTX.extra = {"gpu": gpu, "pci": _pci_bus_id(gpu)}
+
+
+def _pci_bus_id(gpu: int | None) -> str | None:
+    """The PCI bus id of the EGL device a worker's context opened (`gpu`, else glcontext's
+    default), for the manifest (which GPU rendered each frame); None without one
+    (llvmpipe) or where EGL cannot say."""
+    from .gpu.context import egl_pci_bus_ids
+
+    index = gpu if gpu is not None else int(os.environ.get("GLCONTEXT_DEVICE_INDEX", "0"))
+    ids = egl_pci_bus_ids()
+    return ids[index] if 0 <= index < len(ids) else None
 
 
 def _render(frame: Frame, out: str) -> dict:
@@ -247,6 +258,7 @@ def _render(frame: Frame, out: str) -> dict:
         "output": frame.output,
         "sha256": sha256_file(path),
         "gpu": _gpu_name(),
+        "pci_bus_id": _CTX.extra.get("pci"),  # the GPU's address: which card it was
         "seconds": round(time.perf_counter() - t0, 4),
         # Where a frame's time goes (docs/scaling.md: PNG encoding binds a GPU worker):
         # set-up (scene, first use: renderer and shaders), render and float read-back,
