@@ -50,10 +50,17 @@ def main() -> None:
     p.add_argument("--workers", default="1,2")
     p.add_argument("--executors", default="local,ray")
     p.add_argument("--visibility", default="none")
+    p.add_argument("--json", type=Path, help="where scaling.json goes (default OUT_DIR)")
     a = p.parse_args()
     a.out.mkdir(parents=True, exist_ok=True)
     frames = load_jobs(job(a.out / "jobs.toml", a))
     rows = []
+    result = a.json or a.out / "scaling.json"
+    print(
+        "| executor | workers | frames | wall (s) | to the first frame (s) | frames/s after it "
+        "| seconds per frame | set-up / render / display / write | cards |",
+        flush=True,
+    )
     for executor in a.executors.split(","):
         for n in (int(v) for v in a.workers.split(",")):
             out = a.out / f"{executor}-{n}"
@@ -76,7 +83,7 @@ def main() -> None:
                   + " / ".join(f"{split[k]:.3f}" for k in SPLIT) + " | "
                   + "; ".join(f"{c}: {k}" for c, k in cards.items()) + " |",
                   flush=True)  # fmt: skip
-    (a.out / "scaling.json").write_text(json.dumps(rows, indent=1))
+            result.write_text(json.dumps(rows, indent=1))  # after each run: a cut-off keeps it
 
 
 if __name__ == "__main__":

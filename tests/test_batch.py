@@ -381,3 +381,26 @@ def test09_ray_actors_beyond_the_gpus_share_them_and_all_fit():
             per_gpu = int(1.0 / share + 1e-9)  # how many Ray places on one GPU
             assert per_gpu * gpus >= actors and share == round(share, 4)
     assert actor_gpu_share(4, 1) == 0.25 and actor_gpu_share(3, 1) == 0.3333
+
+
+def test10_the_manifest_names_the_card_by_one_pci_spelling(monkeypatch):
+    """_pci_bus_id: the EGL device's PCI bus id in one spelling (nvidia-smi's 8-digit
+    domain and sysfs' 4-digit one alike), the device glcontext opens (its variable over
+    the worker's index, an empty variable ignored), and None where it cannot say (no such
+    device, no address, a bad variable): a diagnostic never fails a frame."""
+    from rsmgi import batch
+    from rsmgi.gpu import context
+
+    monkeypatch.setattr(context, "egl_pci_bus_ids",
+                        lambda: ["00000000:3B:00.0", None, "0000:86:00.0"])  # fmt: skip
+    monkeypatch.delenv("GLCONTEXT_DEVICE_INDEX", raising=False)
+    assert batch._pci_bus_id(0) == "0000:3b:00.0"
+    assert batch._pci_bus_id(None) == "0000:3b:00.0"
+    assert batch._pci_bus_id(2) == "0000:86:00.0"
+    assert batch._pci_bus_id(1) is None and batch._pci_bus_id(7) is None
+    monkeypatch.setenv("GLCONTEXT_DEVICE_INDEX", "2")
+    assert batch._pci_bus_id(0) == "0000:86:00.0"
+    monkeypatch.setenv("GLCONTEXT_DEVICE_INDEX", "")
+    assert batch._pci_bus_id(0) == "0000:3b:00.0"
+    monkeypatch.setenv("GLCONTEXT_DEVICE_INDEX", "abc")
+    assert batch._pci_bus_id(0) is None

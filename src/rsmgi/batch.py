@@ -217,14 +217,23 @@ def _worker_init(gpu: int | None) -> None:
 
 
 def _pci_bus_id(gpu: int | None) -> str | None:
-    """The PCI bus id of the EGL device a worker's context opened (`gpu`, else glcontext's
-    default), for the manifest (which GPU rendered each frame); None without one
-    (llvmpipe) or where EGL cannot say."""
-    from .gpu.context import egl_pci_bus_ids
+    """The PCI bus id ("0000:3b:00.0", one spelling) of the EGL device a worker's context
+    opened, for the manifest (which GPU rendered each frame); None without one (llvmpipe)
+    or where EGL cannot say. glcontext takes GLCONTEXT_DEVICE_INDEX over `gpu` where it is
+    set and not empty, so this does too. A diagnostic: it never fails a frame."""
+    from .gpu.context import egl_pci_bus_ids, pci_address
 
-    index = gpu if gpu is not None else int(os.environ.get("GLCONTEXT_DEVICE_INDEX", "0"))
-    ids = egl_pci_bus_ids()
-    return ids[index] if 0 <= index < len(ids) else None
+    try:
+        env = os.environ.get("GLCONTEXT_DEVICE_INDEX", "").strip()
+        index = int(env) if env else (gpu or 0)
+        ids = egl_pci_bus_ids()
+        bus = ids[index] if 0 <= index < len(ids) else None
+        if bus is None:
+            return None
+        domain, rest = pci_address(bus)
+        return f"{domain:04x}:{rest}"
+    except Exception:  # nvidia-smi, EGL or the variable: no address then
+        return None
 
 
 def _render(frame: Frame, out: str) -> dict:
