@@ -404,3 +404,7 @@ def test10_the_manifest_names_the_card_by_one_pci_spelling(monkeypatch):
     assert batch._pci_bus_id(0) == "0000:3b:00.0"
     monkeypatch.setenv("GLCONTEXT_DEVICE_INDEX", "abc")
     assert batch._pci_bus_id(0) is None
+    # a Ray actor's bus id, as nvidia-smi or libcuda spell it, in the same spelling
+    assert batch._canonical_pci("00000000:3B:00.0") == batch._canonical_pci("0000:3b:00.0")
+    assert batch._canonical_pci("0000:3b:00.0") == "0000:3b:00.0"
+    assert batch._canonical_pci("not a bus") is None

@@ -202,7 +202,9 @@ def finished(frame: Frame, entry: dict | None, out: Path) -> bool:
 _RENDERERS: dict = {}  # per worker process: (source, config) → (Renderer, scene or SceneFile)
 
 
-def _worker_init(gpu: int | None) -> None:
+def _worker_init(gpu: int | None, pci: str | None = None) -> None:
+    """A worker's GL context on EGL device `gpu` (None: glcontext's default); `pci`: that
+    device's PCI bus id where the caller knows it (a Ray actor), else looked up."""
     global _CTX
     from .gpu import create_context
 
@@ -213,7 +215,7 @@ def _worker_init(gpu: int | None) -> None:
     with contextlib.suppress(AttributeError, OSError):
         signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     _CTX = create_context(gpu)
-    _CTX.extra = {"gpu": gpu, "pci": _pci_bus_id(gpu)}
+    _CTX.extra = {"gpu": gpu, "pci": _canonical_pci(pci) if pci else _pci_bus_id(gpu)}
 
 
 def _pci_bus_id(gpu: int | None) -> str | None:
@@ -221,19 +223,28 @@ def _pci_bus_id(gpu: int | None) -> str | None:
     opened, for the manifest (which GPU rendered each frame); None without one (llvmpipe)
     or where EGL cannot say. glcontext takes GLCONTEXT_DEVICE_INDEX over `gpu` where it is
     set and not empty, so this does too. A diagnostic: it never fails a frame."""
-    from .gpu.context import egl_pci_bus_ids, pci_address
+    from .gpu.context import egl_pci_bus_ids
 
     try:
         env = os.environ.get("GLCONTEXT_DEVICE_INDEX", "").strip()
         index = int(env) if env else (gpu or 0)
         ids = egl_pci_bus_ids()
         bus = ids[index] if 0 <= index < len(ids) else None
-        if bus is None:
-            return None
-        domain, rest = pci_address(bus)
-        return f"{domain:04x}:{rest}"
+        return _canonical_pci(bus) if bus is not None else None
     except Exception:  # nvidia-smi, EGL or the variable: no address then
         return None
+
+
+def _canonical_pci(bus: str) -> str | None:
+    """One spelling of a PCI bus id ("0000:3b:00.0": nvidia-smi writes 8 domain digits,
+    sysfs and libcuda 4); None for what is not one."""
+    from .gpu.context import pci_address
+
+    try:
+        domain, rest = pci_address(bus)
+    except ValueError:
+        return None
+    return f"{domain:04x}:{rest}"
 
 
 def _render(frame: Frame, out: str) -> dict:
@@ -515,7 +526,13 @@ class RayWorker:
         import ray
 
         ids = ray.get_gpu_ids()
-        _worker_init(egl_device_of_ray_gpu(ids[0]) if ids else None)
+        if not ids:
+            _worker_init(None)
+            return
+        from .gpu.context import egl_device_of_pci
+
+        bus = ray_gpu_pci(ids[0])  # the manifest names it without listing the devices again
+        _worker_init(egl_device_of_pci(bus), bus)
 
     def render(self, frame: Frame, out: str) -> dict:
         return _render(frame, out)
@@ -526,10 +543,17 @@ class RayWorker:
 
 def egl_device_of_ray_gpu(gpu: int | str) -> int:
     """The EGL device of the GPU Ray gave this actor, matched by PCI bus id (EGL's
-    device order is its own). Ray sets CUDA_VISIBLE_DEVICES to that GPU alone, so it is
-    libcuda's device 0 here; without libcuda, nvidia-smi's row of Ray's id (an index, or
-    a UUID)."""
-    from .gpu.context import cuda_pci_bus_id, egl_device_of_pci, nvidia_smi_gpus
+    device order is its own): ray_gpu_pci."""
+    from .gpu.context import egl_device_of_pci
+
+    return egl_device_of_pci(ray_gpu_pci(gpu))
+
+
+def ray_gpu_pci(gpu: int | str) -> str:
+    """The PCI bus id of the GPU Ray gave this actor. Ray sets CUDA_VISIBLE_DEVICES to
+    that GPU alone, so it is libcuda's device 0 here; without libcuda, nvidia-smi's row of
+    Ray's id (an index, or a UUID)."""
+    from .gpu.context import cuda_pci_bus_id, nvidia_smi_gpus
 
     bus = cuda_pci_bus_id(0)
     if bus is None:
@@ -537,7 +561,7 @@ def egl_device_of_ray_gpu(gpu: int | str) -> int:
         if row is None:
             raise ContextError(f"nvidia-smi lists no GPU {gpu} (Ray's GPU id)")
         bus = row["pci"]
-    return egl_device_of_pci(bus)
+    return bus
 
 
 def _run_ray(todo: list[Frame], out: Path, workers, address, ledger: _Ledger) -> None:
