@@ -38,6 +38,7 @@ from .defines import (
 )
 from .fullscreen import groups
 from .mesh_table import MeshTable
+from .stage import run_steps
 
 TRI_BYTES, LARGE_BYTES, PAIR_BYTES = 64, 16, 8  # raster.glsl's Tri, large entry, pair
 PAIRS_PER_TILE = 32  # pair capacity per tile, and at least MIN_PAIRS: overflowing
@@ -108,7 +109,7 @@ class ComputeRasterizer:
 
     def run(self, table: MeshTable, view_proj: np.ndarray, meshes: int) -> None:
         """Clear the target and draw the whole of it."""
-        self._drive(self.run_steps(table, view_proj, meshes))
+        run_steps(self.ctx, self.run_steps(table, view_proj, meshes))
 
     def run_steps(self, table: MeshTable, view_proj: np.ndarray, meshes: int) -> Iterator[int]:
         """`run` a dispatch at a time, each followed by the barrier bits it needs (Stage.steps)."""
@@ -116,7 +117,7 @@ class ComputeRasterizer:
         yield from self.draw_steps(table, [view_proj], meshes)
 
     def clear(self) -> None:
-        self._drive(self.clear_steps())
+        run_steps(self.ctx, self.clear_steps())
 
     def clear_steps(self) -> Iterator[int]:
         self._run(
@@ -128,10 +129,6 @@ class ComputeRasterizer:
         )
         self.counts_zero = True
         yield BARRIER
-
-    def _drive(self, steps: Iterator[int]) -> None:
-        for bits in steps:
-            self.ctx.memory_barrier(bits)
 
     def _bind(self, table: bool = True) -> None:
         if table and self.table is not None:
@@ -158,7 +155,7 @@ class ComputeRasterizer:
         viewport of the target: `size` (default: the target's) at its origin in
         `origins` (default: 0, 0), nearer than what is there already. Up to
         RASTER_MAX_VIEWS views go in one set of dispatches."""
-        self._drive(self.draw_steps(table, view_projs, meshes, origins, size))
+        run_steps(self.ctx, self.draw_steps(table, view_projs, meshes, origins, size))
 
     def draw_steps(
         self,

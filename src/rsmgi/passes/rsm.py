@@ -33,7 +33,7 @@ from .defines import (
 from .fullscreen import BackgroundClear, groups
 from .mesh_table import MeshTable
 from .raster import ComputeRasterizer, per_view
-from .stage import Stage, StageSpec, run_steps
+from .stage import Stage, StageSpec, Stepped
 
 
 @dataclass
@@ -156,7 +156,7 @@ class RsmStage(Stage):
             self.put(f, role, tex)
 
 
-class ComputeRsmStage(RsmStage):
+class ComputeRsmStage(Stepped, RsmStage):
     """The RSM through the compute rasterizer (`--raster compute`): each view into its
     atlas tile of one target, then each light's texels rebuilt in compute by its module
     (rsm_rebuild.glsl). Same outputs as RsmStage; light kinds with their own projection
@@ -199,9 +199,6 @@ class ComputeRsmStage(RsmStage):
                             "u_tile_size": float(s), "u_meshes": meshes,
                             "u_texture_array": 0})  # fmt: skip
         prog.run(*groups((s, s), IMAGE_GROUP), len(views))
-
-    def execute(self, f) -> None:
-        run_steps(self.ctx, self.steps(f))
 
     def steps(self, f) -> Iterator[int]:
         """The rasterizer's dispatches, then the rebuilds' (Stage.steps)."""

@@ -183,6 +183,13 @@ def run_steps(ctx, steps: Iterator[int]) -> None:
         ctx.memory_barrier(bits)
 
 
+class Stepped:
+    """Mixed in before a Stage whose work is its `steps`: `execute` runs them alone."""
+
+    def execute(self, f: FrameState) -> None:
+        run_steps(self.ctx, self.steps(f))
+
+
 def run_interleaved(ctx, first: Iterator[int], second: Iterator[int]) -> None:
     """Two stages' steps link by link: a link of each, then one barrier with both links'
     bits; when one stage is done, the other's remaining links alone."""

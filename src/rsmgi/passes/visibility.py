@@ -35,7 +35,7 @@ from .gbuffer import GBuffer
 from .geometry import SRGB8_ALPHA8, SceneGeometry
 from .mesh_table import MeshTable
 from .raster import ComputeRasterizer
-from .stage import Stage, StageSpec, run_steps
+from .stage import Stage, StageSpec, Stepped
 
 # What the rebuild's outputs need before the stages after it read them
 REBUILT = moderngl.TEXTURE_FETCH_BARRIER_BIT | moderngl.SHADER_IMAGE_ACCESS_BARRIER_BIT
@@ -133,7 +133,7 @@ class HardwareVisibility(_Visibility):
                 "u_texture_array": self.array}  # fmt: skip
 
 
-class ComputeVisibility(_Visibility):
+class ComputeVisibility(Stepped, _Visibility):
     compute_raster = 1
 
     def __init__(self, ctx: moderngl.Context, spec: StageSpec, width: int, height: int) -> None:
@@ -146,9 +146,6 @@ class ComputeVisibility(_Visibility):
     def _layers(self, scene: Scene, geometry: SceneGeometry) -> list[tuple[int, int]]:
         self.array, layers = geometry.texture_array(scene)
         return layers
-
-    def execute(self, f) -> None:
-        run_steps(self.ctx, self.steps(f))
 
     def steps(self, f) -> Iterator[int]:
         """The rasterizer's dispatches, then the rebuild's (Stage.steps)."""
