@@ -122,13 +122,18 @@ def lookup_run(spec: str) -> tuple[str, dict, ism_pass.IsmLookup]:
     the depth test to give that quality)."""
     try:
         quality, rest = spec.split(":")
-        rel, spacings, test = rest.split(",")
-        lookup = ism_pass.IsmLookup(float(rel), float(spacings), test == "plane")
+        rel, spacings, test, *exact = rest.split(",")
+        exact_rel = {"exact_rel": float(exact[0])} if exact else {}
+        if len(exact) > 1:
+            exact_rel["exact_plane"] = exact[1] == "plane"
+        lookup = ism_pass.IsmLookup(float(rel), float(spacings), test == "plane", **exact_rel)
         if quality not in ism_pass.LOOKUPS or test not in ("plane", "plain"):
             raise ValueError
     except ValueError:
         raise argparse.ArgumentTypeError(f"{spec!r}: expected e.g. fast:0.05,2,plane") from None
-    return f"{quality}, {test} {float(rel):.0%} + {spacings}", {"ism_quality": quality}, lookup
+    label = f"{quality}, {test} {float(rel):.0%} + {spacings}"
+    label += f", exact {','.join(exact)}" if exact else ""
+    return label, {"ism_quality": quality}, lookup
 
 
 def arguments() -> argparse.Namespace:
@@ -141,6 +146,7 @@ def arguments() -> argparse.Namespace:
                    help="QUALITY:REL,SPACINGS,plane|plain: a depth test to measure")  # fmt: skip
     p.add_argument("--ism-size", type=int, help="every run's map side")
     p.add_argument("--ism-points", type=int, help="every run's point budget")
+    p.add_argument("--ism-triangles", type=int, help="every run's exact triangles")
     return p.parse_args()
 
 
@@ -154,7 +160,9 @@ def main() -> None:
         ("fast, 64² maps", {"ism_size": 64}, None),
         ("fine", {"ism_quality": "fine"}, None),
     ]
-    fixed = {k: v for k, v in (("ism_size", a.ism_size), ("ism_points", a.ism_points)) if v}
+    given = (("ism_size", a.ism_size), ("ism_points", a.ism_points),
+             ("ism_triangles", a.ism_triangles))  # fmt: skip
+    fixed = {k: v for k, v in given if v is not None}
     ctx = create_context()
     print("| scene | ISM | mean ratio | band | blotchiness | > 2× |\n|---|---|---|---|---|---|")
     for name in a.scenes:

@@ -197,6 +197,7 @@ def test06_rasterized_point_splats_make_the_same_maps_as_compute_atomics(ctx):
                 ism_points=8192,
                 ism_size=16,
                 ism_splat=splat,
+                ism_triangles=0,  # the raster splat draws points only
             ),
         )
         r.render_frame(load("cornell"))
@@ -223,8 +224,9 @@ def test07_the_one_dispatch_build_makes_the_multi_pass_builds_maps(ctx, monkeypa
                 ism, "DEFINES", defines if queue is None else {**defines, "ISM_NEAR_QUEUE": queue}
             )
             settings = RenderSettings(
-                width=32, height=32, vpls=49, visibility="ism", ism_points=8192, ism_size=size
-            )
+                width=32, height=32, vpls=49, visibility="ism", ism_points=8192, ism_size=size,
+                ism_triangles=0,  # the multi-pass build draws points only
+            )  # fmt: skip
             r = Renderer(ctx, settings)
             r.render_frame(load("cornell"))
             stage = r.stage("ism")
@@ -306,10 +308,11 @@ def test09_further_bounces_copy_the_maps_of_earlier_generations(ctx, monkeypatch
 def test10_the_fused_builds_shared_memory_fits_every_gl_43():
     """Level 0, its pyramid and the near-splat queue of the largest fused map, and the
     counter, within the 32 KiB that GL 4.3 guarantees a work group (ism_build.glsl)."""
-    from rsmgi.passes.defines import ISM_BUILD_MAX_SIZE, ISM_NEAR_QUEUE
+    from rsmgi.passes.defines import ISM_BUILD_MAX_SIZE, ISM_NEAR_QUEUE, ISM_TRIANGLE_CHUNK
 
     side = ISM_BUILD_MAX_SIZE
     used = 4 * side * side + 4 * (side * side // 3 + 1) + 8 * ISM_NEAR_QUEUE + 4
+    used += 8 * ISM_TRIANGLE_CHUNK + 4  # the exact triangles' queue and its counter
     assert used <= 32768, used
 
 
@@ -358,7 +361,7 @@ def test12_the_receiver_plane_test_keeps_a_bare_floor_from_shadowing_itself(
     # floor, so every shadowed pixel is the map's own error.
     scene = occluder_scene()
     scene.meshes = scene.meshes[:1]
-    common = {"width": 128, "height": 96, "vpls": 1, "indirect": indirect}
+    common = {"width": 128, "height": 96, "vpls": 1, "indirect": indirect, "ism_triangles": 0}
     at = ((0.0, 0.2, 0.0), (1.0, 0.0, 0.0))
     lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene, *at)
     shadowed = {}
@@ -380,7 +383,7 @@ def test13_the_receiver_plane_test_lights_nothing_behind_an_opaque_card(ctx, mon
     # plain test's, texel for texel (the few pixels lit there are holes between the card's
     # points, the same for both), and the light beside it is no less.
     scene = occluder_scene()
-    common = {"width": 128, "height": 96, "vpls": 1, "ism_quality": "fine"}
+    common = {"width": 128, "height": 96, "vpls": 1, "ism_quality": "fine", "ism_triangles": 0}
     lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene)
     seen = {}
     for plane in (True, False):
@@ -407,7 +410,7 @@ def test14_every_lookup_site_takes_the_receiver_plane_test(ctx, monkeypatch):
             fine_with_plane(monkeypatch, plane)
             settings = RenderSettings(
                 width=48, height=48, vpls=64, visibility="ism", ism_quality="fine",
-                bounces=2, indirect="tiled",
+                bounces=2, indirect="tiled", ism_triangles=0,
             )  # fmt: skip
             scene = load(name)
             with Renderer(ctx, settings, scene=scene) as r:
@@ -417,4 +420,192 @@ def test14_every_lookup_site_takes_the_receiver_plane_test(ctx, monkeypatch):
         assert np.isfinite(images[True]).all() and images[True].mean() > 0
         assert images[True].mean() >= images[False].mean(), name  # it only ever lights
         assert images[True].mean() < 1.1 * images[False].mean(), name  # measured: 1.025
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def random_triangles_scene(count: int, seed: int = 5) -> Scene:
+    """occluder_scene's floor and card under `count` random triangles of many sizes and
+    slants, some crossing the VPLs' horizons, with a moved transform."""
+    from rsmgi.scene import Mesh, translate
+
+    rng = np.random.default_rng(seed)
+    centres = rng.uniform((-2.0, 0.1, -2.0), (2.0, 2.5, 2.0), (count, 1, 3))
+    sizes = rng.choice([0.05, 0.3, 1.5], (count, 1, 1))
+    pos = (centres + sizes * rng.normal(size=(count, 3, 3))).reshape(-1, 3)
+    normals = np.tile((0.0, 1.0, 0.0), (len(pos), 1))
+    white = Material((0.8, 0.8, 0.8))
+    mesh = Mesh(pos, normals, np.arange(len(pos)).reshape(-1, 3), white, name="shards")
+    mesh.transform = translate((0.1, 0.05, -0.1))
+    scene = occluder_scene()
+    scene.meshes.append(mesh)
+    return scene
+
+
+def ray_cast_maps(tris: np.ndarray, vpls: dict, size: int, offset: float) -> np.ndarray:
+    """Each VPL's map by brute force: the nearest hit (either side) along every texel
+    centre's ray (ism_build.glsl's texel_ray, from ray origin position + offset·normal), −1
+    where none; (VPLs, size, size), rows as the atlas stores them."""
+    st = (np.stack(np.meshgrid(np.arange(size), np.arange(size)), -1) + 0.5) / size
+    uv = st * 2 - 1
+    r2 = (uv**2).sum(-1)
+    w = np.concatenate([2 * uv, (1 - r2)[..., None]], -1) / (1 + r2)[..., None]
+    w[..., 2] = np.maximum(w[..., 2], 0)
+    w /= np.linalg.norm(w, axis=-1, keepdims=True)
+    maps = []
+    for p, n in zip(vpls["position"], vpls["normal"], strict=True):
+        s = 1.0 if n[2] >= 0 else -1.0
+        a = -1.0 / (s + n[2])
+        c = n[0] * n[1] * a
+        t = np.array([1 + s * n[0] * n[0] * a, s * c, -s * n[0]])
+        b = np.array([c, s + n[1] * n[1] * a, -n[1]])
+        d = (w[..., :1] * t + w[..., 1:2] * b + w[..., 2:] * n).reshape(-1, 1, 3)
+        v0 = tris[:, 0] - (p + offset * n)
+        e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
+        h = np.cross(d, e2)
+        det = (e1 * h).sum(-1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = 1 / det
+            u = (-v0 * h).sum(-1) * inv
+            q = np.cross(e1, v0)
+            v = (d * q).sum(-1) * inv
+            dist = (e2 * q).sum(-1) * inv
+            hit = (np.abs(det) > 1e-20) & (u >= 0) & (v >= 0) & (u + v <= 1) & (dist > 0)
+        maps.append(np.where(hit, dist, np.inf).min(1).reshape(size, size))
+    out = np.stack(maps)
+    return np.where(np.isfinite(out), out, -1.0)
+
+
+@pytest.mark.parametrize("size", [16, 32, 64])
+def test15_exact_triangles_make_the_ray_cast_maps(ctx, size):
+    """With every triangle exact (passes/occluders.py), each texel that a lookup can reach
+    (it overlaps the unit disc) holds the nearest hit along its centre's ray, as a brute-
+    force ray cast of the scene finds it, flagged exact (its distance bits end in 1): the
+    texel boxes miss no triangle, at the rim and across the horizon too. Rays that graze
+    an edge may differ (float rounding), at most 0.3% of the texels."""
+    from rsmgi.reference.raycast import scene_triangles
+
+    scene = random_triangles_scene(150)
+    settings = RenderSettings(width=32, height=32, vpls=16, visibility="ism", ism_size=size)
+    with Renderer(ctx, settings, scene=scene) as r:
+        r.render_frame(scene)
+        stage = r.stage("ism")
+        assert stage.triangles.count == 154 and stage.per_vpl == 0  # no points at all
+        texture = r.frame["ism"].texture
+        atlas = np.flipud(read_texture(texture, 1).reshape(texture.size[::-1]))  # GL rows
+        vpls = r.frame.vpls.read()
+        offset = 0.5 * stage.exact_abs
+        tiles_x = r.frame["ism"].tiles_x
+    gpu = np.stack([
+        atlas[(i // tiles_x) * size : (i // tiles_x + 1) * size,
+              (i % tiles_x) * size : (i % tiles_x + 1) * size]
+        for i in range(16)
+    ])  # fmt: skip
+    ref = ray_cast_maps(scene_triangles(scene), vpls, size, offset)
+    st = (np.stack(np.meshgrid(np.arange(size), np.arange(size)), -1) + 0.5) / size * 2 - 1
+    reached = np.sqrt((st**2).sum(-1)) <= 1 + np.sqrt(2) / size
+    both = (gpu > 0) & (ref > 0) & reached
+    differ = ((gpu > 0) != (ref > 0)) & reached
+    assert both.mean() > 0.3
+    assert differ.sum() <= 0.003 * reached.sum() * 16, differ.sum()
+    np.testing.assert_allclose(gpu[both], ref[both], rtol=1e-4)
+    assert ((gpu[both].view(np.uint32) & 1) == 1).all()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize("indirect", ["tiled", "splat"])  # gather.glsl, splat_shade.glsl
+def test16_exact_texels_shadow_behind_a_card_and_never_a_bare_floor(ctx, indirect):
+    """The default fast maps with the floor and card exact: the card hides the floor behind
+    it completely and nothing beside it, and a bare floor seen edge-on from 20 cm (test12:
+    54% of it shadowed by a plain test of a few %) shadows itself nowhere: exact texels
+    take the receiver-plane test."""
+    common = {"width": 128, "height": 96, "vpls": 1, "indirect": indirect}
+    scene = occluder_scene()
+    lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene)
+    r = Renderer(ctx, RenderSettings(visibility="ism", **common))
+    seen = one_vpl_irradiance(r, scene)
+    assert r.stage("ism").triangles.count == 4 and r.stage("ism").per_vpl == 0
+    behind, beside = card_regions(r, lit)
+    assert (seen[behind] == 0).all()
+    np.testing.assert_array_equal(seen[beside], lit[beside])
+    scene.meshes = scene.meshes[:1]
+    at = ((0.0, 0.2, 0.0), (1.0, 0.0, 0.0))
+    lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene, *at)
+    seen = one_vpl_irradiance(Renderer(ctx, RenderSettings(visibility="ism", **common)), scene, *at)
+    m = lit > 0
+    assert m.sum() > 2000
+    assert (seen[m] < 0.5 * lit[m]).mean() < 0.002
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test17_points_cover_only_the_other_triangles_and_fill_only_their_own_holes(ctx):
+    """--ism-triangles 2 makes a 1 m patch of floor (its two triangles, the largest) exact
+    and leaves a 50 cm card beside it to the points (26 a VPL: the density of 512 over
+    the whole scene): the pool lies on the card alone; the patch's texels keep its
+    exact distances through the pull-push; and the card's texels, the holes between its
+    points included, hold the card's depth, filled from its points and never from the
+    exact patch's (twice as far)."""
+    from rsmgi.reference.raycast import scene_triangles
+
+    white = Material((0.8, 0.8, 0.8))
+    patch = quad((0.4, 0, 0.5), (1, 0, 0), (0, 0, -1), white, "patch")
+    card = quad((-0.25, 0.5, 0.25), (0.5, 0, 0), (0, 0, -0.5), white, "card")
+    scene = occluder_scene()
+    scene.meshes = [patch, card]
+    settings = RenderSettings(width=16, height=16, vpls=1, visibility="ism", ism_points=512,
+                              ism_size=32, ism_triangles=2)  # fmt: skip
+    r = Renderer(ctx, settings)
+    one_vpl_irradiance(r, scene)
+    stage = r.stage("ism")
+    assert stage.triangles.count == 2 and stage.per_vpl == 26
+    pool = np.frombuffer(stage.pool.world.read(), np.float32).reshape(-1, 8)
+    np.testing.assert_allclose(pool[:, 1], 0.5, atol=1e-6)  # every point on the card
+    depth = np.flipud(read_texture(r.frame["ism"].texture, 1).reshape(32, 32))
+    vpl = {"position": np.array([[0.0, 1.0, 0.0]]), "normal": np.array([[0.0, -1.0, 0.0]])}
+    ref = ray_cast_maps(scene_triangles(scene), vpl, 32, 0.5 * stage.exact_abs)[0]
+    behind = ray_cast_maps(patch.world_positions()[patch.indices], vpl, 32, 0.0)[0] > 0
+    # The card (0.5–0.6 m; the patch is past 1 m) where the patch is not behind it: a hole
+    # between its points there shows the patch, as one shows any farther surface.
+    on_card = (ref > 0) & (ref < 1.0 - 1e-3) & ~behind
+    from rsmgi.reference.raycast import near
+
+    on_patch = (ref >= 1.0 - 1e-3) & ~near(on_card, 2)  # the card's discs reach 1–2 texels
+    exact = (depth.view(np.uint32) & 1) == 1
+    assert on_patch.sum() >= 12 and on_card.sum() > 50
+    np.testing.assert_allclose(depth[on_patch], ref[on_patch], rtol=1e-4)
+    assert exact[on_patch].all() and not exact[on_card].any()
+    assert (np.abs(depth[on_card] / ref[on_card] - 1) < 0.2).all()
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test18_the_band_above_a_thin_board_gets_its_exact_light(ctx):
+    """Issue 11's band: on `shelf`, the wall's 10 cm just above the 3 cm board. Where the
+    floor's VPLs reach it past the board's edge (docs/validation.md's band: its pixels
+    with light), the light is within 5% of the same VPLs' light with ray-cast visibility
+    (points only: 1.14×), and the image's mean within 4%. Where the board hides it from
+    every VPL the light leaks through texels whose centre sees the wall below the board
+    (the receiver-plane test takes it for the wall's own): over the whole band the light
+    is 3.0× the exact (points only: 6.6×, measured at 96²), below 4.5× here."""
+    from helpers import vpl_clamp2
+    from rsmgi.passes.stage import CLAMP_CAP
+    from rsmgi.reference.raycast import scene_triangles, vpl_irradiance
+
+    scene = load("shelf")
+    settings = RenderSettings(width=64, height=64, vpls=256, visibility="ism")
+    with Renderer(ctx, settings, scene=scene) as r:
+        r.render_frame(scene)
+        ours = read_texture(r.frame["irradiance-far"]).astype(np.float64).mean(-1)
+        gb = gbuffer_arrays(r)
+        vpls = r.frame.vpls.read()
+    cover = gb["covered"]
+    d_min2 = vpl_clamp2(vpls, cap=CLAMP_CAP * scene.bounding_sphere()[1])
+    exact = np.zeros_like(ours)
+    exact[cover] = vpl_irradiance(gb["position"][cover], gb["normal"][cover], vpls, d_min2,
+                                  scene_triangles(scene)).mean(-1)  # fmt: skip
+    p = gb["position"]
+    band = cover & (np.abs(p[..., 2]) < 1e-4) & (p[..., 1] > 1.215) & (p[..., 1] < 1.315)
+    lit = band & (exact > 0.02 * exact[cover].mean())
+    assert lit.sum() > 20 and (band & ~lit).sum() > 20
+    assert ours[lit].sum() / exact[lit].sum() < 1.05
+    assert ours[band].sum() / exact[band].sum() < 4.5
+    assert abs(ours[cover].sum() / exact[cover].sum() - 1) < 0.04
     assert ctx.error == "GL_NO_ERROR"

@@ -121,6 +121,12 @@ class BuildConfig:
         None, "scene points for the ISMs (each VPL splats a quarter of them; default: "
         "--ism-quality's)", lo=64, hi=1 << 22,
     )  # fmt: skip
+    ism_triangles: int = setting(
+        1024, "the scene's largest triangles, which the ISMs draw exactly (a ray cast at "
+        "each texel's centre) instead of as points, which cover the rest: walls and thin "
+        "boards cast exact shadows (0: points only; maps up to 64² with --ism-splat "
+        "compute; docs/technique.md)", lo=0, hi=65536,
+    )  # fmt: skip
     ism_size: int | None = setting(
         None, "side of each VPL's paraboloid map (default: --ism-quality's)", ISM_SIZES
     )

@@ -8,6 +8,7 @@ VPL_BINDING = 0  # storage buffer: the VPLs
 ISM_OBJECT_POINTS_BINDING = 1  # storage buffer: ISM points in object space
 ISM_WORLD_POINTS_BINDING = 2  # storage buffer: ISM points in world space
 VPL_STATS_BINDING = 3  # storage buffer: one vec4 of statistics over the VPLs (vpl.glsl)
+ISM_WORLD_TRIANGLES_BINDING = 3  # storage buffer: the ISMs' exact triangles, world space
 REBUILD_MESHES_BINDING = 4  # storage buffers of the visibility buffer's rebuild: meshes,
 REBUILD_VERTICES_BINDING = 5  # every mesh's vertices and
 REBUILD_INDICES_BINDING = 6  # indices, packed (passes/visibility.py)
@@ -51,6 +52,11 @@ ISM_BUILD_MAX_SIZE = 64
 # Near splats (several texels each) that the build queues per VPL to splat them together
 # after the far ones (ism_build.glsl); more than this are splatted where they were found.
 ISM_NEAR_QUEUE = 1024
+# Exact triangles a build work group sets up at a time (one a thread), then draws the
+# texels of together (ism_build.glsl): their 9 floats each fit the near queue's memory.
+# 256 (one a thread) was slower at 32² maps too (docs/benchmarks.md, twenty-first session).
+ISM_TRIANGLE_CHUNK = 128
+assert ISM_TRIANGLE_CHUNK * 9 <= 2 * ISM_NEAR_QUEUE
 # A map's place in the ISM atlas as one float, tx + ISM_TILE_CODE·ty (ism_lookup.glsl):
 # exact while both are below it, i.e. for any VPL count up to MAX_VPLS.
 ISM_TILE_CODE = 4096
@@ -89,6 +95,7 @@ DEFINES: dict[str, int | float | str] = {
     "ISM_OBJECT_POINTS_BINDING": ISM_OBJECT_POINTS_BINDING,
     "ISM_WORLD_POINTS_BINDING": ISM_WORLD_POINTS_BINDING,
     "VPL_STATS_BINDING": VPL_STATS_BINDING,
+    "ISM_WORLD_TRIANGLES_BINDING": ISM_WORLD_TRIANGLES_BINDING,
     "PAD_BINDING": PAD_BINDING,
     "REBUILD_MESHES_BINDING": REBUILD_MESHES_BINDING,
     "REBUILD_VERTICES_BINDING": REBUILD_VERTICES_BINDING,
@@ -128,6 +135,7 @@ DEFINES: dict[str, int | float | str] = {
     "ISM_BUILD_GROUP": ISM_BUILD_GROUP,
     "ISM_BUILD_UNROLL": ISM_BUILD_UNROLL,
     "ISM_NEAR_QUEUE": ISM_NEAR_QUEUE,
+    "ISM_TRIANGLE_CHUNK": ISM_TRIANGLE_CHUNK,
     "ISM_TILE_CODE": ISM_TILE_CODE,
     "FILTER_LONG": FILTER_LONG,
     "FILTER_SHORT": FILTER_SHORT,

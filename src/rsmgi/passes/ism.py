@@ -30,6 +30,7 @@ from .defines import (
     ISM_BUILD_UNROLL,
     ISM_POINT_RADIUS,
     ISM_WORLD_POINTS_BINDING,
+    ISM_WORLD_TRIANGLES_BINDING,
     MAX_GROUPS_X,
     OUT_IMAGE,
     OUT_IMAGE_2,
@@ -37,6 +38,7 @@ from .defines import (
     PYRAMID_GROUP,
 )
 from .fullscreen import bind_textures
+from .occluders import LargeTriangles
 from .points import SurfacePoints
 from .stage import Stage, StageSpec
 from .vpl import VplBuffer
@@ -47,11 +49,16 @@ SUBSET_FRACTION = 4  # each VPL splats 1/4 of the point pool
 @dataclass(frozen=True)
 class IsmLookup:
     """How --ism-quality compares a receiver with its VPL's map (ism_lookup.glsl): lit
-    where its depth is no more than the map's × (1 + bias_rel) + bias_spacings spacings."""
+    where its depth is no more than the map's × (1 + bias_rel) + bias_spacings spacings.
+    Texels of exact triangles: × (1 + exact_rel) + exact_radii × the scene's radius, at
+    the texel's centre."""
 
     bias_rel: float
     bias_spacings: float
     receiver_plane: bool  # the receiver's depth at the texel's centre, not its own
+    exact_rel: float = 0.02
+    exact_radii: float = 1e-3
+    exact_plane: bool = True
 
 
 # `fast` (32², 65536 points) was tuned on `wall` against the leak and over-occlusion
@@ -73,6 +80,10 @@ class IsmAtlas:
     bias_rel: float
     bias_abs: float
     receiver_plane: bool
+    exact: bool = False  # some texels are exact triangles' (passes/occluders.py)
+    exact_rel: float = 0.0
+    exact_abs: float = 0.0
+    exact_plane: bool = True
 
     def uniforms(self) -> dict:
         return {
@@ -81,6 +92,10 @@ class IsmAtlas:
             "u_ism_bias_rel": self.bias_rel,
             "u_ism_bias_abs": self.bias_abs,
             "u_ism_receiver_plane": self.receiver_plane,
+            "u_ism_exact": self.exact,
+            "u_ism_exact_rel": self.exact_rel,
+            "u_ism_exact_abs": self.exact_abs,
+            "u_ism_exact_plane": self.exact_plane,
         }
 
     def bind(self, prog) -> dict:
@@ -125,6 +140,7 @@ class IsmStage(Stage):
         points: int,
         map_size: int,
         quality: str = "fast",
+        triangles: int = 0,
     ) -> None:
         super().__init__(ctx, spec)
         self.points, self.map_size = points, map_size
@@ -157,15 +173,28 @@ class IsmStage(Stage):
             )
         else:  # the multi-pass build splats into this, then pull-pushes into `depth`
             self.atlas = ctx.texture(size, 1, dtype="u4")
-        self.bias_abs = self.point_radius = 0.0
+        # Only the fused build draws exact triangles (the others splat points only).
+        self.triangles = LargeTriangles(ctx, triangles if self.fused else 0)
+        self.bias_abs = self.point_radius = self.exact_abs = 0.0
+        self.per_vpl = 0  # points each VPL splats (_sample)
 
     def _sample(self, scene: Scene) -> None:
-        """Draw the point pool once for this set of meshes, and size the splats for it."""
-        if not self.pool.sample(scene):
+        """Choose the exact triangles and draw the point pool over the rest, once for this
+        set of meshes, and size the splats for them."""
+        if not self.triangles.sample(scene) and self.pool.key_matches(scene):
             return
-        area = sum(m.world_area() for m in scene.meshes)
+        self.exact_abs = self.lookup.exact_radii * scene.bounding_sphere()[1]
+        total = sum(m.world_area() for m in scene.meshes)
+        area = self.triangles.remaining_area(scene) if self.triangles.count else total
+        # --ism-points is a density: the pool lies on the other triangles only, and a VPL
+        # splats their share of its quarter, spaced as far apart as over the whole scene.
+        share = area / total if total > 0 else 1.0
+        self.per_vpl = round(self.points / SUBSET_FRACTION * share) if share > 1e-6 else 0
+        self.pool.sample(scene, skip=self.triangles.chosen if self.per_vpl else None)
+        if self.per_vpl:
+            self.per_vpl = max(self.per_vpl, 1)
         # A VPL's subset spaces its points about this far apart on every surface.
-        spacing = math.sqrt(area / (self.points / SUBSET_FRACTION))
+        spacing = math.sqrt(total / (self.points / SUBSET_FRACTION))
         self.point_radius = ISM_POINT_RADIUS * spacing  # discs that overlap their neighbours
         self.bias_abs = self.lookup.bias_spacings * spacing
 
@@ -174,8 +203,9 @@ class IsmStage(Stage):
         vpls: VplBuffer = self.get(f, "vpls")
         self._sample(scene)
         self.pool.move(scene)  # 1. points to world space, with this frame's transforms
+        self.triangles.move(scene)
         # 2. splat: each VPL its own subset of the pool
-        per_vpl = max(self.points // SUBSET_FRACTION, 1)
+        per_vpl = self.per_vpl
         uniforms = {
             "u_pool": self.points,
             "u_per_vpl": per_vpl,
@@ -187,13 +217,17 @@ class IsmStage(Stage):
         vpls.bind()
         self.pool.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
         if self.fused:
-            self._build({**uniforms, **self._reuse(f, vpls)}, vpls.count)
+            self.triangles.world.bind_to_storage_buffer(ISM_WORLD_TRIANGLES_BINDING)
+            exact = {"u_triangles": self.triangles.count, "u_ray_offset": 0.5 * self.exact_abs}
+            self._build({**uniforms, **exact, **self._reuse(f, vpls)}, vpls.count)
         else:
             self._splat(uniforms, per_vpl, vpls.count)
             self._pull_push()  # 3. pull-push
         lookup = self.lookup
         atlas = IsmAtlas(self.depth, self.map_size, self.tiles_x,
-                         lookup.bias_rel, self.bias_abs, lookup.receiver_plane)  # fmt: skip
+                         lookup.bias_rel, self.bias_abs, lookup.receiver_plane,
+                         self.triangles.count > 0, lookup.exact_rel, self.exact_abs,
+                         lookup.exact_plane)  # fmt: skip
         self.put(f, "ism", atlas)
         self.put(f, "ism-maps", self.depth)
 

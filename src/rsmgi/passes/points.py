@@ -17,7 +17,7 @@ import numpy as np
 from ..gpu import compute, set_uniforms
 from ..gpu.resources import release_all
 from ..scene import Scene
-from ..scene.sampling import sample_surface, split_by_area
+from ..scene.sampling import sample_surface, split_by_area, triangle_areas
 from .defines import DEFINES, ISM_OBJECT_POINTS_BINDING, ISM_WORLD_POINTS_BINDING, POINT_GROUP
 
 
@@ -31,21 +31,27 @@ class SurfacePoints:
         self._key: tuple | None = None
         self._poses: tuple | None = None  # the transforms `world` was last moved with
 
-    def sample(self, scene: Scene) -> bool:
-        """Draw the points for this set of meshes, if they are new; True if drawn."""
+    def sample(self, scene: Scene, skip: list[np.ndarray] | None = None) -> bool:
+        """Draw the points for this set of meshes, if they are new; True if drawn. `skip`:
+        each mesh's triangles that get no points (drawn otherwise: passes/occluders.py)."""
         key = tuple(m.uid for m in scene.meshes)
         if key == self._key:
             return False
         rng = np.random.default_rng(self.seed)
         release_all(self.meshes)  # the previous scene's points
         self.meshes = []
+        skip = skip if skip is not None else [None] * len(scene.meshes)
+        areas = [
+            m.world_area() - (float(triangle_areas(m)[s].sum()) if s is not None else 0.0)
+            for m, s in zip(scene.meshes, skip, strict=True)
+        ]
         first = 0  # the mesh's first point in mesh order
-        for index, (mesh, n) in enumerate(
-            zip(scene.meshes, split_by_area(scene.meshes, self.count), strict=True)
+        for index, (mesh, n, s) in enumerate(
+            zip(scene.meshes, split_by_area(scene.meshes, self.count, areas), skip, strict=True)
         ):
             if n == 0:
                 continue
-            pts, nrm = sample_surface(mesh, n, rng)
+            pts, nrm = sample_surface(mesh, n, rng, s)
             data = np.zeros((n, 2, 4), np.float32)
             data[:, 0, :3], data[:, 1, :3] = pts, nrm
             # where each point goes in `world` (exact: n < 2^31, and Python ints)
@@ -56,6 +62,10 @@ class SurfacePoints:
         self._key = key
         self._poses = None
         return True
+
+    def key_matches(self, scene: Scene) -> bool:
+        """Whether the points were drawn for this set of meshes."""
+        return self._key == tuple(m.uid for m in scene.meshes)
 
     def counts(self, meshes: int) -> np.ndarray:
         """How many points each of the scene's meshes has."""

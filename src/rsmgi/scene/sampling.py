@@ -18,11 +18,14 @@ def triangle_areas(mesh: Mesh, world: bool = True) -> np.ndarray:
 
 
 def sample_surface(
-    mesh: Mesh, count: int, rng: np.random.Generator
+    mesh: Mesh, count: int, rng: np.random.Generator, skip: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """`count` object-space points, uniform by (object-space) area, and their triangles'
-    unit normals."""
+    """`count` object-space points, uniform by (object-space) area over the triangles not
+    in `skip` (indices), and their triangles' unit normals."""
     area = triangle_areas(mesh, world=False)
+    if skip is not None and len(skip):
+        area = area.copy()
+        area[skip] = 0.0
     tri = rng.choice(len(area), size=count, p=area / area.sum())
     u, v = rng.random(count), rng.random(count)
     flip = u + v > 1  # fold the unit square onto the triangle
@@ -34,9 +37,10 @@ def sample_surface(
     return points.astype(np.float32), normals.astype(np.float32)
 
 
-def split_by_area(meshes: list[Mesh], total: int) -> list[int]:
-    """How many of `total` points each mesh gets: proportional to its world-space area."""
-    areas = np.array([m.world_area() for m in meshes])
+def split_by_area(meshes: list[Mesh], total: int, areas: list[float] | None = None) -> list[int]:
+    """How many of `total` points each mesh gets: proportional to its world-space area
+    (or to `areas`)."""
+    areas = np.array([m.world_area() for m in meshes] if areas is None else areas, float)
     counts = np.floor(total * areas / areas.sum()).astype(int)
     counts[np.argmax(areas)] += total - counts.sum()
     return counts.tolist()

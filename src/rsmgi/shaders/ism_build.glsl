@@ -27,6 +27,11 @@ uniform int u_subset_per;
 uniform int u_reuse_per;
 uniform int u_reuse_tiles_x;
 layout(r32f, binding = OUT_IMAGE_2) readonly uniform image2D u_previous;
+// The scene's largest triangles, drawn exactly (passes/occluders.py): three world vertices
+// each. Their texels' distance bits end in 1, the points' in 0 (ism_lookup.glsl).
+layout(std430, binding = ISM_WORLD_TRIANGLES_BINDING) readonly buffer WorldTriangles { vec4 world_triangles[]; };
+uniform int u_triangles;
+uniform float u_ray_offset;  // the rays start this far along the VPL's normal (m)
 #include "ism_splat_common.glsl"
 
 const int SIDE = ISM_BUILD_SIZE;  // the map's side (a power of two)
@@ -36,8 +41,14 @@ shared uint s_map[SIDE * SIDE];
 shared float s_up[(SIDE * SIDE) / 3 + 1];  // levels 1..log2(SIDE): SIDE²/4 + SIDE²/16 + ...
 // Near splats: (x | y << 8 | f << 16 in the map, the distance's bits); the count may pass
 // ISM_NEAR_QUEUE, the splats past it were splatted at once.
-shared uvec2 s_near[ISM_NEAR_QUEUE];
+// Pairs (near splats), or the chunk's exact triangles (9 floats each).
+shared uint s_near[2 * ISM_NEAR_QUEUE];
 shared uint s_near_count;
+// Exact triangles of the chunk that reach the map: ((w - 1) | (h - 1) << 7, first item |
+// x0 << 20 | y0 << 26), items numbered in order of the slots; the count (high 11 bits)
+// and the items (low 21) advance in one atomic, so the first items ascend.
+shared uvec2 s_tris[ISM_TRIANGLE_CHUNK];
+shared uint s_tri_count;
 
 // Offset of level l ≥ 1 in s_up, and read/write of texel p of level l ≥ 0.
 int level_offset(int l) {
@@ -54,6 +65,12 @@ void put(int l, int offset, ivec2 p, float v) {
     if (l == 0) s_map[p.y * SIDE + p.x] = floatBitsToUint(v);
     else s_up[offset + p.y * side + p.x] = v;
 }
+
+// With exact triangles, the maps' distance bits say who made them: 1 a triangle, 0 points
+// or the pull-push, which fills holes between points only, from points only (an empty
+// texel among triangles' is empty: nothing is there).
+bool exact_texel(float v) { return u_triangles > 0 && (floatBitsToUint(v) & 1u) == 1u; }
+float as_point(float v) { return u_triangles > 0 && v >= 0.0 ? uintBitsToFloat(floatBitsToUint(v) & ~1u) : v; }
 
 // The (2f + 1)² square of a near splat, centred on texel c of the map, or the part of it
 // that thread s of `step` threads splats.
@@ -73,6 +90,7 @@ void splat_far_or_queue(IsmVpl v, IsmPoint point, ivec2 tile) {
     vec3 local;
     if (!ism_splat_point(v, point, centre, f, dist, local, cos_reach)) return;
     uint bits = floatBitsToUint(dist);
+    if (u_triangles > 0) bits &= ~1u;  // a point's texel, not a triangle's
     ivec2 c = centre - tile;
     if (f == 0) {
         if (ism_covers(centre, tile, local, cos_reach)) atomicMin(s_map[c.y * SIDE + c.x], bits);
@@ -80,7 +98,10 @@ void splat_far_or_queue(IsmVpl v, IsmPoint point, ivec2 tile) {
     }
     uint slot = atomicAdd(s_near_count, 1u);
     if (slot < uint(ISM_NEAR_QUEUE))
-        s_near[slot] = uvec2(uint(c.x) | uint(c.y) << 8 | uint(f) << 16, bits);
+    {
+        s_near[2u * slot] = uint(c.x) | uint(c.y) << 8 | uint(f) << 16;
+        s_near[2u * slot + 1u] = bits;
+    }
     else
         splat_square(c, f, bits, 0, 1);  // the queue is full
 }
@@ -98,6 +119,147 @@ bool copy_previous(int i, ivec2 tile, int lid) {
     return true;
 }
 
+// The chunk's triangles, relative to the rays' origin (p0, e1, e2: 9 floats each), in the
+// near queue's memory, which is used only after them (GLSL has no unions).
+void put_tri(uint slot, int k, float v) {
+    s_near[slot * 9u + uint(k)] = floatBitsToUint(v);
+}
+float get_tri(uint slot, int k) {
+    return uintBitsToFloat(s_near[slot * 9u + uint(k)]);
+}
+vec3 get_tri3(uint slot, int k) {
+    return vec3(get_tri(slot, k), get_tri(slot, k + 1), get_tri(slot, k + 2));
+}
+
+// The texels of box [u0, u1] (the paraboloid's uv), clamped to the map. The rim's texels
+// whose centres lie outside the unit disc cast along the horizon at their centres'
+// azimuth (texel_ray); those that a lookup reaches (they overlap the disc, centres within
+// √2/SIDE of it) are reached by growing a box at the rim by a factor of 1 + 3/SIDE.
+void texel_box(vec2 u0, vec2 u1, out ivec2 lo, out ivec2 hi) {
+    vec2 far = max(abs(u0), abs(u1));
+    if (dot(far, far) > (1.0 - 3.0 / float(SIDE)) * (1.0 - 3.0 / float(SIDE))) {
+        float grow = 1.0 + 3.0 / float(SIDE);
+        u0 = min(u0, grow * u0);
+        u1 = max(u1, grow * u1);
+    }
+    lo = clamp(ivec2(floor((u0 * 0.5 + 0.5) * float(SIDE))), ivec2(0), ivec2(SIDE - 1));
+    hi = clamp(ivec2(floor((u1 * 0.5 + 0.5) * float(SIDE))), ivec2(0), ivec2(SIDE - 1));
+}
+
+// The texels of the map whose centres' rays may meet the triangle p0 p1 p2 (relative to
+// the rays' origin; frame n t b); false if it is behind the VPL. The paraboloid is the
+// stereographic projection, which maps great circles to circles through two opposite
+// points of the unit circle, of radius 1 or more: above the horizon, an edge's image
+// strays from its chord of length c by at most 1 − √(1 − c²/4). So the box of the
+// vertices' uv, grown by that for the longest chord, holds the triangle; one that
+// crosses the horizon is clipped there first (the cut runs along the horizon's image,
+// the unit circle).
+bool triangle_box(vec3 p0, vec3 p1, vec3 p2, vec3 n, vec3 t, vec3 b, out ivec2 lo,
+                  out ivec2 hi) {
+    lo = ivec2(0);
+    hi = ivec2(SIDE - 1);
+    vec3 p[3] = vec3[3](p0, p1, p2);
+    float z[3] = float[3](dot(p0, n), dot(p1, n), dot(p2, n));
+    if (max(max(z[0], z[1]), z[2]) <= 0.0) return false;
+    vec2 u0 = vec2(1e30), u1 = vec2(-1e30);
+    for (int k = 0; k < 3; ++k) {
+        int j = (k + 1) % 3;
+        vec3 corner[2];
+        int m = 0;
+        if (z[k] >= 0.0) corner[m++] = p[k];
+        if ((z[k] > 0.0) != (z[j] > 0.0) && z[k] != z[j])
+            corner[m++] = mix(p[k], p[j], z[k] / (z[k] - z[j]));
+        for (int c = 0; c < m; ++c) {
+            float len = length(corner[c]);
+            if (len < 1e-12) return true;  // through the origin: all of it
+            vec2 uv = vec2(dot(corner[c], t), dot(corner[c], b)) / (len + max(dot(corner[c], n), 0.0));
+            u0 = min(u0, uv);
+            u1 = max(u1, uv);
+        }
+    }
+    float chord = min(length(u1 - u0), 2.0);
+    float bulge = 1.0 - sqrt(max(1.0 - 0.25 * chord * chord, 0.0)) + 1e-4;
+    texel_box(u0 - bulge, u1 + bulge, lo, hi);
+    return true;
+}
+
+// Distance along unit d from the origin to the chunk's triangle `slot` (both sides), or −1
+// (Möller–Trumbore).
+float triangle_hit(uint slot, vec3 d) {
+    vec3 p0 = get_tri3(slot, 0), e1 = get_tri3(slot, 3), e2 = get_tri3(slot, 6);
+    vec3 p = cross(d, e2);
+    float det = dot(e1, p);
+    if (abs(det) < 1e-20) return -1.0;
+    float inv = 1.0 / det;
+    float u = -dot(p0, p) * inv;
+    vec3 q = cross(e1, p0);  // cross(s, e1) with s = −p0
+    float v = dot(d, q) * inv;
+    float dist = dot(e2, q) * inv;
+    return u >= 0.0 && v >= 0.0 && u + v <= 1.0 && dist > 0.0 ? dist : -1.0;
+}
+
+// Texel q's centre ray (in world space), kept above the VPL's horizon: the rim's texels
+// reach past it, and a lookup there is on the horizon.
+vec3 texel_ray(ivec2 q, vec3 n, vec3 t, vec3 b) {
+    vec3 w = paraboloid_decode((vec2(q) + 0.5) / float(SIDE));
+    w.z = max(w.z, 0.0);
+    w = normalize(w);
+    return w.x * t + w.y * b + w.z * n;
+}
+
+// 0. the exact triangles, a chunk at a time: a thread each sets one up (into shared memory)
+// and queues its texel box, then the group ray casts the boxes' texels, an item a thread.
+// Thread lid's triangle of the chunk at `base` (zeros past the last: behind every VPL).
+void load_triangle(int base, int lid, vec3 o, out vec3 p0, out vec3 p1, out vec3 p2) {
+    int tri = base + lid;
+    bool has = lid < ISM_TRIANGLE_CHUNK && tri < u_triangles;
+    int k = has ? 3 * tri : 0;
+    p0 = has ? world_triangles[k].xyz - o : vec3(0.0);
+    p1 = has ? world_triangles[k + 1].xyz - o : vec3(0.0);
+    p2 = has ? world_triangles[k + 2].xyz - o : vec3(0.0);
+}
+
+void draw_triangles(IsmVpl v, int lid) {
+    vec3 o = v.position + u_ray_offset * v.n;
+    for (int base = 0; base < u_triangles; base += ISM_TRIANGLE_CHUNK) {
+        if (lid == 0) s_tri_count = 0u;
+        barrier();
+        vec3 p0, p1, p2;
+        load_triangle(base, lid, o, p0, p1, p2);
+        if (lid < ISM_TRIANGLE_CHUNK && base + lid < u_triangles) {
+            ivec2 lo, hi;
+            if (triangle_box(p0, p1, p2, v.n, v.t, v.b, lo, hi)) {
+                ivec2 size = hi - lo + 1;
+                uint old = atomicAdd(s_tri_count, (1u << 21) | uint(size.x * size.y));
+                uint slot = old >> 21;
+                s_tris[slot] = uvec2(uint(size.x - 1) | uint(size.y - 1) << 7,
+                                     (old & 0x1fffffu) | uint(lo.x) << 20 | uint(lo.y) << 26);
+                vec3 e1 = p1 - p0, e2 = p2 - p0;
+                for (int k = 0; k < 3; ++k) {
+                    put_tri(slot, k, p0[k]);
+                    put_tri(slot, 3 + k, e1[k]);
+                    put_tri(slot, 6 + k, e2[k]);
+                }
+            }
+        }
+        barrier();
+        uint count = s_tri_count >> 21, items = s_tri_count & 0x1fffffu;
+        for (uint w = uint(lid); w < items; w += uint(ISM_BUILD_GROUP)) {
+            uint a = 0u, z = count - 1u;  // the last slot whose first item is ≤ w
+            while (a < z) {
+                uint m = (a + z + 1u) >> 1;
+                if ((s_tris[m].y & 0xfffffu) <= w) a = m; else z = m - 1u;
+            }
+            uvec2 e = s_tris[a];
+            uint k = w - (e.y & 0xfffffu), bw = (e.x & 0x7fu) + 1u;
+            ivec2 q = ivec2((e.y >> 20) & 0x3fu, e.y >> 26) + ivec2(k % bw, k / bw);
+            float dist = triangle_hit(a, texel_ray(q, v.n, v.t, v.b));
+            if (dist > 0.0) atomicMin(s_map[q.y * SIDE + q.x], floatBitsToUint(dist) | 1u);
+        }
+        barrier();
+    }
+}
+
 void main() {
     int i = u_first_vpl + int(gl_WorkGroupID.x);
     int lid = int(gl_LocalInvocationID.x);
@@ -108,6 +270,7 @@ void main() {
     barrier();
     // 1. splat: far points at once (a texel each), near ones into the queue
     IsmVpl v = ism_vpl(i);
+    if (v.lit) draw_triangles(v, lid);
     // ISM_BUILD_UNROLL points a thread are read before any is splatted, so that the reads'
     // latency overlaps instead of stalling each splat in turn.
     const int STRIDE = ISM_BUILD_GROUP * ISM_BUILD_UNROLL;
@@ -122,7 +285,7 @@ void main() {
     // 1b. the near splats, 9 threads each: a texel each for f = 1, the rest in turns
     uint near = min(s_near_count, uint(ISM_NEAR_QUEUE));
     for (uint t = uint(lid); t < near * 9u; t += uint(ISM_BUILD_GROUP)) {
-        uvec2 e = s_near[t / 9u];
+        uvec2 e = uvec2(s_near[2u * (t / 9u)], s_near[2u * (t / 9u) + 1u]);
         ivec2 c = ivec2(e.x & 0xffu, (e.x >> 8) & 0xffu);
         splat_square(c, int(e.x >> 16), e.y, int(t % 9u), 9);
     }
@@ -132,7 +295,7 @@ void main() {
         if (s_map[t] == EMPTY) s_map[t] = floatBitsToUint(-1.0);
     barrier();
     // 3. pull: each level's texel averages the valid texels of its 2×2 children
-    int levels = findMSB(SIDE) + 1;
+    int levels = u_per_vpl > 0 ? findMSB(SIDE) + 1 : 1;  // no points: no holes to fill
     for (int l = 1; l < levels; ++l) {
         int side = SIDE >> l, o = level_offset(l), oc = level_offset(l - 1);
         for (int t = lid; t < side * side; t += ISM_BUILD_GROUP) {
@@ -140,7 +303,7 @@ void main() {
             float sum = 0.0, count = 0.0;
             for (int k = 0; k < 4; ++k) {
                 float v = get(l - 1, oc, p * 2 + ivec2(k & 1, k >> 1));
-                if (v >= 0.0) { sum += v; count += 1.0; }
+                if (v >= 0.0 && (l > 1 || !exact_texel(v))) { sum += v; count += 1.0; }
             }
             put(l, o, p, count > 0.0 ? sum / count : -1.0);
         }
@@ -151,7 +314,7 @@ void main() {
         int side = SIDE >> l, o = level_offset(l), op = level_offset(l + 1);
         for (int t = lid; t < side * side; t += ISM_BUILD_GROUP) {
             ivec2 p = ivec2(t % side, t / side);
-            if (get(l, o, p) < 0.0) put(l, o, p, get(l + 1, op, p / 2));
+            if (get(l, o, p) < 0.0) put(l, o, p, as_point(get(l + 1, op, p / 2)));
         }
         barrier();
     }

@@ -6,6 +6,12 @@ uniform int u_ism_tiles_x;
 uniform float u_ism_bias_rel;   // relative depth bias
 uniform float u_ism_bias_abs;   // absolute depth bias (m), about the point spacing
 uniform bool u_ism_receiver_plane;  // compare at the texel's centre (--ism-quality fine)
+// The maps hold exact triangles' texels too (distance bits ending in 1, ism_build.glsl):
+// their depth is the centre ray's own, so they are compared at the centre with these.
+uniform bool u_ism_exact;
+uniform float u_ism_exact_rel;
+uniform float u_ism_exact_abs;
+uniform bool u_ism_exact_plane;  // they take the receiver-plane test
 
 // The origin of VPL `index`'s map in the atlas, as a float that the gathers stage with
 // the VPL (tiles as tx + 4096·ty, exact below 2^24): the two integer divisions that find
@@ -27,20 +33,22 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
     ivec2 texel = ism_texel_in(tile, uv * 0.5 + 0.5, u_ism_map_size);
     float stored = texelFetch(u_ism, texel, 0).r;
     if (stored < 0.0) return 1.0;
-    float depth = dist;
-    if (u_ism_receiver_plane) {
-        // Far points mark a texel where they cover its centre (ism_splat_common.glsl), so
-        // the map holds the depth along the centre's ray, and on a slanted receiver that
-        // differs from x's own by up to the texel's depth spread: what the relative bias
-        // otherwise absorbs. Where x's tangent plane meets the centre's ray nearer than x,
-        // compare that depth instead (adaptive depth bias, Dou et al. 2014): a surface
-        // no longer shadows itself, and the biases can be small enough for thin occluders.
-        // Where the plane meets it farther, x's own distance is kept, so this only lights.
-        vec3 c = ism_texel_direction(texel, tile, u_ism_map_size);
-        float along_x = dot(nx, d), along_c = dot(nx, c.x * t + c.y * b + c.z * n) * dist;
-        if (along_x * along_c > 0.0) depth = min(dist, dist * along_x / along_c);
-    }
-    return depth <= stored * (1.0 + u_ism_bias_rel) + u_ism_bias_abs ? 1.0 : 0.0;
+    bool exact = u_ism_exact && (floatBitsToUint(stored) & 1u) == 1u;
+    float limit = stored * (1.0 + (exact ? u_ism_exact_rel : u_ism_bias_rel)) +
+                  (exact ? u_ism_exact_abs : u_ism_bias_abs);
+    if (dist <= limit) return 1.0;
+    if (!(exact ? u_ism_exact_plane : u_ism_receiver_plane)) return 0.0;
+    // Far points mark a texel where they cover its centre (ism_splat_common.glsl), and
+    // exact triangles are cast along it (ism_build.glsl), so the map holds the depth along
+    // the centre's ray, and on a slanted receiver that differs from x's own by up to the
+    // texel's depth spread: what the relative bias otherwise absorbs. Where x's tangent
+    // plane meets the centre's ray nearer than x, compare that depth instead (adaptive
+    // depth bias, Dou et al. 2014): a surface no longer shadows itself, and the biases can
+    // be small enough for thin occluders. It can only light, so it runs only for the pairs
+    // that the plain test shadows.
+    vec3 c = ism_texel_direction(texel, tile, u_ism_map_size);
+    float along_x = dot(nx, d), along_c = dot(nx, c.x * t + c.y * b + c.z * n) * dist;
+    return along_x * along_c > 0.0 && dist * along_x / along_c <= limit ? 1.0 : 0.0;
 }
 
 float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {

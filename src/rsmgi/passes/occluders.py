@@ -1,0 +1,105 @@
+"""The scene's largest triangles, which the imperfect shadow maps draw exactly (ray cast
+at each texel's centre, ism_build.glsl) instead of as points: chosen once per set of
+meshes by world-space area, kept in object space, moved with their meshes every frame
+(ism_triangles.glsl). The point pool is then drawn from the other triangles only.
+
+Why: a point stands for a disc of about its spacing, so a map of points has holes to
+fill and silhouettes that are a disc too wide, and its lookup needs biases of the
+spacing's size, through which thin occluders next to what they shade let light pass
+(docs/validation.md, "Imperfect shadow maps"). Walls, floors and boards are a few large
+triangles, which cost a VPL less to draw exactly than their points do to splat.
+
+`world` holds three vec4s per triangle (its world vertices), in the order of `chosen`.
+"""
+
+from __future__ import annotations
+
+from itertools import pairwise
+
+import moderngl
+import numpy as np
+
+from ..gpu import compute, set_uniforms
+from ..gpu.resources import release_all
+from ..scene import Scene
+from ..scene.sampling import triangle_areas
+from .defines import (
+    DEFINES,
+    ISM_OBJECT_POINTS_BINDING,
+    ISM_WORLD_TRIANGLES_BINDING,
+    POINT_GROUP,
+)
+
+
+def largest_triangles(scene: Scene, budget: int) -> list[np.ndarray]:
+    """For each mesh, the indices of its triangles among the scene's `budget` largest by
+    world area (ties by order: the same choice every time)."""
+    areas = [triangle_areas(m) for m in scene.meshes]
+    flat = np.concatenate(areas) if areas else np.zeros(0)
+    keep = np.zeros(len(flat), bool)
+    if budget > 0 and len(flat):
+        keep[np.argsort(-flat, kind="stable")[:budget]] = True
+    bounds = np.cumsum([0, *(len(a) for a in areas)])
+    return [np.flatnonzero(keep[a:b]) for a, b in pairwise(bounds)]
+
+
+class LargeTriangles:
+    def __init__(self, ctx: moderngl.Context, budget: int) -> None:
+        self.ctx, self.budget = ctx, budget
+        self.count = 0
+        self.chosen: list[np.ndarray] = []  # per mesh: its exact triangles' indices
+        self.world = ctx.buffer(reserve=max(budget, 1) * 48)
+        self.prog = compute(ctx, "ism_triangles.glsl", DEFINES)
+        self.meshes: list[tuple[int, moderngl.Buffer, int]] = []  # (index, object tris, n)
+        self._key: tuple | None = None
+        self._poses: tuple | None = None
+
+    def sample(self, scene: Scene) -> bool:
+        """Choose the triangles for this set of meshes, if they are new; True if chosen."""
+        key = tuple(m.uid for m in scene.meshes)
+        if key == self._key:
+            return False
+        release_all(self.meshes)
+        self.meshes = []
+        self.chosen = largest_triangles(scene, self.budget)
+        first = 0
+        for index, (mesh, tris) in enumerate(zip(scene.meshes, self.chosen, strict=True)):
+            if len(tris) == 0:
+                continue
+            data = np.zeros((len(tris), 3, 4), np.float32)
+            data[:, :, :3] = mesh.positions[mesh.indices[tris]]
+            dest = np.arange(first, first + len(tris), dtype=np.uint32)
+            data[:, 0, 3] = dest.view(np.float32)  # the shader's uint
+            self.meshes.append((index, self.ctx.buffer(data.tobytes()), len(tris)))
+            first += len(tris)
+        self.count = first
+        self._key = key
+        self._poses = None
+        return True
+
+    def remaining_area(self, scene: Scene) -> float:
+        """World area of the triangles that are not drawn exactly (the points' share)."""
+        total = 0.0
+        for mesh, tris in zip(scene.meshes, self.chosen, strict=True):
+            areas = triangle_areas(mesh)
+            total += float(areas.sum() - areas[tris].sum())
+        return total
+
+    def move(self, scene: Scene) -> None:
+        """The triangles to world space with this frame's transforms (nothing to do where
+        none changed since the last frame)."""
+        poses = tuple(scene.meshes[index].transform.tobytes() for index, _, _ in self.meshes)
+        if poses == self._poses:
+            return
+        self._poses = poses
+        self.world.bind_to_storage_buffer(ISM_WORLD_TRIANGLES_BINDING)
+        for index, buffer, n in self.meshes:
+            buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
+            model = scene.meshes[index].transform.astype(np.float64)
+            set_uniforms(self.prog, {"u_model": model, "u_count": n})
+            self.prog.run((n + POINT_GROUP - 1) // POINT_GROUP)
+        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+
+    def release(self) -> None:
+        release_all(self.meshes, self.world, self.prog)
+        self.meshes = []
