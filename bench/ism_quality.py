@@ -2,8 +2,8 @@
 "Imperfect shadow maps").
 
     python3 bench/ism_quality.py [--size 96] [--vpls 256] [--embree]
-        [--lookup QUALITY:REL,SPACINGS,plane|plain ...] [--ism-size N] [--ism-points N]
-        [SCENE ...]
+        [--lookup QUALITY:REL,SPACINGS,plane|plain[,EXACT_REL[,plane|plain]] ...]
+        [--ism-size N] [--ism-points N] [--ism-triangles N] [SCENE ...]
 
 rsmgi's VPL sum with --visibility ism (its `irradiance-far`, before the near field) is
 compared with the same VPLs' sum where every pixel–VPL pair is ray cast against the
@@ -17,7 +17,8 @@ trimesh (`pip install embreex`; not a dependency of rsmgi): needed for `atrium`'
 triangles, which the numpy caster would take hours over. `--lookup` replaces a quality's
 depth test (passes/ism.py LOOKUPS) for a sweep, and then measures only that quality:
 e.g. `--lookup fast:0.05,2,plane` is the row "plane, 5% + 2" of docs/validation.md.
-`--ism-size` and `--ism-points` give every run those maps and that point budget.
+EXACT_REL (and plane|plain) replace the test of exact triangles' texels. `--ism-size`,
+`--ism-points` and `--ism-triangles` give every run those maps, points and triangles.
 """
 
 from __future__ import annotations
@@ -112,8 +113,10 @@ def measure(ctx, name: str, size: int, n: int, **ism) -> dict:
     }
     if name == "shelf":
         p = gb["position"]
-        band = lit & (np.abs(p[..., 2]) < 1e-4) & (p[..., 1] > 1.215) & (p[..., 1] < 1.315)
+        wall = cov & (np.abs(p[..., 2]) < 1e-4) & (p[..., 1] > 1.215) & (p[..., 1] < 1.315)
+        band = lit & wall
         out["band"] = float(ours[band].sum() / exact[band].sum())
+        out["band_all"] = float(ours[wall].sum() / exact[wall].sum())
     return out
 
 
@@ -156,21 +159,24 @@ def main() -> None:
     EMBREE = a.embree
     runs = a.lookup or [
         ("fast (defaults)", {}, None),
-        ("fast, 1M points", {"ism_points": 1 << 20}, None),
+        ("fast, points only", {"ism_triangles": 0}, None),
+        ("fast, 4096 triangles", {"ism_triangles": 4096}, None),
         ("fast, 64² maps", {"ism_size": 64}, None),
         ("fine", {"ism_quality": "fine"}, None),
+        ("fine, points only", {"ism_quality": "fine", "ism_triangles": 0}, None),
     ]
     given = (("ism_size", a.ism_size), ("ism_points", a.ism_points),
              ("ism_triangles", a.ism_triangles))  # fmt: skip
     fixed = {k: v for k, v in given if v is not None}
     ctx = create_context()
-    print("| scene | ISM | mean ratio | band | blotchiness | > 2× |\n|---|---|---|---|---|---|")
+    print("| scene | ISM | mean ratio | band | band, all | blotchiness | > 2× |\n"
+          "|---|---|---|---|---|---|---|")  # fmt: skip
     for name in a.scenes:
         for label, ism, lookup in runs:
             if lookup:
                 ism_pass.LOOKUPS[ism["ism_quality"]] = lookup
             m = measure(ctx, name, a.size, a.vpls, **{**ism, **fixed})
-            band = f"{m['band']:.3f}" if "band" in m else "–"
+            band = f"{m['band']:.3f} | {m['band_all']:.3f}" if "band" in m else "– | –"
             print(
                 f"| {name} | {label} | {m['ratio']:.3f} | {band} | {m['blotch']:.3f} "
                 f"| {100 * m['over2']:.2f}% |",
