@@ -59,6 +59,7 @@ class IsmLookup:
     exact_rel: float = 0.02
     exact_radii: float = 1e-3
     exact_plane: bool = True
+    hybrid_spacings: float | None = None  # bias_spacings where triangles are exact too
 
 
 # `fast` (32², 65536 points) was tuned on `wall` against the leak and over-occlusion
@@ -69,7 +70,15 @@ class IsmLookup:
 # spacings came out at least as close as 5% + 1.5 on every scene and measure). At 32²
 # the centre test reaches the board only with biases that leave junctions seen edge-on
 # in a texel with a nearer surface (atrium's slab edge) 11% dark, so `fast` keeps its own.
-LOOKUPS = {"fast": IsmLookup(0.25, 3.0, False), "fine": IsmLookup(0.04, 2.0, True)}
+# With exact triangles (their texels take their own test), the points stand for small
+# triangles only, whose discs darkened `atrium` against Mitsuba to 0.939 0.971 1.030 at
+# 3 spacings; 3.5 gives 0.952 0.980 1.039 (4: 0.966 0.990 1.048, with spheres' and wall's
+# splotch shares up from 0.16% and 0.07% to 0.22% and 0.18%; docs/validation.md). Points
+# alone keep 3 (at 3.5 `room` read 1.040 of exact visibility, 5.5% of it above 2×).
+LOOKUPS = {
+    "fast": IsmLookup(0.25, 3.0, False, hybrid_spacings=3.5),
+    "fine": IsmLookup(0.04, 2.0, True),
+}
 
 
 @dataclass
@@ -196,7 +205,9 @@ class IsmStage(Stage):
         # A VPL's subset spaces its points about this far apart on every surface.
         spacing = math.sqrt(total / (self.points / SUBSET_FRACTION))
         self.point_radius = ISM_POINT_RADIUS * spacing  # discs that overlap their neighbours
-        self.bias_abs = self.lookup.bias_spacings * spacing
+        lookup = self.lookup
+        hybrid = self.triangles.count > 0 and lookup.hybrid_spacings is not None
+        self.bias_abs = (lookup.hybrid_spacings if hybrid else lookup.bias_spacings) * spacing
 
     def execute(self, f) -> None:
         scene: Scene = self.get(f, "scene")
