@@ -515,9 +515,9 @@ def test15_exact_triangles_make_the_ray_cast_maps(ctx, size):
 @pytest.mark.parametrize("indirect", ["tiled", "splat"])  # gather.glsl, splat_shade.glsl
 def test16_exact_texels_shadow_behind_a_card_and_never_a_bare_floor(ctx, indirect):
     """The default fast maps with the floor and card exact: the card hides the floor behind
-    it completely and nothing beside it, and a bare floor seen edge-on from 20 cm (test12:
-    54% of it shadowed by a plain test of a few %) shadows itself nowhere: exact texels
-    take the receiver-plane test."""
+    it completely and nothing beside it, moved aside it hides nothing, and a bare floor
+    seen edge-on from 20 cm (test12: 54% of it shadowed by a plain test of a few %)
+    shadows itself nowhere: exact texels take the receiver-plane test."""
     common = {"width": 128, "height": 96, "vpls": 1, "indirect": indirect}
     scene = occluder_scene()
     lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene)
@@ -527,6 +527,11 @@ def test16_exact_texels_shadow_behind_a_card_and_never_a_bare_floor(ctx, indirec
     behind, beside = card_regions(r, lit)
     assert (seen[behind] == 0).all()
     np.testing.assert_array_equal(seen[beside], lit[beside])
+    # Move the card aside: its exact triangles follow the transform, and its shadow with them.
+    scene.meshes[1].transform = scene.meshes[1].transform.copy()
+    scene.meshes[1].transform[0, 3] = 3.0
+    moved = one_vpl_irradiance(r, scene)
+    np.testing.assert_allclose(moved[behind], lit[behind], rtol=1e-5)
     scene.meshes = scene.meshes[:1]
     at = ((0.0, 0.2, 0.0), (1.0, 0.0, 0.0))
     lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene, *at)

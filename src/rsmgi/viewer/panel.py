@@ -26,6 +26,7 @@ WIDTH = 340
 VPL_COUNTS = (64, 256, 1024, 4096, 16384)
 RSM_SIZES = (128, 256, 512, 1024, 2048)
 ISM_POINTS = (16384, 65536, 262144, 1048576)
+ISM_TRIANGLES = (0, 256, 1024, 4096, 16384)
 BUTTON_INDEX = {"left": 0, "right": 1, "middle": 2}
 GRAPH_S = 2.0  # seconds of per-pass GPU times in the graph
 RED = (1.0, 0.45, 0.4, 1.0)
@@ -323,6 +324,7 @@ class Panel:
             self._combo("ism_quality", c.ism_quality, ISM_QUALITIES)
             self._combo("ism_size", c.ism_size, ISM_SIZES)
             self._combo("ism_points", c.ism_points, sorted({*ISM_POINTS, c.ism_points}))
+            self._combo("ism_triangles", c.ism_triangles, sorted({*ISM_TRIANGLES, c.ism_triangles}))
             self._combo("ism_splat", c.ism_splat, ISM_SPLATS)
         self._combo("point_rsm", c.point_rsm, POINT_RSMS)
         self._combo("indirect_scale", c.indirect_scale, INDIRECT_SCALES)
