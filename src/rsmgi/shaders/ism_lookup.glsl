@@ -45,10 +45,17 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
     // plane meets the centre's ray nearer than x, compare that depth instead (adaptive
     // depth bias, Dou et al. 2014): a surface no longer shadows itself, and the biases can
     // be small enough for thin occluders. It can only light, so it runs only for the pairs
-    // that the plain test shadows.
-    vec3 c = ism_texel_direction(texel, tile, u_ism_map_size);
-    float along_x = dot(nx, d), along_c = dot(nx, c.x * t + c.y * b + c.z * n) * dist;
-    return along_x * along_c > 0.0 && dist * along_x / along_c <= limit ? 1.0 : 0.0;
+    // that the plain test shadows. The centre's direction (paraboloid_decode of its uv,
+    // (2u, 2v, 1 − r²) / (1 + r²) in the VPL's frame) meets nx in three dot products, and
+    // the decode's division folds into the comparison (0.007–0.009 ms less gather on the
+    // H100 than the world-space form: docs/benchmarks.md, twenty-first session).
+    vec2 uc = (vec2(texel - tile) + 0.5) * (2.0 / float(u_ism_map_size)) - 1.0;
+    float r2 = dot(uc, uc);
+    float along_x = dot(nx, d);
+    float along_c = 2.0 * (uc.x * dot(nx, t) + uc.y * dot(nx, b)) + (1.0 - r2) * dot(nx, n);
+    // depth' = along_x · (1 + r²) / along_c ≤ limit, times along_c² > 0
+    float product = along_x * along_c;
+    return product > 0.0 && product * (1.0 + r2) <= limit * along_c * along_c ? 1.0 : 0.0;
 }
 
 float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
