@@ -423,14 +423,18 @@ def test14_every_lookup_site_takes_the_receiver_plane_test(ctx, monkeypatch):
     assert ctx.error == "GL_NO_ERROR"
 
 
-def random_triangles_scene(count: int, seed: int = 5) -> Scene:
+def random_triangles_scene(count: int, seed: int = 5, horizon: bool = False) -> Scene:
     """occluder_scene's floor and card under `count` random triangles of many sizes and
-    slants, some crossing the VPLs' horizons, with a moved transform."""
+    slants, some crossing the VPLs' horizons, with a moved transform; `horizon`: small
+    ones about the floor, on the floor VPLs' horizon (the rim of their maps)."""
     from rsmgi.scene import Mesh, translate
 
     rng = np.random.default_rng(seed)
-    centres = rng.uniform((-2.0, 0.1, -2.0), (2.0, 2.5, 2.0), (count, 1, 3))
-    sizes = rng.choice([0.05, 0.3, 1.5], (count, 1, 1))
+    low, high = (
+        ((-2.0, -0.05, -2.0), (2.0, 0.1, 2.0)) if horizon else ((-2.0, 0.1, -2.0), (2.0, 2.5, 2.0))
+    )
+    centres = rng.uniform(low, high, (count, 1, 3))
+    sizes = rng.choice([0.02, 0.05] if horizon else [0.05, 0.3, 1.5], (count, 1, 1))
     pos = (centres + sizes * rng.normal(size=(count, 3, 3))).reshape(-1, 3)
     normals = np.tile((0.0, 1.0, 0.0), (len(pos), 1))
     white = Material((0.8, 0.8, 0.8))
@@ -475,21 +479,22 @@ def ray_cast_maps(tris: np.ndarray, vpls: dict, size: int, offset: float) -> np.
     return np.where(np.isfinite(out), out, -1.0)
 
 
-@pytest.mark.parametrize("size", [16, 32, 64])
-def test15_exact_triangles_make_the_ray_cast_maps(ctx, size):
+@pytest.mark.parametrize(("size", "horizon"), [(16, False), (32, False), (64, False), (64, True)])
+def test15_exact_triangles_make_the_ray_cast_maps(ctx, size, horizon):
     """With every triangle exact (passes/occluders.py), each texel that a lookup can reach
     (it overlaps the unit disc) holds the nearest hit along its centre's ray, as a brute-
     force ray cast of the scene finds it, flagged exact (its distance bits end in 1): the
-    texel boxes miss no triangle, at the rim and across the horizon too. Rays that graze
-    an edge may differ (float rounding), at most 0.3% of the texels."""
+    texel boxes miss no triangle, at the rim and across the horizon too (`horizon`: small
+    shards on the floor VPLs' horizon, which the rim's growth of the boxes must reach).
+    Rays that graze an edge may differ (float rounding), at most 0.3% of the texels."""
     from rsmgi.reference.raycast import scene_triangles
 
-    scene = random_triangles_scene(150)
+    scene = random_triangles_scene(600 if horizon else 150, horizon=horizon)
     settings = RenderSettings(width=32, height=32, vpls=16, visibility="ism", ism_size=size)
     with Renderer(ctx, settings, scene=scene) as r:
         r.render_frame(scene)
         stage = r.stage("ism")
-        assert stage.triangles.count == 154 and stage.per_vpl == 0  # no points at all
+        assert stage.triangles.count == len(scene_triangles(scene)) and stage.per_vpl == 0
         texture = r.frame["ism"].texture
         atlas = np.flipud(read_texture(texture, 1).reshape(texture.size[::-1]))  # GL rows
         vpls = r.frame.vpls.read()
@@ -505,7 +510,7 @@ def test15_exact_triangles_make_the_ray_cast_maps(ctx, size):
     reached = np.sqrt((st**2).sum(-1)) <= 1 + np.sqrt(2) / size
     both = (gpu > 0) & (ref > 0) & reached
     differ = ((gpu > 0) != (ref > 0)) & reached
-    assert both.mean() > 0.3
+    assert both.mean() > (0.1 if horizon else 0.3)
     assert differ.sum() <= 0.003 * reached.sum() * 16, differ.sum()
     np.testing.assert_allclose(gpu[both], ref[both], rtol=1e-4)
     assert ((gpu[both].view(np.uint32) & 1) == 1).all()
@@ -542,26 +547,29 @@ def test16_exact_texels_shadow_behind_a_card_and_never_a_bare_floor(ctx, indirec
     assert ctx.error == "GL_NO_ERROR"
 
 
-def test17_points_cover_only_the_other_triangles_and_fill_only_their_own_holes(ctx):
+def test17_points_cover_only_the_other_triangles_and_fill_only_their_own_holes(ctx, monkeypatch):
     """--ism-triangles 2 makes a 1 m patch of floor (its two triangles, the largest) exact
-    and leaves a 50 cm card beside it to the points (26 a VPL: the density of 512 over
-    the whole scene): the pool lies on the card alone; the patch's texels keep its
-    exact distances through the pull-push; and the card's texels, the holes between its
-    points included, hold the card's depth, filled from its points and never from the
-    exact patch's (twice as far)."""
-    from rsmgi.reference.raycast import scene_triangles
+    and leaves a 50 cm card beside it to the points (51 a VPL), whose discs are shrunk to
+    a fifth so that half its texels are holes: the pool lies on the card alone; the
+    patch's texels keep their exact distances through the pull-push; the card's texels
+    hold the card's depth, its holes filled from its points and never from the exact
+    patch's (twice as far), and flagged as points'; and the empty texels beside the patch,
+    with no point within the hybrid pyramid's blocks, stay empty."""
+    from rsmgi.passes import ism as ism_pass
+    from rsmgi.reference.raycast import near, scene_triangles
 
+    monkeypatch.setattr(ism_pass, "ISM_POINT_RADIUS", 0.2 * ism_pass.ISM_POINT_RADIUS)
     white = Material((0.8, 0.8, 0.8))
     patch = quad((0.4, 0, 0.5), (1, 0, 0), (0, 0, -1), white, "patch")
     card = quad((-0.25, 0.5, 0.25), (0.5, 0, 0), (0, 0, -0.5), white, "card")
     scene = occluder_scene()
     scene.meshes = [patch, card]
-    settings = RenderSettings(width=16, height=16, vpls=1, visibility="ism", ism_points=512,
+    settings = RenderSettings(width=16, height=16, vpls=1, visibility="ism", ism_points=1024,
                               ism_size=32, ism_triangles=2)  # fmt: skip
     r = Renderer(ctx, settings)
     one_vpl_irradiance(r, scene)
     stage = r.stage("ism")
-    assert stage.triangles.count == 2 and stage.per_vpl == 26
+    assert stage.triangles.count == 2 and stage.per_vpl == 51
     pool = np.frombuffer(stage.pool.world.read(), np.float32).reshape(-1, 8)
     np.testing.assert_allclose(pool[:, 1], 0.5, atol=1e-6)  # every point on the card
     depth = np.flipud(read_texture(r.frame["ism"].texture, 1).reshape(32, 32))
@@ -571,14 +579,20 @@ def test17_points_cover_only_the_other_triangles_and_fill_only_their_own_holes(c
     # The card (0.5–0.6 m; the patch is past 1 m) where the patch is not behind it: a hole
     # between its points there shows the patch, as one shows any farther surface.
     on_card = (ref > 0) & (ref < 1.0 - 1e-3) & ~behind
-    from rsmgi.reference.raycast import near
-
-    on_patch = (ref >= 1.0 - 1e-3) & ~near(on_card, 2)  # the card's discs reach 1–2 texels
+    on_patch = (ref >= 1.0 - 1e-3) & ~near(on_card, 1)
     exact = (depth.view(np.uint32) & 1) == 1
     assert on_patch.sum() >= 12 and on_card.sum() > 50
     np.testing.assert_allclose(depth[on_patch], ref[on_patch], rtol=1e-4)
-    assert exact[on_patch].all() and not exact[on_card].any()
+    assert exact[on_patch].all() and not exact[~behind].any()  # exact only where it is
     assert (np.abs(depth[on_card] / ref[on_card] - 1) < 0.2).all()
+    # A splatted texel holds one point's distance; the others on the card are holes the
+    # pull-push filled (with points' bits: not exact, above).
+    dists = np.linalg.norm(pool[:, :3] - vpl["position"][0], axis=1).astype(np.float32)
+    low = np.uint32(0xFFFFFFFE)  # the flag bit cleared
+    splatted = np.isin(depth.view(np.uint32) & low, dists.view(np.uint32) & low)
+    assert (on_card & ~splatted).sum() > 20 and (on_card & splatted).sum() > 5
+    beside = near(ref >= 1.0 - 1e-3, 1) & (ref < 0) & ~near(on_card, 2)
+    assert beside.sum() > 10 and (depth[beside] < 0).all()
     assert ctx.error == "GL_NO_ERROR"
 
 
@@ -613,4 +627,22 @@ def test18_the_band_above_a_thin_board_gets_its_exact_light(ctx):
     assert ours[lit].sum() / exact[lit].sum() < 1.05
     assert ours[band].sum() / exact[band].sum() < 4.5
     assert abs(ours[cover].sum() / exact[cover].sum() - 1) < 0.04
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test19_new_arrays_in_a_mesh_choose_and_draw_again(ctx):
+    """A mesh's geometry changes by new arrays (scene/mesh.py), which keep its uid: the
+    exact triangles and the point pool are chosen again from them, so the maps follow."""
+    scene = occluder_scene()
+    settings = RenderSettings(width=16, height=16, vpls=1, visibility="ism")
+    with Renderer(ctx, settings) as r:
+        one_vpl_irradiance(r, scene)
+        before = np.frombuffer(r.stage("ism").triangles.world.read(), np.float32).copy()
+        card = scene.meshes[1]
+        card.positions = card.positions + np.float32([0.0, 0.2, 0.0])  # a new array, 20 cm up
+        one_vpl_irradiance(r, scene)
+        after = np.frombuffer(r.stage("ism").triangles.world.read(), np.float32)
+    moved = (after != before).reshape(-1, 3, 4)[..., :3].any(axis=(1, 2))
+    assert moved.sum() == 2  # the card's two triangles
+    np.testing.assert_allclose((after - before).reshape(-1, 3, 4)[moved][..., 1], 0.2, atol=1e-6)
     assert ctx.error == "GL_NO_ERROR"

@@ -8,7 +8,9 @@ VPL_BINDING = 0  # storage buffer: the VPLs
 ISM_OBJECT_POINTS_BINDING = 1  # storage buffer: ISM points in object space
 ISM_WORLD_POINTS_BINDING = 2  # storage buffer: ISM points in world space
 VPL_STATS_BINDING = 3  # storage buffer: one vec4 of statistics over the VPLs (vpl.glsl)
-ISM_WORLD_TRIANGLES_BINDING = 3  # storage buffer: the ISMs' exact triangles, world space
+# storage buffer: the ISMs' exact triangles, world space (shares VPL_STATS_BINDING's
+# point: the ISM build reads no statistics, and every pass binds its buffers before it runs)
+ISM_WORLD_TRIANGLES_BINDING = 3
 REBUILD_MESHES_BINDING = 4  # storage buffers of the visibility buffer's rebuild: meshes,
 REBUILD_VERTICES_BINDING = 5  # every mesh's vertices and
 REBUILD_INDICES_BINDING = 6  # indices, packed (passes/visibility.py)
@@ -57,6 +59,13 @@ ISM_NEAR_QUEUE = 1024
 # 256 (one a thread) was slower at 32² maps too (docs/benchmarks.md, twenty-first session).
 ISM_TRIANGLE_CHUNK = 128
 assert ISM_TRIANGLE_CHUNK * 9 <= 2 * ISM_NEAR_QUEUE
+# With exact triangles, the pull-push fills holes between points from blocks of at most
+# this many texels a side (ism_build.glsl).
+ISM_HYBRID_BLOCK = 4
+# ism_build.glsl packs a triangle's texel box into 6-bit corners and 7-bit sides, its
+# first item into 20 bits and the chunk's count into 11 (s_tris): maps up to 64², and a
+# chunk no larger than the group that sets it up.
+assert ISM_BUILD_MAX_SIZE <= 64 and ISM_TRIANGLE_CHUNK <= ISM_BUILD_GROUP
 # A map's place in the ISM atlas as one float, tx + ISM_TILE_CODE·ty (ism_lookup.glsl):
 # exact while both are below it, i.e. for any VPL count up to MAX_VPLS.
 ISM_TILE_CODE = 4096
@@ -136,6 +145,7 @@ DEFINES: dict[str, int | float | str] = {
     "ISM_BUILD_UNROLL": ISM_BUILD_UNROLL,
     "ISM_NEAR_QUEUE": ISM_NEAR_QUEUE,
     "ISM_TRIANGLE_CHUNK": ISM_TRIANGLE_CHUNK,
+    "ISM_HYBRID_BLOCK": ISM_HYBRID_BLOCK,
     "ISM_TILE_CODE": ISM_TILE_CODE,
     "FILTER_LONG": FILTER_LONG,
     "FILTER_SHORT": FILTER_SHORT,

@@ -192,7 +192,6 @@ class IsmStage(Stage):
         set of meshes, and size the splats for them."""
         if not self.triangles.sample(scene) and self.pool.key_matches(scene):
             return
-        self.exact_abs = self.lookup.exact_radii * scene.bounding_sphere()[1]
         total = sum(m.world_area() for m in scene.meshes)
         area = self.triangles.remaining_area(scene) if self.triangles.count else total
         # --ism-points is a density: the pool lies on the other triangles only, and a VPL
@@ -213,6 +212,8 @@ class IsmStage(Stage):
         scene: Scene = self.get(f, "scene")
         vpls: VplBuffer = self.get(f, "vpls")
         self._sample(scene)
+        # the exact texels' bias and the rays' offset follow the scene's size as it moves
+        self.exact_abs = self.lookup.exact_radii * scene.bounding_sphere()[1]
         self.pool.move(scene)  # 1. points to world space, with this frame's transforms
         self.triangles.move(scene)
         # 2. splat: each VPL its own subset of the pool

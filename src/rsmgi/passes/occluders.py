@@ -31,6 +31,12 @@ from .defines import (
 )
 
 
+def geometry_key(scene: Scene) -> tuple:
+    """What the chosen triangles (and the point pool) depend on: each mesh and the arrays it
+    holds (a mesh's geometry changes by new arrays, scene/mesh.py)."""
+    return tuple((m.uid, id(m.positions), id(m.indices)) for m in scene.meshes)
+
+
 def largest_triangles(scene: Scene, budget: int) -> list[np.ndarray]:
     """For each mesh, the indices of its triangles among the scene's `budget` largest by
     world area (ties by order: the same choice every time)."""
@@ -50,13 +56,14 @@ class LargeTriangles:
         self.chosen: list[np.ndarray] = []  # per mesh: its exact triangles' indices
         self.world = ctx.buffer(reserve=max(budget, 1) * 48)
         self.prog = compute(ctx, "ism_triangles.glsl", DEFINES)
-        self.meshes: list[tuple[int, moderngl.Buffer, int]] = []  # (index, object tris, n)
+        # (mesh index, object-space triangles, their count, the first's place in `world`)
+        self.meshes: list[tuple[int, moderngl.Buffer, int, int]] = []
         self._key: tuple | None = None
         self._poses: tuple | None = None
 
     def sample(self, scene: Scene) -> bool:
         """Choose the triangles for this set of meshes, if they are new; True if chosen."""
-        key = tuple(m.uid for m in scene.meshes)
+        key = geometry_key(scene)
         if key == self._key:
             return False
         release_all(self.meshes)
@@ -68,9 +75,7 @@ class LargeTriangles:
                 continue
             data = np.zeros((len(tris), 3, 4), np.float32)
             data[:, :, :3] = mesh.positions[mesh.indices[tris]]
-            dest = np.arange(first, first + len(tris), dtype=np.uint32)
-            data[:, 0, 3] = dest.view(np.float32)  # the shader's uint
-            self.meshes.append((index, self.ctx.buffer(data.tobytes()), len(tris)))
+            self.meshes.append((index, self.ctx.buffer(data.tobytes()), len(tris), first))
             first += len(tris)
         self.count = first
         self._key = key
@@ -88,15 +93,15 @@ class LargeTriangles:
     def move(self, scene: Scene) -> None:
         """The triangles to world space with this frame's transforms (nothing to do where
         none changed since the last frame)."""
-        poses = tuple(scene.meshes[index].transform.tobytes() for index, _, _ in self.meshes)
+        poses = tuple(scene.meshes[index].transform.tobytes() for index, *_ in self.meshes)
         if poses == self._poses:
             return
         self._poses = poses
         self.world.bind_to_storage_buffer(ISM_WORLD_TRIANGLES_BINDING)
-        for index, buffer, n in self.meshes:
+        for index, buffer, n, first in self.meshes:
             buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
             model = scene.meshes[index].transform.astype(np.float64)
-            set_uniforms(self.prog, {"u_model": model, "u_count": n})
+            set_uniforms(self.prog, {"u_model": model, "u_count": n, "u_first": first})
             self.prog.run((n + POINT_GROUP - 1) // POINT_GROUP)
         self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
 

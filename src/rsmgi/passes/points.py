@@ -19,6 +19,7 @@ from ..gpu.resources import release_all
 from ..scene import Scene
 from ..scene.sampling import sample_surface, split_by_area, triangle_areas
 from .defines import DEFINES, ISM_OBJECT_POINTS_BINDING, ISM_WORLD_POINTS_BINDING, POINT_GROUP
+from .occluders import geometry_key
 
 
 class SurfacePoints:
@@ -34,7 +35,7 @@ class SurfacePoints:
     def sample(self, scene: Scene, skip: list[np.ndarray] | None = None) -> bool:
         """Draw the points for this set of meshes, if they are new; True if drawn. `skip`:
         each mesh's triangles that get no points (drawn otherwise: passes/occluders.py)."""
-        key = tuple(m.uid for m in scene.meshes)
+        key = geometry_key(scene)
         if key == self._key:
             return False
         rng = np.random.default_rng(self.seed)
@@ -64,8 +65,8 @@ class SurfacePoints:
         return True
 
     def key_matches(self, scene: Scene) -> bool:
-        """Whether the points were drawn for this set of meshes."""
-        return self._key == tuple(m.uid for m in scene.meshes)
+        """Whether the points were drawn for this set of meshes and their arrays."""
+        return self._key == geometry_key(scene)
 
     def counts(self, meshes: int) -> np.ndarray:
         """How many points each of the scene's meshes has."""

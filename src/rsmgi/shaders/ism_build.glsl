@@ -295,7 +295,12 @@ void main() {
         if (s_map[t] == EMPTY) s_map[t] = floatBitsToUint(-1.0);
     barrier();
     // 3. pull: each level's texel averages the valid texels of its 2×2 children
-    int levels = u_per_vpl > 0 ? findMSB(SIDE) + 1 : 1;  // no points: no holes to fill
+    // No points: no holes to fill. Beside exact triangles the pyramid stops at blocks of
+    // ISM_HYBRID_BLOCK² texels: holes between points are smaller, and an empty texel that
+    // no point is near sees nothing, often at an exact triangle's edge, where a depth
+    // pushed down from the whole map would shadow the triangle's own receivers.
+    int levels = u_per_vpl == 0 ? 1 : u_triangles == 0 ? findMSB(SIDE) + 1
+                                    : min(findMSB(SIDE), findMSB(ISM_HYBRID_BLOCK)) + 1;
     for (int l = 1; l < levels; ++l) {
         int side = SIDE >> l, o = level_offset(l), oc = level_offset(l - 1);
         for (int t = lid; t < side * side; t += ISM_BUILD_GROUP) {
