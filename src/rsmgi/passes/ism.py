@@ -190,17 +190,15 @@ class IsmStage(Stage):
     def _sample(self, scene: Scene) -> None:
         """Choose the exact triangles and draw the point pool over the rest, once for this
         set of meshes, and size the splats for them."""
-        if not self.triangles.sample(scene) and self.pool.key_matches(scene):
+        if not self.triangles.sample(scene):  # the same meshes: the pool is theirs too
             return
         total = sum(m.world_area() for m in scene.meshes)
-        area = self.triangles.remaining_area(scene) if self.triangles.count else total
+        area = sum(self.triangles.remaining) if self.triangles.count else total
         # --ism-points is a density: the pool lies on the other triangles only, and a VPL
         # splats their share of its quarter, spaced as far apart as over the whole scene.
         share = area / total if total > 0 else 1.0
         self.per_vpl = round(self.points / SUBSET_FRACTION * share) if share > 1e-6 else 0
-        self.pool.sample(scene, skip=self.triangles.chosen if self.per_vpl else None)
-        if self.per_vpl:
-            self.per_vpl = max(self.per_vpl, 1)
+        self.pool.sample(scene, self.triangles if self.per_vpl else None)
         # A VPL's subset spaces its points about this far apart on every surface.
         spacing = math.sqrt(total / (self.points / SUBSET_FRACTION))
         self.point_radius = ISM_POINT_RADIUS * spacing  # discs that overlap their neighbours

@@ -37,10 +37,9 @@ def geometry_key(scene: Scene) -> tuple:
     return tuple((m.uid, id(m.positions), id(m.indices)) for m in scene.meshes)
 
 
-def largest_triangles(scene: Scene, budget: int) -> list[np.ndarray]:
-    """For each mesh, the indices of its triangles among the scene's `budget` largest by
-    world area (ties by order: the same choice every time)."""
-    areas = [triangle_areas(m) for m in scene.meshes]
+def largest_triangles(areas: list[np.ndarray], budget: int) -> list[np.ndarray]:
+    """For each mesh (its triangles' world areas), the indices of its triangles among the
+    scene's `budget` largest (ties by order: the same choice every time)."""
     flat = np.concatenate(areas) if areas else np.zeros(0)
     keep = np.zeros(len(flat), bool)
     if budget > 0 and len(flat):
@@ -54,6 +53,7 @@ class LargeTriangles:
         self.ctx, self.budget = ctx, budget
         self.count = 0
         self.chosen: list[np.ndarray] = []  # per mesh: its exact triangles' indices
+        self.remaining: list[float] = []  # per mesh: the world area of its other triangles
         self.world = ctx.buffer(reserve=max(budget, 1) * 48)
         self.prog = compute(ctx, "ism_triangles.glsl", DEFINES)
         # (mesh index, object-space triangles, their count, the first's place in `world`)
@@ -68,7 +68,11 @@ class LargeTriangles:
             return False
         release_all(self.meshes)
         self.meshes = []
-        self.chosen = largest_triangles(scene, self.budget)
+        areas = [triangle_areas(m) for m in scene.meshes]
+        self.chosen = largest_triangles(areas, self.budget)
+        self.remaining = [
+            float(a.sum() - a[c].sum()) for a, c in zip(areas, self.chosen, strict=True)
+        ]
         first = 0
         for index, (mesh, tris) in enumerate(zip(scene.meshes, self.chosen, strict=True)):
             if len(tris) == 0:
@@ -81,14 +85,6 @@ class LargeTriangles:
         self._key = key
         self._poses = None
         return True
-
-    def remaining_area(self, scene: Scene) -> float:
-        """World area of the triangles that are not drawn exactly (the points' share)."""
-        total = 0.0
-        for mesh, tris in zip(scene.meshes, self.chosen, strict=True):
-            areas = triangle_areas(mesh)
-            total += float(areas.sum() - areas[tris].sum())
-        return total
 
     def move(self, scene: Scene) -> None:
         """The triangles to world space with this frame's transforms (nothing to do where

@@ -17,7 +17,7 @@ import numpy as np
 from ..gpu import compute, set_uniforms
 from ..gpu.resources import release_all
 from ..scene import Scene
-from ..scene.sampling import sample_surface, split_by_area, triangle_areas
+from ..scene.sampling import sample_surface, split_by_area
 from .defines import DEFINES, ISM_OBJECT_POINTS_BINDING, ISM_WORLD_POINTS_BINDING, POINT_GROUP
 from .occluders import geometry_key
 
@@ -32,20 +32,18 @@ class SurfacePoints:
         self._key: tuple | None = None
         self._poses: tuple | None = None  # the transforms `world` was last moved with
 
-    def sample(self, scene: Scene, skip: list[np.ndarray] | None = None) -> bool:
-        """Draw the points for this set of meshes, if they are new; True if drawn. `skip`:
-        each mesh's triangles that get no points (drawn otherwise: passes/occluders.py)."""
+    def sample(self, scene: Scene, others=None) -> bool:
+        """Draw the points for this set of meshes, if they are new; True if drawn. `others`
+        (passes/occluders.py LargeTriangles): points only on the triangles it does not
+        draw exactly, split by their areas."""
         key = geometry_key(scene)
         if key == self._key:
             return False
         rng = np.random.default_rng(self.seed)
         release_all(self.meshes)  # the previous scene's points
         self.meshes = []
-        skip = skip if skip is not None else [None] * len(scene.meshes)
-        areas = [
-            m.world_area() - (float(triangle_areas(m)[s].sum()) if s is not None else 0.0)
-            for m, s in zip(scene.meshes, skip, strict=True)
-        ]
+        skip = others.chosen if others is not None else [None] * len(scene.meshes)
+        areas = others.remaining if others is not None else None
         first = 0  # the mesh's first point in mesh order
         for index, (mesh, n, s) in enumerate(
             zip(scene.meshes, split_by_area(scene.meshes, self.count, areas), skip, strict=True)
@@ -63,10 +61,6 @@ class SurfacePoints:
         self._key = key
         self._poses = None
         return True
-
-    def key_matches(self, scene: Scene) -> bool:
-        """Whether the points were drawn for this set of meshes and their arrays."""
-        return self._key == geometry_key(scene)
 
     def counts(self, meshes: int) -> np.ndarray:
         """How many points each of the scene's meshes has."""

@@ -209,14 +209,16 @@ vec3 texel_ray(ivec2 q, vec3 n, vec3 t, vec3 b) {
 
 // 0. the exact triangles, a chunk at a time: a thread each sets one up (into shared memory)
 // and queues its texel box, then the group ray casts the boxes' texels, an item a thread.
-// Thread lid's triangle of the chunk at `base` (zeros past the last: behind every VPL).
-void load_triangle(int base, int lid, vec3 o, out vec3 p0, out vec3 p1, out vec3 p2) {
+// Thread lid's triangle of the chunk at `base`, relative to o; false past the chunk or
+// the last triangle.
+bool load_triangle(int base, int lid, vec3 o, out vec3 p0, out vec3 p1, out vec3 p2) {
     int tri = base + lid;
     bool has = lid < ISM_TRIANGLE_CHUNK && tri < u_triangles;
     int k = has ? 3 * tri : 0;
-    p0 = has ? world_triangles[k].xyz - o : vec3(0.0);
-    p1 = has ? world_triangles[k + 1].xyz - o : vec3(0.0);
-    p2 = has ? world_triangles[k + 2].xyz - o : vec3(0.0);
+    p0 = world_triangles[k].xyz - o;
+    p1 = world_triangles[k + 1].xyz - o;
+    p2 = world_triangles[k + 2].xyz - o;
+    return has;
 }
 
 void draw_triangles(IsmVpl v, int lid) {
@@ -225,8 +227,7 @@ void draw_triangles(IsmVpl v, int lid) {
         if (lid == 0) s_tri_count = 0u;
         barrier();
         vec3 p0, p1, p2;
-        load_triangle(base, lid, o, p0, p1, p2);
-        if (lid < ISM_TRIANGLE_CHUNK && base + lid < u_triangles) {
+        if (load_triangle(base, lid, o, p0, p1, p2)) {
             ivec2 lo, hi;
             if (triangle_box(p0, p1, p2, v.n, v.t, v.b, lo, hi)) {
                 ivec2 size = hi - lo + 1;
