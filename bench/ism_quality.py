@@ -3,7 +3,8 @@
 
     python3 bench/ism_quality.py [--size 96] [--vpls 256] [--embree]
         [--lookup QUALITY:REL,SPACINGS,plane|plain[,EXACT_REL[,plane|plain]] ...]
-        [--ism-size N] [--ism-points N] [--ism-triangles N] [SCENE ...]
+        [--ism-size N] [--ism-points N] [--ism-triangles N]
+        [--set FIELD=VALUE[,FIELD=VALUE] ...] [SCENE ...]
 
 rsmgi's VPL sum with --visibility ism (its `irradiance-far`, before the near field) is
 compared with the same VPLs' sum where every pixel–VPL pair is ray cast against the
@@ -19,12 +20,15 @@ depth test (passes/ism.py LOOKUPS) for a sweep, and then measures only that qual
 e.g. `--lookup fast:0.05,2,plane` is the row "plane, 5% + 2" of docs/validation.md.
 EXACT_REL (and plane|plain) replace the test of exact triangles' texels. `--ism-size`,
 `--ism-points` and `--ism-triangles` give every run those maps, points and triangles.
+`--set` measures `fast` with fields of its IsmLookup replaced (the others kept), e.g.
+`--set bias_rel=0.15`; without a run named, the defaults' rows are measured.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 
 import numpy as np
 
@@ -139,6 +143,22 @@ def lookup_run(spec: str) -> tuple[str, dict, ism_pass.IsmLookup]:
     return label, {"ism_quality": quality}, lookup
 
 
+def lookup_fields(spec: str) -> tuple[str, dict, ism_pass.IsmLookup]:
+    """One --set FIELD=VALUE[,FIELD=VALUE] as a run of `fast` with those fields of its
+    IsmLookup replaced (passes/ism.py; `none` for None), e.g. guard_margin=none."""
+    fields = {}
+    try:
+        for item in spec.split(","):
+            key, value = item.split("=")
+            fields[key] = None if value == "none" else float(value)
+            if key in ("receiver_plane", "exact_plane"):
+                fields[key] = bool(fields[key])
+        lookup = replace(ism_pass.LOOKUPS["fast"], **fields)
+    except (ValueError, TypeError):
+        raise argparse.ArgumentTypeError(f"{spec!r}: expected e.g. exact_rel=0.005") from None
+    return f"fast, {spec}", {"ism_quality": "fast"}, lookup
+
+
 def arguments() -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("scenes", nargs="*", default=["corridor", "shelf", "cornell", "wall"])
@@ -150,6 +170,8 @@ def arguments() -> argparse.Namespace:
     p.add_argument("--ism-size", type=int, help="every run's map side")
     p.add_argument("--ism-points", type=int, help="every run's point budget")
     p.add_argument("--ism-triangles", type=int, help="every run's exact triangles")
+    p.add_argument("--set", type=lookup_fields, action="append", default=[],
+                   help="FIELD=VALUE,...: fast's lookup with these fields to measure")  # fmt: skip
     return p.parse_args()
 
 
@@ -157,7 +179,7 @@ def main() -> None:
     global EMBREE
     a = arguments()
     EMBREE = a.embree
-    runs = a.lookup or [
+    runs = a.lookup + a.set or [
         ("fast (defaults)", {}, None),
         ("fast, points only", {"ism_triangles": 0}, None),
         ("fast, 4096 triangles", {"ism_triangles": 4096}, None),
@@ -168,11 +190,13 @@ def main() -> None:
     given = (("ism_size", a.ism_size), ("ism_points", a.ism_points),
              ("ism_triangles", a.ism_triangles))  # fmt: skip
     fixed = {k: v for k, v in given if v is not None}
+    defaults = dict(ism_pass.LOOKUPS)
     ctx = create_context()
     print("| scene | ISM | mean ratio | band | band, all | blotchiness | > 2× |\n"
           "|---|---|---|---|---|---|---|")  # fmt: skip
     for name in a.scenes:
         for label, ism, lookup in runs:
+            ism_pass.LOOKUPS.update(defaults)  # each run from the defaults
             if lookup:
                 ism_pass.LOOKUPS[ism["ism_quality"]] = lookup
             m = measure(ctx, name, a.size, a.vpls, **{**ism, **fixed})
