@@ -19,14 +19,16 @@ check-gl:
 	@ls /usr/lib/*/dri/swrast_dri.so /usr/lib/dri/swrast_dri.so /usr/lib/*/libEGL_nvidia.so.0 2>/dev/null | grep -q . || { echo "missing Mesa's GL driver (swrast_dri.so) or NVIDIA's EGL: $(GL_HINT)"; exit 1; }
 
 # The viewer's tests open real windows on a virtual X server (Debian's xvfb): installed
-# here when missing and apt-get can run (as root, like CI), else named. xfonts-base is
+# here when it or its fonts are missing and apt-get can run (as root, like CI), else
+# named. xfonts-base is
 # only a Recommends of xvfb's server, but Xvfb exits without its default font 'fixed'.
 XVFB_HINT := install it with 'sudo apt-get install xvfb xauth xfonts-base' (Debian/Ubuntu)
+XFONTS := /etc/X11/fonts/misc/xfonts-base.alias
 check-xvfb:
-	@command -v Xvfb >/dev/null || { [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null && \
+	@{ command -v Xvfb >/dev/null && [ -e $(XFONTS) ]; } || { [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null && \
 	  echo "installing Debian's xvfb for the viewer tests" && apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb xauth xfonts-base >/dev/null; } || \
-	  { echo "missing Xvfb (the viewer tests open windows on it): $(XVFB_HINT)"; exit 1; }
+	  { echo "missing Xvfb or its fonts (the viewer tests open windows on it): $(XVFB_HINT)"; exit 1; }
 
 demo: $(STAMP) check-gl
 	@mkdir -p out
