@@ -20,8 +20,8 @@ check-gl:
 
 # The viewer's tests open real windows on a virtual X server (Debian's xvfb): installed
 # here when it or its fonts are missing and apt-get can run (as root, like CI), else
-# named. xfonts-base is
-# only a Recommends of xvfb's server, but Xvfb exits without its default font 'fixed'.
+# named. xfonts-base is only a Recommends of xvfb's server, but Xvfb exits without its
+# default font 'fixed'.
 XVFB_HINT := install it with 'sudo apt-get install xvfb xauth xfonts-base' (Debian/Ubuntu)
 XFONTS := /etc/X11/fonts/misc/xfonts-base.alias
 check-xvfb:
