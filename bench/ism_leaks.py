@@ -20,10 +20,9 @@ import sys
 
 import ism_quality  # bench/ is the script's own directory
 import numpy as np
-import trimesh
 
 sys.path.insert(0, "tests")
-from helpers import vpl_clamp2
+from helpers import ism_basis, vpl_clamp2
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
 from rsmgi.lights.base import LUMINANCE as LUM
@@ -34,15 +33,6 @@ from rsmgi.pipeline import read_texture
 from rsmgi.reference.raycast import scene_triangles
 from rsmgi.scene import load
 from rsmgi.scene.sampling import triangle_areas
-
-
-def basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """ism.glsl's ism_basis (Duff et al. 2017)."""
-    s = 1.0 if n[2] >= 0 else -1.0
-    a = -1.0 / (s + n[2])
-    c = n[0] * n[1] * a
-    t = np.array([1 + s * n[0] ** 2 * a, s * c, -s * n[0]])
-    return t, np.array([c, s + n[1] ** 2 * a, -n[1]])
 
 
 def on_triangles(p: np.ndarray, tris: np.ndarray, tol: float = 2e-3) -> np.ndarray:
@@ -86,9 +76,7 @@ def main() -> None:
                                  for m, c in zip(scene.meshes, chosen, strict=True)])  # fmt: skip
     keys = {tuple(np.round(t, 4).ravel()) for t in exact_tris}
     tris = scene_triangles(scene)
-    mesh = trimesh.Trimesh(tris.reshape(-1, 3), np.arange(tris.size // 3).reshape(-1, 3),
-                           process=False)  # fmt: skip
-    caster = trimesh.ray.ray_pyembree.RayMeshIntersector(mesh)
+    caster = ism_quality.embree_caster(tris)
     vpls = r.frame.vpls.read()
     d_min2 = vpl_clamp2(vpls, cap=CLAMP_CAP * scene.bounding_sphere()[1])
     P, N = gb["position"][over], gb["normal"][over]
@@ -114,7 +102,7 @@ def main() -> None:
         t_hit[ray] = np.linalg.norm(loc - o[ray], axis=1)
         occluder = np.full(len(live), -1)
         occluder[ray] = hit
-        t, b = basis(n)
+        t, b = ism_basis(n)
         for k in np.flatnonzero(t_hit < dist[live] - 3e-4):
             j = live[k]
             uv = np.array([dv[j] @ t, dv[j] @ b]) / (dist[j] + max(dv[j] @ n, 0))

@@ -56,13 +56,18 @@ def box_mean(a: np.ndarray, r: int) -> np.ndarray:
 EMBREE = False  # main() sets it from --embree
 
 
-def embree_blocked(tris: np.ndarray):
-    """blocked() of rsmgi.reference.raycast, by Embree (trimesh + embreex)."""
+def embree_caster(tris: np.ndarray):
+    """An Embree ray caster (trimesh + embreex) over triangles (T, 3, 3)."""
     import trimesh
 
     mesh = trimesh.Trimesh(tris.reshape(-1, 3), np.arange(tris.size // 3).reshape(-1, 3),
                            process=False)  # fmt: skip
-    caster = trimesh.ray.ray_pyembree.RayMeshIntersector(mesh)
+    return trimesh.ray.ray_pyembree.RayMeshIntersector(mesh)
+
+
+def embree_blocked(tris: np.ndarray):
+    """blocked() of rsmgi.reference.raycast, by Embree (trimesh + embreex)."""
+    caster = embree_caster(tris)
 
     def blocked(o, d, t_max, _tris, eps: float = 1e-4):
         loc, ray, _ = caster.intersects_location(o, d, multiple_hits=False)
@@ -150,11 +155,11 @@ def lookup_fields(spec: str) -> tuple[str, dict, ism_pass.IsmLookup]:
     try:
         for item in spec.split(","):
             key, value = item.split("=")
-            fields[key] = None if value == "none" else float(value)
-            if key in ("receiver_plane", "exact_plane"):
-                fields[key] = bool(fields[key])
+            field = getattr(ism_pass.LOOKUPS["fast"], key)
+            kind = bool if isinstance(field, bool) else float  # receiver_plane=1: on
+            fields[key] = None if value == "none" else kind(float(value))
         lookup = replace(ism_pass.LOOKUPS["fast"], **fields)
-    except (ValueError, TypeError):
+    except (ValueError, TypeError, AttributeError):
         raise argparse.ArgumentTypeError(f"{spec!r}: expected e.g. exact_rel=0.005") from None
     return f"fast, {spec}", {"ism_quality": "fast"}, lookup
 

@@ -28,6 +28,16 @@ def vpl_data(n: int) -> np.ndarray:
     return data
 
 
+def ism_basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """ism.glsl's ism_basis: the tangent and bitangent of unit normal n (Duff et al. 2017)."""
+    s = 1.0 if n[2] >= 0 else -1.0
+    a = -1.0 / (s + n[2])
+    c = n[0] * n[1] * a
+    return np.array([1 + s * n[0] * n[0] * a, s * c, -s * n[0]]), np.array(
+        [c, s + n[1] * n[1] * a, -n[1]]
+    )
+
+
 def raw_texture(tex) -> np.ndarray:
     """All four channels of an RGBA texture as float64, top row first."""
     return read_texture(tex, 4).astype(np.float64)

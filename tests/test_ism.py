@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from helpers import gbuffer_arrays, rerun_after, vpl_data
+from helpers import gbuffer_arrays, ism_basis, rerun_after, vpl_data
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import shaders
 from rsmgi.pipeline import read_texture
@@ -457,11 +457,7 @@ def ray_cast_maps(tris: np.ndarray, vpls: dict, size: int, offset: float) -> np.
     w /= np.linalg.norm(w, axis=-1, keepdims=True)
     maps = []
     for p, n in zip(vpls["position"], vpls["normal"], strict=True):
-        s = 1.0 if n[2] >= 0 else -1.0
-        a = -1.0 / (s + n[2])
-        c = n[0] * n[1] * a
-        t = np.array([1 + s * n[0] * n[0] * a, s * c, -s * n[0]])
-        b = np.array([c, s + n[1] * n[1] * a, -n[1]])
+        t, b = ism_basis(n)
         d = (w[..., :1] * t + w[..., 1:2] * b + w[..., 2:] * n).reshape(-1, 1, 3)
         v0 = tris[:, 0] - (p + offset * n)
         e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
