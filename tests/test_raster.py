@@ -245,7 +245,8 @@ def test05b_tiles_a_removed_light_leaves_are_emptied_once_and_stay_empty(ctx):
 
 def test05c_a_full_large_list_still_draws_every_triangle(ctx, monkeypatch):
     """The RSM draws all its views at once, so its large triangles can outnumber the
-    large list (sized for one view). With room for only 4, setup threads draw the rest,
+    large list (where LARGE_LIST_ROOM caps it). With room for only 4, setup threads draw
+    the rest,
     and the id pass of the 32-bit scheme draws them all again: the same bits."""
     from rsmgi.passes import raster
     from rsmgi.pipeline import read_texture
@@ -261,7 +262,7 @@ def test05c_a_full_large_list_still_draws_every_triangle(ctx, monkeypatch):
     full = arrays(r)
     r.release()
 
-    def tiny(self, triangles: int) -> None:
+    def tiny(self, triangles: int, views: int) -> None:
         if self.large_capacity == 0:
             self.large_capacity = 4
             self.tris = self.ctx.buffer(reserve=raster.TRI_BYTES * 4)
@@ -274,6 +275,27 @@ def test05c_a_full_large_list_still_draws_every_triangle(ctx, monkeypatch):
     r.release()
     for a, b in zip(full, small, strict=True):
         np.testing.assert_array_equal(a, b)
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test05d_the_large_list_has_room_for_every_view_of_a_low_poly_scene(ctx):
+    """Setup threads that draw a large triangle alone draw its whole box, one pixel after
+    another: a low-poly scene whose triangles are large in several of the RSM's views
+    overflowed a list sized for one view's triangles (13 ms a frame on the H100 instead of
+    0.7). Here three spots see all 1800 triangles of a grid large: 5400 large triangles,
+    and none overflows."""
+    spots = [
+        SpotLight(position=(x, 0.0, 3.0), direction=(-x / 3, 0.0, -1.0), cutoff=25, beam_width=20)
+        for x in (-0.3, 0.0, 0.3)
+    ]
+    grid = jittered_grid(30, 1)
+    scene = Scene([grid], Camera(eye=(0.0, 0.0, 3.0), target=(0.0, 0.0, 0.0), fov_y=60.0), spots)
+    r = render(ctx, scene, **COMPUTE, width=64, height=48, vpls=16, rsm_size=512)
+    rasterizer = r.stage("rsm").rasterizer
+    counters = np.frombuffer(rasterizer.counters.read(), np.uint32)
+    assert counters[3] > 2 * len(grid.indices)  # large in two views at least
+    assert counters[3] <= rasterizer.large_capacity
+    r.release()
     assert ctx.error == "GL_NO_ERROR"
 
 

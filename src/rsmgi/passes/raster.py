@@ -43,6 +43,12 @@ from .stage import run_steps
 TRI_BYTES, LARGE_BYTES, PAIR_BYTES = 64, 16, 8  # raster.glsl's Tri, large entry, pair
 PAIRS_PER_TILE = 32  # pair capacity per tile, and at least MIN_PAIRS: overflowing
 MIN_PAIRS = 65536  # triangles are rasterized by their expand work group (slower)
+# The large list's room: a draw's triangles in each of its views, up to this many entries
+# (80 bytes each) where a view's triangles alone are fewer. Past it a setup thread
+# rasterizes the large triangle alone, its whole box: a low-poly `atrium` (3936
+# triangles, 7873 of them large across the RSM's 7 views) spent 13 ms there on the H100
+# with room for one view's (docs/benchmarks.md, twenty-fourth session).
+LARGE_LIST_ROOM = 1 << 18
 ATOMICS_64 = ("GL_ARB_gpu_shader_int64", "GL_NV_shader_atomic_int64")
 # What separates two of the rasterizer's kernels: the storage they write, and the dispatch
 # sizes a kernel's last group writes for the next (run_indirect)
@@ -97,13 +103,15 @@ class ComputeRasterizer:
         self.large: moderngl.Buffer | None = None
         self.table: MeshTable | None = None  # the last draw's
 
-    def _fit(self, triangles: int) -> None:
-        """Room for as many large triangles as a view has triangles (grown, never shrunk);
-        beyond that, across a draw's views, setup threads rasterize them (raster.glsl)."""
-        if triangles <= self.large_capacity:
+    def _fit(self, triangles: int, views: int) -> None:
+        """Room for every triangle of every view of a draw to be large, up to
+        LARGE_LIST_ROOM entries or one view's triangles, whichever is more (grown, never
+        shrunk); beyond that setup threads rasterize them (raster.glsl)."""
+        need = max(min(triangles * views, LARGE_LIST_ROOM), triangles, 1024)
+        if need <= self.large_capacity:
             return
         release_all(self.tris, self.large)
-        self.large_capacity = max(triangles, 1024)
+        self.large_capacity = need
         self.tris = self.ctx.buffer(reserve=TRI_BYTES * self.large_capacity)
         self.large = self.ctx.buffer(reserve=LARGE_BYTES * self.large_capacity)
 
@@ -175,7 +183,7 @@ class ComputeRasterizer:
 
     def _draw(self, table: MeshTable, view_projs, meshes: int, origins, size) -> Iterator[int]:
         triangles, n = table.triangles, len(view_projs)
-        self._fit(triangles)
+        self._fit(triangles, n)
         self.table = table
         matrices = per_view(view_projs, (4, 4))
         common = {"u_size": tuple(size), "u_offsets": per_view(origins, (2,)),
