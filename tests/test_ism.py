@@ -658,11 +658,66 @@ def test20_a_draw_that_fails_is_tried_again(ctx, monkeypatch):
             calls.append(len(calls))
             if len(calls) == 1:
                 raise MemoryError("out of buffers")
-            draw(self, *args)
+            return draw(self, *args)
 
         monkeypatch.setattr(type(pool), "_draw", failing_once)
         with pytest.raises(MemoryError):
             pool.sample(scene)
         assert pool.sample(scene) and not pool.sample(scene)  # drawn once more, then kept
         assert calls == [0, 1] and pool.counts(len(scene.meshes)).sum() == pool.count
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test21_every_mesh_moves_with_its_own_transform_in_one_dispatch(ctx, monkeypatch):
+    """The point pool and the exact triangles move all meshes in one dispatch each (a
+    dispatch per mesh made 400 moving boxes cost 128 ms a frame on the CPU), each item by
+    its own mesh's transform: positions by the model matrix, normals by its inverse
+    transpose (here rotations and a non-uniform scale, box by box)."""
+    import moderngl
+
+    from rsmgi.scene import box, rotate_y, translate
+
+    floor = quad((-3, 0, 3), (6, 0, 0), (0, 0, -6), Material((0.8, 0.8, 0.8)), "floor")
+    boxes = [box((0.3, 0.2 + 0.05 * k, 0.4), Material((0.5, 0.5, 0.5)), f"b{k}") for k in range(12)]
+    for k, b in enumerate(boxes):
+        b.transform = translate((k * 0.4 - 2.2, 0.3, 0.0))
+    light = SpotLight(position=(0, 3, 0), direction=(0, -1, 0), cutoff=60, beam_width=50)
+    scene = Scene([floor, *boxes], Camera(eye=(0, 2, 4), target=(0, 0, 0)), light)
+    settings = RenderSettings(width=32, height=32, vpls=16, visibility="ism", ism_points=4096,
+                              ism_triangles=64)  # fmt: skip
+    runs: list[object] = []
+    run = moderngl.ComputeShader.run
+    monkeypatch.setattr(moderngl.ComputeShader, "run", lambda s, *a, **k: (runs.append(s),
+                        run(s, *a, **k))[1])  # fmt: skip
+    with Renderer(ctx, settings) as r:
+        r.render_frame(scene)
+        ism = r.stage("ism")
+        pool, tris = ism.pool, ism.triangles
+        assert len(pool.meshes) == 12 and len(tris.meshes) > 2  # the floor is exact only
+        before = [m.transform.astype(np.float64) for m in scene.meshes]
+        points = np.frombuffer(pool.world.read(), np.float32).reshape(-1, 8).astype(np.float64)
+        corners = np.frombuffer(tris.world.read(), np.float32)[: 12 * tris.count]
+        corners = corners.reshape(-1, 4).astype(np.float64)
+        for k, b in enumerate(boxes):
+            scale = np.diag([1.0 + 0.1 * k, 1.0, 1.0, 1.0]).astype(np.float32)
+            b.transform = translate((k * 0.4 - 2.2, 0.3 + 0.02 * k, 0.1)) @ rotate_y(15 * k) @ scale
+        runs.clear()
+        r.render_frame(scene)
+        assert runs.count(pool.prog) == 1 and runs.count(tris.prog) == 1
+        moved = np.frombuffer(pool.world.read(), np.float32).reshape(-1, 8)
+        moved_corners = np.frombuffer(tris.world.read(), np.float32)[: 12 * tris.count]
+    # which mesh each exact triangle is of: `meshes` (index, count, first) in world order
+    tri_mesh = np.concatenate([np.full(n, i) for i, n, _ in tris.meshes]).repeat(3)
+    for index, mesh in enumerate(scene.meshes):
+        change = mesh.transform.astype(np.float64) @ np.linalg.inv(before[index])
+        mine = points[:, 3] == index
+        expect = points[mine, :3] @ change[:3, :3].T + change[:3, 3]
+        np.testing.assert_allclose(moved[mine, :3], expect, atol=1e-5)
+        normal = points[mine, 4:7] @ np.linalg.inv(change[:3, :3])
+        normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+        np.testing.assert_allclose(moved[mine, 4:7], normal, atol=1e-5)
+        corner = corners[tri_mesh == index, :3]
+        expect = corner @ change[:3, :3].T + change[:3, 3]
+        got = moved_corners.reshape(-1, 4)[tri_mesh == index, :3]
+        np.testing.assert_allclose(got, expect, atol=1e-5)
     assert ctx.error == "GL_NO_ERROR"

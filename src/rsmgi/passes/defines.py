@@ -11,6 +11,9 @@ VPL_STATS_BINDING = 3  # storage buffer: one vec4 of statistics over the VPLs (v
 # storage buffer: the ISMs' exact triangles, world space (shares VPL_STATS_BINDING's
 # point: the ISM build reads no statistics, and every pass binds its buffers before it runs)
 ISM_WORLD_TRIANGLES_BINDING = 3
+# storage buffer: every mesh's transform, for the dispatch that moves the ISMs' points or
+# triangles (shares REBUILD_MESHES_BINDING's point: that dispatch binds its own buffers)
+ISM_POSES_BINDING = 4
 REBUILD_MESHES_BINDING = 4  # storage buffers of the visibility buffer's rebuild: meshes,
 REBUILD_VERTICES_BINDING = 5  # every mesh's vertices and
 REBUILD_INDICES_BINDING = 6  # indices, packed (passes/visibility.py)
@@ -105,6 +108,7 @@ DEFINES: dict[str, int | float | str] = {
     "ISM_WORLD_POINTS_BINDING": ISM_WORLD_POINTS_BINDING,
     "VPL_STATS_BINDING": VPL_STATS_BINDING,
     "ISM_WORLD_TRIANGLES_BINDING": ISM_WORLD_TRIANGLES_BINDING,
+    "ISM_POSES_BINDING": ISM_POSES_BINDING,
     "PAD_BINDING": PAD_BINDING,
     "REBUILD_MESHES_BINDING": REBUILD_MESHES_BINDING,
     "REBUILD_VERTICES_BINDING": REBUILD_VERTICES_BINDING,

@@ -1,12 +1,32 @@
-"""Per-mesh GPU buffers that are drawn once per set of meshes and moved with the meshes'
+"""Per-mesh GPU data that is drawn once per set of meshes and moved with the meshes'
 transforms every frame: the base of the point pool (points.py) and of the exact triangles
 (occluders.py), which both skip the drawing while the meshes' geometry is the same and
-the moving while no mesh has moved."""
+the moving while no mesh has moved.
+
+Every mesh's object-space data lies in one buffer (`object`, tagged with the mesh's
+index), and one dispatch moves all of it with the transforms of `poses` (one record per
+mesh, written once a frame in which a mesh moved): a dispatch, its uniforms and a normal
+matrix per mesh made 400 moving boxes cost 128 ms a frame on the CPU (docs/benchmarks.md,
+twenty-fourth session).
+"""
 
 from __future__ import annotations
 
+import moderngl
+import numpy as np
+
+from ..gpu import set_uniforms
 from ..gpu.resources import release_all
 from ..scene import Scene
+from .defines import (
+    ISM_OBJECT_POINTS_BINDING,
+    ISM_POSES_BINDING,
+    POINT_GROUP,
+)
+
+# ism_points.glsl's and ism_triangles.glsl's Pose (std430): the model matrix and the
+# normal matrix (a mat3 in the upper left), both column-major.
+POSE = np.dtype([("model", "<f4", 16), ("normal", "<f4", 16)])
 
 
 def geometry_key(scene: Scene) -> tuple:
@@ -15,29 +35,54 @@ def geometry_key(scene: Scene) -> tuple:
     return tuple((m.uid, id(m.positions), id(m.indices)) for m in scene.meshes)
 
 
-class MeshBuffers:
-    """`meshes`: an entry per mesh that has data, its index in the scene first and its
-    object-space buffer second."""
+def poses(scene: Scene) -> bytes:
+    """Every mesh's POSE record, in the scene's order."""
+    models = np.stack([m.transform for m in scene.meshes]).astype(np.float64)
+    normals = np.tile(np.eye(4), (len(models), 1, 1))
+    normals[:, :3, :3] = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
+    data = np.zeros(len(models), POSE)
+    data["model"] = models.transpose(0, 2, 1).reshape(-1, 16)
+    data["normal"] = normals.transpose(0, 2, 1).reshape(-1, 16)
+    return data.tobytes()
 
-    def __init__(self) -> None:
-        self.meshes: list[tuple] = []
+
+class MeshBuffers:
+    """`meshes`: an entry per mesh that has data, its index in the scene first, then its
+    count and its first item in `object`; `total` items in all."""
+
+    def __init__(self, ctx: moderngl.Context, prog: moderngl.ComputeShader) -> None:
+        self.ctx, self.prog = ctx, prog  # prog: the move (one thread per item)
+        self.meshes: list[tuple[int, int, int]] = []
+        self.object: moderngl.Buffer | None = None
+        self.total = 0
+        self.pose_buffer = ctx.buffer(reserve=POSE.itemsize)
         self._key: tuple | None = None
         self._poses: tuple | None = None  # the transforms the buffers were last moved with
 
     def sample(self, scene: Scene, *args) -> bool:
-        """Draw the buffers for this set of meshes (`_draw(scene, *args)`), if they are not
-        its already; True if drawn. The key is kept only once they are drawn, so a draw that
-        fails is tried again."""
+        """Draw the buffers for this set of meshes (`_draw(scene, *args)`, which returns
+        each mesh's object-space data or None), if they are not its already; True if
+        drawn. The key is kept only once they are drawn, so a draw that fails is tried
+        again."""
         key = geometry_key(scene)
         if key == self._key:
             return False
-        release_all(self.meshes)
-        self.meshes, self._key, self._poses = [], None, None
-        self._draw(scene, *args)
+        release_all(self.object)
+        self.meshes, self.object, self.total = [], None, 0
+        self._key = self._poses = None
+        parts = []
+        for index, data in enumerate(self._draw(scene, *args)):
+            if data is None or len(data) == 0:
+                continue
+            self.meshes.append((index, len(data), self.total))
+            parts.append(data)
+            self.total += len(data)
+        if parts:
+            self.object = self.ctx.buffer(np.concatenate(parts).tobytes())
         self._key = key
         return True
 
-    def _draw(self, scene: Scene, *args) -> None:
+    def _draw(self, scene: Scene, *args) -> list[np.ndarray | None]:
         raise NotImplementedError
 
     def _new_poses(self, scene: Scene) -> bool:
@@ -47,3 +92,23 @@ class MeshBuffers:
             return False
         self._poses = poses
         return True
+
+    def _move(self, scene: Scene, world: moderngl.Buffer, world_binding: int) -> None:
+        """Every item to world space with this frame's transforms, in one dispatch
+        (nothing to do where no mesh changed since the last move)."""
+        if not self.total or not self._new_poses(scene):
+            return
+        data = poses(scene)
+        if self.pose_buffer.size < len(data):
+            self.pose_buffer.orphan(len(data))
+        self.pose_buffer.write(data)
+        world.bind_to_storage_buffer(world_binding)
+        self.object.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
+        self.pose_buffer.bind_to_storage_buffer(ISM_POSES_BINDING)
+        set_uniforms(self.prog, {"u_count": self.total})
+        self.prog.run((self.total + POINT_GROUP - 1) // POINT_GROUP)
+        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+
+    def release(self) -> None:
+        release_all(self.object, self.pose_buffer, self.prog)
+        self.meshes, self.object = [], None

@@ -3,7 +3,8 @@ set of meshes (in object space, with a fixed seed), moved with their meshes ever
 (ism_points.glsl). The imperfect shadow maps splat them; further bounces gather light at
 them (passes/ism.py, passes/bounce.py).
 
-`world` holds two vec4s per point: world position (w = the mesh's index) and normal. By
+`world` holds two vec4s per point: world position (w = the mesh's index) and normal. All
+meshes' points move in one dispatch (mesh_buffers.py). By
 default mesh by mesh; with a `stride` s (coprime with the count n), point k of that order
 is stored at k·s⁻¹ mod n, so the arithmetic progression k0 + j·s that an imperfect
 shadow map splats is the contiguous run k0·s⁻¹ + j of the buffer: its reads coalesce.
@@ -14,22 +15,20 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from ..gpu import compute, set_uniforms
+from ..gpu import compute
 from ..gpu.resources import release_all
 from ..scene import Scene
 from ..scene.sampling import sample_surface, split_by_area
-from .defines import DEFINES, ISM_OBJECT_POINTS_BINDING, ISM_WORLD_POINTS_BINDING, POINT_GROUP
+from .defines import DEFINES, ISM_WORLD_POINTS_BINDING
 from .mesh_buffers import MeshBuffers
 
 
 class SurfacePoints(MeshBuffers):
     def __init__(self, ctx: moderngl.Context, count: int, seed: int, stride: int = 1) -> None:
-        super().__init__()
-        self.ctx, self.count, self.seed = ctx, count, seed
+        super().__init__(ctx, compute(ctx, "ism_points.glsl", DEFINES))
+        self.count, self.seed = count, seed
         self.inverse = pow(stride, -1, count)  # ValueError unless coprime
         self.world = ctx.buffer(reserve=count * 32)
-        self.prog = compute(ctx, "ism_points.glsl", DEFINES)
-        # self.meshes: (mesh index, object-space points, their count)
 
     def sample(self, scene: Scene, others=None) -> bool:
         """Draw the points for this set of meshes, if they are new; True if drawn. `others`
@@ -37,50 +36,41 @@ class SurfacePoints(MeshBuffers):
         draw exactly, split by their areas."""
         return super().sample(scene, others)
 
-    def _draw(self, scene: Scene, others=None) -> None:
+    def _draw(self, scene: Scene, others=None) -> list[np.ndarray | None]:
+        """Each mesh's points: (position, its place in `world`), (normal, the mesh's index)."""
         rng = np.random.default_rng(self.seed)
         skip = others.chosen if others is not None else [None] * len(scene.meshes)
         areas = others.remaining if others is not None else None
         first = 0  # the mesh's first point in mesh order
+        out: list[np.ndarray | None] = []
         for index, (mesh, n, s) in enumerate(
             zip(scene.meshes, split_by_area(scene.meshes, self.count, areas), skip, strict=True)
         ):
             if n == 0:
+                out.append(None)
                 continue
             pts, nrm = sample_surface(mesh, n, rng, s)
             data = np.zeros((n, 2, 4), np.float32)
-            data[:, 0, :3], data[:, 1, :3] = pts, nrm
+            data[:, 0, :3], data[:, 1, :3], data[:, 1, 3] = pts, nrm, index
             # where each point goes in `world` (exact: n < 2^31, and Python ints)
             dest = (np.arange(first, first + n, dtype=np.int64) * self.inverse) % self.count
             data[:, 0, 3] = dest.astype(np.uint32).view(np.float32)  # the shader's uint
-            self.meshes.append((index, self.ctx.buffer(data.tobytes()), n))
+            out.append(data)
             first += n
+        return out
 
     def counts(self, meshes: int) -> np.ndarray:
         """How many points each of the scene's meshes has."""
         counts = np.zeros(meshes)
-        for index, _, n in self.meshes:
+        for index, n, _ in self.meshes:
             counts[index] = n
         return counts
 
     def move(self, scene: Scene) -> None:
         """The points to world space with this frame's transforms (nothing to do where
         none changed since the last frame: `world` is this pool's alone)."""
-        if not self._new_poses(scene):
-            return
-        self.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
-        for index, buffer, n in self.meshes:
-            buffer.bind_to_storage_buffer(ISM_OBJECT_POINTS_BINDING)
-            model = scene.meshes[index].transform.astype(np.float64)
-            normal_matrix = np.linalg.inv(model[:3, :3]).T
-            set_uniforms(
-                self.prog,
-                {"u_model": model, "u_normal_matrix": normal_matrix, "u_count": n,
-                 "u_mesh": index},
-            )  # fmt: skip
-            self.prog.run((n + POINT_GROUP - 1) // POINT_GROUP)
-        self.ctx.memory_barrier(moderngl.SHADER_STORAGE_BARRIER_BIT)
+        self._move(scene, self.world, ISM_WORLD_POINTS_BINDING)
 
     def release(self) -> None:
-        release_all(self.meshes, self.world, self.prog)
-        self.meshes = []
+        super().release()
+        release_all(self.world)
