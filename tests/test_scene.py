@@ -123,6 +123,48 @@ def test07b_what_changes_after_a_validated_frame_is_checked_again():
             scene.validate()
 
 
+def test07c_many_meshes_are_checked_and_summarised_in_batches_alike():
+    """A frame checks the transforms of all meshes that moved at once, and sums the world
+    bounds and areas of small meshes in one batch (scene/mesh.py): the batch finds the
+    mesh that is bad among many, and gives each mesh's summary bit for bit as the mesh
+    alone does."""
+    from rsmgi.scene import Camera, Scene, translate
+
+    def scene() -> Scene:
+        grey = Material((0.5, 0.5, 0.5))
+        meshes = [box((0.2, 0.3, 0.1 * (k + 1)), grey, f"b{k}") for k in range(40)]
+        meshes.append(uv_sphere(1.0, grey, 96, 48))  # above SMALL_MESH: summarised alone
+        for k, m in enumerate(meshes):
+            m.transform = translate((0.3 * k, 0.1 * k, -0.2 * k)) @ np.diag(
+                [1.0 + 0.01 * k, 1.0, 1.0 - 0.01 * k, 1.0]).astype(np.float32)  # fmt: skip
+        return Scene(meshes, Camera(eye=(0, 0, 5), target=(0, 0, 0)), SpotLight(position=(0, 3, 0)))
+
+    s = scene()
+    s.validate()
+    assert all(m._world is not None for m in s.meshes)
+    batched = [m._world[2:] for m in s.meshes]
+    for m in s.meshes:
+        m._world = None
+    alone = [m._world_summary()[2:] for m in s.meshes]
+    for (lo, hi, area), (lo1, hi1, area1) in zip(batched, alone, strict=True):
+        np.testing.assert_array_equal(lo, lo1)
+        np.testing.assert_array_equal(hi, hi1)
+        assert area == area1
+    for change, needle in (
+        (lambda m: m.transform.__setitem__((1, 1), np.nan), "finite"),
+        (lambda m: m.transform.__setitem__((3, 0), 1.0), "affine"),
+        (lambda m: m.transform.__setitem__((2, 2), 0.0), "singular"),
+        (lambda m: m.transform.__setitem__((1, 3), 1e9), "reach"),
+    ):
+        s = scene()
+        s.validate()
+        for m in s.meshes:  # all of them move, and one goes bad
+            m.transform = m.transform @ translate((0.0, 0.01, 0.0))
+        change(s.meshes[23])
+        with pytest.raises(InputError, match=f"mesh 'b23'.*{needle}"):
+            s.validate()
+
+
 def test08_wall_scene_wall_is_taller_than_the_view_and_splits_the_floor():
     scene = load("wall")
     wall = next(m for m in scene.meshes if m.name == "wall")

@@ -33,7 +33,7 @@ class Mesh:
     # Unique per Mesh object for the process's lifetime (id() is reused after deletion):
     # GPU caches are keyed by it.
     uid: int = field(default_factory=lambda: next(_serial), init=False, repr=False, compare=False)
-    # The arrays last checked, and their object-space bounds: a frame that only moves the
+    # The arrays last checked, and their object-space box's corners: a frame that only moves the
     # mesh re-checks its transform, not its 200k vertices.
     _checked: tuple | None = field(default=None, init=False, repr=False, compare=False)
     # World-space bounds and area of the last (positions, transform) asked for: every
@@ -50,15 +50,18 @@ class Mesh:
         self.uvs = np.ascontiguousarray(self.uvs, dtype=np.float32)
         self.transform = np.asarray(self.transform, dtype=np.float32)
 
-    def validate(self) -> None:
+    def validate(self, transform: bool = True) -> None:
+        """Check the arrays, the material and (unless a caller checks a batch of meshes'
+        at once: check_transforms) the transform."""
         where = f"mesh '{self.name}'"
         arrays = tuple(id(a) for a in (self.positions, self.normals, self.uvs, self.indices))
         if self._checked is None or self._checked[0] != arrays:
             self._validate_arrays(where)
             p = self.positions.astype(np.float64)
-            self._checked = (arrays, p.min(0), p.max(0))
-        self._validate_transform(where)
+            self._checked = (arrays, _box_corners(p.min(0), p.max(0)))
         self.material.validate(where)
+        if transform:
+            check_transforms([self])
 
     def _validate_arrays(self, where: str) -> None:
         n = len(self.positions)
@@ -84,46 +87,37 @@ class Mesh:
         if len(self.indices) == 0 or self.indices.max() >= n:
             raise InputError(f"{where}: indices must be non-empty and below the vertex count {n}")
 
-    def _validate_transform(self, where: str) -> None:
-        """Check the transform, and how far it carries the mesh; skipped where this one
-        passed last with these arrays (an svd per mesh per frame adds up)."""
+    def _transform_key(self) -> tuple | None:
+        """What the last passed transform check saw (None: not comparable, check it)."""
         m = self.transform
-        key = None
-        if isinstance(m, np.ndarray):
-            key = (m.shape, m.dtype.str, m.tobytes(), self._checked[0])
-            if key == self._transform_checked:
-                return
+        if not isinstance(m, np.ndarray):
+            return None
+        return (m.shape, m.dtype.str, m.tobytes(), self._checked[0])
+
+    def _check_transform_shape(self, where: str) -> None:
+        m = self.transform
         if m.shape != (4, 4) or not np.isfinite(m).all():
             raise InputError(f"{where}: transform must be a finite 4x4 matrix")
         if not np.array_equal(m[3], [0, 0, 0, 1]):
             raise InputError(f"{where}: transform must be affine (last row 0 0 0 1)")
-        sv = np.linalg.svd(m[:3, :3].astype(np.float64), compute_uv=False)
-        if not sv[-1] > MIN_TRANSFORM_CONDITION * sv[0]:
-            raise InputError(
-                f"{where}: transform is singular (it flattens the mesh, so its normals are "
-                "undefined); give every axis a non-zero scale"
-            )
-        lo, hi = self._checked[1:]
-        corners = np.array(
-            [[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
-        )
-        reach = np.abs(corners @ m.astype(np.float64).T)[:, :3].max()
-        if not reach <= MAX_COORDINATE:
-            raise InputError(
-                f"{where}: world-space positions reach {reach:.3g} m, beyond "
-                f"±{MAX_COORDINATE:g} m that float32 shading can carry; scale the scene down"
-            )
-        self._transform_checked = key  # only once every check has passed
+
+    def _world_stale(self) -> bool:
+        w = self._world
+        return w is None or w[0] is not self.positions or w[1] != self.transform.tobytes()
 
     def _world_summary(self) -> tuple:
         """(positions, transform bytes, min, max, area) in world space, recomputed only
-        when the positions array or the transform changes."""
+        when the positions array or the transform changes (refresh_world: many at once)."""
         key = (self.positions, self.transform.tobytes())
         w = self._world
         if w is None or w[0] is not key[0] or w[1] != key[1]:
             p = self.world_positions()
             t = p[self.indices]
-            area = 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
+            a, b = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+            # the cross product by components: np.cross's own overhead was most of a small
+            # mesh's cost, and a frame recomputes every mesh that moved
+            c = a[:, [1, 2, 0]] * b[:, [2, 0, 1]] - a[:, [2, 0, 1]] * b[:, [1, 2, 0]]
+            area = 0.5 * np.sqrt((c * c).sum(1))
             self._world = w = (*key, p.min(0), p.max(0), float(area.sum()))
         return w
 
@@ -136,8 +130,82 @@ class Mesh:
         return self._world_summary()[4]
 
     def world_positions(self) -> np.ndarray:
-        p = np.c_[self.positions, np.ones(len(self.positions), np.float32)]
-        return (p @ self.transform.T)[:, :3]
+        m = self.transform
+        return self.positions @ m[:3, :3].T + m[:3, 3]
+
+
+SMALL_MESH = 4096  # vertices up to which refresh_world batches a mesh with others
+
+
+def refresh_world(meshes: list[Mesh]) -> None:
+    """Bring the world summaries (Mesh._world_summary) of `meshes` up to date, those of
+    small meshes in one batch: a few numpy calls for all of them instead of a dozen a mesh
+    (400 moving boxes: 42 ms a frame). The same arithmetic as _world_summary, in float32,
+    and each mesh's area summed alone."""
+    stale = [m for m in meshes if m._world_stale()]
+    small = [m for m in stale if len(m.positions) <= SMALL_MESH]
+    if len(small) < 2:
+        small = []
+    for m in stale:
+        if len(m.positions) > SMALL_MESH or not small:
+            m._world_summary()
+    if not small:
+        return
+    vertices = np.array([len(m.positions) for m in small])
+    triangles = np.array([len(m.indices) for m in small])
+    vbase = np.concatenate([[0], np.cumsum(vertices)])
+    tbase = np.concatenate([[0], np.cumsum(triangles)])
+    models = np.stack([m.transform for m in small])
+    per_vertex = np.repeat(np.arange(len(small)), vertices)
+    rot, shift = models[per_vertex, :3, :3], models[per_vertex, :3, 3]
+    p = np.einsum("vij,vj->vi", rot, np.concatenate([m.positions for m in small])) + shift
+    t = p[np.concatenate([m.indices + b for m, b in zip(small, vbase[:-1], strict=True)])]
+    a, b = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+    c = a[:, [1, 2, 0]] * b[:, [2, 0, 1]] - a[:, [2, 0, 1]] * b[:, [1, 2, 0]]
+    area = 0.5 * np.sqrt((c * c).sum(1))
+    lo, hi = np.minimum.reduceat(p, vbase[:-1]), np.maximum.reduceat(p, vbase[:-1])
+    for k, m in enumerate(small):
+        total = float(area[tbase[k] : tbase[k + 1]].sum())
+        m._world = (m.positions, m.transform.tobytes(), lo[k], hi[k], total)
+
+
+def check_transforms(meshes: list[Mesh]) -> None:
+    """Check the transforms of `meshes` (validated arrays) and how far they carry them,
+    skipping each one that passed last with these arrays; the checks of the others run
+    as one batch (an svd per mesh per frame added up to 67 ms for 400 moving boxes)."""
+    todo = [m for m in meshes if (key := m._transform_key()) is None or key != m._transform_checked]
+    if not todo:
+        return
+    for m in todo:
+        if m.transform.shape != (4, 4):
+            m._check_transform_shape(f"mesh '{m.name}'")
+    models = np.stack([m.transform for m in todo]).astype(np.float64)
+    bad = ~np.isfinite(models).all((1, 2)) | (models[:, 3] != [0, 0, 0, 1]).any(1)
+    for k in np.flatnonzero(bad)[:1]:
+        todo[k]._check_transform_shape(f"mesh '{todo[k].name}'")
+    sv = np.linalg.svd(models[:, :3, :3], compute_uv=False)
+    corners = np.stack([m._checked[1] for m in todo])  # (n, 8, 4)
+    reach = np.abs(np.einsum("nij,nkj->nki", models, corners))[:, :, :3].max((1, 2))
+    for m, s, r in zip(todo, sv, reach, strict=True):
+        where = f"mesh '{m.name}'"
+        if not s[-1] > MIN_TRANSFORM_CONDITION * s[0]:
+            raise InputError(
+                f"{where}: transform is singular (it flattens the mesh, so its normals are "
+                "undefined); give every axis a non-zero scale"
+            )
+        if not r <= MAX_COORDINATE:
+            raise InputError(
+                f"{where}: world-space positions reach {r:.3g} m, beyond "
+                f"±{MAX_COORDINATE:g} m that float32 shading can carry; scale the scene down"
+            )
+    for m in todo:  # only once every check has passed
+        m._transform_checked = m._transform_key()
+
+
+def _box_corners(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The 8 corners of box [lo, hi], homogeneous."""
+    x, y, z = np.meshgrid(*zip(lo, hi, strict=True), indexing="ij")
+    return np.stack([x.ravel(), y.ravel(), z.ravel(), np.ones(8)], 1)
 
 
 def _triangles(name: str, indices) -> np.ndarray:

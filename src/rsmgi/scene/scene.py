@@ -10,7 +10,7 @@ from ..errors import InputError
 from .camera import Camera
 from .lights import LIGHT_TYPES, Light
 from .limits import MIN_SCENE_RADIUS
-from .mesh import Mesh
+from .mesh import Mesh, check_transforms, refresh_world
 
 MAX_LIGHTS = 16
 
@@ -47,7 +47,8 @@ class Scene:
         for m in self.meshes:
             if not isinstance(m, Mesh):
                 raise InputError(f"{where}: meshes must be Mesh objects, not {type(m).__name__}")
-            m.validate()
+            m.validate(transform=False)
+        check_transforms(self.meshes)  # all of them at once
         if not isinstance(self.camera, Camera):
             raise InputError(f"{where}: camera must be a Camera, not {type(self.camera).__name__}")
         self.camera.validate()
@@ -71,6 +72,7 @@ class Scene:
         return sphere
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        refresh_world(self.meshes)
         lo, hi = zip(*(m.world_bounds() for m in self.meshes), strict=True)
         return np.min(lo, 0).astype(np.float64), np.max(hi, 0).astype(np.float64)
 
