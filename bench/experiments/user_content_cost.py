@@ -110,10 +110,12 @@ def main() -> None:
     for name, scene, moving in cases:
         static = run_bench(ctx, scene, settings, a.frames, 5) if not moving else None
         gpu = static and (static["frame_gpu_ms"] or {}).get("median")
+        submit = static and static["cpu_submit_ms"]["median"]
         wall = wall_clock(ctx, scene, settings, a.frames, moving)
         passes = static and {k: round(v["median"], 3) for k, v in static["passes_ms"].items()}
-        rows.append({"case": name, "gpu_ms": gpu, "wall_ms": wall, "passes_ms": passes})
-        print(f"| {name} | {gpu} | {wall:.3f} | {passes} |", flush=True)
+        rows.append({"case": name, "gpu_ms": gpu, "submit_ms": submit, "wall_ms": wall,
+                     "passes_ms": passes})  # fmt: skip
+        print(f"| {name} | {gpu} | {submit} | {wall:.3f} | {passes} |", flush=True)
     (Path(a.out) / "user_content.json").parent.mkdir(parents=True, exist_ok=True)
     (Path(a.out) / "user_content.json").write_text(json.dumps(rows, indent=1))
     print(sys.argv, file=sys.stderr)
