@@ -125,18 +125,20 @@ def test07b_what_changes_after_a_validated_frame_is_checked_again():
 
 def test07c_many_meshes_are_checked_and_summarised_in_batches_alike():
     """A frame checks the transforms of all meshes that moved at once, and sums the world
-    bounds and areas of small meshes in one batch (scene/mesh.py): the batch finds the
-    mesh that is bad among many, and gives each mesh's summary bit for bit as the mesh
-    alone does."""
-    from rsmgi.scene import Camera, Scene, translate
+    bounds and areas of small meshes in one batch (scene/mesh.py): the batch gives each
+    mesh's summary bit for bit as the mesh alone does (rotations, non-uniform scales and
+    sizes that no power of two divides; a float64 transform among float32 ones), and a
+    scene with bad meshes names the one that mesh by mesh comes first."""
+    from rsmgi.scene import Camera, Scene, rotate_y, translate
 
     def scene() -> Scene:
         grey = Material((0.5, 0.5, 0.5))
-        meshes = [box((0.2, 0.3, 0.1 * (k + 1)), grey, f"b{k}") for k in range(40)]
+        meshes = [box((0.23, 0.31, 0.07 * (k + 1)), grey, f"b{k}") for k in range(40)]
         meshes.append(uv_sphere(1.0, grey, 96, 48))  # above SMALL_MESH: summarised alone
         for k, m in enumerate(meshes):
-            m.transform = translate((0.3 * k, 0.1 * k, -0.2 * k)) @ np.diag(
-                [1.0 + 0.01 * k, 1.0, 1.0 - 0.01 * k, 1.0]).astype(np.float32)  # fmt: skip
+            scale = np.diag([1.0 + 0.013 * k, 0.7, 1.0 - 0.011 * k, 1.0]).astype(np.float32)
+            m.transform = translate((0.3 * k, 0.1 * k, -0.2 * k)) @ rotate_y(7.3 * k) @ scale
+        meshes[5].transform = meshes[5].transform.astype(np.float64)
         return Scene(meshes, Camera(eye=(0, 0, 5), target=(0, 0, 0)), SpotLight(position=(0, 3, 0)))
 
     s = scene()
@@ -147,13 +149,14 @@ def test07c_many_meshes_are_checked_and_summarised_in_batches_alike():
         m._world = None
     alone = [m._world_summary()[2:] for m in s.meshes]
     for (lo, hi, area), (lo1, hi1, area1) in zip(batched, alone, strict=True):
+        assert lo.dtype == lo1.dtype
         np.testing.assert_array_equal(lo, lo1)
         np.testing.assert_array_equal(hi, hi1)
         assert area == area1
     for change, needle in (
         (lambda m: m.transform.__setitem__((1, 1), np.nan), "finite"),
         (lambda m: m.transform.__setitem__((3, 0), 1.0), "affine"),
-        (lambda m: m.transform.__setitem__((2, 2), 0.0), "singular"),
+        (lambda m: m.transform.__setitem__((slice(0, 3), 2), 0.0), "singular"),
         (lambda m: m.transform.__setitem__((1, 3), 1e9), "reach"),
     ):
         s = scene()
@@ -163,6 +166,15 @@ def test07c_many_meshes_are_checked_and_summarised_in_batches_alike():
         change(s.meshes[23])
         with pytest.raises(InputError, match=f"mesh 'b23'.*{needle}"):
             s.validate()
+    s = scene()  # b3 singular, b4 NaN and b2's normals zero after it: b2's comes first
+    s.meshes[3].transform[:3, 2] = 0.0
+    s.meshes[4].transform[1, 1] = np.nan
+    s.meshes[2].normals = np.zeros_like(s.meshes[2].normals)
+    with pytest.raises(InputError, match=r"mesh 'b2'.*zero length"):
+        s.validate()
+    s.meshes[2].normals = s.meshes[1].normals.copy()
+    with pytest.raises(InputError, match=r"mesh 'b3'.*singular"):
+        s.validate()
 
 
 def test08_wall_scene_wall_is_taller_than_the_view_and_splits_the_floor():

@@ -59,9 +59,9 @@ class Mesh:
             self._validate_arrays(where)
             p = self.positions.astype(np.float64)
             self._checked = (arrays, _box_corners(p.min(0), p.max(0)))
-        self.material.validate(where)
-        if transform:
+        if transform:  # before the material, as the scene's errors have always come
             check_transforms([self])
+        self.material.validate(where)
 
     def _validate_arrays(self, where: str) -> None:
         n = len(self.positions)
@@ -131,7 +131,15 @@ class Mesh:
 
     def world_positions(self) -> np.ndarray:
         m = self.transform
-        return self.positions @ m[:3, :3].T + m[:3, 3]
+        return _affine(self.positions, m[:3, :3], m[:3, 3])
+
+
+def _affine(p: np.ndarray, rot: np.ndarray, shift: np.ndarray) -> np.ndarray:
+    """rot · p + shift for rows p, by columns: the same roundings whether rot and shift are
+    one matrix for all rows or a matrix a row (refresh_world's batch), unlike a matmul."""
+    return (
+        p[:, 0:1] * rot[..., :, 0] + p[:, 1:2] * rot[..., :, 1] + p[:, 2:3] * rot[..., :, 2] + shift
+    )
 
 
 SMALL_MESH = 4096  # vertices up to which refresh_world batches a mesh with others
@@ -140,14 +148,18 @@ SMALL_MESH = 4096  # vertices up to which refresh_world batches a mesh with othe
 def refresh_world(meshes: list[Mesh]) -> None:
     """Bring the world summaries (Mesh._world_summary) of `meshes` up to date, those of
     small meshes in one batch: a few numpy calls for all of them instead of a dozen a mesh
-    (400 moving boxes: 42 ms a frame). The same arithmetic as _world_summary, in float32,
-    and each mesh's area summed alone."""
+    (400 moving boxes: 42 ms a frame). The same arithmetic as _world_summary, element by
+    element in float32, and each mesh's area summed alone: bit for bit the same."""
     stale = [m for m in meshes if m._world_stale()]
-    small = [m for m in stale if len(m.positions) <= SMALL_MESH]
+    # float32 arrays only: one float64 transform would carry the whole batch's arithmetic
+    # to float64, and a mesh's summary must not depend on the others'
+    small = [m for m in stale if len(m.positions) <= SMALL_MESH
+             and m.positions.dtype == np.float32 and m.transform.dtype == np.float32]  # fmt: skip
     if len(small) < 2:
         small = []
+    batched = {id(m) for m in small}
     for m in stale:
-        if len(m.positions) > SMALL_MESH or not small:
+        if id(m) not in batched:
             m._world_summary()
     if not small:
         return
@@ -158,7 +170,7 @@ def refresh_world(meshes: list[Mesh]) -> None:
     models = np.stack([m.transform for m in small])
     per_vertex = np.repeat(np.arange(len(small)), vertices)
     rot, shift = models[per_vertex, :3, :3], models[per_vertex, :3, 3]
-    p = np.einsum("vij,vj->vi", rot, np.concatenate([m.positions for m in small])) + shift
+    p = _affine(np.concatenate([m.positions for m in small]), rot, shift)
     t = p[np.concatenate([m.indices + b for m, b in zip(small, vbase[:-1], strict=True)])]
     a, b = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
     c = a[:, [1, 2, 0]] * b[:, [2, 0, 1]] - a[:, [2, 0, 1]] * b[:, [1, 2, 0]]

@@ -47,8 +47,14 @@ class Scene:
         for m in self.meshes:
             if not isinstance(m, Mesh):
                 raise InputError(f"{where}: meshes must be Mesh objects, not {type(m).__name__}")
-            m.validate(transform=False)
-        check_transforms(self.meshes)  # all of them at once
+        try:  # the transforms of all meshes at once
+            for m in self.meshes:
+                m.validate(transform=False)
+            check_transforms(self.meshes)
+        except InputError:
+            for m in self.meshes:  # the error that mesh by mesh comes first
+                m.validate()
+            raise
         if not isinstance(self.camera, Camera):
             raise InputError(f"{where}: camera must be a Camera, not {type(self.camera).__name__}")
         self.camera.validate()
