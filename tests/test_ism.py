@@ -721,3 +721,29 @@ def test21_every_mesh_moves_with_its_own_transform_in_one_dispatch(ctx, monkeypa
         got = moved_corners.reshape(-1, 4)[tri_mesh == index, :3]
         np.testing.assert_allclose(got, expect, atol=1e-5)
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test22_a_pool_whose_draw_fails_after_the_triangles_is_drawn_on_the_next_frame(ctx, monkeypatch):
+    """The stage draws its exact triangles, then the point pool over the rest: a pool draw
+    that raises once must not leave the pool empty for as long as the meshes stay the
+    same (the triangles, drawn, no longer ask for it)."""
+    scene = occluder_scene()
+    settings = RenderSettings(width=16, height=16, vpls=4, visibility="ism", ism_triangles=1)
+    with Renderer(ctx, settings) as r:
+        pool = r.stage("ism").pool
+        draw = type(pool)._draw
+        calls = []
+
+        def failing_once(self, *args):
+            calls.append(len(calls))
+            if len(calls) == 1:
+                raise MemoryError("out of buffers")
+            return draw(self, *args)
+
+        monkeypatch.setattr(type(pool), "_draw", failing_once)
+        with pytest.raises(MemoryError):
+            r.render_frame(scene)
+        assert r.stage("ism").triangles.current(scene) and not pool.current(scene)
+        r.render_frame(scene)
+        assert calls == [0, 1] and pool.current(scene) and pool.total > 0
+    assert ctx.error == "GL_NO_ERROR"

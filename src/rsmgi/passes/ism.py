@@ -190,7 +190,8 @@ class IsmStage(Stage):
     def _sample(self, scene: Scene) -> None:
         """Choose the exact triangles and draw the point pool over the rest, once for this
         set of meshes, and size the splats for them."""
-        if not self.triangles.sample(scene):  # the same meshes: the pool is theirs too
+        # The same meshes: the pool is theirs too, unless its draw failed after theirs.
+        if not self.triangles.sample(scene) and self.pool.current(scene):
             return
         total = sum(m.world_area() for m in scene.meshes)
         area = sum(self.triangles.remaining) if self.triangles.count else total

@@ -82,6 +82,10 @@ class MeshBuffers:
         self._key = key
         return True
 
+    def current(self, scene: Scene) -> bool:
+        """Whether the buffers are drawn for this set of meshes."""
+        return self._key is not None and self._key == geometry_key(scene)
+
     def _draw(self, scene: Scene, *args) -> list[np.ndarray | None]:
         raise NotImplementedError
 
