@@ -94,10 +94,12 @@ def main() -> None:
     ap.add_argument("out")
     ap.add_argument("--size", default="1920x1080")
     ap.add_argument("--frames", type=int, default=30)
+    ap.add_argument("--vpls", type=int, default=1024)
+    ap.add_argument("--skip-dense", action="store_true", help="without the 2M-triangle sphere")
     a = ap.parse_args()
     w, h = (int(v) for v in a.size.split("x"))
     ctx = create_context()
-    settings = RenderSettings(width=w, height=h, vpls=1024, indirect="interleaved",
+    settings = RenderSettings(width=w, height=h, vpls=a.vpls, indirect="interleaved",
                               visibility="ism")  # fmt: skip
     cases = [
         ("400 boxes", boxes(400), 0),
@@ -106,6 +108,8 @@ def main() -> None:
         ("2M-triangle sphere", dense(1448), 0),
         ("low-poly atrium", lowpoly_atrium(), 0),
     ]
+    if a.skip_dense:
+        cases = [c for c in cases if not c[0].startswith("2M")]
     rows = []
     for name, scene, moving in cases:
         static = run_bench(ctx, scene, settings, a.frames, 5) if not moving else None
