@@ -1,0 +1,164 @@
+"""Twenty-fourth session: how much of the exact-triangle ISM build is wasted on triangles
+that lie behind what the map already holds, i.e. what occlusion culling could save
+(docs/validation.md, twenty-fourth session). A numpy model of ism_build.glsl's exact
+path (each triangle ray casts every texel of its box) on the low-poly `atrium` with every
+triangle exact:
+
+    python3 bench/experiments/exact_culling.py [--size 64] [--vpls 24] [--chunk 128]
+
+For sampled VPLs of a real frame it counts the ray tests of the build as it is (the sum
+of the triangles' box texels), the texels that some triangle hits (the least any build
+must do), and the ray tests left when a triangle is skipped whose plane lies, from the
+VPL, beyond the farthest depth already in its box (the maps as the chunks before it left
+them: a conservative test a build could run at setup), in scene order and with the
+largest triangles first.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+from proxy_cost import lowpoly_atrium  # bench/experiments is the script's own directory
+
+from rsmgi import Renderer, RenderSettings
+from rsmgi.gpu import create_context
+
+
+def basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    s = 1.0 if n[2] >= 0 else -1.0
+    a = -1.0 / (s + n[2])
+    c = n[0] * n[1] * a
+    return np.array([1 + s * n[0] * n[0] * a, s * c, -s * n[0]]), np.array(
+        [c, s + n[1] * n[1] * a, -n[1]]
+    )
+
+
+def boxes(tris: np.ndarray, n, t, b, side: int) -> np.ndarray:
+    """ism_build.glsl's triangle_box for every triangle (relative to the VPL): (T, 4) lo
+    x, lo y, hi x, hi y, or -1 rows for triangles behind the VPL."""
+    z = tris @ n  # (T, 3)
+    out = np.full((len(tris), 4), -1, int)
+    u0 = np.full((len(tris), 2), 1e30)
+    u1 = np.full((len(tris), 2), -1e30)
+    for k in range(3):
+        j = (k + 1) % 3
+        for corner, ok in ((tris[:, k], z[:, k] >= 0),
+                           (None, (z[:, k] > 0) != (z[:, j] > 0))):  # fmt: skip
+            if corner is None:
+                f = z[:, k] / np.where(z[:, k] == z[:, j], 1, z[:, k] - z[:, j])
+                corner = tris[:, k] + f[:, None] * (tris[:, j] - tris[:, k])
+            length = np.linalg.norm(corner, axis=1)
+            uv = (
+                np.stack([corner @ t, corner @ b], 1)
+                / (length + np.maximum(corner @ n, 0))[:, None]
+            )
+            u0 = np.where(ok[:, None], np.minimum(u0, uv), u0)
+            u1 = np.where(ok[:, None], np.maximum(u1, uv), u1)
+    live = z.max(1) > 0
+    chord = np.minimum(np.linalg.norm(u1 - u0, axis=1), 2.0)
+    bulge = (1 - np.sqrt(np.maximum(1 - 0.25 * chord**2, 0)) + 1e-4)[:, None]
+    u0, u1 = u0 - bulge, u1 + bulge
+    far = np.maximum(np.abs(u0), np.abs(u1))
+    rim = (far**2).sum(1) > (1 - 3 / side) ** 2
+    grow = 1 + 3 / side
+    u0 = np.where(rim[:, None], np.minimum(u0, grow * u0), u0)
+    u1 = np.where(rim[:, None], np.maximum(u1, grow * u1), u1)
+    lo = np.clip(np.floor((u0 * 0.5 + 0.5) * side), 0, side - 1).astype(int)
+    hi = np.clip(np.floor((u1 * 0.5 + 0.5) * side), 0, side - 1).astype(int)
+    out[live] = np.concatenate([lo, hi], 1)[live]
+    return out
+
+
+def texel_rays(side: int, n, t, b) -> np.ndarray:
+    q = (np.indices((side, side)).transpose(1, 2, 0)[..., ::-1] + 0.5) / side * 2 - 1  # (y, x, 2)
+    r2 = (q**2).sum(-1)
+    w = np.concatenate([2 * q, (1 - r2)[..., None]], -1) / (1 + r2)[..., None]
+    w[..., 2] = np.maximum(w[..., 2], 0)
+    w /= np.linalg.norm(w, axis=-1, keepdims=True)
+    return w[..., 0:1] * t + w[..., 1:2] * b + w[..., 2:3] * n  # (side, side, 3)
+
+
+def hit(tri: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Möller–Trumbore from the origin along rays d (..., 3), both sides; inf on a miss."""
+    p0, e1, e2 = tri[0], tri[1] - tri[0], tri[2] - tri[0]
+    p = np.cross(d, e2)
+    det = p @ e1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1 / det
+        u = -(p @ p0) * inv
+        q = np.cross(e1, p0)
+        v = (d @ q) * inv
+        dist = (e2 @ q) * inv
+    ok = (np.abs(det) > 1e-20) & (u >= 0) & (v >= 0) & (u + v <= 1) & (dist > 0)
+    return np.where(ok, dist, np.inf)
+
+
+def one_vpl(tris_world, y, n, side, chunk, orders):
+    t, b = basis(n)
+    tris = tris_world - y
+    box = boxes(tris, n, t, b, side)
+    rays = texel_rays(side, n, t, b)
+    normal = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+    normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-30)
+    plane = np.abs((tris[:, 0] * normal).sum(1))  # no point of the triangle is nearer
+    area = ((box[:, 2] - box[:, 0] + 1) * (box[:, 3] - box[:, 1] + 1)) * (box[:, 0] >= 0)
+    result = {"box texels": int(area.sum())}
+    first_order = next(iter(orders))
+    covered = 0  # box texels whose ray meets the box's triangle (in the first order)
+    for name, order in orders.items():
+        depth = np.full((side, side), np.inf)
+        tested = 0
+        for first in range(0, len(order), chunk):
+            ids = order[first : first + chunk]
+            before = depth.copy()  # the chunk's setup sees the maps the chunks before left
+            for i in ids:
+                x0, y0, x1, y1 = box[i]
+                if x0 < 0:
+                    continue
+                if plane[i] >= before[y0 : y1 + 1, x0 : x1 + 1].max():
+                    continue  # behind everything in its box already
+                tested += area[i]
+                h = hit(tris[i], rays[y0 : y1 + 1, x0 : x1 + 1])
+                covered += int(np.isfinite(h).sum()) if name == first_order else 0
+                np.minimum(depth[y0 : y1 + 1, x0 : x1 + 1], h,
+                           out=depth[y0 : y1 + 1, x0 : x1 + 1])  # fmt: skip
+        result[name] = int(tested)
+        result["hit texels"] = int(np.isfinite(depth).sum())
+    result["box texels the triangle covers"] = covered
+    return result
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--size", type=int, default=64)
+    ap.add_argument("--vpls", type=int, default=24)
+    ap.add_argument("--chunk", type=int, default=128)
+    a = ap.parse_args()
+    scene = lowpoly_atrium()
+    r = Renderer(create_context(), RenderSettings(width=64, height=64, vpls=1024), scene=scene)
+    r.render_frame(scene)
+    vpls = r.frame.vpls.read()
+    lit = np.flatnonzero(vpls["flux"].any(1))
+    pick = np.random.default_rng(0).choice(lit, min(a.vpls, len(lit)), replace=False)
+    tris = np.concatenate([(m.world_positions()[m.indices]) for m in scene.meshes]).astype(
+        np.float64
+    )
+    areas = np.linalg.norm(np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]), axis=1)
+    orders = {"culled, scene order": np.arange(len(tris)),
+              "culled, largest first": np.argsort(-areas, kind="stable")}  # fmt: skip
+    total: dict[str, int] = {}
+    for i in pick:
+        res = one_vpl(tris, vpls["position"][i].astype(np.float64),
+                      vpls["normal"][i].astype(np.float64), a.size, a.chunk, orders)  # fmt: skip
+        for k, v in res.items():
+            total[k] = total.get(k, 0) + v
+    base = total["box texels"]
+    print(f"low-poly atrium, {len(tris)} triangles, {a.size}² maps, {len(pick)} VPLs, "
+          f"chunks of {a.chunk}: ray tests per VPL")  # fmt: skip
+    for k, v in total.items():
+        print(f"  {k}: {v / len(pick):.0f} ({v / base:.3f} of the build's)")
+
+
+if __name__ == "__main__":
+    main()
