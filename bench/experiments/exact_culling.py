@@ -70,6 +70,49 @@ def boxes(tris: np.ndarray, n, t, b, side: int) -> np.ndarray:
     return out
 
 
+def corner_uvs(tri: np.ndarray, n, t, b) -> np.ndarray:
+    """The uv corners of the triangle's part above the VPL's horizon (triangle_box's)."""
+    z = tri @ n
+    out = []
+    for k in range(3):
+        j = (k + 1) % 3
+        if z[k] >= 0:
+            out.append(tri[k])
+        if (z[k] > 0) != (z[j] > 0) and z[k] != z[j]:
+            out.append(tri[k] + z[k] / (z[k] - z[j]) * (tri[j] - tri[k]))
+    c = np.array(out)
+    return np.stack([c @ t, c @ b], 1) / (np.linalg.norm(c, axis=1) + np.maximum(c @ n, 0))[:, None]
+
+
+def span_texels(uv: np.ndarray, box, side: int) -> np.ndarray:
+    """A (side, side) mask of the box's texels whose centres lie within the bulge of the
+    corners' convex hull, row by row: the hull within each row's band ±bulge, grown by the
+    bulge (every arc lies within the bulge of its chord). Conservative."""
+    x0, y0, x1, y1 = box
+    chord = min(np.linalg.norm(uv.max(0) - uv.min(0)), 2.0)
+    r = 1 - np.sqrt(max(1 - 0.25 * chord**2, 0)) + 1e-4
+    mask = np.zeros((side, side), bool)
+    centres = (np.arange(side) + 0.5) / side * 2 - 1
+    pairs = [(uv[i], uv[j]) for i in range(len(uv)) for j in range(i, len(uv))]
+    for row in range(y0, y1 + 1):
+        lo_v, hi_v = centres[row] - r, centres[row] + r
+        xs = []
+        for a, b in pairs:  # each corner pair's segment clipped to the band
+            da = b - a
+            if abs(da[1]) < 1e-15:
+                if lo_v <= a[1] <= hi_v:
+                    xs += [a[0], b[0]]
+                continue
+            t0, t1 = sorted(((lo_v - a[1]) / da[1], (hi_v - a[1]) / da[1]))
+            t0, t1 = max(t0, 0.0), min(t1, 1.0)
+            if t0 <= t1:
+                xs += [a[0] + t0 * da[0], a[0] + t1 * da[0]]
+        if xs:
+            inside = (centres >= min(xs) - r) & (centres <= max(xs) + r)
+            mask[row, x0 : x1 + 1] = inside[x0 : x1 + 1]
+    return mask
+
+
 def texel_rays(side: int, n, t, b) -> np.ndarray:
     q = (np.indices((side, side)).transpose(1, 2, 0)[..., ::-1] + 0.5) / side * 2 - 1  # (y, x, 2)
     r2 = (q**2).sum(-1)
@@ -106,6 +149,26 @@ def one_vpl(tris_world, y, n, side, chunk, orders):
     result = {"box texels": int(area.sum())}
     first_order = next(iter(orders))
     covered = 0  # box texels whose ray meets the box's triangle (in the first order)
+    spans = missed = rim = 0  # texels of rows' spans; covered texels outside them (must
+    # be 0); box texels of triangles at the rim (kept whole)
+    rim_limit = (1 - 3 / side) ** 2
+    for i in np.flatnonzero(box[:, 0] >= 0):
+        x0, y0, x1, y1 = box[i]
+        h = np.isfinite(hit(tris[i], rays[y0 : y1 + 1, x0 : x1 + 1]))
+        uv = corner_uvs(tris[i], n, t, b)
+        chord = min(np.linalg.norm(uv.max(0) - uv.min(0)), 2.0)
+        r = 1 - np.sqrt(max(1 - 0.25 * chord**2, 0)) + 1e-4
+        far = np.maximum(np.abs(uv.min(0) - r), np.abs(uv.max(0) + r))
+        if (far**2).sum() > rim_limit:  # at the rim the build grows the box: keep it
+            spans += area[i]
+            rim += area[i]
+            continue
+        mask = span_texels(uv, box[i], side)[y0 : y1 + 1, x0 : x1 + 1]
+        spans += int(mask.sum())
+        missed += int((h & ~mask).sum())
+    result["row spans"] = spans
+    result["of them, rim triangles' whole boxes"] = rim
+    result["covered texels outside the spans (must be 0)"] = missed
     for name, order in orders.items():
         depth = np.full((side, side), np.inf)
         tested = 0
