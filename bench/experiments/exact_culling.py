@@ -11,7 +11,9 @@ of the triangles' box texels), the texels that some triangle hits (the least any
 must do), and the ray tests left when a triangle is skipped whose plane lies, from the
 VPL, beyond the farthest depth already in its box (the maps as the chunks before it left
 them: a conservative test a build could run at setup), in scene order and with the
-largest triangles first.
+largest triangles first; and the ray tests of a build that casts only each row's span of
+the triangle (the hull of its corners, with the horizon's arc and the rim's growth at
+the rim, grown by the bulge), checking that no hit texel a lookup reads lies outside.
 """
 
 from __future__ import annotations
@@ -84,13 +86,31 @@ def corner_uvs(tri: np.ndarray, n, t, b) -> np.ndarray:
     return np.stack([c @ t, c @ b], 1) / (np.linalg.norm(c, axis=1) + np.maximum(c @ n, 0))[:, None]
 
 
-def span_texels(uv: np.ndarray, box, side: int) -> np.ndarray:
+def rim_polygon(uv: np.ndarray, side: int, samples: int = 16) -> tuple[np.ndarray, float]:
+    """Points whose hull, grown by the returned margin on top of the bulge, holds the part
+    of a rim triangle's image that the build's texels can reach: the corners, points along
+    the unit circle (the horizon) between any two corners on it, the short way, and all of
+    them scaled by the build's rim growth (texels beyond the disc cast along the horizon)."""
+    on = np.abs(np.linalg.norm(uv, axis=1) - 1) < 1e-6
+    pts = [uv]
+    margin = 0.0
+    if on.sum() >= 2:
+        a0, a1 = np.arctan2(uv[on, 1], uv[on, 0])[:2]
+        d = (a1 - a0 + np.pi) % (2 * np.pi) - np.pi
+        phi = a0 + d * np.linspace(0, 1, samples)
+        pts.append(np.stack([np.cos(phi), np.sin(phi)], 1))
+        margin = 1 - np.cos(abs(d) / (samples - 1) / 2)  # the arc beyond its samples' chords
+    p = np.concatenate(pts)
+    return np.concatenate([p, p * (1 + 3 / side)]), margin
+
+
+def span_texels(uv: np.ndarray, box, side: int, extra: float = 0.0) -> np.ndarray:
     """A (side, side) mask of the box's texels whose centres lie within the bulge of the
     corners' convex hull, row by row: the hull within each row's band ±bulge, grown by the
     bulge (every arc lies within the bulge of its chord). Conservative."""
     x0, y0, x1, y1 = box
     chord = min(np.linalg.norm(uv.max(0) - uv.min(0)), 2.0)
-    r = 1 - np.sqrt(max(1 - 0.25 * chord**2, 0)) + 1e-4
+    r = 1 - np.sqrt(max(1 - 0.25 * chord**2, 0)) + 1e-4 + extra
     mask = np.zeros((side, side), bool)
     centres = (np.arange(side) + 0.5) / side * 2 - 1
     pairs = [(uv[i], uv[j]) for i in range(len(uv)) for j in range(i, len(uv))]
@@ -149,9 +169,12 @@ def one_vpl(tris_world, y, n, side, chunk, orders):
     result = {"box texels": int(area.sum())}
     first_order = next(iter(orders))
     covered = 0  # box texels whose ray meets the box's triangle (in the first order)
-    spans = missed = rim = 0  # texels of rows' spans; covered texels outside them (must
-    # be 0); box texels of triangles at the rim (kept whole)
+    spans = missed = rim = rim_spans = 0  # texels of rows' spans; covered texels outside
+    # them (must be 0); box texels and span texels of triangles at the rim
     rim_limit = (1 - 3 / side) ** 2
+    # the texels that a lookup reads: those that overlap the unit disc (ism_texel_in)
+    c = (np.indices((side, side)) + 0.5) / side * 2 - 1
+    reached = np.hypot(c[0], c[1]) <= 1 + np.sqrt(2) / side
     for i in np.flatnonzero(box[:, 0] >= 0):
         x0, y0, x1, y1 = box[i]
         h = np.isfinite(hit(tris[i], rays[y0 : y1 + 1, x0 : x1 + 1]))
@@ -159,16 +182,19 @@ def one_vpl(tris_world, y, n, side, chunk, orders):
         chord = min(np.linalg.norm(uv.max(0) - uv.min(0)), 2.0)
         r = 1 - np.sqrt(max(1 - 0.25 * chord**2, 0)) + 1e-4
         far = np.maximum(np.abs(uv.min(0) - r), np.abs(uv.max(0) + r))
-        if (far**2).sum() > rim_limit:  # at the rim the build grows the box: keep it
-            spans += area[i]
+        extra = 0.0
+        at_rim = (far**2).sum() > rim_limit
+        if at_rim:  # the horizon's arc between the crossings, and the build's rim growth
+            uv, extra = rim_polygon(uv, side)
             rim += area[i]
-            continue
-        mask = span_texels(uv, box[i], side)[y0 : y1 + 1, x0 : x1 + 1]
+        mask = span_texels(uv, box[i], side, extra)[y0 : y1 + 1, x0 : x1 + 1]
         spans += int(mask.sum())
-        missed += int((h & ~mask).sum())
+        rim_spans += int(mask.sum()) if at_rim else 0
+        missed += int((h & ~mask & reached[y0 : y1 + 1, x0 : x1 + 1]).sum())
     result["row spans"] = spans
-    result["of them, rim triangles' whole boxes"] = rim
-    result["covered texels outside the spans (must be 0)"] = missed
+    result["rim triangles' boxes"] = rim
+    result["rim triangles' spans"] = rim_spans
+    result["covered texels that a lookup reads outside the spans (must be 0)"] = missed
     for name, order in orders.items():
         depth = np.full((side, side), np.inf)
         tested = 0
