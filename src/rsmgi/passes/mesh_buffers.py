@@ -18,11 +18,8 @@ import numpy as np
 from ..gpu import set_uniforms
 from ..gpu.resources import release_all
 from ..scene import Scene
-from .defines import (
-    ISM_OBJECT_POINTS_BINDING,
-    ISM_POSES_BINDING,
-    POINT_GROUP,
-)
+from .defines import ISM_OBJECT_POINTS_BINDING, ISM_POSES_BINDING, POINT_GROUP
+from .mesh_table import gl_matrices
 
 # ism_points.glsl's and ism_triangles.glsl's Pose (std430): the model matrix and the
 # normal matrix (a mat3 in the upper left), both column-major.
@@ -38,11 +35,8 @@ def geometry_key(scene: Scene) -> tuple:
 def poses(scene: Scene) -> bytes:
     """Every mesh's POSE record, in the scene's order."""
     models = np.stack([m.transform for m in scene.meshes]).astype(np.float64)
-    normals = np.tile(np.eye(4), (len(models), 1, 1))
-    normals[:, :3, :3] = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
     data = np.zeros(len(models), POSE)
-    data["model"] = models.transpose(0, 2, 1).reshape(-1, 16)
-    data["normal"] = normals.transpose(0, 2, 1).reshape(-1, 16)
+    data["model"], data["normal"] = gl_matrices(models)
     return data.tobytes()
 
 
@@ -61,9 +55,9 @@ class MeshBuffers:
 
     def sample(self, scene: Scene, *args) -> bool:
         """Draw the buffers for this set of meshes (`_draw(scene, *args)`, which returns
-        each mesh's object-space data or None), if they are not its already; True if
-        drawn. The key is kept only once they are drawn, so a draw that fails is tried
-        again."""
+        each mesh's object-space data, empty where it has none), if they are not its
+        already; True if drawn. The key is kept only once they are drawn, so a draw that
+        fails is tried again."""
         key = geometry_key(scene)
         if key == self._key:
             return False
@@ -72,7 +66,7 @@ class MeshBuffers:
         self._key = self._poses = None
         parts = []
         for index, data in enumerate(self._draw(scene, *args)):
-            if data is None or len(data) == 0:
+            if len(data) == 0:
                 continue
             self.meshes.append((index, len(data), self.total))
             parts.append(data)
@@ -86,7 +80,7 @@ class MeshBuffers:
         """Whether the buffers are drawn for this set of meshes."""
         return self._key is not None and self._key == geometry_key(scene)
 
-    def _draw(self, scene: Scene, *args) -> list[np.ndarray | None]:
+    def _draw(self, scene: Scene, *args) -> list[np.ndarray]:
         raise NotImplementedError
 
     def _new_poses(self, scene: Scene) -> bool:

@@ -26,6 +26,15 @@ TWO_SIDED, MIRRORED = 1, 2  # MeshRecord.bases.w's flags
 BINDINGS = (REBUILD_MESHES_BINDING, REBUILD_VERTICES_BINDING, REBUILD_INDICES_BINDING)
 
 
+def gl_matrices(models: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Model matrices (n, 4, 4) as GLSL reads them (column-major, (n, 16)), and their
+    normal matrices (the inverse transpose, a mat3 in the upper left of a mat4)."""
+    normals = np.tile(np.eye(4), (len(models), 1, 1))
+    normals[:, :3, :3] = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
+    return (models.transpose(0, 2, 1).reshape(-1, 16),
+            normals.transpose(0, 2, 1).reshape(-1, 16))  # fmt: skip
+
+
 class MeshTable:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.records = ctx.buffer(reserve=RECORD.itemsize)
@@ -46,8 +55,6 @@ class MeshTable:
         data = np.zeros(n, RECORD)
         models = np.stack([m.transform for m in scene.meshes]).astype(np.float64)
         dets = np.linalg.det(models[:, :3, :3])
-        normals = np.tile(np.eye(4), (n, 1, 1))
-        normals[:, :3, :3] = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
         two_sided = np.array([bool(m.material.two_sided) for m in scene.meshes])
         data["bases"] = np.stack(
             [tri_bases[:-1], vertex_bases, index_bases,
@@ -58,8 +65,7 @@ class MeshTable:
         data["albedo"][:, 3] = layers[:, 0]
         data["lobe"][:, :2] = [m.material.shading_lobe() for m in scene.meshes]
         data["lobe"][:, 2] = layers[:, 1]
-        data["model"] = models.transpose(0, 2, 1).reshape(n, 16)  # GLSL is column-major
-        data["normal"] = normals.transpose(0, 2, 1).reshape(n, 16)
+        data["model"], data["normal"] = gl_matrices(models)
         if self.records.size < data.nbytes:
             self.records.orphan(data.nbytes)
         self.records.write(data.tobytes())

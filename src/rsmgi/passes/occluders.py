@@ -56,14 +56,14 @@ class LargeTriangles(MeshBuffers):
         """Choose the triangles for this set of meshes, if they are new; True if chosen."""
         return super().sample(scene)
 
-    def _draw(self, scene: Scene) -> list[np.ndarray | None]:
+    def _draw(self, scene: Scene) -> list[np.ndarray]:
         """Each mesh's exact triangles: three object-space vertices, w = the mesh's index."""
         areas = [triangle_areas(m) for m in scene.meshes]
         self.chosen = largest_triangles(areas, self.budget)
         self.remaining = [
             float(a.sum() - a[c].sum()) for a, c in zip(areas, self.chosen, strict=True)
         ]
-        out: list[np.ndarray | None] = []
+        out: list[np.ndarray] = []
         for index, (mesh, tris) in enumerate(zip(scene.meshes, self.chosen, strict=True)):
             data = np.zeros((len(tris), 3, 4), np.float32)
             data[:, :, :3], data[:, :, 3] = mesh.positions[mesh.indices[tris]], index

@@ -36,26 +36,25 @@ class SurfacePoints(MeshBuffers):
         draw exactly, split by their areas."""
         return super().sample(scene, others)
 
-    def _draw(self, scene: Scene, others=None) -> list[np.ndarray | None]:
+    def _draw(self, scene: Scene, others=None) -> list[np.ndarray]:
         """Each mesh's points: (position, its place in `world`), (normal, the mesh's index)."""
         rng = np.random.default_rng(self.seed)
         skip = others.chosen if others is not None else [None] * len(scene.meshes)
         areas = others.remaining if others is not None else None
         first = 0  # the mesh's first point in mesh order
-        out: list[np.ndarray | None] = []
+        out: list[np.ndarray] = []
         for index, (mesh, n, s) in enumerate(
             zip(scene.meshes, split_by_area(scene.meshes, self.count, areas), skip, strict=True)
         ):
-            if n == 0:
-                out.append(None)
-                continue
-            pts, nrm = sample_surface(mesh, n, rng, s)
             data = np.zeros((n, 2, 4), np.float32)
-            data[:, 0, :3], data[:, 1, :3], data[:, 1, 3] = pts, nrm, index
+            out.append(data)
+            if n == 0:
+                continue
+            data[:, 0, :3], data[:, 1, :3] = sample_surface(mesh, n, rng, s)
+            data[:, 1, 3] = index
             # where each point goes in `world` (exact: n < 2^31, and Python ints)
             dest = (np.arange(first, first + n, dtype=np.int64) * self.inverse) % self.count
             data[:, 0, 3] = dest.astype(np.uint32).view(np.float32)  # the shader's uint
-            out.append(data)
             first += n
         return out
 

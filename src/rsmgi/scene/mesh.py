@@ -112,12 +112,7 @@ class Mesh:
         w = self._world
         if w is None or w[0] is not key[0] or w[1] != key[1]:
             p = self.world_positions()
-            t = p[self.indices]
-            a, b = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
-            # the cross product by components: np.cross's own overhead was most of a small
-            # mesh's cost, and a frame recomputes every mesh that moved
-            c = a[:, [1, 2, 0]] * b[:, [2, 0, 1]] - a[:, [2, 0, 1]] * b[:, [1, 2, 0]]
-            area = 0.5 * np.sqrt((c * c).sum(1))
+            area = _areas(p[self.indices])
             self._world = w = (*key, p.min(0), p.max(0), float(area.sum()))
         return w
 
@@ -140,6 +135,14 @@ def _affine(p: np.ndarray, rot: np.ndarray, shift: np.ndarray) -> np.ndarray:
     return (
         p[:, 0:1] * rot[..., :, 0] + p[:, 1:2] * rot[..., :, 1] + p[:, 2:3] * rot[..., :, 2] + shift
     )
+
+
+def _areas(t: np.ndarray) -> np.ndarray:
+    """The areas of triangles t (T, 3, 3), the cross product by components: np.cross's own
+    overhead was most of a small mesh's cost, and a frame recomputes every mesh that moved."""
+    a, b = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+    c = a[:, [1, 2, 0]] * b[:, [2, 0, 1]] - a[:, [2, 0, 1]] * b[:, [1, 2, 0]]
+    return 0.5 * np.sqrt((c * c).sum(1))
 
 
 SMALL_MESH = 4096  # vertices up to which refresh_world batches a mesh with others
@@ -171,10 +174,9 @@ def refresh_world(meshes: list[Mesh]) -> None:
     per_vertex = np.repeat(np.arange(len(small)), vertices)
     rot, shift = models[per_vertex, :3, :3], models[per_vertex, :3, 3]
     p = _affine(np.concatenate([m.positions for m in small]), rot, shift)
-    t = p[np.concatenate([m.indices + b for m, b in zip(small, vbase[:-1], strict=True)])]
-    a, b = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
-    c = a[:, [1, 2, 0]] * b[:, [2, 0, 1]] - a[:, [2, 0, 1]] * b[:, [1, 2, 0]]
-    area = 0.5 * np.sqrt((c * c).sum(1))
+    area = _areas(
+        p[np.concatenate([m.indices + b for m, b in zip(small, vbase[:-1], strict=True)])]
+    )
     lo, hi = np.minimum.reduceat(p, vbase[:-1]), np.maximum.reduceat(p, vbase[:-1])
     for k, m in enumerate(small):
         total = float(area[tbase[k] : tbase[k + 1]].sum())
