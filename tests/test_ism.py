@@ -644,6 +644,22 @@ def test19_new_arrays_in_a_mesh_choose_and_draw_again(ctx):
     assert ctx.error == "GL_NO_ERROR"
 
 
+def fail_draw_once(monkeypatch, buffers) -> list[int]:
+    """Make the first `_draw` of `buffers`' class raise MemoryError (an allocation that
+    fails), the later ones draw; returns the list of calls, numbered."""
+    draw = type(buffers)._draw
+    calls: list[int] = []
+
+    def failing_once(self, *args):
+        calls.append(len(calls))
+        if len(calls) == 1:
+            raise MemoryError("out of buffers")
+        return draw(self, *args)
+
+    monkeypatch.setattr(type(buffers), "_draw", failing_once)
+    return calls
+
+
 def test20_a_draw_that_fails_is_tried_again(ctx, monkeypatch):
     """The pool keeps its meshes' geometry key only once it has drawn them: a draw that
     raises (an allocation, bad data) is tried again on the next frame, not taken as done."""
@@ -651,16 +667,7 @@ def test20_a_draw_that_fails_is_tried_again(ctx, monkeypatch):
     settings = RenderSettings(width=16, height=16, vpls=1, visibility="ism")
     with Renderer(ctx, settings) as r:
         pool = r.stage("ism").pool
-        draw = type(pool)._draw
-        calls = []
-
-        def failing_once(self, *args):
-            calls.append(len(calls))
-            if len(calls) == 1:
-                raise MemoryError("out of buffers")
-            return draw(self, *args)
-
-        monkeypatch.setattr(type(pool), "_draw", failing_once)
+        calls = fail_draw_once(monkeypatch, pool)
         with pytest.raises(MemoryError):
             pool.sample(scene)
         assert pool.sample(scene) and not pool.sample(scene)  # drawn once more, then kept
@@ -731,16 +738,7 @@ def test22_a_pool_whose_draw_fails_after_the_triangles_is_drawn_on_the_next_fram
     settings = RenderSettings(width=16, height=16, vpls=4, visibility="ism", ism_triangles=1)
     with Renderer(ctx, settings) as r:
         pool = r.stage("ism").pool
-        draw = type(pool)._draw
-        calls = []
-
-        def failing_once(self, *args):
-            calls.append(len(calls))
-            if len(calls) == 1:
-                raise MemoryError("out of buffers")
-            return draw(self, *args)
-
-        monkeypatch.setattr(type(pool), "_draw", failing_once)
+        calls = fail_draw_once(monkeypatch, pool)
         with pytest.raises(MemoryError):
             r.render_frame(scene)
         assert r.stage("ism").triangles.current(scene) and not pool.current(scene)

@@ -19,21 +19,15 @@ the rim, grown by the bulge), checking that no hit texel a lookup reads lies out
 from __future__ import annotations
 
 import argparse
+import sys
 
 import numpy as np
 from proxy_cost import lowpoly_atrium  # bench/experiments is the script's own directory
 
+sys.path.insert(0, "tests")
+from helpers import ism_basis
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
-
-
-def basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    s = 1.0 if n[2] >= 0 else -1.0
-    a = -1.0 / (s + n[2])
-    c = n[0] * n[1] * a
-    return np.array([1 + s * n[0] * n[0] * a, s * c, -s * n[0]]), np.array(
-        [c, s + n[1] * n[1] * a, -n[1]]
-    )
 
 
 def boxes(tris: np.ndarray, n, t, b, side: int) -> np.ndarray:
@@ -158,7 +152,7 @@ def hit(tri: np.ndarray, d: np.ndarray) -> np.ndarray:
 
 
 def one_vpl(tris_world, y, n, side, chunk, orders):
-    t, b = basis(n)
+    t, b = ism_basis(n)
     tris = tris_world - y
     box = boxes(tris, n, t, b, side)
     rays = texel_rays(side, n, t, b)
