@@ -28,6 +28,7 @@ sys.path.insert(0, "tests")
 from helpers import ism_basis
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import create_context
+from rsmgi.passes.defines import ISM_SEGMENT
 
 
 def boxes(tris: np.ndarray, n, t, b, side: int) -> np.ndarray:
@@ -127,6 +128,71 @@ def span_texels(uv: np.ndarray, box, side: int, extra: float = 0.0) -> np.ndarra
     return mask
 
 
+def _keep_quadratic(a, b, c, lo, hi, pad):
+    """ism_build.glsl's keep_quadratic: of [lo, hi], one interval that holds every u with
+    a u² + b u + c ≥ 0, the roots widened by pad."""
+    if abs(a) < 1e-6:
+        if abs(b) < 1e-6:
+            return (lo, lo - 1.0) if c < -1e-6 else (lo, hi)
+        root = -c / b
+        return (max(lo, root - pad), hi) if b > 0 else (lo, min(hi, root + pad))
+    disc = b * b - 4 * a * c
+    if disc < 0:
+        return (lo, lo - 1.0) if a < 0 else (lo, hi)
+    q = -0.5 * (b + (1.0 if b >= 0 else -1.0) * np.sqrt(disc))
+    r0 = q / a
+    r1 = c / q if q != 0 else r0
+    first, last = min(r0, r1), max(r0, r1)
+    if a < 0:
+        return max(lo, first - pad), min(hi, last + pad)
+    gap_lo, gap_hi = first + pad, last - pad
+    if gap_lo <= lo:
+        return max(lo, gap_hi), hi
+    if gap_hi >= hi:
+        return lo, min(hi, gap_lo)
+    return lo, hi
+
+
+def cone_span_texels(tri: np.ndarray, box, side: int, n, t, b) -> np.ndarray:
+    """A (side, side) mask of the box's texels within ism_build.glsl's row_span: the
+    centres whose rays may lie inside the triangle's three edge planes (a quadratic in u
+    along a row inside the unit disc, a line past it), per row."""
+    x0, y0, x1, y1 = box
+    mask = np.zeros((side, side), bool)
+    p0, p1, p2 = tri
+    sign = np.dot(np.cross(p0, p1), p2)
+    if sign == 0:
+        return mask
+    pad = 0.5 / side
+    reach = 1 + np.sqrt(2) / side
+    edges = [np.cross(p0, p1), np.cross(p1, p2), np.cross(p2, p0)]
+    frames = []
+    for e in edges:
+        length = np.linalg.norm(e)
+        if length >= 1e-30:
+            e = e * np.sign(sign) / length
+            frames.append((e @ t, e @ b, e @ n))
+    centres = (np.arange(side) + 0.5) / side * 2 - 1
+    for row in range(y0, y1 + 1):
+        v = centres[row]
+        disc = np.sqrt(max(1 - v * v, 0))
+        rim = np.sqrt(max(reach * reach - v * v, 0))
+        lo, hi, rlo, rhi = -disc, disc, -rim, rim
+        for mx, my, mz in frames:
+            lo, hi = _keep_quadratic(-mz, 2 * mx, 2 * v * my + (1 - v * v) * mz, lo, hi, pad)
+            rlo, rhi = _keep_quadratic(0.0, mx, my * v, rlo, rhi, pad)
+        first, last = (lo, hi) if lo <= hi else (1e30, -1e30)
+        if rlo <= min(rhi, -disc):
+            first, last = min(first, rlo), max(last, min(rhi, -disc))
+        if max(rlo, disc) <= rhi:
+            first, last = min(first, max(rlo, disc)), max(last, rhi)
+        a = max(int(np.ceil((first + 1) * side / 2 - 0.5)), x0)
+        z = min(int(np.floor((last + 1) * side / 2 - 0.5)), x1)
+        if a <= z:
+            mask[row, a : z + 1] = True
+    return mask
+
+
 def texel_rays(side: int, n, t, b) -> np.ndarray:
     q = (np.indices((side, side)).transpose(1, 2, 0)[..., ::-1] + 0.5) / side * 2 - 1  # (y, x, 2)
     r2 = (q**2).sum(-1)
@@ -163,6 +229,8 @@ def one_vpl(tris_world, y, n, side, chunk, orders):
     result = {"box texels": int(area.sum())}
     first_order = next(iter(orders))
     covered = 0  # box texels whose ray meets the box's triangle (in the first order)
+    cone = cone_missed = segments = 0  # texels of row_span's spans, covered texels outside
+    # them (must be 0), and the build's items (rows' segments of ISM_SEGMENT texels)
     spans = missed = rim = rim_spans = 0  # texels of rows' spans; covered texels outside
     # them (must be 0); box texels and span texels of triangles at the rim
     rim_limit = (1 - 3 / side) ** 2
@@ -181,10 +249,17 @@ def one_vpl(tris_world, y, n, side, chunk, orders):
         if at_rim:  # the horizon's arc between the crossings, and the build's rim growth
             uv, extra = rim_polygon(uv, side)
             rim += area[i]
+        cmask = cone_span_texels(tris[i], box[i], side, n, t, b)[y0 : y1 + 1, x0 : x1 + 1]
+        cone += int(cmask.sum())
+        cone_missed += int((h & ~cmask & reached[y0 : y1 + 1, x0 : x1 + 1]).sum())
+        segments += (y1 - y0 + 1) * -(-(x1 - x0 + 1) // ISM_SEGMENT)
         mask = span_texels(uv, box[i], side, extra)[y0 : y1 + 1, x0 : x1 + 1]
         spans += int(mask.sum())
         rim_spans += int(mask.sum()) if at_rim else 0
         missed += int((h & ~mask & reached[y0 : y1 + 1, x0 : x1 + 1]).sum())
+    result["row_span's spans (the build's tests)"] = cone
+    result["covered texels that a lookup reads outside row_span's (must be 0)"] = cone_missed
+    result["the build's items (rows' segments)"] = segments
     result["row spans"] = spans
     result["rim triangles' boxes"] = rim
     result["rim triangles' spans"] = rim_spans

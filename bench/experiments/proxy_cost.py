@@ -2,7 +2,7 @@
 low-poly `atrium` (as shadow proxies would make it) is exact, at 32² and 64² maps; every
 pass's median, which also showed the compute rasterizer's large-list overflow on it.
 
-    python3 bench/experiments/proxy_cost.py OUT [--size 1920x1080] [--frames 20]
+    python3 bench/experiments/proxy_cost.py OUT [--size 1920x1080] [--frames 20] [--cases a,b]
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ def main() -> None:
     ap.add_argument("--size", default="1920x1080")
     ap.add_argument("--frames", type=int, default=20)
     ap.add_argument("--vpls", type=int, default=1024)
+    ap.add_argument("--cases", default="", help="comma-separated substrings: run only those")
     a = ap.parse_args()
     w, h = (int(v) for v in a.size.split("x"))
     ctx = create_context()
@@ -57,6 +58,10 @@ def main() -> None:
         ("cornell 64", load("cornell"), {"ism_size": 64}),
         ("shelf default", load("shelf"), {}),
         ("shelf 64", load("shelf"), {"ism_size": 64}),
+    ]
+    wanted = [c for c in a.cases.split(",") if c]
+    cases = [
+        c for c in cases if not wanted or c[0].startswith("warm") or any(w in c[0] for w in wanted)
     ]
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -119,16 +119,34 @@ bool copy_previous(int i, ivec2 tile, int lid) {
     return true;
 }
 
-// The chunk's triangles, relative to the rays' origin (p0, e1, e2: 9 floats each), in the
-// near queue's memory, which is used only after them (GLSL has no unions).
-void put_tri(uint slot, int k, float v) {
-    s_near[slot * 9u + uint(k)] = floatBitsToUint(v);
-}
-float get_tri(uint slot, int k) {
-    return uintBitsToFloat(s_near[slot * 9u + uint(k)]);
+// The chunk's triangles as their cones from the rays' origin, in the VPL's frame (x along
+// t, y along b, z along n): the three edges' planes through the origin, their unit
+// normals pointing inwards, and the triangle's plane as N with N·p = 1 on it (12 floats
+// each), in the near queue's memory, which is used only after them (GLSL has no unions).
+const int TRI_FLOATS = 12;
+void put_tri3(uint slot, int k, vec3 v) {
+    for (int c = 0; c < 3; ++c) s_near[slot * uint(TRI_FLOATS) + uint(k + c)] = floatBitsToUint(v[c]);
 }
 vec3 get_tri3(uint slot, int k) {
-    return vec3(get_tri(slot, k), get_tri(slot, k + 1), get_tri(slot, k + 2));
+    uint i = slot * uint(TRI_FLOATS) + uint(k);
+    return uintBitsToFloat(uvec3(s_near[i], s_near[i + 1u], s_near[i + 2u]));
+}
+
+// The cone of triangle p0 p1 p2 (in the VPL's frame, relative to the rays' origin), as
+// put_tri3 stores it; false if its plane passes through the origin (no ray from there
+// meets it but along the plane, at distance 0).
+bool triangle_cone(vec3 p0, vec3 p1, vec3 p2, out vec3 cone[4]) {
+    vec3 normal = cross(p1 - p0, p2 - p0);
+    float offset = dot(normal, p0);  // = p0·(p1 × p2): its sign says which side is in
+    cone[0] = cross(p0, p1);
+    cone[1] = cross(p1, p2);
+    cone[2] = cross(p2, p0);
+    for (int k = 0; k < 3; ++k) {
+        float len = length(cone[k]);  // 0: an edge through the origin cuts nothing
+        cone[k] = len > 0.0 ? cone[k] * (sign(offset) / len) : vec3(0.0);
+    }
+    cone[3] = normal / offset;
+    return abs(offset) > 1e-30 * dot(normal, normal);
 }
 
 // The texels of box [u0, u1] (the paraboloid's uv), clamped to the map. The rim's texels
@@ -146,20 +164,19 @@ void texel_box(vec2 u0, vec2 u1, out ivec2 lo, out ivec2 hi) {
     hi = clamp(ivec2(floor((u1 * 0.5 + 0.5) * float(SIDE))), ivec2(0), ivec2(SIDE - 1));
 }
 
-// The texels of the map whose centres' rays may meet the triangle p0 p1 p2 (relative to
-// the rays' origin; frame n t b); false if it is behind the VPL. The paraboloid is the
+// The texels of the map whose centres' rays may meet the triangle p0 p1 p2 (in the VPL's
+// frame, relative to the rays' origin); false if it is behind the VPL. The paraboloid is the
 // stereographic projection, which maps great circles to circles through two opposite
 // points of the unit circle, of radius 1 or more: above the horizon, an edge's image
 // strays from its chord of length c by at most 1 − √(1 − c²/4). So the box of the
 // vertices' uv, grown by that for the longest chord, holds the triangle; one that
 // crosses the horizon is clipped there first (the cut runs along the horizon's image,
 // the unit circle).
-bool triangle_box(vec3 p0, vec3 p1, vec3 p2, vec3 n, vec3 t, vec3 b, out ivec2 lo,
-                  out ivec2 hi) {
+bool triangle_box(vec3 p0, vec3 p1, vec3 p2, out ivec2 lo, out ivec2 hi) {
     lo = ivec2(0);
     hi = ivec2(SIDE - 1);
     vec3 p[3] = vec3[3](p0, p1, p2);
-    float z[3] = float[3](dot(p0, n), dot(p1, n), dot(p2, n));
+    float z[3] = float[3](p0.z, p1.z, p2.z);
     if (max(max(z[0], z[1]), z[2]) <= 0.0) return false;
     vec2 u0 = vec2(1e30), u1 = vec2(-1e30);
     for (int k = 0; k < 3; ++k) {
@@ -172,7 +189,7 @@ bool triangle_box(vec3 p0, vec3 p1, vec3 p2, vec3 n, vec3 t, vec3 b, out ivec2 l
         for (int c = 0; c < m; ++c) {
             float len = length(corner[c]);
             if (len < 1e-12) return true;  // through the origin: all of it
-            vec2 uv = vec2(dot(corner[c], t), dot(corner[c], b)) / (len + max(dot(corner[c], n), 0.0));
+            vec2 uv = corner[c].xy / (len + max(corner[c].z, 0.0));
             u0 = min(u0, uv);
             u1 = max(u1, uv);
         }
@@ -183,64 +200,120 @@ bool triangle_box(vec3 p0, vec3 p1, vec3 p2, vec3 n, vec3 t, vec3 b, out ivec2 l
     return true;
 }
 
-// Distance along unit d from the origin to the chunk's triangle `slot` (both sides), or −1
-// (Möller–Trumbore).
+// Distance along unit d (in the VPL's frame) from the origin to the chunk's triangle
+// `slot` (either side), or −1: d within the edges' three planes, then to the plane. Two
+// triangles that share an edge share its plane exactly (the cross product of the same two
+// vertices, negated), so no ray passes between them.
 float triangle_hit(uint slot, vec3 d) {
-    vec3 p0 = get_tri3(slot, 0), e1 = get_tri3(slot, 3), e2 = get_tri3(slot, 6);
-    vec3 p = cross(d, e2);
-    float det = dot(e1, p);
-    if (abs(det) < 1e-20) return -1.0;
-    float inv = 1.0 / det;
-    float u = -dot(p0, p) * inv;
-    vec3 q = cross(e1, p0);  // cross(s, e1) with s = −p0
-    float v = dot(d, q) * inv;
-    float dist = dot(e2, q) * inv;
-    return u >= 0.0 && v >= 0.0 && u + v <= 1.0 && dist > 0.0 ? dist : -1.0;
+    bool inside = dot(d, get_tri3(slot, 0)) >= 0.0 && dot(d, get_tri3(slot, 3)) >= 0.0
+                  && dot(d, get_tri3(slot, 6)) >= 0.0;
+    float along = dot(d, get_tri3(slot, 9));
+    return inside && along > 0.0 ? 1.0 / along : -1.0;
 }
 
-// Texel q's centre ray (in world space), kept above the VPL's horizon: the rim's texels
-// reach past it, and a lookup there is on the horizon.
-vec3 texel_ray(ivec2 q, vec3 n, vec3 t, vec3 b) {
+// Texel q's centre ray in the VPL's frame, kept above its horizon: the rim's texels reach
+// past it, and a lookup there is on the horizon.
+vec3 texel_ray(ivec2 q) {
     vec3 w = paraboloid_decode((vec2(q) + 0.5) / float(SIDE));
-    w.z = max(w.z, 0.0);
-    w = normalize(w);
-    return w.x * t + w.y * b + w.z * n;
+    return w.z >= 0.0 ? w : normalize(vec3(w.xy, 0.0));
 }
 
-// 0. the exact triangles, a chunk at a time: a thread each sets one up (into shared memory)
-// and queues its texel box, then the group ray casts the boxes' texels, an item a thread.
-// Thread lid's triangle of the chunk at `base`, relative to o; false past the chunk or
-// the last triangle.
-bool load_triangle(int base, int lid, vec3 o, out vec3 p0, out vec3 p1, out vec3 p2) {
+// Where on a row the texel centres' rays may meet the chunk's triangle `slot`: the
+// directions inside its three edges' planes through the origin (the triangle's cone). At
+// the centre (u, v) of a texel inside the unit disc the ray is (2u, 2v, 1 − r²)/(1 + r²)
+// (paraboloid_decode), so an edge plane's normal N puts it inside where
+// −N.z u² + 2 N.x u + 2 N.y v + (1 − v²) N.z ≥ 0: a quadratic in u along the row. Past the
+// disc the ray runs along the horizon (texel_ray), inside where N.x u + N.y v ≥ 0. The
+// span returned (texel columns, empty if y < x) holds every centre inside all three, the
+// roots widened by a quarter texel against rounding; triangle_hit decides each texel.
+// Texels wholly outside the disc, which no lookup reads, are left out.
+const float SPAN_PAD = 0.5 / float(SIDE);
+
+// Keep, of [lo, hi], what may satisfy a u² + b u + c ≥ 0 (one interval that holds it).
+void keep_quadratic(float a, float b, float c, inout float lo, inout float hi) {
+    if (abs(a) < 1e-6) {  // a line: b u + c ≥ 0
+        if (abs(b) < 1e-6) { if (c < -1e-6) hi = lo - 1.0; return; }
+        float root = -c / b;
+        if (b > 0.0) lo = max(lo, root - SPAN_PAD); else hi = min(hi, root + SPAN_PAD);
+        return;
+    }
+    float disc = b * b - 4.0 * a * c;
+    if (disc < 0.0) {  // no root: everywhere or nowhere
+        if (a < 0.0) hi = lo - 1.0;
+        return;
+    }
+    float q = -0.5 * (b + (b >= 0.0 ? 1.0 : -1.0) * sqrt(disc));  // the stable roots
+    float r0 = q / a, r1 = q != 0.0 ? c / q : r0;
+    float first = min(r0, r1), last = max(r0, r1);
+    if (a < 0.0) {  // between the roots
+        lo = max(lo, first - SPAN_PAD);
+        hi = min(hi, last + SPAN_PAD);
+        return;
+    }
+    // Outside the roots: the gap between them, narrowed, is cut where it reaches an end.
+    float gap_lo = first + SPAN_PAD, gap_hi = last - SPAN_PAD;
+    if (gap_lo <= lo) lo = max(lo, gap_hi);
+    else if (gap_hi >= hi) hi = min(hi, gap_lo);
+}
+
+// Keep, of [lo, hi], where b u + c ≥ 0.
+void keep_linear(float b, float c, inout float lo, inout float hi) {
+    keep_quadratic(0.0, b, c, lo, hi);
+}
+
+ivec2 row_span(uint slot, int y) {
+    float v = (float(y) + 0.5) * (2.0 / float(SIDE)) - 1.0;
+    float disc = sqrt(max(1.0 - v * v, 0.0));  // the row's half-length in the unit disc
+    float reach = 1.0 + sqrt(2.0) / float(SIDE);  // texels overlapping the disc
+    float rim = sqrt(max(reach * reach - v * v, 0.0));
+    float lo = -disc, hi = disc, rim_lo = -rim, rim_hi = rim;
+    for (int k = 0; k < 3; ++k) {
+        vec3 m = get_tri3(slot, 3 * k);
+        keep_quadratic(-m.z, 2.0 * m.x, 2.0 * v * m.y + (1.0 - v * v) * m.z, lo, hi);
+        keep_linear(m.x, m.y * v, rim_lo, rim_hi);
+    }
+    // The rim's part (|u| > disc) on either side, then one span over all three.
+    float first = lo <= hi ? lo : 1e30, last = lo <= hi ? hi : -1e30;
+    if (rim_lo <= min(rim_hi, -disc)) { first = min(first, rim_lo); last = max(last, min(rim_hi, -disc)); }
+    if (max(rim_lo, disc) <= rim_hi) { first = min(first, max(rim_lo, disc)); last = max(last, rim_hi); }
+    float scale = 0.5 * float(SIDE);
+    return ivec2(ceil((first + 1.0) * scale - 0.5), floor((last + 1.0) * scale - 0.5));
+}
+
+// 0. the exact triangles, a chunk at a time: a thread each sets one up (its cone into
+// shared memory) and queues its texel box's rows in segments of ISM_SEGMENT texels, then
+// the group ray casts each segment's texels within the row's span, a segment a thread.
+// Thread lid's triangle of the chunk at `base`, relative to o in the VPL's frame; false
+// past the chunk or the last triangle.
+bool load_triangle(int base, int lid, vec3 o, mat3 frame, out vec3 p0, out vec3 p1,
+                   out vec3 p2) {
     int tri = base + lid;
     bool has = lid < ISM_TRIANGLE_CHUNK && tri < u_triangles;
     int k = has ? 3 * tri : 0;
-    p0 = world_triangles[k].xyz - o;
-    p1 = world_triangles[k + 1].xyz - o;
-    p2 = world_triangles[k + 2].xyz - o;
+    p0 = frame * (world_triangles[k].xyz - o);
+    p1 = frame * (world_triangles[k + 1].xyz - o);
+    p2 = frame * (world_triangles[k + 2].xyz - o);
     return has;
 }
 
 void draw_triangles(IsmVpl v, int lid) {
     vec3 o = v.position + u_ray_offset * v.n;
+    mat3 frame = transpose(mat3(v.t, v.b, v.n));  // world -> the VPL's frame
     for (int base = 0; base < u_triangles; base += ISM_TRIANGLE_CHUNK) {
         if (lid == 0) s_tri_count = 0u;
         barrier();
         vec3 p0, p1, p2;
-        if (load_triangle(base, lid, o, p0, p1, p2)) {
+        if (load_triangle(base, lid, o, frame, p0, p1, p2)) {
             ivec2 lo, hi;
-            if (triangle_box(p0, p1, p2, v.n, v.t, v.b, lo, hi)) {
+            vec3 cone[4];
+            if (triangle_box(p0, p1, p2, lo, hi) && triangle_cone(p0, p1, p2, cone)) {
                 ivec2 size = hi - lo + 1;
-                uint old = atomicAdd(s_tri_count, (1u << 21) | uint(size.x * size.y));
+                int segments = (size.x + ISM_SEGMENT - 1) / ISM_SEGMENT;
+                uint old = atomicAdd(s_tri_count, (1u << 21) | uint(segments * size.y));
                 uint slot = old >> 21;
                 s_tris[slot] = uvec2(uint(size.x - 1) | uint(size.y - 1) << 7,
                                      (old & 0x1fffffu) | uint(lo.x) << 20 | uint(lo.y) << 26);
-                vec3 e1 = p1 - p0, e2 = p2 - p0;
-                for (int k = 0; k < 3; ++k) {
-                    put_tri(slot, k, p0[k]);
-                    put_tri(slot, 3 + k, e1[k]);
-                    put_tri(slot, 6 + k, e2[k]);
-                }
+                for (int k = 0; k < 4; ++k) put_tri3(slot, 3 * k, cone[k]);
             }
         }
         barrier();
@@ -253,9 +326,17 @@ void draw_triangles(IsmVpl v, int lid) {
             }
             uvec2 e = s_tris[a];
             uint k = w - (e.y & 0xfffffu), bw = (e.x & 0x7fu) + 1u;
-            ivec2 q = ivec2((e.y >> 20) & 0x3fu, e.y >> 26) + ivec2(k % bw, k / bw);
-            float dist = triangle_hit(a, texel_ray(q, v.n, v.t, v.b));
-            if (dist > 0.0) atomicMin(s_map[q.y * SIDE + q.x], floatBitsToUint(dist) | 1u);
+            uint segments = (bw + uint(ISM_SEGMENT) - 1u) / uint(ISM_SEGMENT);
+            ivec2 corner = ivec2((e.y >> 20) & 0x3fu, e.y >> 26);
+            int y = corner.y + int(k / segments);
+            int x0 = corner.x + int(k % segments) * ISM_SEGMENT;
+            int x1 = min(x0 + ISM_SEGMENT, corner.x + int(bw)) - 1;
+            ivec2 span = row_span(a, y);
+            for (int x = max(x0, span.x); x <= min(x1, span.y); ++x) {
+                ivec2 q = ivec2(x, y);
+                float dist = triangle_hit(a, texel_ray(q));
+                if (dist > 0.0) atomicMin(s_map[q.y * SIDE + q.x], floatBitsToUint(dist) | 1u);
+            }
         }
         barrier();
     }
