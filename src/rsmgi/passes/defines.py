@@ -63,7 +63,7 @@ ISM_NEAR_QUEUE = 1024
 ISM_TRIANGLE_CHUNK = 128
 # A build thread ray casts up to this many texels of a row of an exact triangle's texel
 # box, those within the triangle's span on the row (ism_build.glsl's row_span).
-ISM_SEGMENT = 8
+ISM_SEGMENT = 16
 assert ISM_TRIANGLE_CHUNK * 12 <= 2 * ISM_NEAR_QUEUE
 # With exact triangles, the pull-push fills holes between points from blocks of at most
 # this many texels a side (ism_build.glsl).
