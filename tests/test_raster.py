@@ -426,3 +426,33 @@ def test10_the_rsm_and_the_gbuffer_rasterized_together_are_the_same_bits(ctx, mo
                  "albedo"):  # fmt: skip
         np.testing.assert_array_equal(together[name], apart[name], err_msg=name)
     assert ctx.error == "GL_NO_ERROR"
+
+
+def test11_a_frame_makes_the_mesh_records_once_and_the_next_frame_anew(ctx, monkeypatch):
+    """The RSM's and the camera's rasterizers read the same mesh records: a frame makes
+    them once for both tables (SceneGeometry.for_frame), and the next frame makes them
+    again, so a transform and a base colour changed between frames reach both tables."""
+    from rsmgi.passes.mesh_table import MeshTable
+
+    scene = grid_scene()
+    calls = []
+    records_of = MeshTable.records_of
+
+    def counted(*args):
+        calls.append(1)
+        return records_of(*args)
+
+    monkeypatch.setattr(MeshTable, "records_of", staticmethod(counted))
+    r = render(ctx, scene, **COMPUTE, **SIZE)
+    tables = [r.stage("rsm").table, r.stage("gbuffer").table]
+    assert len(calls) == 1 and tables[0] is not tables[1]
+    mesh = scene.meshes[-1]
+    mesh.transform = mesh.transform @ np.diag([1.0, 1.5, 1.0, 1.0]).astype(np.float32)
+    mesh.material = Material((0.1, 0.9, 0.2), name="green")
+    r.render_frame(scene)
+    assert len(calls) == 2
+    geometry = r.frame["geometry"]
+    want = records_of(scene, geometry, None)[0]
+    for table in tables:  # the layers are (0, 0): the scene has no textures
+        assert table.records.read(len(want)) == want
+    assert ctx.error == "GL_NO_ERROR"

@@ -64,6 +64,17 @@ class SceneGeometry:
         self._packed: tuple | None = None  # (key, vertices, indices, vertex and index bases)
         # By `albedo` (texture_array): (key, texture array, layers of each mesh, images).
         self._arrays: dict[bool, tuple] = {}
+        self._frame: weakref.ref | None = None  # the frame that `_memo` holds values of
+        self._memo: dict = {}
+
+    def for_frame(self, frame, key, make):
+        """`make()`, once per frame and key: what several stages of one frame compute from
+        the same meshes (the mesh table's records), which cannot change within a frame."""
+        if self._frame is None or self._frame() is not frame:
+            self._frame, self._memo = weakref.ref(frame), {}
+        if key not in self._memo:
+            self._memo[key] = make()
+        return self._memo[key]
 
     def _make_texture(self, image: np.ndarray, srgb: bool) -> moderngl.Texture:
         rgba = (

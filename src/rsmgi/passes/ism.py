@@ -212,7 +212,7 @@ class IsmStage(Stage):
         vpls: VplBuffer = self.get(f, "vpls")
         self._sample(scene)
         # the exact texels' bias and the rays' offset follow the scene's size as it moves
-        self.exact_abs = self.lookup.exact_radii * scene.bounding_sphere()[1]
+        self.exact_abs = self.lookup.exact_radii * f.sphere[1]
         self.pool.move(scene)  # 1. points to world space, with this frame's transforms
         self.triangles.move(scene)
         # 2. splat: each VPL its own subset of the pool

@@ -6,6 +6,8 @@ indices are SceneGeometry.packed()'s, copied on the GPU once per set of meshes.
 
 from __future__ import annotations
 
+from functools import partial
+
 import moderngl
 import numpy as np
 
@@ -42,15 +44,35 @@ class MeshTable:
         self.buffers: tuple = ()  # records, vertices, indices as last bound
 
     def bind(
-        self, scene: Scene, geometry: SceneGeometry, layers: list[tuple[int, int]] | None = None
+        self,
+        scene: Scene,
+        geometry: SceneGeometry,
+        layers: list[tuple[int, int]] | None = None,
+        frame=None,
     ) -> None:
         """Write this frame's records (`layers`: each mesh's base colour and metallic-
         roughness layers of the texture array) and bind them with the packed vertices and
-        indices."""
+        indices. With `frame`, the records are made once for all the frame's tables (the
+        RSM's and the camera's rasterizers read the same)."""
+        if frame is None:
+            data, vertices, indices = self.records_of(scene, geometry, layers)
+        else:
+            key = ("mesh records", None if layers is None else tuple(map(tuple, layers)))
+            make = partial(self.records_of, scene, geometry, layers)
+            data, vertices, indices = geometry.for_frame(frame, key, make)
+        self.triangles = int(sum(len(m.indices) for m in scene.meshes))
+        if self.records.size < len(data):
+            self.records.orphan(len(data))
+        self.records.write(data)
+        self.buffers = (self.records, vertices, indices)
+        self.rebind()
+
+    @staticmethod
+    def records_of(scene: Scene, geometry: SceneGeometry, layers=None) -> tuple:
+        """The meshes' records (RECORD bytes), and the packed vertices and indices."""
         vertices, indices, vertex_bases, index_bases = geometry.packed(scene)
         counts = [len(m.indices) for m in scene.meshes]
         tri_bases = np.cumsum([0, *counts])
-        self.triangles = int(tri_bases[-1])
         n = len(scene.meshes)
         data = np.zeros(n, RECORD)
         models = np.stack([m.transform for m in scene.meshes]).astype(np.float64)
@@ -66,11 +88,7 @@ class MeshTable:
         data["lobe"][:, :2] = [m.material.shading_lobe() for m in scene.meshes]
         data["lobe"][:, 2] = layers[:, 1]
         data["model"], data["normal"] = gl_matrices(models)
-        if self.records.size < data.nbytes:
-            self.records.orphan(data.nbytes)
-        self.records.write(data.tobytes())
-        self.buffers = (self.records, vertices, indices)
-        self.rebind()
+        return data.tobytes(), vertices, indices
 
     def rebind(self) -> None:
         """Bind the last frame's records, vertices and indices again (another table may
