@@ -782,7 +782,8 @@ def test18_offscreen_a_rebuild_from_the_panel_puts_the_screenshot_off_a_frame(tm
 
 
 def test19_width_and_height_size_the_window_as_size_does(display_env, tmp_path):
-    """`rsmgi view --width W --height H` (flags `render` shares) give the window's size."""
+    """`rsmgi view --width W --height H` (flags `render` shares) give the window's size, as
+    a scene file's [render] width and height do."""
     (tmp_path / "actions.toml").write_text("[[step]]\nwait = 1\n")
     done = subprocess.run(
         [sys.executable, "-m", "rsmgi", "view", "cornell", "--script", "actions.toml",
@@ -791,3 +792,13 @@ def test19_width_and_height_size_the_window_as_size_does(display_env, tmp_path):
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
     assert png(tmp_path / "w.png").shape == (120, 200, 3)
+    # A scene file's [render] size does the same where no flag is typed, and a flag wins.
+    (tmp_path / "room.toml").write_text('base = "cornell"\n\n[render]\nwidth = 96\nheight = 64\n')
+    for extra, shape in (([], (64, 96, 3)), (["--width", "80"], (64, 80, 3))):
+        done = subprocess.run(
+            [sys.executable, "-m", "rsmgi", "view", "room.toml", "--script", "actions.toml",
+             *SESSION, *extra, "--screenshot", "f.png"],
+            cwd=tmp_path, env=display_env, capture_output=True, text=True, timeout=300,
+        )  # fmt: skip
+        assert done.returncode == 0, done.stderr
+        assert png(tmp_path / "f.png").shape == shape

@@ -561,10 +561,11 @@ def _window_size(value: str, flag: str = "--size") -> tuple[int, int]:
 def cmd_view(args: argparse.Namespace) -> int:
     from .viewer import run_viewer
 
+    settings = _settings(args)  # a scene file's [render] size, where no flag was typed
     if args.size:
         size = _window_size(args.size)
     else:
-        size = _window_size(f"{args.width}x{args.height}", "--width/--height")
+        size = _window_size(f"{settings.width}x{settings.height}", "--width/--height")
     if args.frames < 0:
         raise InputError(f"--frames: {args.frames} must be >= 0")
     for name in ("frames", "screenshot", "offscreen"):
@@ -573,7 +574,6 @@ def cmd_view(args: argparse.Namespace) -> int:
             raise InputError(
                 f"--{name} needs --script (an interactive session ends when you close it)"
             )
-    settings = _settings(args)
     return run_viewer(
         args.model or args.scene, settings, script=args.script, frames=args.frames,
         screenshot=args.screenshot, offscreen=args.offscreen, size=size,
