@@ -423,10 +423,13 @@ def test14_every_lookup_site_takes_the_receiver_plane_test(ctx, monkeypatch):
     assert ctx.error == "GL_NO_ERROR"
 
 
-def random_triangles_scene(count: int, seed: int = 5, horizon: bool = False) -> Scene:
+def random_triangles_scene(
+    count: int, seed: int = 5, horizon: bool = False, degenerate: bool = False
+) -> Scene:
     """occluder_scene's floor and card under `count` random triangles of many sizes and
     slants, some crossing the VPLs' horizons, with a moved transform; `horizon`: small
-    ones about the floor, on the floor VPLs' horizon (the rim of their maps)."""
+    ones about the floor, on the floor VPLs' horizon (the rim of their maps); `degenerate`:
+    every fourth triangle collinear, with a vertex twice, or a sliver 1e-6 wide."""
     from rsmgi.scene import Mesh, translate
 
     rng = np.random.default_rng(seed)
@@ -435,7 +438,12 @@ def random_triangles_scene(count: int, seed: int = 5, horizon: bool = False) -> 
     )
     centres = rng.uniform(low, high, (count, 1, 3))
     sizes = rng.choice([0.02, 0.05] if horizon else [0.05, 0.3, 1.5], (count, 1, 1))
-    pos = (centres + sizes * rng.normal(size=(count, 3, 3))).reshape(-1, 3)
+    pos = centres + sizes * rng.normal(size=(count, 3, 3))
+    if degenerate:
+        pos[0::12, 2] = 0.5 * (pos[0::12, 0] + pos[0::12, 1])  # collinear
+        pos[4::12, 2] = pos[4::12, 1]  # a vertex twice
+        pos[8::12, 2] = 0.5 * (pos[8::12, 0] + pos[8::12, 1]) + 1e-6  # a sliver
+    pos = pos.reshape(-1, 3)
     normals = np.tile((0.0, 1.0, 0.0), (len(pos), 1))
     white = Material((0.8, 0.8, 0.8))
     mesh = Mesh(pos, normals, np.arange(len(pos)).reshape(-1, 3), white, name="shards")
@@ -475,17 +483,23 @@ def ray_cast_maps(tris: np.ndarray, vpls: dict, size: int, offset: float) -> np.
     return np.where(np.isfinite(out), out, -1.0)
 
 
-@pytest.mark.parametrize(("size", "horizon"), [(16, False), (32, False), (64, False), (64, True)])
-def test15_exact_triangles_make_the_ray_cast_maps(ctx, size, horizon):
+@pytest.mark.parametrize(
+    ("size", "horizon", "degenerate"),
+    [(16, False, False), (32, False, False), (64, False, False), (64, True, False),
+     (32, False, True)],
+)  # fmt: skip
+def test15_exact_triangles_make_the_ray_cast_maps(ctx, size, horizon, degenerate):
     """With every triangle exact (passes/occluders.py), each texel that a lookup can reach
     (it overlaps the unit disc) holds the nearest hit along its centre's ray, as a brute-
     force ray cast of the scene finds it, flagged exact (its distance bits end in 1): the
-    texel boxes miss no triangle, at the rim and across the horizon too (`horizon`: small
-    shards on the floor VPLs' horizon, which the rim's growth of the boxes must reach).
+    texel boxes and the rows' spans miss no triangle, at the rim and across the horizon too
+    (`horizon`: small shards on the floor VPLs' horizon, which the rim's growth of the boxes
+    must reach), and triangles without area neither hide nor break anything
+    (`degenerate`: the atlas stays finite).
     Rays that graze an edge may differ (float rounding), at most 0.3% of the texels."""
     from rsmgi.reference.raycast import scene_triangles
 
-    scene = random_triangles_scene(600 if horizon else 150, horizon=horizon)
+    scene = random_triangles_scene(600 if horizon else 150, horizon=horizon, degenerate=degenerate)
     settings = RenderSettings(width=32, height=32, vpls=16, visibility="ism", ism_size=size)
     with Renderer(ctx, settings, scene=scene) as r:
         r.render_frame(scene)
@@ -508,6 +522,7 @@ def test15_exact_triangles_make_the_ray_cast_maps(ctx, size, horizon):
     differ = ((gpu > 0) != (ref > 0)) & reached
     assert both.mean() > (0.1 if horizon else 0.3)
     assert differ.sum() <= 0.003 * reached.sum() * 16, differ.sum()
+    assert np.isfinite(gpu).all()
     np.testing.assert_allclose(gpu[both], ref[both], rtol=1e-4)
     assert ((gpu[both].view(np.uint32) & 1) == 1).all()
     assert ctx.error == "GL_NO_ERROR"
