@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -495,21 +497,29 @@ def test15_exact_triangles_make_the_ray_cast_maps(ctx, size, horizon, degenerate
     texel boxes and the rows' spans miss no triangle, at the rim and across the horizon too
     (`horizon`: small shards on the floor VPLs' horizon, which the rim's growth of the boxes
     must reach), and triangles without area neither hide nor break anything
-    (`degenerate`: the atlas stays finite).
+    (`degenerate`: the atlas is the same bits without them).
     Rays that graze an edge may differ (float rounding), at most 0.3% of the texels."""
     from rsmgi.reference.raycast import scene_triangles
 
     scene = random_triangles_scene(600 if horizon else 150, horizon=horizon, degenerate=degenerate)
     settings = RenderSettings(width=32, height=32, vpls=16, visibility="ism", ism_size=size)
-    with Renderer(ctx, settings, scene=scene) as r:
-        r.render_frame(scene)
-        stage = r.stage("ism")
-        assert stage.triangles.count == len(scene_triangles(scene)) and stage.per_vpl == 0
-        texture = r.frame["ism"].texture
-        atlas = np.flipud(read_texture(texture, 1).reshape(texture.size[::-1]))  # GL rows
-        vpls = r.frame.vpls.read()
-        offset = 0.5 * stage.exact_abs
-        tiles_x = r.frame["ism"].tiles_x
+
+    def maps(scene: Scene) -> tuple:
+        with Renderer(ctx, settings, scene=scene) as r:
+            r.render_frame(scene)
+            stage = r.stage("ism")
+            assert stage.triangles.count == len(scene_triangles(scene)) and stage.per_vpl == 0
+            texture = r.frame["ism"].texture
+            atlas = np.flipud(read_texture(texture, 1).reshape(texture.size[::-1]))  # GL rows
+            return atlas, r.frame.vpls.read(), 0.5 * stage.exact_abs, r.frame["ism"].tiles_x
+
+    atlas, vpls, offset, tiles_x = maps(scene)
+    if degenerate:  # the same bits without them (every fourth shard)
+        shards = scene.meshes[-1]
+        kept = copy.copy(shards)
+        kept.indices = shards.indices[np.arange(len(shards.indices)) % 4 != 0]
+        without = Scene([*scene.meshes[:-1], kept], scene.camera, scene.lights)
+        np.testing.assert_array_equal(maps(without)[0].view(np.uint32), atlas.view(np.uint32))
     gpu = np.stack([
         atlas[(i // tiles_x) * size : (i // tiles_x + 1) * size,
               (i % tiles_x) * size : (i % tiles_x + 1) * size]

@@ -58,13 +58,15 @@ ISM_BUILD_MAX_SIZE = 64
 # after the far ones (ism_build.glsl); more than this are splatted where they were found.
 ISM_NEAR_QUEUE = 1024
 # Exact triangles a build work group sets up at a time (one a thread), then draws the
-# texels of together (ism_build.glsl): their 12 floats each fit the near queue's memory.
+# texels of together (ism_build.glsl): their ISM_TRI_FLOATS floats each (a triangle's
+# cone: three edge planes and its own) fit the near queue's memory.
 # 256 (one a thread) was slower at 32² maps too (docs/benchmarks.md, twenty-first session).
 ISM_TRIANGLE_CHUNK = 128
+ISM_TRI_FLOATS = 12
 # A build thread ray casts up to this many texels of a row of an exact triangle's texel
 # box, those within the triangle's span on the row (ism_build.glsl's row_span).
 ISM_SEGMENT = 16
-assert ISM_TRIANGLE_CHUNK * 12 <= 2 * ISM_NEAR_QUEUE
+assert ISM_TRIANGLE_CHUNK * ISM_TRI_FLOATS <= 2 * ISM_NEAR_QUEUE
 # With exact triangles, the pull-push fills holes between points from blocks of at most
 # this many texels a side (ism_build.glsl).
 ISM_HYBRID_BLOCK = 4
@@ -153,6 +155,7 @@ DEFINES: dict[str, int | float | str] = {
     "ISM_NEAR_QUEUE": ISM_NEAR_QUEUE,
     "ISM_SEGMENT": ISM_SEGMENT,
     "ISM_TRIANGLE_CHUNK": ISM_TRIANGLE_CHUNK,
+    "ISM_TRI_FLOATS": ISM_TRI_FLOATS,
     "ISM_HYBRID_BLOCK": ISM_HYBRID_BLOCK,
     "ISM_TILE_CODE": ISM_TILE_CODE,
     "FILTER_LONG": FILTER_LONG,

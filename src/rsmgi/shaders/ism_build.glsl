@@ -41,7 +41,7 @@ shared uint s_map[SIDE * SIDE];
 shared float s_up[(SIDE * SIDE) / 3 + 1];  // levels 1..log2(SIDE): SIDE²/4 + SIDE²/16 + ...
 // Near splats: (x | y << 8 | f << 16 in the map, the distance's bits); the count may pass
 // ISM_NEAR_QUEUE, the splats past it were splatted at once.
-// Pairs (near splats), or the chunk's exact triangles (9 floats each).
+// Pairs (near splats), or the chunk's exact triangles (ISM_TRI_FLOATS floats each).
 shared uint s_near[2 * ISM_NEAR_QUEUE];
 shared uint s_near_count;
 // Exact triangles of the chunk that reach the map: ((w - 1) | (h - 1) << 7, first item |
@@ -123,30 +123,42 @@ bool copy_previous(int i, ivec2 tile, int lid) {
 // t, y along b, z along n): the three edges' planes through the origin, their unit
 // normals pointing inwards, and the triangle's plane as N with N·p = 1 on it (12 floats
 // each), in the near queue's memory, which is used only after them (GLSL has no unions).
-const int TRI_FLOATS = 12;
 void put_tri3(uint slot, int k, vec3 v) {
-    for (int c = 0; c < 3; ++c) s_near[slot * uint(TRI_FLOATS) + uint(k + c)] = floatBitsToUint(v[c]);
+    for (int c = 0; c < 3; ++c) s_near[slot * uint(ISM_TRI_FLOATS) + uint(k + c)] = floatBitsToUint(v[c]);
 }
 vec3 get_tri3(uint slot, int k) {
-    uint i = slot * uint(TRI_FLOATS) + uint(k);
+    uint i = slot * uint(ISM_TRI_FLOATS) + uint(k);
     return uintBitsToFloat(uvec3(s_near[i], s_near[i + 1u], s_near[i + 2u]));
 }
 
+// The plane through the origin and edge a b, its normal's length |a||b| sin θ: computed
+// from the edge's endpoints in one order whichever way the triangle runs it (a × (b − a),
+// well conditioned where the edge subtends a small angle θ, where a × b loses digits),
+// so the triangles on either side of an edge hold the same plane, negated, to the bit.
+vec3 edge_plane(vec3 a, vec3 b) {
+    bool swap = a.x != b.x ? a.x > b.x : a.y != b.y ? a.y > b.y : a.z > b.z;
+    vec3 first = swap ? b : a, second = swap ? a : b;
+    vec3 m = cross(first, second - first);
+    return swap ? -m : m;
+}
+
 // The cone of triangle p0 p1 p2 (in the VPL's frame, relative to the rays' origin), as
-// put_tri3 stores it; false if its plane passes through the origin (no ray from there
-// meets it but along the plane, at distance 0).
+// put_tri3 stores it; false if its plane passes through the origin (an edge or a vertex
+// there too): no ray from the origin meets it but along the plane, at distance 0.
 bool triangle_cone(vec3 p0, vec3 p1, vec3 p2, out vec3 cone[4]) {
     vec3 normal = cross(p1 - p0, p2 - p0);
     float offset = dot(normal, p0);  // = p0·(p1 × p2): its sign says which side is in
-    cone[0] = cross(p0, p1);
-    cone[1] = cross(p1, p2);
-    cone[2] = cross(p2, p0);
+    cone[0] = edge_plane(p0, p1);
+    cone[1] = edge_plane(p1, p2);
+    cone[2] = edge_plane(p2, p0);
+    bool through = false;
     for (int k = 0; k < 3; ++k) {
-        float len = length(cone[k]);  // 0: an edge through the origin cuts nothing
+        float len = length(cone[k]);
+        through = through || len == 0.0;
         cone[k] = len > 0.0 ? cone[k] * (sign(offset) / len) : vec3(0.0);
     }
     cone[3] = normal / offset;
-    return abs(offset) > 1e-30 * dot(normal, normal);
+    return !through && abs(offset) > 1e-30 * dot(normal, normal);
 }
 
 // The texels of box [u0, u1] (the paraboloid's uv), clamped to the map. The rim's texels
@@ -202,8 +214,8 @@ bool triangle_box(vec3 p0, vec3 p1, vec3 p2, out ivec2 lo, out ivec2 hi) {
 
 // Distance along unit d (in the VPL's frame) from the origin to the chunk's triangle
 // `slot` (either side), or −1: d within the edges' three planes, then to the plane. Two
-// triangles that share an edge share its plane exactly (the cross product of the same two
-// vertices, negated), so no ray passes between them.
+// triangles that share an edge share its plane to the bit (edge_plane), so no ray passes
+// between them.
 float triangle_hit(uint slot, vec3 d) {
     bool inside = dot(d, get_tri3(slot, 0)) >= 0.0 && dot(d, get_tri3(slot, 3)) >= 0.0
                   && dot(d, get_tri3(slot, 6)) >= 0.0;
@@ -218,15 +230,7 @@ vec3 texel_ray(ivec2 q) {
     return w.z >= 0.0 ? w : normalize(vec3(w.xy, 0.0));
 }
 
-// Where on a row the texel centres' rays may meet the chunk's triangle `slot`: the
-// directions inside its three edges' planes through the origin (the triangle's cone). At
-// the centre (u, v) of a texel inside the unit disc the ray is (2u, 2v, 1 − r²)/(1 + r²)
-// (paraboloid_decode), so an edge plane's normal N puts it inside where
-// −N.z u² + 2 N.x u + 2 N.y v + (1 − v²) N.z ≥ 0: a quadratic in u along the row. Past the
-// disc the ray runs along the horizon (texel_ray), inside where N.x u + N.y v ≥ 0. The
-// span returned (texel columns, empty if y < x) holds every centre inside all three, the
-// roots widened by a quarter texel against rounding; triangle_hit decides each texel.
-// Texels wholly outside the disc, which no lookup reads, are left out.
+// The rows' spans (row_span) widen their roots by a quarter texel against rounding.
 const float SPAN_PAD = 0.5 / float(SIDE);
 
 // Keep, of [lo, hi], what may satisfy a u² + b u + c ≥ 0 (one interval that holds it).
@@ -238,8 +242,14 @@ void keep_quadratic(float a, float b, float c, inout float lo, inout float hi) {
         return;
     }
     float disc = b * b - 4.0 * a * c;
-    if (disc < 0.0) {  // no root: everywhere or nowhere
-        if (a < 0.0) hi = lo - 1.0;
+    if (disc < 0.0) {  // no root: everywhere or nowhere, but a plane that grazes the row
+        // (disc lost below 0 to rounding) keeps the texels at the vertex
+        float mid = -0.5 * b / a;
+        if (a > 0.0) return;
+        if (disc > -1e-4 * (b * b + abs(4.0 * a * c))) {
+            lo = max(lo, mid - SPAN_PAD);
+            hi = min(hi, mid + SPAN_PAD);
+        } else hi = lo - 1.0;
         return;
     }
     float q = -0.5 * (b + (b >= 0.0 ? 1.0 : -1.0) * sqrt(disc));  // the stable roots
@@ -261,21 +271,37 @@ void keep_linear(float b, float c, inout float lo, inout float hi) {
     keep_quadratic(0.0, b, c, lo, hi);
 }
 
+// Where on a row the texel centres' rays may meet the chunk's triangle `slot`: the
+// directions inside its three edges' planes through the origin (the triangle's cone). At
+// the centre (u, v) of a texel inside the unit disc the ray is (2u, 2v, 1 − r²)/(1 + r²)
+// (paraboloid_decode), so an edge plane's normal N puts it inside where
+// −N.z u² + 2 N.x u + 2 N.y v + (1 − v²) N.z ≥ 0: a quadratic in u along the row. Past the
+// disc the ray runs along the horizon (texel_ray), inside where N.x u + N.y v ≥ 0. The
+// span returned (texel columns, empty if y < x) holds every centre inside all three, the
+// roots widened by a quarter texel against rounding; triangle_hit decides each texel.
+// Texels wholly outside the disc, which no lookup reads, are left out.
 ivec2 row_span(uint slot, int y) {
     float v = (float(y) + 0.5) * (2.0 / float(SIDE)) - 1.0;
-    float disc = sqrt(max(1.0 - v * v, 0.0));  // the row's half-length in the unit disc
+    float half_row = sqrt(max(1.0 - v * v, 0.0));  // the row's half-length in the unit disc
     float reach = 1.0 + sqrt(2.0) / float(SIDE);  // texels overlapping the disc
     float rim = sqrt(max(reach * reach - v * v, 0.0));
-    float lo = -disc, hi = disc, rim_lo = -rim, rim_hi = rim;
+    float lo = -half_row, hi = half_row, rim_lo = -rim, rim_hi = rim;
     for (int k = 0; k < 3; ++k) {
         vec3 m = get_tri3(slot, 3 * k);
         keep_quadratic(-m.z, 2.0 * m.x, 2.0 * v * m.y + (1.0 - v * v) * m.z, lo, hi);
         keep_linear(m.x, m.y * v, rim_lo, rim_hi);
     }
-    // The rim's part (|u| > disc) on either side, then one span over all three.
-    float first = lo <= hi ? lo : 1e30, last = lo <= hi ? hi : -1e30;
-    if (rim_lo <= min(rim_hi, -disc)) { first = min(first, rim_lo); last = max(last, min(rim_hi, -disc)); }
-    if (max(rim_lo, disc) <= rim_hi) { first = min(first, max(rim_lo, disc)); last = max(last, rim_hi); }
+    // The rim's part (|u| > half_row) on either side, then one span over all three
+    // (empty: first 2, last −2, past the map either way).
+    float first = lo <= hi ? lo : 2.0, last = lo <= hi ? hi : -2.0;
+    if (rim_lo <= min(rim_hi, -half_row)) {
+        first = min(first, rim_lo);
+        last = max(last, min(rim_hi, -half_row));
+    }
+    if (max(rim_lo, half_row) <= rim_hi) {
+        first = min(first, max(rim_lo, half_row));
+        last = max(last, rim_hi);
+    }
     float scale = 0.5 * float(SIDE);
     return ivec2(ceil((first + 1.0) * scale - 0.5), floor((last + 1.0) * scale - 0.5));
 }
