@@ -453,6 +453,7 @@ def test11_a_frame_makes_the_mesh_records_once_and_the_next_frame_anew(ctx, monk
     assert len(calls) == 2
     geometry = r.frame["geometry"]
     want = records_of(scene, geometry, None)[0]
+    assert all(table.triangles == records_of(scene, geometry, None)[3] for table in tables)
     for table in tables:  # the layers are (0, 0): the scene has no textures
         assert table.records.read(len(want)) == want
     assert ctx.error == "GL_NO_ERROR"

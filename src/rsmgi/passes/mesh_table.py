@@ -55,12 +55,13 @@ class MeshTable:
         indices. With `frame`, the records are made once for all the frame's tables (the
         RSM's and the camera's rasterizers read the same)."""
         if frame is None:
-            data, vertices, indices = self.records_of(scene, geometry, layers)
+            data, vertices, indices, triangles = self.records_of(scene, geometry, layers)
         else:
-            key = ("mesh records", None if layers is None else tuple(map(tuple, layers)))
+            key = ("mesh records", id(scene),
+                   None if layers is None else tuple(map(tuple, layers)))  # fmt: skip
             make = partial(self.records_of, scene, geometry, layers)
-            data, vertices, indices = geometry.for_frame(frame, key, make)
-        self.triangles = int(sum(len(m.indices) for m in scene.meshes))
+            data, vertices, indices, triangles = geometry.for_frame(frame, key, make)
+        self.triangles = triangles
         if self.records.size < len(data):
             self.records.orphan(len(data))
         self.records.write(data)
@@ -69,7 +70,8 @@ class MeshTable:
 
     @staticmethod
     def records_of(scene: Scene, geometry: SceneGeometry, layers=None) -> tuple:
-        """The meshes' records (RECORD bytes), and the packed vertices and indices."""
+        """The meshes' records (RECORD bytes), the packed vertices and indices, and the
+        number of triangles."""
         vertices, indices, vertex_bases, index_bases = geometry.packed(scene)
         counts = [len(m.indices) for m in scene.meshes]
         tri_bases = np.cumsum([0, *counts])
@@ -88,7 +90,7 @@ class MeshTable:
         data["lobe"][:, :2] = [m.material.shading_lobe() for m in scene.meshes]
         data["lobe"][:, 2] = layers[:, 1]
         data["model"], data["normal"] = gl_matrices(models)
-        return data.tobytes(), vertices, indices
+        return data.tobytes(), vertices, indices, int(tri_bases[-1])
 
     def rebind(self) -> None:
         """Bind the last frame's records, vertices and indices again (another table may
