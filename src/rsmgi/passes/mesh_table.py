@@ -47,21 +47,16 @@ class MeshTable:
         self,
         scene: Scene,
         geometry: SceneGeometry,
-        layers: list[tuple[int, int]] | None = None,
-        frame=None,
+        layers: list[tuple[int, int]] | None,
+        frame,
     ) -> None:
         """Write this frame's records (`layers`: each mesh's base colour and metallic-
         roughness layers of the texture array) and bind them with the packed vertices and
-        indices. With `frame`, the records are made once for all the frame's tables (the
-        RSM's and the camera's rasterizers read the same)."""
-        if frame is None:
-            data, vertices, indices, triangles = self.records_of(scene, geometry, layers)
-        else:
-            key = ("mesh records", id(scene),
-                   None if layers is None else tuple(map(tuple, layers)))  # fmt: skip
-            make = partial(self.records_of, scene, geometry, layers)
-            data, vertices, indices, triangles = geometry.for_frame(frame, key, make)
-        self.triangles = triangles
+        indices. The records are made once for all of `frame`'s tables (the RSM's and the
+        camera's rasterizers read the same)."""
+        key = ("mesh records", id(scene), None if layers is None else tuple(map(tuple, layers)))
+        make = partial(self.records_of, scene, geometry, layers)
+        data, vertices, indices, self.triangles = geometry.for_frame(frame, key, make)
         if self.records.size < len(data):
             self.records.orphan(len(data))
         self.records.write(data)

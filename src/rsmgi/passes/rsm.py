@@ -206,7 +206,7 @@ class ComputeRsmStage(Stepped, RsmStage):
         scene, geometry = self.get(f, "scene"), self.get(f, "geometry")
         self._fit(lights)
         array, layers = geometry.texture_array(scene)
-        self.table.bind(scene, geometry, layers, frame=f)
+        self.table.bind(scene, geometry, layers, f)
         s, meshes = self.rsm_size, len(scene.meshes)
         yield from self.rasterizer.clear_steps()
         views = [

@@ -69,7 +69,7 @@ class _Visibility(Stage):
         """This frame's scene, geometry and camera, the mesh table written and bound."""
         scene: Scene = self.get(f, "scene")
         geometry: SceneGeometry = self.get(f, "geometry")
-        self.table.bind(scene, geometry, self._layers(scene, geometry), frame=f)
+        self.table.bind(scene, geometry, self._layers(scene, geometry), f)
         return scene, geometry, self.get(f, "camera")
 
     def _rebuild(self, scene: Scene, geometry: SceneGeometry, camera) -> None:

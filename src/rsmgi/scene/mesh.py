@@ -108,13 +108,12 @@ class Mesh:
     def _world_summary(self) -> tuple:
         """(positions, transform bytes, min, max, area) in world space, recomputed only
         when the positions array or the transform changes (refresh_world: many at once)."""
-        key = (self.positions, self.transform.tobytes())
-        w = self._world
-        if w is None or w[0] is not key[0] or w[1] != key[1]:
+        if self._world_stale():
             p = self.world_positions()
             area = _areas(p[self.indices])
-            self._world = w = (*key, p.min(0), p.max(0), float(area.sum()))
-        return w
+            key = (self.positions, self.transform.tobytes())
+            self._world = (*key, p.min(0), p.max(0), float(area.sum()))
+        return self._world
 
     def world_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """(min, max) of the world positions."""

@@ -244,9 +244,9 @@ void keep_quadratic(float a, float b, float c, inout float lo, inout float hi) {
     float disc = b * b - 4.0 * a * c;
     if (disc < 0.0) {  // no root: everywhere or nowhere, but a plane that grazes the row
         // (disc lost below 0 to rounding) keeps the texels at the vertex
-        float mid = -0.5 * b / a;
         if (a > 0.0) return;
         if (disc > -1e-4 * (b * b + abs(4.0 * a * c))) {
+            float mid = -0.5 * b / a;
             lo = max(lo, mid - SPAN_PAD);
             hi = min(hi, mid + SPAN_PAD);
         } else hi = lo - 1.0;
