@@ -3,7 +3,7 @@
 
     python3 bench/ism_quality.py [--size 96] [--vpls 256] [--embree]
         [--lookup QUALITY:REL,SPACINGS,plane|plain[,EXACT_REL[,plane|plain]] ...]
-        [--ism-size N] [--ism-points N] [--ism-triangles N]
+        [--ism-size N] [--ism-points N] [--ism-triangles N] [--ism-exact depth|cast]
         [--set FIELD=VALUE[,FIELD=VALUE] ...] [SCENE ...]
 
 rsmgi's VPL sum with --visibility ism (its `irradiance-far`, before the near field) is
@@ -19,7 +19,8 @@ triangles, which the numpy caster would take hours over. `--lookup` replaces a q
 depth test (passes/ism.py LOOKUPS) for a sweep, and then measures only that quality:
 e.g. `--lookup fast:0.05,2,plane` is the row "plane, 5% + 2" of docs/validation.md.
 EXACT_REL (and plane|plain) replace the test of exact triangles' texels. `--ism-size`,
-`--ism-points` and `--ism-triangles` give every run those maps, points and triangles.
+`--ism-points`, `--ism-triangles` and `--ism-exact` give every run those maps, points,
+triangles and exact test.
 `--set` measures `fast` with fields of its IsmLookup replaced (the others kept), e.g.
 `--set bias_rel=0.15`; without a run named, the defaults' rows are measured.
 """
@@ -175,6 +176,7 @@ def arguments() -> argparse.Namespace:
     p.add_argument("--ism-size", type=int, help="every run's map side")
     p.add_argument("--ism-points", type=int, help="every run's point budget")
     p.add_argument("--ism-triangles", type=int, help="every run's exact triangles")
+    p.add_argument("--ism-exact", choices=("depth", "cast"), help="every run's exact test")
     p.add_argument("--set", type=lookup_fields, action="append", default=[],
                    help="FIELD=VALUE,...: fast's lookup with these fields to measure")  # fmt: skip
     return p.parse_args()
@@ -193,7 +195,7 @@ def main() -> None:
         ("fine, points only", {"ism_quality": "fine", "ism_triangles": 0}, None),
     ]
     given = (("ism_size", a.ism_size), ("ism_points", a.ism_points),
-             ("ism_triangles", a.ism_triangles))  # fmt: skip
+             ("ism_triangles", a.ism_triangles), ("ism_exact", a.ism_exact))  # fmt: skip
     fixed = {k: v for k, v in given if v is not None}
     defaults = dict(ism_pass.LOOKUPS)
     ctx = create_context()

@@ -10,6 +10,7 @@ import pytest
 from helpers import gbuffer_arrays, ism_basis, rerun_after, vpl_data
 from rsmgi import Renderer, RenderSettings
 from rsmgi.gpu import shaders
+from rsmgi.passes.defines import ISM_TRIANGLE_VEC4S
 from rsmgi.pipeline import read_texture
 from rsmgi.scene import Camera, Material, Scene, SpotLight, load, quad
 
@@ -663,9 +664,10 @@ def test19_new_arrays_in_a_mesh_choose_and_draw_again(ctx):
         card.positions = card.positions + np.float32([0.0, 0.2, 0.0])  # a new array, 20 cm up
         one_vpl_irradiance(r, scene)
         after = np.frombuffer(r.stage("ism").triangles.world.read(), np.float32)
-    moved = (after != before).reshape(-1, 3, 4)[..., :3].any(axis=(1, 2))
+    change = (after - before).reshape(-1, ISM_TRIANGLE_VEC4S, 4)[:, :3, :3]  # the corners
+    moved = (change != 0).any(axis=(1, 2))
     assert moved.sum() == 2  # the card's two triangles
-    np.testing.assert_allclose((after - before).reshape(-1, 3, 4)[moved][..., 1], 0.2, atol=1e-6)
+    np.testing.assert_allclose(change[moved][..., 1], 0.2, atol=1e-6)
     assert ctx.error == "GL_NO_ERROR"
 
 
@@ -728,8 +730,10 @@ def test21_every_mesh_moves_with_its_own_transform_in_one_dispatch(ctx, monkeypa
         assert len(pool.meshes) == 12 and len(tris.meshes) > 2  # the floor is exact only
         before = [m.transform.astype(np.float64) for m in scene.meshes]
         points = np.frombuffer(pool.world.read(), np.float32).reshape(-1, 8).astype(np.float64)
-        corners = np.frombuffer(tris.world.read(), np.float32)[: 12 * tris.count]
-        corners = corners.reshape(-1, 4).astype(np.float64)
+        record = ISM_TRIANGLE_VEC4S * 4  # floats of an exact triangle (vertices, plane)
+        corners = np.frombuffer(tris.world.read(), np.float32)[: record * tris.count]
+        corners = corners.reshape(-1, ISM_TRIANGLE_VEC4S, 4)[:, :3].reshape(-1, 4)
+        corners = corners.astype(np.float64)
         for k, b in enumerate(boxes):
             scale = np.diag([1.0 + 0.1 * k, 1.0, 1.0, 1.0]).astype(np.float32)
             b.transform = translate((k * 0.4 - 2.2, 0.3 + 0.02 * k, 0.1)) @ rotate_y(15 * k) @ scale
@@ -737,7 +741,8 @@ def test21_every_mesh_moves_with_its_own_transform_in_one_dispatch(ctx, monkeypa
         r.render_frame(scene)
         assert runs.count(pool.prog) == 1 and runs.count(tris.prog) == 1
         moved = np.frombuffer(pool.world.read(), np.float32).reshape(-1, 8)
-        moved_corners = np.frombuffer(tris.world.read(), np.float32)[: 12 * tris.count]
+        moved_corners = np.frombuffer(tris.world.read(), np.float32)[: record * tris.count]
+        moved_corners = moved_corners.reshape(-1, ISM_TRIANGLE_VEC4S, 4)[:, :3]
     # which mesh each exact triangle is of: `meshes` (index, count, first) in world order
     tri_mesh = np.concatenate([np.full(n, i) for i, n, _ in tris.meshes]).repeat(3)
     for index, mesh in enumerate(scene.meshes):

@@ -43,6 +43,7 @@ ISM_SPLATS = ("compute", "raster")
 POINT_RSMS = ("cube", "paraboloid")
 ISM_SIZES = (8, 16, 32, 64, 128)
 ISM_QUALITIES = ("fast", "fine")
+ISM_EXACT_TESTS = ("depth", "cast")
 # What --ism-quality sets where --ism-size and --ism-points are not given.
 ISM_PRESETS = {"fast": {"ism_size": 32, "ism_points": 65536},
                "fine": {"ism_size": 64, "ism_points": 262144}}  # fmt: skip
@@ -126,6 +127,12 @@ class BuildConfig:
         "each texel's centre) instead of as points, which cover the rest: walls and thin "
         "boards cast exact shadows (0: points only; maps up to 64² with --ism-splat "
         "compute; docs/technique.md)", lo=0, hi=65536,
+    )  # fmt: skip
+    ism_exact: str = setting(
+        "depth", "how the ISM lookups test a receiver at an exact triangle's texel: depth (the "
+        "texel's centre depth, with biases) or cast (the receiver's own ray against the "
+        "triangles that the texel and its neighbours name: no light past thin boards or "
+        "into contact corners, no bias; docs/technique.md)", ISM_EXACT_TESTS,
     )  # fmt: skip
     ism_size: int | None = setting(
         None, "side of each VPL's paraboloid map (default: --ism-quality's)", ISM_SIZES

@@ -11,6 +11,15 @@ VPL_STATS_BINDING = 3  # storage buffer: one vec4 of statistics over the VPLs (v
 # storage buffer: the ISMs' exact triangles, world space (shares VPL_STATS_BINDING's
 # point: the ISM build reads no statistics, and every pass binds its buffers before it runs)
 ISM_WORLD_TRIANGLES_BINDING = 3
+# the same triangles where the ISM lookups ray cast them (ism_lookup.glsl); the gathers
+# read VPL_STATS_BINDING, but no points: the point passes bind their own buffers
+ISM_LOOKUP_TRIANGLES_BINDING = ISM_OBJECT_POINTS_BINDING
+# vec4s of an exact triangle in world space: its vertices (the first's w: its quad
+# partner's index, or −1) and its plane (N, N·p0) (ism_triangles.glsl)
+ISM_TRIANGLE_VEC4S = 4
+# An exact texel whose centre ray met a receiver's own plane within this (relative) is
+# its surface, not an occluder (ism_lookup.glsl)
+ISM_PLANE_EPS = 1e-3
 # storage buffer: every mesh's transform, for the dispatch that moves the ISMs' points or
 # triangles (shares REBUILD_MESHES_BINDING's point: that dispatch binds its own buffers)
 ISM_POSES_BINDING = 4
@@ -113,6 +122,9 @@ DEFINES: dict[str, int | float | str] = {
     "ISM_WORLD_POINTS_BINDING": ISM_WORLD_POINTS_BINDING,
     "VPL_STATS_BINDING": VPL_STATS_BINDING,
     "ISM_WORLD_TRIANGLES_BINDING": ISM_WORLD_TRIANGLES_BINDING,
+    "ISM_LOOKUP_TRIANGLES_BINDING": ISM_LOOKUP_TRIANGLES_BINDING,
+    "ISM_PLANE_EPS": ISM_PLANE_EPS,
+    "ISM_TRIANGLE_VEC4S": ISM_TRIANGLE_VEC4S,
     "ISM_POSES_BINDING": ISM_POSES_BINDING,
     "PAD_BINDING": PAD_BINDING,
     "REBUILD_MESHES_BINDING": REBUILD_MESHES_BINDING,

@@ -149,7 +149,8 @@ def unused_settings(config: BuildConfig) -> set[str]:
     if not config.indirect.startswith("splat"):
         unused |= {"splat_threshold", "radius_scale"}
     if config.visibility != "ism":
-        unused |= {"ism_quality", "ism_size", "ism_points", "ism_splat", "ism_triangles"}
+        unused |= {"ism_quality", "ism_size", "ism_points", "ism_splat", "ism_triangles",
+                   "ism_exact"}  # fmt: skip
     if not _glossy_scale_applies(config):
         unused.add("glossy_scale")
     if _split(config):  # its stages need the roughness, which the compact G-buffer lacks
@@ -550,6 +551,7 @@ def _ism(config: BuildConfig, vpls: str, suffix: str, count: int, g: int = 1) ->
         map_size=config.ism_size,
         quality=config.ism_quality,
         triangles=config.ism_triangles,
+        cast_exact=config.ism_exact == "cast",
     )
 
 

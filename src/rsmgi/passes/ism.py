@@ -28,12 +28,15 @@ from .defines import (
     DEFINES,
     ISM_BUILD_MAX_SIZE,
     ISM_BUILD_UNROLL,
+    ISM_LOOKUP_TRIANGLES_BINDING,
     ISM_POINT_RADIUS,
     ISM_WORLD_POINTS_BINDING,
     ISM_WORLD_TRIANGLES_BINDING,
     MAX_GROUPS_X,
     OUT_IMAGE,
     OUT_IMAGE_2,
+    OUT_IMAGE_3,
+    OUT_IMAGE_4,
     POINT_GROUP,
     PYRAMID_GROUP,
 )
@@ -44,6 +47,11 @@ from .stage import Stage, StageSpec
 from .vpl import VplBuffer
 
 SUBSET_FRACTION = 4  # each VPL splats 1/4 of the point pool
+
+
+def id_bits(triangles: int) -> int:
+    """Low bits of an exact hit that hold its triangle's index (ism_build.glsl)."""
+    return max(1, (triangles - 1).bit_length())
 
 
 @dataclass(frozen=True)
@@ -60,6 +68,7 @@ class IsmLookup:
     exact_radii: float = 1e-3
     exact_plane: bool = True
     hybrid_spacings: float | None = None  # bias_spacings where triangles are exact too
+    cast_radii: float = 2e-4  # --ism-exact cast: the cast ends this far short of its ends
 
 
 # `fast` (32², 65536 points) was tuned on `wall` against the leak and over-occlusion
@@ -93,9 +102,15 @@ class IsmAtlas:
     exact_rel: float = 0.0
     exact_abs: float = 0.0
     exact_plane: bool = True
+    ids: moderngl.Texture | None = None  # exact texels: the triangle their centre ray hit
+    triangles: moderngl.Buffer | None = None  # those triangles (passes/occluders.py)
+    cast_exact: bool = False  # --ism-exact cast: exact texels' receivers are ray cast
+    cast_margin: float = 0.0  # m: the cast ends this far short of the receiver and the VPL
 
     def uniforms(self) -> dict:
         return {
+            "u_ism_cast": self.cast_exact,
+            "u_ism_cast_margin": self.cast_margin,
             "u_ism_map_size": self.map_size,
             "u_ism_tiles_x": self.tiles_x,
             "u_ism_bias_rel": self.bias_rel,
@@ -111,7 +126,9 @@ class IsmAtlas:
         """Set a looking-up program's uniforms and bind the depths; returns the textures
         it must bind as well."""
         set_uniforms(prog, self.uniforms())
-        return {"u_ism": self.texture}
+        if self.triangles is not None:
+            self.triangles.bind_to_storage_buffer(ISM_LOOKUP_TRIANGLES_BINDING)
+        return {"u_ism": self.texture, "u_ism_ids": self.ids}
 
 
 def _coprime_stride(n: int) -> int:
@@ -150,9 +167,10 @@ class IsmStage(Stage):
         map_size: int,
         quality: str = "fast",
         triangles: int = 0,
+        cast_exact: bool = False,
     ) -> None:
         super().__init__(ctx, spec)
-        self.points, self.map_size = points, map_size
+        self.points, self.map_size, self.cast_exact = points, map_size, cast_exact
         self.lookup = LOOKUPS[quality]
         self.tiles_x = math.ceil(math.sqrt(vpl_count))
         tiles_y = math.ceil(vpl_count / self.tiles_x)
@@ -182,6 +200,9 @@ class IsmStage(Stage):
             )
         else:  # the multi-pass build splats into this, then pull-pushes into `depth`
             self.atlas = ctx.texture(size, 1, dtype="u4")
+        # which triangle made each exact texel (only the fused build has them)
+        self.ids = ctx.texture(size if self.fused else (1, 1), 4, dtype="u4")
+        self.ids.filter = (moderngl.NEAREST, moderngl.NEAREST)
         # Only the fused build draws exact triangles (the others splat points only).
         self.triangles = LargeTriangles(ctx, triangles if self.fused else 0)
         self.bias_abs = self.point_radius = self.exact_abs = 0.0
@@ -229,7 +250,12 @@ class IsmStage(Stage):
         self.pool.world.bind_to_storage_buffer(ISM_WORLD_POINTS_BINDING)
         if self.fused:
             self.triangles.world.bind_to_storage_buffer(ISM_WORLD_TRIANGLES_BINDING)
-            exact = {"u_triangles": self.triangles.count, "u_ray_offset": 0.5 * self.exact_abs}
+            count = self.triangles.count
+            exact = {
+                "u_triangles": count,
+                "u_ray_offset": 0.5 * self.exact_abs,
+                "u_id_bits": id_bits(self.triangles.budget),  # the same maps for any count
+            }
             self._build({**uniforms, **exact, **self._reuse(f, vpls)}, vpls.count)
         else:
             self._splat(uniforms, per_vpl, vpls.count)
@@ -238,7 +264,9 @@ class IsmStage(Stage):
         atlas = IsmAtlas(self.depth, self.map_size, self.tiles_x,
                          lookup.bias_rel, self.bias_abs, lookup.receiver_plane,
                          self.triangles.count > 0, lookup.exact_rel, self.exact_abs,
-                         lookup.exact_plane)  # fmt: skip
+                         lookup.exact_plane, self.ids, self.triangles.world,
+                         self.cast_exact and self.triangles.count > 0,
+                         lookup.cast_radii * f.sphere[1])  # fmt: skip
         self.put(f, "ism", atlas)
         self.put(f, "ism-maps", self.depth)
 
@@ -248,9 +276,11 @@ class IsmStage(Stage):
         per = max(vpls.count // (vpls.k * vpls.k), 1)
         if not self.has("previous"):  # its own atlas is bound there, and never read
             self.depth.bind_to_image(OUT_IMAGE_2, read=True, write=False)
+            self.ids.bind_to_image(OUT_IMAGE_4, read=True, write=False)
             return {"u_subset_per": per, "u_reuse_per": 0, "u_reuse_tiles_x": 1}
         previous: IsmAtlas = self.get(f, "previous")
         previous.texture.bind_to_image(OUT_IMAGE_2, read=True, write=False)
+        previous.ids.bind_to_image(OUT_IMAGE_4, read=True, write=False)
         reuse = per - vpls.generations[-1]
         return {"u_subset_per": per, "u_reuse_per": reuse, "u_reuse_tiles_x": previous.tiles_x}
 
@@ -258,6 +288,7 @@ class IsmStage(Stage):
         """Splat and pull-push, one work group per VPL (ism_build.glsl)."""
         set_uniforms(self.prog_build, uniforms, optional=("u_atlas_size", "u_map_size"))
         self.depth.bind_to_image(OUT_IMAGE, read=False, write=True)
+        self.ids.bind_to_image(OUT_IMAGE_3, read=False, write=True)
         for first in range(0, count, MAX_GROUPS_X):
             set_uniforms(self.prog_build, {"u_first_vpl": first})
             self.prog_build.run(min(MAX_GROUPS_X, count - first))

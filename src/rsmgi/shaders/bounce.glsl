@@ -67,7 +67,7 @@ void main() {
             vec3 d = v.position.xyz - x;
             float w = vpl_geometry_pi(d, n, v.normal.xyz, vpl_inv_clamp2(v, u_clamp2, u_clamp_cap2));
 #if ISM
-            if (w > 0.0) w *= ism_visibility(i, -d, length(d), v.normal.xyz, n);
+            if (w > 0.0) w *= ism_visibility(i, -d, length(d), v.normal.xyz, n, x);
 #endif
             e += v.flux.rgb * w;
         }

@@ -117,7 +117,7 @@ void main() {
                 float w = vpl_geometry_pi_r(d, n[q], b.xyz, a.w, r);  // 1/π at the end
                 if (w > 0.0) {  // only pairs that carry light pay for the lookup
                     float dist = dot(d, d) * r;
-                    w *= ism_visibility_at(s_c[j].w, b.w, -d, dist, b.xyz, n[q]);
+                    w *= ism_visibility_at(s_c[j].w, b.w, -d, dist, b.xyz, n[q], pos[q] + u_origin);
                 }
 #else
                 float w = vpl_geometry_pi(d, n[q], b.xyz, a.w);  // 1/π at the end

@@ -168,7 +168,8 @@ void main() {
                 if (g <= 0.0) continue;
                 float dist = dot(d, d) * r;
 #if ISM
-                g *= ism_visibility_at(s_c[j].w, ism_basis_scale(b.xyz), -d, dist, b.xyz, n[q]);
+                g *= ism_visibility_at(s_c[j].w, ism_basis_scale(b.xyz), -d, dist, b.xyz, n[q],
+                                       x[q] + u_origin);
                 if (g <= 0.0) continue;
 #endif
                 vec4 c = s_c[j];

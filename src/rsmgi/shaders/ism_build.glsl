@@ -28,10 +28,19 @@ uniform int u_reuse_per;
 uniform int u_reuse_tiles_x;
 layout(r32f, binding = OUT_IMAGE_2) readonly uniform image2D u_previous;
 // The scene's largest triangles, drawn exactly (passes/occluders.py): three world vertices
-// each. Their texels' distance bits end in 1, the points' in 0 (ism_lookup.glsl).
+// and the plane each. Their texels' distance bits end in 1, the points' in 0 (ism_lookup.glsl).
 layout(std430, binding = ISM_WORLD_TRIANGLES_BINDING) readonly buffer WorldTriangles { vec4 world_triangles[]; };
 uniform int u_triangles;
 uniform float u_ray_offset;  // the rays start this far along the VPL's normal (m)
+// Which exact triangle made each exact texel, and which one beside it may hide what it
+// sees (name_occluders; the lookups ray cast them, ism_lookup.glsl), and the previous
+// build's, copied with its maps. While the triangles are cast, a texel
+// holds the distance's float bits less the sign (always 0), shifted up one, with the
+// triangle's index in their low u_id_bits bits, so that one atomic min keeps the nearest
+// hit and says whose it is (the distance keeps 24 − u_id_bits bits of mantissa).
+layout(rgba32ui, binding = OUT_IMAGE_3) writeonly uniform uimage2D u_ids;
+layout(rgba32ui, binding = OUT_IMAGE_4) readonly uniform uimage2D u_previous_ids;
+uniform int u_id_bits;
 #include "ism_splat_common.glsl"
 
 const int SIDE = ISM_BUILD_SIZE;  // the map's side (a power of two)
@@ -44,9 +53,9 @@ shared float s_up[(SIDE * SIDE) / 3 + 1];  // levels 1..log2(SIDE): SIDE²/4 + S
 // Pairs (near splats), or the chunk's exact triangles (ISM_TRI_FLOATS floats each).
 shared uint s_near[2 * ISM_NEAR_QUEUE];
 shared uint s_near_count;
-// Exact triangles of the chunk that reach the map: ((w - 1) | (h - 1) << 7, first item |
-// x0 << 20 | y0 << 26), items numbered in order of the slots; the count (high 11 bits)
-// and the items (low 21) advance in one atomic, so the first items ascend.
+// Exact triangles of the chunk that reach the map: ((w - 1) | (h - 1) << 7 | index << 14,
+// first item | x0 << 20 | y0 << 26), items numbered in order of the slots; the count
+// (high 11 bits) and the items (low 21) advance in one atomic, so the first items ascend.
 shared uvec2 s_tris[ISM_TRIANGLE_CHUNK];
 shared uint s_tri_count;
 
@@ -115,6 +124,7 @@ bool copy_previous(int i, ivec2 tile, int lid) {
     for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) {
         ivec2 p = ivec2(t % SIDE, t / SIDE);
         imageStore(u_out, tile + p, imageLoad(u_previous, from + p));
+        imageStore(u_ids, tile + p, imageLoad(u_previous_ids, from + p));
     }
     return true;
 }
@@ -315,14 +325,68 @@ bool load_triangle(int base, int lid, vec3 o, mat3 frame, out vec3 p0, out vec3 
                    out vec3 p2) {
     int tri = base + lid;
     bool has = lid < ISM_TRIANGLE_CHUNK && tri < u_triangles;
-    int k = has ? 3 * tri : 0;
+    int k = has ? ISM_TRIANGLE_VEC4S * tri : 0;
     p0 = frame * (world_triangles[k].xyz - o);
     p1 = frame * (world_triangles[k + 1].xyz - o);
     p2 = frame * (world_triangles[k + 2].xyz - o);
     return has;
 }
 
-void draw_triangles(IsmVpl v, int lid) {
+// A hit's distance (the middle of the bits it dropped for the triangle's index).
+float hit_distance(uint h) {
+    uint low = ~(~0u << u_id_bits);
+    return uintBitsToFloat((h & ~low | (low + 1u) >> 1) >> 1);
+}
+
+// After the exact triangles: each hit texel names in u_ids its own triangle and the
+// nearest three of its 8 neighbours' whose hits lie off its own triangle's plane (other
+// surfaces beside it, which may hide what it sees; ~0u: none), flagged in its distance's
+// bit 1, and the hits become distance bits ending in 1 (ism_lookup.glsl). The flags pass
+// through the near queue's memory, free until the points.
+void name_occluders(vec3 o, mat3 frame, ivec2 tile, int lid) {
+    uint low = ~(~0u << u_id_bits);
+    for (int t = lid; t < (SIDE * SIDE) / 32; t += ISM_BUILD_GROUP) s_near[t] = 0u;
+    barrier();
+    for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) {
+        uint h = s_map[t];
+        if (h == EMPTY) continue;
+        ivec2 p = ivec2(t % SIDE, t / SIDE);
+        vec4 plane = world_triangles[ISM_TRIANGLE_VEC4S * int(h & low) + 3];
+        vec3 normal = frame * plane.xyz;  // the VPL's frame, relative to o
+        float offset = plane.w - dot(plane.xyz, o);
+        uvec3 best = uvec3(EMPTY);  // the nearest three, of different triangles
+        for (int m = 0; m < 9; ++m) {
+            ivec2 q = p + ivec2(m % 3 - 1, m / 3 - 1);
+            if (m == 4 || any(lessThan(q, ivec2(0))) || any(greaterThan(q, ivec2(SIDE - 1)))) continue;
+            uint hq = s_map[q.y * SIDE + q.x];
+            if (hq >= best.z || any(equal(uvec3(hq & low), best & low))) continue;
+            float along = dot(normal, texel_ray(q));  // its own plane along q's ray:
+            if (along * offset > 0.0 && abs(hit_distance(hq) * along - offset) <= ISM_PLANE_EPS * abs(offset))
+                continue;  // q's hit lies in it
+            best = hq < best.x ? uvec3(hq, best.xy) : hq < best.y ? uvec3(best.x, hq, best.y)
+                                                               : uvec3(best.xy, hq);
+        }
+        uvec4 named = uvec4(h & low, best & low);
+        for (int k = 0; k < 3; ++k) if (best[k] == EMPTY) named[k + 1] = ~0u;
+        imageStore(u_ids, tile + p, named);
+        if (best.x != EMPTY) atomicOr(s_near[t >> 5], 1u << (t & 31));
+    }
+    barrier();
+    for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) {
+        uint h = s_map[t];
+        if (h == EMPTY) continue;
+        uint named = (s_near[t >> 5] >> (t & 31)) & 1u;
+        s_map[t] = floatBitsToUint(hit_distance(h)) & ~7u | named << 1 | 1u;
+    }
+    barrier();
+}
+
+// A hit at `dist` of triangle `index`, as a texel holds it while the triangles are cast.
+uint hit_bits(float dist, uint index) {
+    return (floatBitsToUint(dist) << 1 & ~0u << u_id_bits) | index;
+}
+
+void draw_triangles(IsmVpl v, ivec2 tile, int lid) {
     vec3 o = v.position + u_ray_offset * v.n;
     mat3 frame = transpose(mat3(v.t, v.b, v.n));  // world -> the VPL's frame
     for (int base = 0; base < u_triangles; base += ISM_TRIANGLE_CHUNK) {
@@ -337,7 +401,7 @@ void draw_triangles(IsmVpl v, int lid) {
                 int segments = (size.x + ISM_SEGMENT - 1) / ISM_SEGMENT;
                 uint old = atomicAdd(s_tri_count, (1u << 21) | uint(segments * size.y));
                 uint slot = old >> 21;
-                s_tris[slot] = uvec2(uint(size.x - 1) | uint(size.y - 1) << 7,
+                s_tris[slot] = uvec2(uint(size.x - 1) | uint(size.y - 1) << 7 | uint(base + lid) << 14,
                                      (old & 0x1fffffu) | uint(lo.x) << 20 | uint(lo.y) << 26);
                 for (int k = 0; k < 4; ++k) put_tri3(slot, 3 * k, cone[k]);
             }
@@ -358,14 +422,30 @@ void draw_triangles(IsmVpl v, int lid) {
             int x0 = corner.x + int(k % segments) * ISM_SEGMENT;
             int x1 = min(x0 + ISM_SEGMENT, corner.x + int(bw)) - 1;
             ivec2 span = row_span(a, y);
+            uint index = e.x >> 14;
             for (int x = max(x0, span.x); x <= min(x1, span.y); ++x) {
                 ivec2 q = ivec2(x, y);
                 float dist = triangle_hit(a, texel_ray(q));
-                if (dist > 0.0) atomicMin(s_map[q.y * SIDE + q.x], floatBitsToUint(dist) | 1u);
+                if (dist > 0.0) atomicMin(s_map[q.y * SIDE + q.x], hit_bits(dist, index));
             }
         }
         barrier();
     }
+    name_occluders(o, frame, tile, lid);
+}
+
+// Texel t as the atlas holds it: an exact texel with no point's among its 8 neighbours
+// (its lookups may trust a ray cast: ism_lookup.glsl) is flagged in bit 2.
+uint out_bits(int t) {
+    uint v = s_map[t];
+    if (!exact_texel(uintBitsToFloat(v))) return v;
+    ivec2 p = ivec2(t % SIDE, t / SIDE);
+    for (int m = 0; m < 9; ++m) {
+        ivec2 q = clamp(p + ivec2(m % 3 - 1, m / 3 - 1), ivec2(0), ivec2(SIDE - 1));
+        float w = uintBitsToFloat(s_map[q.y * SIDE + q.x]);
+        if (w >= 0.0 && !exact_texel(w)) return v;
+    }
+    return v | 4u;
 }
 
 void main() {
@@ -378,7 +458,7 @@ void main() {
     barrier();
     // 1. splat: far points at once (a texel each), near ones into the queue
     IsmVpl v = ism_vpl(i);
-    if (v.lit) draw_triangles(v, lid);
+    if (v.lit && u_triangles > 0) draw_triangles(v, tile, lid);
     // ISM_BUILD_UNROLL points a thread are read before any is splatted, so that the reads'
     // latency overlaps instead of stalling each splat in turn.
     const int STRIDE = ISM_BUILD_GROUP * ISM_BUILD_UNROLL;
@@ -432,6 +512,6 @@ void main() {
         barrier();
     }
     for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP)
-        imageStore(u_out, tile + ivec2(t % SIDE, t / SIDE), vec4(uintBitsToFloat(s_map[t])));
+        imageStore(u_out, tile + ivec2(t % SIDE, t / SIDE), vec4(uintBitsToFloat(out_bits(t))));
 }
 #endif

@@ -12,6 +12,15 @@ uniform bool u_ism_exact;
 uniform float u_ism_exact_rel;
 uniform float u_ism_exact_abs;
 uniform bool u_ism_exact_plane;  // they take the receiver-plane test
+// Or they are ray cast (u_ism_cast): the map names each exact texel's triangle and
+// an occluder beside it (ism_build.glsl, name_occluders), and the lookup casts the
+// receiver's own ray against those that may hide it.
+uniform bool u_ism_cast;
+uniform float u_ism_cast_margin;  // the cast ends this far (m) short of either end
+uniform usampler2D u_ism_ids;
+layout(std430, binding = ISM_LOOKUP_TRIANGLES_BINDING) readonly buffer IsmTriangles {
+    vec4 ism_triangles[];  // ISM_TRIANGLE_VEC4S each (passes/defines.py)
+};
 
 // The origin of VPL `index`'s map in the atlas, as a float that the gathers stage with
 // the VPL (tiles as tx + 4096·ty, exact below 2^24): the two integer divisions that find
@@ -20,11 +29,53 @@ float ism_tile_code(int index) {
     return float(index % u_ism_tiles_x + (index / u_ism_tiles_x) * ISM_TILE_CODE);
 }
 
-// d: from the VPL to x, of length dist. The paraboloid's uv = (d·t, d·b) / (|d| + d·n) is
-// paraboloid_encode of d/|d|, with one reciprocal and no normalisation.
-// basis_scale: ism_basis_scale(n), which a gather stages with the VPL.
+// Whether segment x + s·e, s in (lo, hi), meets exact triangle `index` or its quad
+// partner (passes/occluders.py: the texel that names one half is often beside a
+// receiver's ray through the other): their plane first, where most are left.
+bool ism_quad_meets(uint index, vec3 x, vec3 e, float lo, float hi) {
+    int k = ISM_TRIANGLE_VEC4S * int(index);
+    vec4 plane = ism_triangles[k + 3];
+    float across = dot(plane.xyz, e);
+    float s = (plane.w - dot(plane.xyz, x)) / across;  // ±inf or NaN if parallel: left
+    if (!(s > lo && s < hi)) return false;
+    vec3 h = x + s * e;
+    vec4 p0 = ism_triangles[k];
+    vec3 p1 = ism_triangles[k + 1].xyz, p2 = ism_triangles[k + 2].xyz;
+    if (dot(cross(p1 - p0.xyz, h - p0.xyz), plane.xyz) >= 0.0 &&
+        dot(cross(p2 - p1, h - p1), plane.xyz) >= 0.0 &&
+        dot(cross(p0.xyz - p2, h - p2), plane.xyz) >= 0.0) return true;
+    if (p0.w < 0.0) return false;
+    int m = ISM_TRIANGLE_VEC4S * int(p0.w);  // the partner: the same plane, facing alike
+    vec3 q0 = ism_triangles[m].xyz, q1 = ism_triangles[m + 1].xyz, q2 = ism_triangles[m + 2].xyz;
+    return dot(cross(q1 - q0, h - q0), plane.xyz) >= 0.0 &&
+           dot(cross(q2 - q1, h - q1), plane.xyz) >= 0.0 &&
+           dot(cross(q0 - q2, h - q2), plane.xyz) >= 0.0;
+}
+
+// Exact texel `texel`, its distance bits `bits`, for the receiver x at d from the VPL:
+// 0 if a triangle that it names lies on the segment between them, 1 if none does and
+// the map may be trusted, −1 if the depth tests must decide (a point's texel beside it).
+// `own`: the texel's centre ray met x's own plane (or nothing nearer than it), so its
+// triangle is x's surface, not cast; the triangle beside it is cast if it named one
+// (bit 1). The cast leaves out the segment's ends by a margin, where x's own triangle
+// and the VPL's lie: no exact surface shadows itself, and no depth bias is needed.
+float ism_exact_cast(ivec2 texel, uint bits, bool own, vec3 x, vec3 d, float dist) {
+    bool beside = (bits & 2u) != 0u;
+    if (own && !beside) return 1.0;
+    uvec4 named = texelFetch(u_ism_ids, texel, 0);
+    float lo = u_ism_cast_margin / dist, hi = 1.0 - lo;
+    for (int k = 1; beside && k < 4 && named[k] != ~0u; ++k)
+        if (ism_quad_meets(named[k], x, -d, lo, hi)) return 0.0;
+    if (own) return 1.0;
+    if (ism_quad_meets(named.x, x, -d, lo, hi)) return 0.0;
+    return (bits & 4u) != 0u ? 1.0 : -1.0;
+}
+
+// d: from the VPL to x (the receiver, world space), of length dist. The paraboloid's
+// uv = (d·t, d·b) / (|d| + d·n) is paraboloid_encode of d/|d|, with one reciprocal and
+// no normalisation. basis_scale: ism_basis_scale(n), which a gather stages with the VPL.
 float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, vec3 n,
-                        vec3 nx) {
+                        vec3 nx, vec3 x) {
     uint code = uint(tile_code);
     ivec2 tile = ivec2(code % uint(ISM_TILE_CODE), code / uint(ISM_TILE_CODE)) * u_ism_map_size;
     vec3 t, b;
@@ -36,8 +87,8 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
     bool exact = u_ism_exact && (floatBitsToUint(stored) & 1u) == 1u;
     float limit = stored * (1.0 + (exact ? u_ism_exact_rel : u_ism_bias_rel)) +
                   (exact ? u_ism_exact_abs : u_ism_bias_abs);
-    if (dist <= limit) return 1.0;
-    if (!(exact ? u_ism_exact_plane : u_ism_receiver_plane)) return 0.0;
+    if (dist <= limit && !(exact && u_ism_cast)) return 1.0;
+    if (!(exact ? u_ism_exact_plane || u_ism_cast : u_ism_receiver_plane)) return 0.0;
     // Far points mark a texel where they cover its centre (ism_splat_common.glsl), and
     // exact triangles are cast along it (ism_build.glsl), so the map holds the depth along
     // the centre's ray, and on a slanted receiver that differs from x's own by up to the
@@ -55,9 +106,19 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
     float along_c = 2.0 * (uc.x * dot(nx, t) + uc.y * dot(nx, b)) + (1.0 - r2) * dot(nx, n);
     // depth' = along_x · (1 + r²) / along_c ≤ limit, times along_c² > 0
     float product = along_x * along_c;
+    if (exact && u_ism_cast) {
+        // the centre's ray met x's own plane (or, where it does not meet it in front,
+        // nothing nearer than x), within ISM_PLANE_EPS of its depth
+        float plane = product > 0.0 ? along_x * (1.0 + r2) / along_c : dist;
+        bool own = stored >= (1.0 - ISM_PLANE_EPS) * plane;
+        float verdict = ism_exact_cast(texel, floatBitsToUint(stored), own, x, d, dist);
+        if (verdict >= 0.0) return verdict;
+        if (dist <= limit) return 1.0;  // a point's texel beside it: the depth tests
+        if (!u_ism_exact_plane) return 0.0;
+    }
     return product > 0.0 && product * (1.0 + r2) <= limit * along_c * along_c ? 1.0 : 0.0;
 }
 
-float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx) {
-    return ism_visibility_at(ism_tile_code(index), ism_basis_scale(n), d, dist, n, nx);
+float ism_visibility(int index, vec3 d, float dist, vec3 n, vec3 nx, vec3 x) {
+    return ism_visibility_at(ism_tile_code(index), ism_basis_scale(n), d, dist, n, nx, x);
 }

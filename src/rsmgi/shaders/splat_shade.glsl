@@ -25,7 +25,7 @@ void main() {
     vec3 e = vpl_irradiance(v, p.xyz, n, u_clamp2, u_clamp_cap2);
 #if ISM
     if (any(greaterThan(e, vec3(0.0))))
-        e *= ism_visibility(v_vpl, d, sqrt(dot(d, d)), v.normal.xyz, n);
+        e *= ism_visibility(v_vpl, d, sqrt(dot(d, d)), v.normal.xyz, n, p.xyz);
 #endif
     out_irradiance = vec4(e, 0.0);
 }

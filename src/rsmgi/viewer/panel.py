@@ -13,6 +13,7 @@ from ..settings import (
     GLOSSIES,
     INDIRECT_MODES,
     INDIRECT_SCALES,
+    ISM_EXACT_TESTS,
     ISM_QUALITIES,
     ISM_SIZES,
     ISM_SPLATS,
@@ -328,6 +329,7 @@ class Panel:
             self._combo("ism_size", c.ism_size, ISM_SIZES)
             self._combo("ism_points", c.ism_points, sorted({*ISM_POINTS, c.ism_points}))
             self._combo("ism_triangles", c.ism_triangles, sorted({*ISM_TRIANGLES, c.ism_triangles}))
+            self._combo("ism_exact", c.ism_exact, ISM_EXACT_TESTS)
             self._combo("ism_splat", c.ism_splat, ISM_SPLATS)
         self._combo("point_rsm", c.point_rsm, POINT_RSMS)
         self._combo("near_field", c.near_field, NEAR_FIELDS)
