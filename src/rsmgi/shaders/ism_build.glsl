@@ -339,13 +339,14 @@ float hit_distance(uint h) {
 }
 
 // After the exact triangles: each hit texel names in u_ids its own triangle and the
-// nearest three of its 8 neighbours' whose hits lie off its own triangle's plane (other
-// surfaces beside it, which may hide what it sees; ~0u: none), flagged in its distance's
-// bit 1, and the hits become distance bits ending in 1 (ism_lookup.glsl). The flags pass
-// through the near queue's memory, free until the points.
+// nearest three quads (passes/occluders.py) of its 8 neighbours' hits that lie off its
+// own triangle's plane (other surfaces beside it, which may hide what it sees; ~0u:
+// none), and the hits become distance bits ending in 1 (ism_lookup.glsl), with bit 1
+// set where it named one and bit 2 where it named every one. The flags pass through the
+// near queue's memory, free until the points.
 void name_occluders(vec3 o, mat3 frame, ivec2 tile, int lid) {
     uint low = ~(~0u << u_id_bits);
-    for (int t = lid; t < (SIDE * SIDE) / 32; t += ISM_BUILD_GROUP) s_near[t] = 0u;
+    for (int t = lid; t < (SIDE * SIDE) / 16; t += ISM_BUILD_GROUP) s_near[t] = 0u;
     barrier();
     for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) {
         uint h = s_map[t];
@@ -354,29 +355,44 @@ void name_occluders(vec3 o, mat3 frame, ivec2 tile, int lid) {
         vec4 plane = world_triangles[ISM_TRIANGLE_VEC4S * int(h & low) + 3];
         vec3 normal = frame * plane.xyz;  // the VPL's frame, relative to o
         float offset = plane.w - dot(plane.xyz, o);
-        uvec3 best = uvec3(EMPTY);  // the nearest three, of different triangles
+        uvec3 best = uvec3(EMPTY);  // the nearest three, of different quads
+        uvec3 ids = uvec3(~0u);  // theirs, and their partners' ~0u = none
+        uvec3 partners = uvec3(~0u);
+        bool complete = true;  // every quad beside it named
         for (int m = 0; m < 9; ++m) {
             ivec2 q = p + ivec2(m % 3 - 1, m / 3 - 1);
             if (m == 4 || any(lessThan(q, ivec2(0))) || any(greaterThan(q, ivec2(SIDE - 1)))) continue;
-            uint hq = s_map[q.y * SIDE + q.x];
-            if (hq >= best.z || any(equal(uvec3(hq & low), best & low))) continue;
+            uint hq = s_map[q.y * SIDE + q.x], id = hq & low;
+            if (hq == EMPTY || any(equal(uvec3(id), ids)) || any(equal(uvec3(id), partners))) continue;
             float along = dot(normal, texel_ray(q));  // its own plane along q's ray:
             if (along * offset > 0.0 && abs(hit_distance(hq) * along - offset) <= ISM_PLANE_EPS * abs(offset))
                 continue;  // q's hit lies in it
-            best = hq < best.x ? uvec3(hq, best.xy) : hq < best.y ? uvec3(best.x, hq, best.y)
-                                                               : uvec3(best.xy, hq);
+            if (best.z != EMPTY) {  // a fourth quad
+                complete = false;
+                if (hq >= best.z) continue;
+            }
+            float w = world_triangles[ISM_TRIANGLE_VEC4S * int(id)].w;
+            uint partner = w >= 0.0 ? uint(w) : ~0u;
+            int at = hq < best.x ? 0 : hq < best.y ? 1 : 2;
+            for (int k = 2; k > at; --k) {
+                best[k] = best[k - 1];
+                ids[k] = ids[k - 1];
+                partners[k] = partners[k - 1];
+            }
+            best[at] = hq;
+            ids[at] = id;
+            partners[at] = partner;
         }
-        uvec4 named = uvec4(h & low, best & low);
-        for (int k = 0; k < 3; ++k) if (best[k] == EMPTY) named[k + 1] = ~0u;
-        imageStore(u_ids, tile + p, named);
-        if (best.x != EMPTY) atomicOr(s_near[t >> 5], 1u << (t & 31));
+        imageStore(u_ids, tile + p, uvec4(h & low, ids));
+        uint flags = (best.x != EMPTY ? 1u : 0u) | (complete ? 2u : 0u);
+        atomicOr(s_near[t >> 4], flags << 2 * (t & 15));
     }
     barrier();
     for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) {
         uint h = s_map[t];
         if (h == EMPTY) continue;
-        uint named = (s_near[t >> 5] >> (t & 31)) & 1u;
-        s_map[t] = floatBitsToUint(hit_distance(h)) & ~7u | named << 1 | 1u;
+        uint flags = (s_near[t >> 4] >> 2 * (t & 15)) & 3u;
+        s_map[t] = floatBitsToUint(hit_distance(h)) & ~7u | flags << 1 | 1u;
     }
     barrier();
 }
@@ -434,18 +450,18 @@ void draw_triangles(IsmVpl v, ivec2 tile, int lid) {
     name_occluders(o, frame, tile, lid);
 }
 
-// Texel t as the atlas holds it: an exact texel with no point's among its 8 neighbours
-// (its lookups may trust a ray cast: ism_lookup.glsl) is flagged in bit 2.
+// Texel t as the atlas holds it: an exact texel keeps bit 2 (its lookups may trust a ray
+// cast: ism_lookup.glsl) only if no point's texel is among its 8 neighbours either.
 uint out_bits(int t) {
     uint v = s_map[t];
-    if (!exact_texel(uintBitsToFloat(v))) return v;
+    if (!exact_texel(uintBitsToFloat(v)) || (v & 4u) == 0u) return v;
     ivec2 p = ivec2(t % SIDE, t / SIDE);
     for (int m = 0; m < 9; ++m) {
         ivec2 q = clamp(p + ivec2(m % 3 - 1, m / 3 - 1), ivec2(0), ivec2(SIDE - 1));
         float w = uintBitsToFloat(s_map[q.y * SIDE + q.x]);
-        if (w >= 0.0 && !exact_texel(w)) return v;
+        if (w >= 0.0 && !exact_texel(w)) return v & ~4u;
     }
-    return v | 4u;
+    return v;
 }
 
 void main() {
