@@ -12,10 +12,14 @@ set -eu
 out=$1
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 date -u
-for t in s16 h ids tree s8 s32 s64 m4 s16 ids; do
-  p=$PWD/.v_$t/src
-  [ "$t" = tree ] && p=$PWD/src
-  echo "== $t"
-  PYTHONPATH=$p:$PYTHONPATH python3 bench/experiments/proxy_cost.py "$out/pc_$t" \
-    --cases "atrium default,lowpoly,cornell,shelf" --frames 20 2>&1 | grep "^|"
-done
+run() {  # tree, cases
+  p=$PWD/.v_$1/src
+  [ "$1" = tree ] && p=$PWD/src
+  echo "== $1"
+  PYTHONPATH=$p:$PYTHONPATH python3 bench/experiments/proxy_cost.py "$out/pc_$1_$3" \
+    --cases "$2" --frames 20 2>&1 | grep "^|"
+}
+main="atrium default,lowpoly all 64,cornell default,shelf default"
+for t in s16 ids tree h; do run $t "$main" a; done
+for t in s16 ids; do run $t "$main" b; done
+for t in s8 s32 s64 m4 s16; do run $t "lowpoly all 64,cornell 64" c; done

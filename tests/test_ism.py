@@ -618,20 +618,23 @@ def test17_points_cover_only_the_other_triangles_and_fill_only_their_own_holes(c
     assert ctx.error == "GL_NO_ERROR"
 
 
-def test18_the_band_above_a_thin_board_gets_its_exact_light(ctx):
+@pytest.mark.parametrize(("test", "leak"), [("depth", 4.5), ("cast", 1.1)])
+def test18_the_band_above_a_thin_board_gets_its_exact_light(ctx, test, leak):
     """Issue 11's band: on `shelf`, the wall's 10 cm just above the 3 cm board. Where the
     floor's VPLs reach it past the board's edge (docs/validation.md's band: its pixels
     with light), the light is within 5% of the same VPLs' light with ray-cast visibility
     (points only: 1.14×), and the image's mean within 4%. Where the board hides it from
-    every VPL the light leaks through texels whose centre sees the wall below the board
-    (the receiver-plane test takes it for the wall's own): over the whole band the light
-    is 3.0× the exact (points only: 6.6×, measured at 96²), below 4.5× here."""
+    every VPL the depth test leaks through texels whose centre sees the wall below the
+    board (the receiver-plane test takes it for the wall's own): over the whole band the
+    light is 2.99× the exact (points only: 6.6× at 96²), below 4.5× here. `--ism-exact
+    cast` casts the wall's receivers against the board that the texels beside theirs
+    name: 1.049× (measured), below 1.1×."""
     from helpers import vpl_clamp2
     from rsmgi.passes.stage import CLAMP_CAP
     from rsmgi.reference.raycast import scene_triangles, vpl_irradiance
 
     scene = load("shelf")
-    settings = RenderSettings(width=64, height=64, vpls=256, visibility="ism")
+    settings = RenderSettings(width=64, height=64, vpls=256, visibility="ism", ism_exact=test)
     with Renderer(ctx, settings, scene=scene) as r:
         r.render_frame(scene)
         ours = read_texture(r.frame["irradiance-far"]).astype(np.float64).mean(-1)
@@ -647,7 +650,7 @@ def test18_the_band_above_a_thin_board_gets_its_exact_light(ctx):
     lit = band & (exact > 0.02 * exact[cover].mean())
     assert lit.sum() > 20 and (band & ~lit).sum() > 20
     assert ours[lit].sum() / exact[lit].sum() < 1.05
-    assert ours[band].sum() / exact[band].sum() < 4.5
+    assert ours[band].sum() / exact[band].sum() < leak
     assert abs(ours[cover].sum() / exact[cover].sum() - 1) < 0.04
     assert ctx.error == "GL_NO_ERROR"
 
@@ -775,3 +778,165 @@ def test22_a_pool_whose_draw_fails_after_the_triangles_is_drawn_on_the_next_fram
         r.render_frame(scene)
         assert calls == [0, 1] and pool.current(scene) and pool.total > 0
     assert ctx.error == "GL_NO_ERROR"
+
+
+def far_against_exact(ctx, name: str, size: int, vpls: int, gather: str, **settings) -> tuple:
+    """The VPLs' light before the near field (`irradiance-far`) with `--visibility ism` and
+    `settings`, and the same VPLs' light with ray-cast visibility, over the covered pixels;
+    `gather`: the indirect stage's class."""
+    from helpers import vpl_clamp2
+    from rsmgi.passes.stage import CLAMP_CAP
+    from rsmgi.reference.raycast import scene_triangles, vpl_irradiance
+
+    scene = load(name)
+    settings = RenderSettings(width=size, height=size, vpls=vpls, visibility="ism", **settings)
+    with Renderer(ctx, settings, scene=scene) as r:
+        assert type(r.stage("indirect")).__name__ == gather
+        r.render_frame(scene)
+        ours = read_texture(r.frame["irradiance-far"]).astype(np.float64).mean(-1)
+        gb = gbuffer_arrays(r)
+        found = r.frame.vpls.read()
+    cover = gb["covered"]
+    d_min2 = vpl_clamp2(found, cap=CLAMP_CAP * scene.bounding_sphere()[1])
+    exact = vpl_irradiance(gb["position"][cover], gb["normal"][cover], found, d_min2,
+                           scene_triangles(scene)).mean(-1)  # fmt: skip
+    return ours[cover], exact
+
+
+@pytest.mark.parametrize(
+    ("indirect", "glossy", "gather"),
+    [("tiled", "auto", "TiledGather"), ("splat", "auto", "SphereSplat"),
+     ("tiled", "on", "GlossyDiffuseGather")],
+)  # fmt: skip
+def test23_cast_lookups_give_cornells_exact_visibility(ctx, indirect, glossy, gather):
+    """Every triangle of `cornell` is exact: `--ism-exact cast` ray casts each receiver
+    against the triangles its texel names, so its light is the same VPLs' light with
+    ray-cast visibility to within a few % per pixel (the 99th percentile of the error,
+    measured 4.8%, below 10%) where the depth test's is 38% off (above 20%: at every
+    junction and contact); the means within 1% (measured 1.0008 and 0.9946). At each
+    lookup site that takes the receivers' world positions: gather.glsl, splat_shade.glsl
+    and glossy.glsl."""
+    errors = {}
+    for test in ("depth", "cast"):
+        ours, exact = far_against_exact(ctx, "cornell", 48, 64, indirect=indirect,
+                                        glossy=glossy, ism_exact=test, gather=gather)  # fmt: skip
+        lit = exact > 0.02 * exact.mean()
+        errors[test] = np.quantile(np.abs(ours - exact)[lit] / exact[lit], 0.99)
+        assert abs(ours.sum() / exact.sum() - 1) < 0.01, test
+    assert errors["cast"] < 0.1 and errors["depth"] > 0.2, errors
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test24_cast_lookups_at_the_bounce(ctx):
+    """The bounce stage (bounce.glsl) casts its candidates' rays too: on `cornell` with a
+    second bounce, `cast` lights a little more than the depth test, which over-shadows
+    at junctions (measured 1.0066×), and finitely."""
+    images = {}
+    for test in ("depth", "cast"):
+        settings = RenderSettings(width=48, height=48, vpls=64, visibility="ism", bounces=2,
+                                  indirect="tiled", ism_exact=test)  # fmt: skip
+        scene = load("cornell")
+        with Renderer(ctx, settings, scene=scene) as r:
+            r.render_frame(scene)
+            images[test] = r.read("indirect")
+    assert np.isfinite(images["cast"]).all()
+    ratio = images["cast"].mean() / images["depth"].mean()
+    assert 1.0 < ratio < 1.02, ratio
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def test25_exact_texels_name_the_triangle_their_centre_ray_hits(ctx):
+    """The ids atlas (ism_build.glsl): each exact texel names the triangle that a brute-
+    force cast of its centre's ray hits first (where the nearest two hits are apart by
+    more than the distance's kept bits), and the triangles it names beside it are its
+    neighbours' own, of other planes."""
+    from rsmgi.reference.raycast import scene_triangles
+
+    scene = random_triangles_scene(150)
+    settings = RenderSettings(width=32, height=32, vpls=16, visibility="ism", ism_size=16)
+    with Renderer(ctx, settings, scene=scene) as r:
+        r.render_frame(scene)
+        stage = r.stage("ism")
+        size, tiles_x = 16, r.frame["ism"].tiles_x
+        w, h = stage.ids.size
+        ids = np.frombuffer(stage.ids.read(), np.uint32).reshape(h, w, 4)
+        depth = read_texture(stage.depth, 1).reshape(h, w)
+        vpls = r.frame.vpls.read()
+        order = [tri for _, n, first in stage.triangles.meshes for tri in range(first, first + n)]
+        world = np.frombuffer(stage.triangles.world.read(), np.float32)
+        world = world[: ISM_TRIANGLE_VEC4S * 4 * len(order)].reshape(-1, ISM_TRIANGLE_VEC4S, 4)
+        offset = 0.5 * stage.exact_abs
+    tris = world[:, :3, :3].astype(np.float64)
+    assert len(tris) == len(scene_triangles(scene))
+    checked = 0
+    for i in range(16):
+        ty, tx = divmod(i, tiles_x)
+        block = (slice(ty * size, (ty + 1) * size), slice(tx * size, (tx + 1) * size))
+        d, named = depth[block], ids[block]
+        hits = first_two_hits(tris, vpls["position"][i], vpls["normal"][i], size, offset)
+        exact = (d >= 0) & ((d.view(np.uint32) & 1) == 1)
+        clear = exact & (hits[..., 1, 0] > hits[..., 0, 0] * 1.001)
+        np.testing.assert_array_equal(
+            named[..., 0][clear], hits[..., 0, 1][clear].astype(np.uint32)
+        )
+        checked += clear.sum()
+        for y, x in zip(*np.nonzero(exact), strict=True):
+            around = named[max(y - 1, 0) : y + 2, max(x - 1, 0) : x + 2, 0].ravel()
+            for k in named[y, x, 1:]:
+                assert k == 0xFFFFFFFF or k in around
+    assert checked > 500
+    assert ctx.error == "GL_NO_ERROR"
+
+
+def first_two_hits(tris: np.ndarray, p, n, size: int, offset: float) -> np.ndarray:
+    """Along each texel centre's ray of a VPL's map (ray_cast_maps' rays): the nearest two
+    hits as (distance, triangle index), inf where fewer; (size, size, 2, 2)."""
+    st = (np.stack(np.meshgrid(np.arange(size), np.arange(size)), -1) + 0.5) / size
+    uv = st * 2 - 1
+    r2 = (uv**2).sum(-1)
+    w = np.concatenate([2 * uv, (1 - r2)[..., None]], -1) / (1 + r2)[..., None]
+    w[..., 2] = np.maximum(w[..., 2], 0)
+    w /= np.linalg.norm(w, axis=-1, keepdims=True)
+    t, b = ism_basis(n)
+    d = (w[..., :1] * t + w[..., 1:2] * b + w[..., 2:] * n).reshape(-1, 1, 3)
+    v0 = tris[:, 0] - (p + offset * n)
+    e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
+    h = np.cross(d, e2)
+    det = (e1 * h).sum(-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1 / det
+        u = (-v0 * h).sum(-1) * inv
+        q = np.cross(e1, v0)
+        v = (d * q).sum(-1) * inv
+        dist = (e2 * q).sum(-1) * inv
+        hit = (np.abs(det) > 1e-20) & (u >= 0) & (v >= 0) & (u + v <= 1) & (dist > 0)
+    dist = np.where(hit, dist, np.inf)
+    first = np.argsort(dist, axis=1)[:, :2]
+    out = np.stack([np.take_along_axis(dist, first, 1), first.astype(np.float64)], -1)
+    return out.reshape(size, size, 2, 2)
+
+
+def test26_quads_pair_the_triangles_that_share_their_longest_edge_in_one_plane():
+    """quad_partners (passes/occluders.py): a box's faces pair up, a bent or flipped
+    neighbour is no partner, and a lone triangle has none."""
+    from rsmgi.passes.occluders import quad_partners
+
+    square = np.array([[[0, 0, 0], [1, 0, 0], [1, 1, 0]], [[0, 0, 0], [1, 1, 0], [0, 1, 0]]], float)
+    np.testing.assert_array_equal(quad_partners(square), [1, 0])
+    bent = square.copy()
+    bent[1, 2, 2] = 0.5  # the second half out of the plane
+    np.testing.assert_array_equal(quad_partners(bent), [-1, -1])
+    flipped = square.copy()
+    flipped[1] = flipped[1, ::-1]  # facing the other way
+    np.testing.assert_array_equal(quad_partners(flipped), [-1, -1])
+    # a fan of three in one plane: the middle one pairs across its longer shared edge
+    fan = np.array([[[0, 0, 0], [2, 0, 0], [2, 1, 0]], [[0, 0, 0], [2, 1, 0], [0, 3, 0]],
+                    [[0, 0, 0], [0, 3, 0], [-1, 1, 0]]], float)  # fmt: skip
+    partners = quad_partners(fan)
+    assert partners[1] == 2 and partners[0] == 1 and partners[2] == 1
+    assert quad_partners(square[:1]).tolist() == [-1]
+    from rsmgi.scene import box
+
+    b = box((1.0, 2.0, 3.0), Material((0.5, 0.5, 0.5)))
+    p = quad_partners(b.positions[b.indices].astype(np.float64))
+    assert (p >= 0).all() and (p[p] == np.arange(len(p))).all()
