@@ -883,7 +883,7 @@ def test25_exact_texels_name_the_triangle_their_centre_ray_hits(ctx):
         for y, x in zip(*np.nonzero(exact), strict=True):
             around = named[max(y - 1, 0) : y + 2, max(x - 1, 0) : x + 2, 0].ravel()
             for k in named[y, x, 1:]:
-                assert k == 0xFFFFFFFF or k in around
+                assert k == 0xFFFFFFFF or k & 0x7FFFFFFF in around  # bit 31: in front
     assert checked > 500
     assert ctx.error == "GL_NO_ERROR"
 

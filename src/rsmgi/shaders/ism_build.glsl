@@ -341,9 +341,10 @@ float hit_distance(uint h) {
 // After the exact triangles: each hit texel names in u_ids its own triangle and the
 // nearest three quads (passes/occluders.py) of its 8 neighbours' hits that lie off its
 // own triangle's plane (other surfaces beside it, which may hide what it sees; ~0u:
-// none), and the hits become distance bits ending in 1 (ism_lookup.glsl), with bit 1
-// set where it named one and bit 2 where it named every one. The flags pass through the
-// near queue's memory, free until the points.
+// none; bit 31 set where it lies in front of that plane), and the hits become distance
+// bits ending in 1 (ism_lookup.glsl), with bit 1 set where it named one and bit 2 where
+// it named every one. The flags pass through the near queue's memory, free until the
+// points.
 void name_occluders(vec3 o, mat3 frame, ivec2 tile, int lid) {
     uint low = ~(~0u << u_id_bits);
     for (int t = lid; t < (SIDE * SIDE) / 16; t += ISM_BUILD_GROUP) s_near[t] = 0u;
@@ -363,7 +364,8 @@ void name_occluders(vec3 o, mat3 frame, ivec2 tile, int lid) {
             ivec2 q = p + ivec2(m % 3 - 1, m / 3 - 1);
             if (m == 4 || any(lessThan(q, ivec2(0))) || any(greaterThan(q, ivec2(SIDE - 1)))) continue;
             uint hq = s_map[q.y * SIDE + q.x], id = hq & low;
-            if (hq == EMPTY || any(equal(uvec3(id), ids)) || any(equal(uvec3(id), partners))) continue;
+            if (hq == EMPTY || any(equal(uvec3(id), ids & 0x7fffffffu)) || any(equal(uvec3(id), partners)))
+                continue;
             float along = dot(normal, texel_ray(q));  // its own plane along q's ray:
             if (along * offset > 0.0 && abs(hit_distance(hq) * along - offset) <= ISM_PLANE_EPS * abs(offset))
                 continue;  // q's hit lies in it
@@ -373,6 +375,9 @@ void name_occluders(vec3 o, mat3 frame, ivec2 tile, int lid) {
             }
             float w = world_triangles[ISM_TRIANGLE_VEC4S * int(id)].w;
             uint partner = w >= 0.0 ? uint(w) : ~0u;
+            // in front of its plane (or where q's ray does not meet it): it may hide that
+            // plane's receivers, flagged in bit 31 of the name
+            bool front = along * offset <= 0.0 || hit_distance(hq) < offset / along;
             int at = hq < best.x ? 0 : hq < best.y ? 1 : 2;
             for (int k = 2; k > at; --k) {
                 best[k] = best[k - 1];
@@ -380,7 +385,7 @@ void name_occluders(vec3 o, mat3 frame, ivec2 tile, int lid) {
                 partners[k] = partners[k - 1];
             }
             best[at] = hq;
-            ids[at] = id;
+            ids[at] = id | (front ? 0x80000000u : 0u);
             partners[at] = partner;
         }
         imageStore(u_ids, tile + p, uvec4(h & low, ids));

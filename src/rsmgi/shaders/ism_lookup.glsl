@@ -64,8 +64,11 @@ float ism_exact_cast(ivec2 texel, uint bits, bool own, vec3 x, vec3 d, float dis
     if (own && !beside) return 1.0;
     uvec4 named = texelFetch(u_ism_ids, texel, 0);
     float lo = u_ism_cast_margin / dist, hi = 1.0 - lo;
+    // x on the texel's own plane: only what lies in front of it (bit 31) can hide it
+    uint need = own ? 0x80000000u : 0u;
     for (int k = 1; beside && k < 4 && named[k] != ~0u; ++k)
-        if (ism_quad_meets(named[k], x, -d, lo, hi)) return 0.0;
+        if ((named[k] & need) == need && ism_quad_meets(named[k] & 0x7fffffffu, x, -d, lo, hi))
+            return 0.0;
     if (own) return 1.0;
     if (ism_quad_meets(named.x, x, -d, lo, hi)) return 0.0;
     return (bits & 4u) != 0u ? 1.0 : -1.0;
