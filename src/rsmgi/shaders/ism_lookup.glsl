@@ -90,7 +90,11 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
     bool exact = u_ism_exact && (floatBitsToUint(stored) & 1u) == 1u;
     float limit = stored * (1.0 + (exact ? u_ism_exact_rel : u_ism_bias_rel)) +
                   (exact ? u_ism_exact_abs : u_ism_bias_abs);
-    if (dist <= limit && !(exact && u_ism_cast)) return 1.0;
+    bool casts = exact && u_ism_cast;
+    if (dist <= limit && !casts) return 1.0;
+    // cast, but nothing named beside it and its hit no nearer than x: x's own surface
+    uint bits = floatBitsToUint(stored);
+    if (casts && (bits & 2u) == 0u && stored >= (1.0 - ISM_PLANE_EPS) * dist) return 1.0;
     if (!(exact ? u_ism_exact_plane || u_ism_cast : u_ism_receiver_plane)) return 0.0;
     // Far points mark a texel where they cover its centre (ism_splat_common.glsl), and
     // exact triangles are cast along it (ism_build.glsl), so the map holds the depth along
@@ -109,12 +113,12 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
     float along_c = 2.0 * (uc.x * dot(nx, t) + uc.y * dot(nx, b)) + (1.0 - r2) * dot(nx, n);
     // depth' = along_x · (1 + r²) / along_c ≤ limit, times along_c² > 0
     float product = along_x * along_c;
-    if (exact && u_ism_cast) {
+    if (casts) {
         // the centre's ray met x's own plane (or, where it does not meet it in front,
         // nothing nearer than x), within ISM_PLANE_EPS of its depth
         float plane = product > 0.0 ? along_x * (1.0 + r2) / along_c : dist;
         bool own = stored >= (1.0 - ISM_PLANE_EPS) * plane;
-        float verdict = ism_exact_cast(texel, floatBitsToUint(stored), own, x, d, dist);
+        float verdict = ism_exact_cast(texel, bits, own, x, d, dist);
         if (verdict >= 0.0) return verdict;
         if (dist <= limit) return 1.0;  // a point's texel beside it: the depth tests
         if (!u_ism_exact_plane) return 0.0;
