@@ -853,7 +853,8 @@ def test25_exact_texels_name_the_triangle_their_centre_ray_hits(ctx):
     from rsmgi.reference.raycast import scene_triangles
 
     scene = random_triangles_scene(150)
-    settings = RenderSettings(width=32, height=32, vpls=16, visibility="ism", ism_size=16)
+    settings = RenderSettings(width=32, height=32, vpls=16, visibility="ism", ism_size=16,
+                              ism_exact="cast")  # fmt: skip
     with Renderer(ctx, settings, scene=scene) as r:
         r.render_frame(scene)
         stage = r.stage("ism")

@@ -132,7 +132,8 @@ class BuildConfig:
         "depth", "how the ISM lookups test a receiver at an exact triangle's texel: depth (the "
         "texel's centre depth, with biases) or cast (the receiver's own ray against the "
         "triangles that the texel and its neighbours name: no light past thin boards or "
-        "into contact corners, no bias; docs/technique.md)", ISM_EXACT_TESTS,
+        "into contact corners, no bias; about 4x the gather on an H200; docs/technique.md)",
+        ISM_EXACT_TESTS,
     )  # fmt: skip
     ism_size: int | None = setting(
         None, "side of each VPL's paraboloid map (default: --ism-quality's)", ISM_SIZES

@@ -60,7 +60,7 @@ class Bounce(Stage):
         super().__init__(ctx, spec)
         self.k, self.budget = k, first
         self.candidates = min(CANDIDATES_PER_VPL * first, MAX_CANDIDATES)
-        ism = {"ISM": int(self.has("ism"))}
+        ism = self.ism_defines()
         self.progs = {
             name: compute(ctx, "bounce.glsl", {**DEFINES, **ism, "BOUNCE_KERNEL": value})
             for name, value in BOUNCE_KERNELS.items()

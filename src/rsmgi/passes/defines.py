@@ -188,6 +188,7 @@ DEFINES: dict[str, int | float | str] = {
     "PRESENT_NORMAL": PRESENT_NORMAL,
     "PRESENT_GRAY": PRESENT_GRAY,
     "ISM": 0,  # 1 in the indirect programs that read the imperfect shadow maps
+    "ISM_CAST": 0,  # 1 where they and the ISM build cast exact texels (--ism-exact cast)
     "ADD": 0,  # 1: the interleave filter adds a second image after filtering
     "COMPACT": 0,  # 1: the gather and filter read the compact G-buffer (passes/compact.py),
     "COMPACT_K": 1,  # de-interleaved for K

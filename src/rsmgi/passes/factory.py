@@ -342,6 +342,9 @@ def plan(config: BuildConfig) -> tuple[list[StageSpec], list[StageSpec]]:
     # The radiance is a view (made when read): views that read it come after it.
     views.insert(0, _spec(CombinedView, "combined-view", compose, _same("combined"), **lighting))
     views.append(_spec(IndirectView, "indirect-view", indirect, _same("indirect"), **size))
+    if config.visibility == "ism" and config.ism_exact == "cast":  # the lookups' variant
+        frame, views = ([dataclasses.replace(s, ism_cast="ism" in s.inputs) for s in specs]
+                        for specs in (frame, views))  # fmt: skip
     check(frame, views)
     return frame, views
 

@@ -122,7 +122,7 @@ class TiledGather(Stage):
             "TILE_Y": ty,
             "PIXELS": px,
             "OUT_FORMAT": "rgba16f" if k > 1 else "rgba32f",
-            "ISM": int(self.has("ism")),  # visibility: one fact, the stage's `ism` input
+            **self.ism_defines(),  # visibility: one fact, the stage's `ism` input
             # --glossy-scale 0.5: glossy receivers left 0 (their light is gathered at half
             # resolution, passes/glossy.py GlossyDeltaGather)
             "SKIP_GLOSSY": int(skip_glossy),

@@ -57,7 +57,7 @@ class GlossyGather(Stage):
             "OUT_FORMAT": "rgba16f" if k > 1 else "rgba32f",  # K > 1: read by the filter alone
             # the largest value written: half floats overflow to infinity above 65504
             "OUT_MAX": "65504.0" if k > 1 else "3.0e38",
-            "ISM": int(self.has("ism")),
+            **self.ism_defines(),
             "DIFFUSE": int("irradiance" in self.makes),
             "DELTA": int(self.delta),
         }

@@ -109,8 +109,6 @@ class IsmAtlas:
 
     def uniforms(self) -> dict:
         return {
-            "u_ism_cast": self.cast_exact,
-            "u_ism_cast_margin": self.cast_margin,
             "u_ism_map_size": self.map_size,
             "u_ism_tiles_x": self.tiles_x,
             "u_ism_bias_rel": self.bias_rel,
@@ -126,8 +124,10 @@ class IsmAtlas:
         """Set a looking-up program's uniforms and bind the depths; returns the textures
         it must bind as well."""
         set_uniforms(prog, self.uniforms())
-        if self.triangles is not None:
-            self.triangles.bind_to_storage_buffer(ISM_LOOKUP_TRIANGLES_BINDING)
+        if not self.cast_exact:
+            return {"u_ism": self.texture}
+        set_uniforms(prog, {"u_ism_cast_margin": self.cast_margin})
+        self.triangles.bind_to_storage_buffer(ISM_LOOKUP_TRIANGLES_BINDING)
         return {"u_ism": self.texture, "u_ism_ids": self.ids}
 
 
@@ -196,12 +196,17 @@ class IsmStage(Stage):
             self.prog_build = compute(
                 ctx,
                 "ism_build.glsl",
-                {**DEFINES, "ISM_BUILD_SIZE": map_size, "ISM_BUILD_UNROLL": build_unroll(ctx)},
+                {
+                    **DEFINES,
+                    "ISM_BUILD_SIZE": map_size,
+                    "ISM_BUILD_UNROLL": build_unroll(ctx),
+                    "ISM_CAST": int(cast_exact),
+                },
             )
         else:  # the multi-pass build splats into this, then pull-pushes into `depth`
             self.atlas = ctx.texture(size, 1, dtype="u4")
-        # which triangle made each exact texel (only the fused build has them)
-        self.ids = ctx.texture(size if self.fused else (1, 1), 4, dtype="u4")
+        # the triangles each exact texel names (the fused build's, with --ism-exact cast)
+        self.ids = ctx.texture(size if self.fused and cast_exact else (1, 1), 4, dtype="u4")
         self.ids.filter = (moderngl.NEAREST, moderngl.NEAREST)
         # Only the fused build draws exact triangles (the others splat points only).
         self.triangles = LargeTriangles(ctx, triangles if self.fused else 0)
@@ -254,8 +259,9 @@ class IsmStage(Stage):
             exact = {
                 "u_triangles": count,
                 "u_ray_offset": 0.5 * self.exact_abs,
-                "u_id_bits": id_bits(self.triangles.budget),  # the same maps for any count
             }
+            if self.cast_exact:  # the same maps for any count
+                exact["u_id_bits"] = id_bits(self.triangles.budget)
             self._build({**uniforms, **exact, **self._reuse(f, vpls)}, vpls.count)
         else:
             self._splat(uniforms, per_vpl, vpls.count)

@@ -91,7 +91,7 @@ class SphereSplat(Stage):
         self.background = BackgroundClear(ctx)
         self.fbo: moderngl.Framebuffer | None = None
         self._depth_glo = None
-        self._build_program({**DEFINES, "ISM": int(self.has("ism"))})
+        self._build_program({**DEFINES, **self.ism_defines()})
 
     def _build_program(self, defines: dict) -> None:
         self.prog = program(self.ctx, "splat.glsl", defines=defines)

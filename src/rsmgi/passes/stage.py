@@ -132,6 +132,10 @@ class StageSpec:
     inputs: dict[str, str]
     outputs: dict[str, Output]
     options: dict = field(default_factory=dict)
+    # --ism-exact cast: the stage's ISM lookups ray cast exact texels (ism_lookup.glsl),
+    # compiled in only where they do (the code costs a gather without them 0.3 ms on the
+    # H200, docs/benchmarks.md)
+    ism_cast: bool = False
 
 
 class Stage:
@@ -150,6 +154,11 @@ class Stage:
 
     def has(self, role: str) -> bool:
         return role in self.spec.inputs
+
+    def ism_defines(self) -> dict[str, int]:
+        """The defines of a program that looks up the `ism` input if the stage has one."""
+        ism = self.has("ism")
+        return {"ISM": int(ism), "ISM_CAST": int(ism and self.spec.ism_cast)}
 
     def get(self, f: FrameState, role: str) -> Any:
         return f[self.spec.inputs[role]]

@@ -38,9 +38,12 @@ uniform float u_ray_offset;  // the rays start this far along the VPL's normal (
 // holds the distance's float bits less the sign (always 0), shifted up one, with the
 // triangle's index in their low u_id_bits bits, so that one atomic min keeps the nearest
 // hit and says whose it is (the distance keeps 24 − u_id_bits bits of mantissa).
+// Only with ISM_CAST (--ism-exact cast); otherwise a hit is its distance's bits | 1.
+#if ISM_CAST
 layout(rgba32ui, binding = OUT_IMAGE_3) writeonly uniform uimage2D u_ids;
 layout(rgba32ui, binding = OUT_IMAGE_4) readonly uniform uimage2D u_previous_ids;
 uniform int u_id_bits;
+#endif
 #include "ism_splat_common.glsl"
 
 const int SIDE = ISM_BUILD_SIZE;  // the map's side (a power of two)
@@ -124,7 +127,9 @@ bool copy_previous(int i, ivec2 tile, int lid) {
     for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP) {
         ivec2 p = ivec2(t % SIDE, t / SIDE);
         imageStore(u_out, tile + p, imageLoad(u_previous, from + p));
+#if ISM_CAST
         imageStore(u_ids, tile + p, imageLoad(u_previous_ids, from + p));
+#endif
     }
     return true;
 }
@@ -332,6 +337,7 @@ bool load_triangle(int base, int lid, vec3 o, mat3 frame, out vec3 p0, out vec3 
     return has;
 }
 
+#if ISM_CAST
 // A hit's distance (the middle of the bits it dropped for the triangle's index).
 float hit_distance(uint h) {
     uint low = ~(~0u << u_id_bits);
@@ -402,9 +408,15 @@ void name_occluders(vec3 o, mat3 frame, ivec2 tile, int lid) {
     barrier();
 }
 
+#endif
+
 // A hit at `dist` of triangle `index`, as a texel holds it while the triangles are cast.
 uint hit_bits(float dist, uint index) {
+#if ISM_CAST
     return (floatBitsToUint(dist) << 1 & ~0u << u_id_bits) | index;
+#else
+    return floatBitsToUint(dist) | 1u;
+#endif
 }
 
 void draw_triangles(IsmVpl v, ivec2 tile, int lid) {
@@ -452,9 +464,16 @@ void draw_triangles(IsmVpl v, ivec2 tile, int lid) {
         }
         barrier();
     }
+#if ISM_CAST
     name_occluders(o, frame, tile, lid);
+#endif
 }
 
+#if ISM_CAST
+#define OUT_BITS(t) out_bits(t)
+#else
+#define OUT_BITS(t) s_map[t]
+#endif
 // Texel t as the atlas holds it: an exact texel keeps bit 2 (its lookups may trust a ray
 // cast: ism_lookup.glsl) only if no point's texel is among its 8 neighbours either.
 uint out_bits(int t) {
@@ -533,6 +552,6 @@ void main() {
         barrier();
     }
     for (int t = lid; t < SIDE * SIDE; t += ISM_BUILD_GROUP)
-        imageStore(u_out, tile + ivec2(t % SIDE, t / SIDE), vec4(uintBitsToFloat(out_bits(t))));
+        imageStore(u_out, tile + ivec2(t % SIDE, t / SIDE), vec4(uintBitsToFloat(OUT_BITS(t))));
 }
 #endif

@@ -12,15 +12,17 @@ uniform bool u_ism_exact;
 uniform float u_ism_exact_rel;
 uniform float u_ism_exact_abs;
 uniform bool u_ism_exact_plane;  // they take the receiver-plane test
-// Or they are ray cast (u_ism_cast): the map names each exact texel's triangle and
-// an occluder beside it (ism_build.glsl, name_occluders), and the lookup casts the
-// receiver's own ray against those that may hide it.
-uniform bool u_ism_cast;
+// Or they are ray cast (--ism-exact cast, ISM_CAST): the map names each exact texel's
+// triangle and the quads beside it (ism_build.glsl, name_occluders), and the lookup
+// casts the receiver's own ray against those that may hide it. Compiled in only then:
+// the code alone, unused, cost a gather 0.3 ms on the H200.
+#if ISM_CAST
 uniform float u_ism_cast_margin;  // the cast ends this far (m) short of either end
 uniform usampler2D u_ism_ids;
 layout(std430, binding = ISM_LOOKUP_TRIANGLES_BINDING) readonly buffer IsmTriangles {
     vec4 ism_triangles[];  // ISM_TRIANGLE_VEC4S each (passes/defines.py)
 };
+#endif
 
 // The origin of VPL `index`'s map in the atlas, as a float that the gathers stage with
 // the VPL (tiles as tx + 4096·ty, exact below 2^24): the two integer divisions that find
@@ -29,6 +31,7 @@ float ism_tile_code(int index) {
     return float(index % u_ism_tiles_x + (index / u_ism_tiles_x) * ISM_TILE_CODE);
 }
 
+#if ISM_CAST
 // Whether segment x + s·e, s in (lo, hi), meets exact triangle `index` or its quad
 // partner (passes/occluders.py: the texel that names one half is often beside a
 // receiver's ray through the other): their plane first, where most are left.
@@ -74,6 +77,8 @@ float ism_exact_cast(ivec2 texel, uint bits, bool own, vec3 x, vec3 d, float dis
     return (bits & 4u) != 0u ? 1.0 : -1.0;
 }
 
+#endif
+
 // d: from the VPL to x (the receiver, world space), of length dist. The paraboloid's
 // uv = (d·t, d·b) / (|d| + d·n) is paraboloid_encode of d/|d|, with one reciprocal and
 // no normalisation. basis_scale: ism_basis_scale(n), which a gather stages with the VPL.
@@ -90,12 +95,17 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
     bool exact = u_ism_exact && (floatBitsToUint(stored) & 1u) == 1u;
     float limit = stored * (1.0 + (exact ? u_ism_exact_rel : u_ism_bias_rel)) +
                   (exact ? u_ism_exact_abs : u_ism_bias_abs);
-    bool casts = exact && u_ism_cast;
-    if (dist <= limit && !casts) return 1.0;
-    // cast, but nothing named beside it and its hit no nearer than x: x's own surface
+#if ISM_CAST
+    // exact texels are cast; one that names nothing beside it, its hit no nearer than x,
+    // is x's own surface
     uint bits = floatBitsToUint(stored);
-    if (casts && (bits & 2u) == 0u && stored >= (1.0 - ISM_PLANE_EPS) * dist) return 1.0;
-    if (!(exact ? u_ism_exact_plane || u_ism_cast : u_ism_receiver_plane)) return 0.0;
+    if (!exact && dist <= limit) return 1.0;
+    if (exact && (bits & 2u) == 0u && stored >= (1.0 - ISM_PLANE_EPS) * dist) return 1.0;
+    if (!exact && !u_ism_receiver_plane) return 0.0;
+#else
+    if (dist <= limit) return 1.0;
+    if (!(exact ? u_ism_exact_plane : u_ism_receiver_plane)) return 0.0;
+#endif
     // Far points mark a texel where they cover its centre (ism_splat_common.glsl), and
     // exact triangles are cast along it (ism_build.glsl), so the map holds the depth along
     // the centre's ray, and on a slanted receiver that differs from x's own by up to the
@@ -113,7 +123,8 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
     float along_c = 2.0 * (uc.x * dot(nx, t) + uc.y * dot(nx, b)) + (1.0 - r2) * dot(nx, n);
     // depth' = along_x · (1 + r²) / along_c ≤ limit, times along_c² > 0
     float product = along_x * along_c;
-    if (casts) {
+#if ISM_CAST
+    if (exact) {
         // the centre's ray met x's own plane (or, where it does not meet it in front,
         // nothing nearer than x), within ISM_PLANE_EPS of its depth
         float plane = product > 0.0 ? along_x * (1.0 + r2) / along_c : dist;
@@ -123,6 +134,7 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
         if (dist <= limit) return 1.0;  // a point's texel beside it: the depth tests
         if (!u_ism_exact_plane) return 0.0;
     }
+#endif
     return product > 0.0 && product * (1.0 + r2) <= limit * along_c * along_c ? 1.0 : 0.0;
 }
 
