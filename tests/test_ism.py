@@ -941,3 +941,54 @@ def test26_quads_pair_the_triangles_that_share_their_longest_edge_in_one_plane()
     b = box((1.0, 2.0, 3.0), Material((0.5, 0.5, 0.5)))
     p = quad_partners(b.positions[b.indices].astype(np.float64))
     assert (p >= 0).all() and (p[p] == np.arange(len(p))).all()
+
+
+def grid_card_scene(cells: int = 4) -> Scene:
+    """occluder_scene with its card split into cells × cells quads of shared vertices: the
+    card's seams join coplanar triangles that are not each other's quad partners."""
+    from rsmgi.scene import Mesh
+
+    u = np.linspace(-0.5, 0.5, cells + 1)
+    x, z = np.meshgrid(u, u)
+    pos = np.stack([x.ravel(), np.full(x.size, 0.5), z.ravel()], -1).astype(np.float32)
+    quads = [(j * (cells + 1) + i, j * (cells + 1) + i + 1, (j + 1) * (cells + 1) + i + 1,
+              (j + 1) * (cells + 1) + i) for j in range(cells) for i in range(cells)]  # fmt: skip
+    tris = [t for a, b, c, d in quads for t in ((a, c, b), (a, d, c))]  # facing up
+    card = Mesh(pos, np.tile((0.0, 1.0, 0.0), (len(pos), 1)), np.array(tris), Material((0.8,) * 3))
+    scene = occluder_scene()
+    scene.meshes[1] = card
+    return scene
+
+
+@pytest.mark.parametrize("test", ["depth", "cast"])
+def test27_a_card_of_many_quads_hides_the_floor_behind_it(ctx, test):
+    """A cast that misses the texel's own quad is trusted only where no other quad of its
+    plane is beside it: behind a card split into 4 × 4 quads (its seams' triangles are not
+    partners) the floor gets nothing, as with the depth test, and beside it all its light."""
+    common = {"width": 128, "height": 96, "vpls": 1}
+    scene = grid_card_scene()
+    lit = one_vpl_irradiance(Renderer(ctx, RenderSettings(**common)), scene)
+    r = Renderer(ctx, RenderSettings(visibility="ism", ism_exact=test, **common))
+    seen = one_vpl_irradiance(r, scene)
+    assert r.stage("ism").triangles.count == 34
+    behind, beside = card_regions(r, lit)
+    assert (seen[behind] == 0).all(), (seen[behind] > 0).sum()
+    np.testing.assert_array_equal(seen[beside], lit[beside])
+    assert ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize("options", [{"ism_triangles": 0}, {"ism_splat": "raster"}])
+def test28_cast_lookups_without_exact_triangles_are_the_depth_tests(ctx, options):
+    """With no exact triangle (points only, or the raster splat, which draws none) the
+    cast's lookups, compiled in, bind their ids and run the depth tests: the same image."""
+    images = {}
+    for test in ("depth", "cast"):
+        settings = RenderSettings(width=48, height=48, vpls=64, visibility="ism",
+                                  ism_exact=test, **options)  # fmt: skip
+        scene = load("cornell")
+        with Renderer(ctx, settings, scene=scene) as r:
+            r.render_frame(scene)
+            images[test] = r.read("indirect")
+            assert ctx.error == "GL_NO_ERROR"
+    assert images["depth"].mean() > 0
+    np.testing.assert_array_equal(images["cast"], images["depth"])

@@ -151,6 +151,8 @@ def unused_settings(config: BuildConfig) -> set[str]:
     if config.visibility != "ism":
         unused |= {"ism_quality", "ism_size", "ism_points", "ism_splat", "ism_triangles",
                    "ism_exact"}  # fmt: skip
+    elif config.ism_triangles == 0 or config.ism_splat == "raster":
+        unused.add("ism_exact")  # no exact triangles to cast
     if not _glossy_scale_applies(config):
         unused.add("glossy_scale")
     if _split(config):  # its stages need the roughness, which the compact G-buffer lacks

@@ -29,6 +29,7 @@ from .defines import (
     ISM_BUILD_MAX_SIZE,
     ISM_BUILD_UNROLL,
     ISM_LOOKUP_TRIANGLES_BINDING,
+    ISM_PLANE_EPS,
     ISM_POINT_RADIUS,
     ISM_WORLD_POINTS_BINDING,
     ISM_WORLD_TRIANGLES_BINDING,
@@ -52,6 +53,13 @@ SUBSET_FRACTION = 4  # each VPL splats 1/4 of the point pool
 def id_bits(triangles: int) -> int:
     """Low bits of an exact hit that hold its triangle's index (ism_build.glsl)."""
     return max(1, (triangles - 1).bit_length())
+
+
+def plane_eps(triangles: int) -> float:
+    """How near (relative) a hit lies to a plane to lie in it, with --ism-exact cast:
+    ISM_PLANE_EPS, or twice the distance's rounding where the triangles' indices leave it
+    fewer bits (24 − id_bits of mantissa: 2e-3 at the largest budget, 65536)."""
+    return max(ISM_PLANE_EPS, 2.0 ** (id_bits(triangles) - 23))
 
 
 @dataclass(frozen=True)
@@ -104,8 +112,11 @@ class IsmAtlas:
     exact_plane: bool = True
     ids: moderngl.Texture | None = None  # exact texels: the triangle their centre ray hit
     triangles: moderngl.Buffer | None = None  # those triangles (passes/occluders.py)
-    cast_exact: bool = False  # --ism-exact cast: exact texels' receivers are ray cast
+    # --ism-exact cast: the lookups are compiled to ray cast exact texels' receivers (and
+    # must bind the ids even where no texel is exact)
+    cast_exact: bool = False
     cast_margin: float = 0.0  # m: the cast ends this far short of the receiver and the VPL
+    plane_eps: float = ISM_PLANE_EPS  # plane_eps()
 
     def uniforms(self) -> dict:
         return {
@@ -126,7 +137,9 @@ class IsmAtlas:
         set_uniforms(prog, self.uniforms())
         if not self.cast_exact:
             return {"u_ism": self.texture}
-        set_uniforms(prog, {"u_ism_cast_margin": self.cast_margin})
+        set_uniforms(
+            prog, {"u_ism_cast_margin": self.cast_margin, "u_ism_plane_eps": self.plane_eps}
+        )
         self.triangles.bind_to_storage_buffer(ISM_LOOKUP_TRIANGLES_BINDING)
         return {"u_ism": self.texture, "u_ism_ids": self.ids}
 
@@ -261,7 +274,8 @@ class IsmStage(Stage):
                 "u_ray_offset": 0.5 * self.exact_abs,
             }
             if self.cast_exact:  # the same maps for any count
-                exact["u_id_bits"] = id_bits(self.triangles.budget)
+                budget = self.triangles.budget
+                exact |= {"u_id_bits": id_bits(budget), "u_plane_eps": plane_eps(budget)}
             self._build({**uniforms, **exact, **self._reuse(f, vpls)}, vpls.count)
         else:
             self._splat(uniforms, per_vpl, vpls.count)
@@ -271,8 +285,8 @@ class IsmStage(Stage):
                          lookup.bias_rel, self.bias_abs, lookup.receiver_plane,
                          self.triangles.count > 0, lookup.exact_rel, self.exact_abs,
                          lookup.exact_plane, self.ids, self.triangles.world,
-                         self.cast_exact and self.triangles.count > 0,
-                         lookup.cast_radii * f.sphere[1])  # fmt: skip
+                         self.cast_exact, lookup.cast_radii * f.sphere[1],
+                         plane_eps(self.triangles.budget))  # fmt: skip
         self.put(f, "ism", atlas)
         self.put(f, "ism-maps", self.depth)
 

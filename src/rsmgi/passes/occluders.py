@@ -51,7 +51,8 @@ def quad_partners(corners: np.ndarray) -> np.ndarray:
     normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     norm = np.linalg.norm(normal, axis=1, keepdims=True)
     unit = np.divide(normal, norm, out=np.zeros_like(normal), where=norm > 0)
-    keep = ((unit[i] * unit[j]).sum(1) > 1 - 1e-6) & (i != j)
+    # the lookups cast a partner in its quad's first plane: a fold of 4.5e-5 rad at most
+    keep = ((unit[i] * unit[j]).sum(1) > 1 - 1e-9) & (i != j)
     src = np.concatenate([i[keep], j[keep]])
     dst = np.concatenate([j[keep], i[keep]])
     length = np.concatenate([length[keep], length[keep]])

@@ -43,6 +43,7 @@ uniform float u_ray_offset;  // the rays start this far along the VPL's normal (
 layout(rgba32ui, binding = OUT_IMAGE_3) writeonly uniform uimage2D u_ids;
 layout(rgba32ui, binding = OUT_IMAGE_4) readonly uniform uimage2D u_previous_ids;
 uniform int u_id_bits;
+uniform float u_plane_eps;  // a hit within this (relative) of a plane lies in it
 #endif
 #include "ism_splat_common.glsl"
 
@@ -359,7 +360,10 @@ void name_occluders(vec3 o, mat3 frame, ivec2 tile, int lid) {
         uint h = s_map[t];
         if (h == EMPTY) continue;
         ivec2 p = ivec2(t % SIDE, t / SIDE);
-        vec4 plane = world_triangles[ISM_TRIANGLE_VEC4S * int(h & low) + 3];
+        uint mine = h & low;
+        vec4 plane = world_triangles[ISM_TRIANGLE_VEC4S * int(mine) + 3];
+        float w0 = world_triangles[ISM_TRIANGLE_VEC4S * int(mine)].w;
+        uint partner0 = w0 >= 0.0 ? uint(w0) : ~0u;  // its own quad's other half
         vec3 normal = frame * plane.xyz;  // the VPL's frame, relative to o
         float offset = plane.w - dot(plane.xyz, o);
         uvec3 best = uvec3(EMPTY);  // the nearest three, of different quads
@@ -370,20 +374,28 @@ void name_occluders(vec3 o, mat3 frame, ivec2 tile, int lid) {
             ivec2 q = p + ivec2(m % 3 - 1, m / 3 - 1);
             if (m == 4 || any(lessThan(q, ivec2(0))) || any(greaterThan(q, ivec2(SIDE - 1)))) continue;
             uint hq = s_map[q.y * SIDE + q.x], id = hq & low;
-            if (hq == EMPTY || any(equal(uvec3(id), ids & 0x7fffffffu)) || any(equal(uvec3(id), partners)))
-                continue;
+            if (hq == EMPTY || id == mine || id == partner0) continue;
             float along = dot(normal, texel_ray(q));  // its own plane along q's ray:
-            if (along * offset > 0.0 && abs(hit_distance(hq) * along - offset) <= ISM_PLANE_EPS * abs(offset))
-                continue;  // q's hit lies in it
+            if (along * offset > 0.0 && abs(hit_distance(hq) * along - offset) <= u_plane_eps * abs(offset)) {
+                complete = false;  // another quad in its plane (a seam): not cast, not trusted
+                continue;
+            }
+            // in front of its plane (or where q's ray does not meet it): it may hide that
+            // plane's receivers, flagged in bit 31 of the name
+            bool front = along * offset <= 0.0 || hit_distance(hq) < offset / along;
+            bool named = false;  // a quad already named: it may be in front here
+            for (int k = 0; k < 3; ++k)
+                if ((ids[k] & 0x7fffffffu) == id || partners[k] == id) {
+                    ids[k] |= front ? 0x80000000u : 0u;
+                    named = true;
+                }
+            if (named) continue;
             if (best.z != EMPTY) {  // a fourth quad
                 complete = false;
                 if (hq >= best.z) continue;
             }
             float w = world_triangles[ISM_TRIANGLE_VEC4S * int(id)].w;
             uint partner = w >= 0.0 ? uint(w) : ~0u;
-            // in front of its plane (or where q's ray does not meet it): it may hide that
-            // plane's receivers, flagged in bit 31 of the name
-            bool front = along * offset <= 0.0 || hit_distance(hq) < offset / along;
             int at = hq < best.x ? 0 : hq < best.y ? 1 : 2;
             for (int k = 2; k > at; --k) {
                 best[k] = best[k - 1];

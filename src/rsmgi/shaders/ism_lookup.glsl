@@ -18,6 +18,7 @@ uniform bool u_ism_exact_plane;  // they take the receiver-plane test
 // the code alone, unused, cost a gather 0.3 ms on the H200.
 #if ISM_CAST
 uniform float u_ism_cast_margin;  // the cast ends this far (m) short of either end
+uniform float u_ism_plane_eps;  // a hit within this (relative) of a plane lies in it
 uniform usampler2D u_ism_ids;
 layout(std430, binding = ISM_LOOKUP_TRIANGLES_BINDING) readonly buffer IsmTriangles {
     vec4 ism_triangles[];  // ISM_TRIANGLE_VEC4S each (passes/defines.py)
@@ -100,7 +101,7 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
     // is x's own surface
     uint bits = floatBitsToUint(stored);
     if (!exact && dist <= limit) return 1.0;
-    if (exact && (bits & 2u) == 0u && stored >= (1.0 - ISM_PLANE_EPS) * dist) return 1.0;
+    if (exact && (bits & 2u) == 0u && stored >= (1.0 - u_ism_plane_eps) * dist) return 1.0;
     if (!exact && !u_ism_receiver_plane) return 0.0;
 #else
     if (dist <= limit) return 1.0;
@@ -126,9 +127,9 @@ float ism_visibility_at(float tile_code, float basis_scale, vec3 d, float dist, 
 #if ISM_CAST
     if (exact) {
         // the centre's ray met x's own plane (or, where it does not meet it in front,
-        // nothing nearer than x), within ISM_PLANE_EPS of its depth
+        // nothing nearer than x), within u_ism_plane_eps of its depth
         float plane = product > 0.0 ? along_x * (1.0 + r2) / along_c : dist;
-        bool own = stored >= (1.0 - ISM_PLANE_EPS) * plane;
+        bool own = stored >= (1.0 - u_ism_plane_eps) * plane;
         float verdict = ism_exact_cast(texel, bits, own, x, d, dist);
         if (verdict >= 0.0) return verdict;
         if (dist <= limit) return 1.0;  // a point's texel beside it: the depth tests
