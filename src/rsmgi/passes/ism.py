@@ -110,7 +110,7 @@ class IsmAtlas:
     exact_rel: float = 0.0
     exact_abs: float = 0.0
     exact_plane: bool = True
-    ids: moderngl.Texture | None = None  # exact texels: the triangle their centre ray hit
+    ids: moderngl.Texture | None = None  # --ism-exact cast: each exact texel's named triangles
     triangles: moderngl.Buffer | None = None  # those triangles (passes/occluders.py)
     # --ism-exact cast: the lookups are compiled to ray cast exact texels' receivers (and
     # must bind the ids even where no texel is exact)
