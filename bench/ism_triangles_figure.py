@@ -1,7 +1,8 @@
 """The figure of docs/validation.md's "Where issue 11 stands (twenty-first session)": the
 indirect light before the near field of `shelf` (its board and the wall about it) and
-`atrium`, with points only (--ism-triangles 0), with the default exact triangles, and
-with exact visibility for the same VPLs, side by side at one exposure per scene.
+`atrium`, with points only (--ism-triangles 0), with the default exact triangles, with
+`--ism-exact cast` (since the twenty-sixth session) and with exact visibility for the
+same VPLs, side by side at one exposure per scene.
 
     python3 bench/ism_triangles_figure.py OUT.png [--size 160] [--vpls 256]
 
@@ -22,7 +23,11 @@ from rsmgi.image_io import write_png
 from rsmgi.pipeline import read_texture
 from rsmgi.scene import load
 
-PANELS = (("points only", {"ism_triangles": 0}), ("exact triangles (defaults)", {}))
+PANELS = (
+    ("points only", {"ism_triangles": 0}),
+    ("exact triangles (defaults)", {}),
+    ("--ism-exact cast", {"ism_exact": "cast"}),
+)
 
 
 def row(ctx, name: str, size: int, n: int) -> np.ndarray:
