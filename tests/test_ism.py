@@ -456,33 +456,39 @@ def random_triangles_scene(
     return scene
 
 
-def ray_cast_maps(tris: np.ndarray, vpls: dict, size: int, offset: float) -> np.ndarray:
-    """Each VPL's map by brute force: the nearest hit (either side) along every texel
-    centre's ray (ism_build.glsl's texel_ray, from ray origin position + offset·normal), −1
-    where none; (VPLs, size, size), rows as the atlas stores them."""
+def texel_hits(tris: np.ndarray, p, n, size: int, offset: float) -> np.ndarray:
+    """Every texel centre's ray of a VPL's map (ism_build.glsl's texel_ray, from ray origin
+    p + offset·n, rows as the atlas stores them) against every triangle: the hit's
+    distance (either side), inf where it misses; (size², triangles)."""
     st = (np.stack(np.meshgrid(np.arange(size), np.arange(size)), -1) + 0.5) / size
     uv = st * 2 - 1
     r2 = (uv**2).sum(-1)
     w = np.concatenate([2 * uv, (1 - r2)[..., None]], -1) / (1 + r2)[..., None]
     w[..., 2] = np.maximum(w[..., 2], 0)
     w /= np.linalg.norm(w, axis=-1, keepdims=True)
-    maps = []
-    for p, n in zip(vpls["position"], vpls["normal"], strict=True):
-        t, b = ism_basis(n)
-        d = (w[..., :1] * t + w[..., 1:2] * b + w[..., 2:] * n).reshape(-1, 1, 3)
-        v0 = tris[:, 0] - (p + offset * n)
-        e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
-        h = np.cross(d, e2)
-        det = (e1 * h).sum(-1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            inv = 1 / det
-            u = (-v0 * h).sum(-1) * inv
-            q = np.cross(e1, v0)
-            v = (d * q).sum(-1) * inv
-            dist = (e2 * q).sum(-1) * inv
-            hit = (np.abs(det) > 1e-20) & (u >= 0) & (v >= 0) & (u + v <= 1) & (dist > 0)
-        maps.append(np.where(hit, dist, np.inf).min(1).reshape(size, size))
-    out = np.stack(maps)
+    t, b = ism_basis(n)
+    d = (w[..., :1] * t + w[..., 1:2] * b + w[..., 2:] * n).reshape(-1, 1, 3)
+    v0 = tris[:, 0] - (p + offset * n)
+    e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
+    h = np.cross(d, e2)
+    det = (e1 * h).sum(-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1 / det
+        u = (-v0 * h).sum(-1) * inv
+        q = np.cross(e1, v0)
+        v = (d * q).sum(-1) * inv
+        dist = (e2 * q).sum(-1) * inv
+        hit = (np.abs(det) > 1e-20) & (u >= 0) & (v >= 0) & (u + v <= 1) & (dist > 0)
+    return np.where(hit, dist, np.inf)
+
+
+def ray_cast_maps(tris: np.ndarray, vpls: dict, size: int, offset: float) -> np.ndarray:
+    """Each VPL's map by brute force: the nearest hit along every texel centre's ray
+    (texel_hits), −1 where none; (VPLs, size, size)."""
+    out = np.stack([
+        texel_hits(tris, p, n, size, offset).min(1).reshape(size, size)
+        for p, n in zip(vpls["position"], vpls["normal"], strict=True)
+    ])  # fmt: skip
     return np.where(np.isfinite(out), out, -1.0)
 
 
@@ -890,28 +896,9 @@ def test25_exact_texels_name_the_triangle_their_centre_ray_hits(ctx):
 
 
 def first_two_hits(tris: np.ndarray, p, n, size: int, offset: float) -> np.ndarray:
-    """Along each texel centre's ray of a VPL's map (ray_cast_maps' rays): the nearest two
-    hits as (distance, triangle index), inf where fewer; (size, size, 2, 2)."""
-    st = (np.stack(np.meshgrid(np.arange(size), np.arange(size)), -1) + 0.5) / size
-    uv = st * 2 - 1
-    r2 = (uv**2).sum(-1)
-    w = np.concatenate([2 * uv, (1 - r2)[..., None]], -1) / (1 + r2)[..., None]
-    w[..., 2] = np.maximum(w[..., 2], 0)
-    w /= np.linalg.norm(w, axis=-1, keepdims=True)
-    t, b = ism_basis(n)
-    d = (w[..., :1] * t + w[..., 1:2] * b + w[..., 2:] * n).reshape(-1, 1, 3)
-    v0 = tris[:, 0] - (p + offset * n)
-    e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
-    h = np.cross(d, e2)
-    det = (e1 * h).sum(-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        inv = 1 / det
-        u = (-v0 * h).sum(-1) * inv
-        q = np.cross(e1, v0)
-        v = (d * q).sum(-1) * inv
-        dist = (e2 * q).sum(-1) * inv
-        hit = (np.abs(det) > 1e-20) & (u >= 0) & (v >= 0) & (u + v <= 1) & (dist > 0)
-    dist = np.where(hit, dist, np.inf)
+    """Along each texel centre's ray of a VPL's map (texel_hits): the nearest two hits as
+    (distance, triangle index), inf where fewer; (size, size, 2, 2)."""
+    dist = texel_hits(tris, p, n, size, offset)
     first = np.argsort(dist, axis=1)[:, :2]
     out = np.stack([np.take_along_axis(dist, first, 1), first.astype(np.float64)], -1)
     return out.reshape(size, size, 2, 2)
