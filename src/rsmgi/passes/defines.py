@@ -17,9 +17,6 @@ ISM_LOOKUP_TRIANGLES_BINDING = ISM_OBJECT_POINTS_BINDING
 # vec4s of an exact triangle in world space: its vertices (the first's w: its quad
 # partner's index, or −1) and its plane (N, N·p0) (ism_triangles.glsl)
 ISM_TRIANGLE_VEC4S = 4
-# An exact texel whose centre ray met a receiver's own plane within this (relative) is
-# its surface, not an occluder (ism_lookup.glsl)
-ISM_PLANE_EPS = 1e-3
 # storage buffer: every mesh's transform, for the dispatch that moves the ISMs' points or
 # triangles (shares REBUILD_MESHES_BINDING's point: that dispatch binds its own buffers)
 ISM_POSES_BINDING = 4
@@ -123,7 +120,6 @@ DEFINES: dict[str, int | float | str] = {
     "VPL_STATS_BINDING": VPL_STATS_BINDING,
     "ISM_WORLD_TRIANGLES_BINDING": ISM_WORLD_TRIANGLES_BINDING,
     "ISM_LOOKUP_TRIANGLES_BINDING": ISM_LOOKUP_TRIANGLES_BINDING,
-    "ISM_PLANE_EPS": ISM_PLANE_EPS,
     "ISM_TRIANGLE_VEC4S": ISM_TRIANGLE_VEC4S,
     "ISM_POSES_BINDING": ISM_POSES_BINDING,
     "PAD_BINDING": PAD_BINDING,

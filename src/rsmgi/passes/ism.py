@@ -29,7 +29,6 @@ from .defines import (
     ISM_BUILD_MAX_SIZE,
     ISM_BUILD_UNROLL,
     ISM_LOOKUP_TRIANGLES_BINDING,
-    ISM_PLANE_EPS,
     ISM_POINT_RADIUS,
     ISM_WORLD_POINTS_BINDING,
     ISM_WORLD_TRIANGLES_BINDING,
@@ -48,6 +47,9 @@ from .stage import Stage, StageSpec
 from .vpl import VplBuffer
 
 SUBSET_FRACTION = 4  # each VPL splats 1/4 of the point pool
+# --ism-exact cast: a hit within this (relative) of a plane lies in it (its surface, not an
+# occluder: ism_build.glsl's naming, ism_lookup.glsl's `own`), unless plane_eps() says more
+ISM_PLANE_EPS = 1e-3
 
 
 def id_bits(triangles: int) -> int:
